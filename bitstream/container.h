@@ -1,0 +1,76 @@
+// The .vdpm container (spec/vdpm-format.md, sections "File header",
+// "Directory" and "Chunks"): a fixed 16-byte header, a directory of chunk
+// entries, then the chunks' bytes back to back in directory order. The
+// container knows chunk kinds, node ids and layer numbers only as numbers;
+// what a chunk's payload means is the codec's business.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "bitstream/status.h"
+
+namespace vdpm {
+
+constexpr uint8_t kMagic[4] = {'V', 'D', 'P', 'M'};
+constexpr uint16_t kFormatVersion = 1;
+constexpr size_t kFileHeaderSize = 16;
+
+enum class ChunkKind : uint8_t {
+  kHierarchy = 1,  // node 0, layer 0; exactly one, first
+  kBase = 2,       // node = the node whose merged base layer it holds, layer 0
+  kLayer = 3,      // node = a leaf node, layer = 1..layer_count
+};
+const char* ChunkKindName(ChunkKind kind);
+
+struct ChunkEntry {
+  ChunkKind kind = ChunkKind::kHierarchy;
+  uint32_t node = 0;
+  uint32_t layer = 0;
+  uint64_t offset = 0;  // from the start of the file; derived, not stored
+  uint64_t length = 0;
+  uint32_t checksum = 0;  // CRC-32C of the chunk's bytes
+};
+
+struct ContainerIndex {
+  uint16_t version = 0;
+  uint64_t directory_size = 0;
+  std::vector<ChunkEntry> chunks;
+  // Size a file must have: header + directory + every chunk.
+  uint64_t file_size() const;
+  // Bytes of the directory spent on checksums (4 per entry).
+  uint64_t checksum_bytes() const { return 4 * chunks.size(); }
+};
+
+// Builds a container. Chunks must be added in the spec's order: sorted by
+// (kind, layer, node), strictly increasing.
+class ContainerWriter {
+ public:
+  void AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, std::vector<uint8_t> payload);
+  std::vector<uint8_t> Finish() const;
+
+ private:
+  struct Pending {
+    ChunkEntry entry;
+    std::vector<uint8_t> payload;
+  };
+  std::vector<Pending> chunks_;
+};
+
+// Reads the header's 16 bytes; on success sets the directory size the caller
+// must fetch next.
+Status ParseFileHeader(const uint8_t* data, size_t size, uint64_t* directory_size,
+                       uint32_t* directory_checksum, uint16_t* version);
+
+// Parses header and directory from the start of a file (at least
+// kFileHeaderSize + directory size bytes). `file_size` is the whole file's size
+// when known (it must then equal the size the directory implies), or 0.
+// Validates: magic, version, flags, directory checksum, entry order and
+// ranges, and that no chunk reaches past `file_size`.
+StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, uint64_t file_size);
+
+// Checks a chunk's bytes against its directory entry's length and checksum.
+Status VerifyChunk(const ChunkEntry& entry, const uint8_t* data, size_t size);
+
+}  // namespace vdpm

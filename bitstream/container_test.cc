@@ -1,0 +1,69 @@
+#include "bitstream/container.h"
+
+#include <gtest/gtest.h>
+
+#include "bitstream/crc32c.h"
+
+namespace vdpm {
+namespace {
+
+std::vector<uint8_t> SampleFile() {
+  ContainerWriter w;
+  w.AddChunk(ChunkKind::kHierarchy, 0, 0, {1, 2, 3});
+  w.AddChunk(ChunkKind::kBase, 0, 0, {4, 5});
+  w.AddChunk(ChunkKind::kBase, 2, 0, {6});
+  w.AddChunk(ChunkKind::kLayer, 1, 1, {7, 8, 9, 10});
+  w.AddChunk(ChunkKind::kLayer, 2, 1, {});
+  w.AddChunk(ChunkKind::kLayer, 1, 2, {11});
+  return w.Finish();
+}
+
+TEST(Container, RoundTripsDirectoryAndOffsets) {
+  std::vector<uint8_t> file = SampleFile();
+  auto index = ParseContainerIndex(file.data(), file.size(), file.size());
+  ASSERT_TRUE(index.ok()) << index.status().message();
+  ASSERT_EQ(index->chunks.size(), 6u);
+  EXPECT_EQ(index->file_size(), file.size());
+  const ChunkEntry& layer = index->chunks[3];
+  EXPECT_EQ(layer.kind, ChunkKind::kLayer);
+  EXPECT_EQ(layer.node, 1u);
+  EXPECT_EQ(layer.layer, 1u);
+  ASSERT_EQ(layer.length, 4u);
+  EXPECT_EQ(file[layer.offset], 7);
+  EXPECT_TRUE(VerifyChunk(layer, file.data() + layer.offset, layer.length).ok());
+}
+
+TEST(Container, RejectsBadHeaders) {
+  std::vector<uint8_t> file = SampleFile();
+  auto bad = file;
+  bad[0] = 'X';
+  EXPECT_EQ(ParseContainerIndex(bad.data(), bad.size(), bad.size()).status().message(), "not a .vdpm file (bad magic)");
+  bad = file;
+  bad[4] = 9;
+  EXPECT_NE(ParseContainerIndex(bad.data(), bad.size(), bad.size()).status().message().find("unsupported .vdpm version 9"),
+            std::string::npos);
+  bad = file;
+  bad[kFileHeaderSize] ^= 1;  // directory byte
+  EXPECT_EQ(ParseContainerIndex(bad.data(), bad.size(), bad.size()).status().message(), "directory checksum mismatch");
+}
+
+TEST(Container, RejectsEveryTruncation) {
+  std::vector<uint8_t> file = SampleFile();
+  for (size_t n = 0; n < file.size(); ++n)
+    EXPECT_FALSE(ParseContainerIndex(file.data(), n, n).ok()) << "prefix " << n;
+  auto longer = file;
+  longer.push_back(0);
+  EXPECT_FALSE(ParseContainerIndex(longer.data(), longer.size(), longer.size()).ok());
+}
+
+TEST(Container, DetectsDamagedChunk) {
+  std::vector<uint8_t> file = SampleFile();
+  auto index = ParseContainerIndex(file.data(), file.size(), file.size());
+  ASSERT_TRUE(index.ok());
+  const ChunkEntry& e = index->chunks[1];
+  file[e.offset] ^= 0x40;
+  EXPECT_EQ(VerifyChunk(e, file.data() + e.offset, e.length).message(), "checksum mismatch");
+}
+
+}  // namespace
+}  // namespace vdpm

@@ -1,0 +1,257 @@
+#include "codec/base_layer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "bitstream/byte_io.h"
+#include "bitstream/symbol_coding.h"
+#include "draco/compression/config/compression_shared.h"
+#include "draco/compression/decode.h"
+#include "draco/compression/encode.h"
+#include "draco/core/decoder_buffer.h"
+#include "draco/core/encoder_buffer.h"
+#include "draco/mesh/mesh.h"
+
+namespace vdpm {
+namespace {
+
+// Draco codes positions that are grid integers: explicit quantization with
+// origin 0 and range 2^bits - 1 makes Draco's step exactly 1, so grid values
+// pass through exactly.
+//
+// With `id_positions`, each vertex's position instead spells its index
+// (24 bits per coordinate). Draco's Edgebreaker traversal, and so its output
+// order, depends on connectivity only; encoding the same connectivity with
+// id positions shows where each vertex went. The encoder checks that
+// assumption on every chunk.
+constexpr int kIdBits = 24;
+
+std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions) {
+  auto mesh = std::make_unique<draco::Mesh>();
+  const uint32_t n = static_cast<uint32_t>(base.vertices.size());
+  mesh->set_num_points(n);
+  draco::GeometryAttribute pos;
+  pos.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, 12, 0);
+  int pos_id = mesh->AddAttribute(pos, true, n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const GridPos& q = base.vertices[i].q;
+    float p[3] = {float(q[0]), float(q[1]), float(q[2])};
+    if (id_positions) p[0] = float(i & ((1u << kIdBits) - 1)), p[1] = float(i >> kIdBits), p[2] = 0;
+    mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), p);
+  }
+  for (const Triangle& t : base.faces)
+    mesh->AddFace({draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  return mesh;
+}
+
+StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int qbits) {
+  draco::Encoder encoder;
+  encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  encoder.SetSpeedOptions(0, 0);
+  const float origin[3] = {0, 0, 0};
+  encoder.SetAttributeExplicitQuantization(draco::GeometryAttribute::POSITION, qbits, 3, origin,
+                                           float((1 << qbits) - 1));
+  draco::EncoderBuffer buffer;
+  draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
+  if (!status.ok()) return Status::Error(std::string("Draco encoder: ") + status.error_msg());
+  return std::vector<uint8_t>(buffer.data(), buffer.data() + buffer.size());
+}
+
+StatusOr<std::unique_ptr<draco::Mesh>> DracoDecode(const uint8_t* data, size_t size) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(data), size);
+  draco::Decoder decoder;
+  auto result = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!result.ok()) return Status::Error(std::string("malformed Draco mesh: ") + result.status().error_msg());
+  return std::move(result).value();
+}
+
+// Rotation-invariant key of an oriented triangle.
+Triangle Canonical(Triangle t) {
+  while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
+  return t;
+}
+
+struct TriangleHash {
+  size_t operator()(const Triangle& t) const {
+    return (size_t(t[0]) * 0x9E3779B97F4A7C15ull) ^ (size_t(t[1]) << 20) ^ t[2];
+  }
+};
+
+}  // namespace
+
+std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count) {
+  std::vector<LeafBase> leaves(leaf_count);
+  std::vector<std::vector<uint32_t>> used(leaf_count);
+  for (size_t f = 0; f < base.faces.size(); ++f)
+    for (uint32_t v : base.faces[f]) used[base.face_leaf[f]].push_back(v);
+  std::vector<uint32_t> local(base.vertices.size());
+  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+    auto& u = used[leaf];
+    std::sort(u.begin(), u.end(), [&](uint32_t a, uint32_t b) { return base.vertices[a] < base.vertices[b]; });
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+    for (uint32_t i = 0; i < u.size(); ++i) {
+      local[u[i]] = i;
+      leaves[leaf].vertices.push_back(base.vertices[u[i]]);
+    }
+    for (size_t f = 0; f < base.faces.size(); ++f)
+      if (base.face_leaf[f] == leaf)
+        leaves[leaf].faces.push_back({local[base.faces[f][0]], local[base.faces[f][1]], local[base.faces[f][2]]});
+  }
+  return leaves;
+}
+
+StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits) {
+  // Learn Draco's point and face order from an encoding whose positions
+  // spell vertex ids, then store the real one after checking that both
+  // decode to the same order.
+  auto with_ids = DracoEncode(*BuildDracoMesh(base, true), kIdBits);
+  if (!with_ids.ok()) return with_ids.status();
+  auto plain = DracoEncode(*BuildDracoMesh(base, false), qbits);
+  if (!plain.ok()) return plain.status();
+  auto decoded_ids = DracoDecode(with_ids->data(), with_ids->size());
+  auto decoded = DracoDecode(plain->data(), plain->size());
+  if (!decoded_ids.ok() || !decoded.ok()) return Status::Error("Draco could not decode its own base mesh");
+  const draco::Mesh& a = *decoded_ids.value();
+  const draco::Mesh& b = *decoded.value();
+  if (a.num_points() != b.num_points() || a.num_faces() != b.num_faces())
+    return Status::Error("Draco's vertex order depends on attributes; cannot map base vertices");
+  const draco::PointAttribute* pos_a = a.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  const draco::PointAttribute* pos_b = b.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  std::vector<uint32_t> point_vertex(a.num_points());
+  for (uint32_t p = 0; p < a.num_points(); ++p) {
+    float pa[3], pb[3];
+    pos_a->GetMappedValue(draco::PointIndex(p), pa);
+    pos_b->GetMappedValue(draco::PointIndex(p), pb);
+    uint64_t id = uint64_t(pa[0]) | (uint64_t(pa[1]) << kIdBits);
+    if (id >= base.vertices.size()) return Status::Error("Draco changed the base mesh's vertices");
+    const GridPos& q = base.vertices[id].q;
+    if (pb[0] != float(q[0]) || pb[1] != float(q[1]) || pb[2] != float(q[2]))
+      return Status::Error("Draco's vertex order depends on positions; cannot map base vertices");
+    point_vertex[p] = static_cast<uint32_t>(id);
+  }
+  std::unordered_map<Triangle, uint32_t, TriangleHash> face_index;
+  for (uint32_t f = 0; f < base.faces.size(); ++f) face_index[Canonical(base.faces[f])] = f;
+  std::vector<uint32_t> decoded_face_leaf(b.num_faces());
+  for (uint32_t f = 0; f < b.num_faces(); ++f) {
+    const auto& fa = a.face(draco::FaceIndex(f));
+    const auto& fb = b.face(draco::FaceIndex(f));
+    if (fa != fb) return Status::Error("Draco's face order depends on positions; cannot map base faces");
+    Triangle t = {point_vertex[fa[0].value()], point_vertex[fa[1].value()], point_vertex[fa[2].value()]};
+    auto it = face_index.find(Canonical(t));
+    if (it == face_index.end()) return Status::Error("Draco changed a base face; cannot map base faces");
+    decoded_face_leaf[f] = base.face_leaf[it->second];
+  }
+
+  ByteWriter out;
+  out.Varint(plain->size());
+  out.Bytes(*plain);
+  std::vector<std::pair<uint32_t, uint32_t>> ties;  // (point, t)
+  for (uint32_t p = 0; p < a.num_points(); ++p)
+    if (base.vertices[point_vertex[p]].t != 0) ties.push_back({p, base.vertices[point_vertex[p]].t});
+  out.Varint(ties.size());
+  uint32_t previous = 0;
+  for (size_t i = 0; i < ties.size(); ++i) {
+    out.Varint(ties[i].first - (i ? previous + 1 : 0));
+    out.Varint(ties[i].second);
+    previous = ties[i].first;
+  }
+  if (leaf_count > 1) {
+    std::vector<uint32_t> deltas(decoded_face_leaf.size());
+    uint32_t prev = 0;
+    for (size_t f = 0; f < deltas.size(); ++f) {
+      deltas[f] = (decoded_face_leaf[f] + leaf_count - prev) % leaf_count;
+      prev = decoded_face_leaf[f];
+    }
+    WriteSymbolStream(deltas, out);
+  }
+  return out.Take();
+}
+
+StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
+                                   ByteCosts* costs) {
+  ByteReader in(data, size);
+  size_t start = in.position();
+  uint64_t draco_size = in.VarintAtMost(in.remaining(), "draco_size");
+  const uint8_t* draco_bytes = in.Bytes(static_cast<size_t>(draco_size));
+  if (!in.ok()) return Status::Error(in.error());
+  size_t framing = in.position() - start - draco_size;
+  auto decoded = DracoDecode(draco_bytes, static_cast<size_t>(draco_size));
+  if (!decoded.ok()) return decoded.status();
+  const draco::Mesh& mesh = *decoded.value();
+  const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (!pos || pos->num_components() != 3) return Status::Error("Draco mesh has no 3-component position");
+  const uint32_t np = mesh.num_points();
+  const int32_t max_q = (int32_t(1) << qbits) - 1;
+  std::vector<VertexKey> point_key(np);
+  for (uint32_t p = 0; p < np; ++p) {
+    float v[3] = {0, 0, 0};
+    if (!pos->ConvertValue<float, 3>(pos->mapped_index(draco::PointIndex(p)), v))
+      return Status::Error("unreadable Draco position");
+    for (int k = 0; k < 3; ++k) {
+      if (!(v[k] >= 0 && v[k] <= max_q) || v[k] != std::floor(v[k]))
+        return Status::Error("base vertex position is not on the grid");
+      point_key[p].q[k] = static_cast<int32_t>(v[k]);
+    }
+  }
+  size_t keys_start = in.position();
+  uint64_t tie_count = in.VarintAtMost(np, "tie_count");
+  uint64_t point = 0;
+  for (uint64_t i = 0; i < tie_count && in.ok(); ++i) {
+    uint64_t delta = in.VarintAtMost(np, "tie point delta");
+    point += delta + (i ? 1 : 0);
+    uint64_t t = in.VarintAtMost(UINT32_MAX, "tie rank");
+    if (!in.ok()) break;
+    if (point >= np) in.Fail("tie entry names a point past the mesh");
+    else if (t == 0) in.Fail("tie rank 0 listed");
+    else point_key[point].t = static_cast<uint32_t>(t);
+  }
+  if (!in.ok()) return Status::Error(in.error());
+  size_t keys_bytes = in.position() - keys_start;
+
+  BaseMesh base;
+  // Distinct keys, in key order; Draco copies of one vertex share a key.
+  std::vector<uint32_t> order(np);
+  for (uint32_t p = 0; p < np; ++p) order[p] = p;
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return point_key[a] < point_key[b]; });
+  std::vector<uint32_t> point_vertex(np);
+  for (uint32_t i = 0; i < np; ++i) {
+    if (i == 0 || !(point_key[order[i]] == point_key[order[i - 1]])) base.vertices.push_back(point_key[order[i]]);
+    point_vertex[order[i]] = static_cast<uint32_t>(base.vertices.size() - 1);
+  }
+  for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
+    const auto& face = mesh.face(draco::FaceIndex(f));
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      if (face[k].value() >= np) return Status::Error("Draco face names a missing point");
+      t[k] = point_vertex[face[k].value()];
+    }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return Status::Error("base face repeats a vertex");
+    base.faces.push_back(t);
+  }
+  size_t leaf_start = in.position();
+  if (leaf_count > 1) {
+    std::vector<uint32_t> deltas = ReadSymbolStream(in, base.faces.size());
+    if (!in.ok()) return Status::Error("face_leaf: " + in.error());
+    uint32_t prev = 0;
+    for (uint32_t d : deltas) {
+      if (d >= leaf_count) return Status::Error("face_leaf delta out of range");
+      prev = (prev + d) % leaf_count;
+      base.face_leaf.push_back(prev);
+    }
+  } else {
+    base.face_leaf.assign(base.faces.size(), 0);
+  }
+  if (!in.at_end()) return Status::Error("trailing bytes after the base chunk");
+  if (costs) {
+    costs->Add(cost::kFraming, framing);
+    costs->Add(cost::kBaseMesh, draco_size);
+    costs->Add(cost::kBaseVertexKeys, keys_bytes);
+    costs->Add(cost::kBaseFaceLeaf, in.position() - leaf_start);
+  }
+  return base;
+}
+
+}  // namespace vdpm

@@ -1,0 +1,56 @@
+// Base layers (spec/vdpm-format.md, "Base chunk" and "Vertex keys").
+//
+// A base chunk holds the merged base layer of one node: the union of the
+// base layers of the leaves under it, so each joint-boundary vertex between
+// those leaves is coded once. Connectivity and positions are a Draco
+// Edgebreaker mesh on the file's grid. Draco reorders vertices and faces, so
+// vertex identity never relies on Draco's order: every base vertex has a key
+// (its grid position and a tie rank t, nonzero only where several base
+// vertices of the file share a grid position), the chunk carries the nonzero
+// ranks, and each leaf numbers its base vertices in key order.
+#pragma once
+
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+#include "bitstream/status.h"
+#include "codec/costs.h"
+#include "codec/grid.h"
+#include "codec/mesh.h"
+
+namespace vdpm {
+
+struct VertexKey {
+  GridPos q{0, 0, 0};
+  uint32_t t = 0;
+  bool operator<(const VertexKey& o) const { return std::tie(q, t) < std::tie(o.q, o.t); }
+  bool operator==(const VertexKey& o) const { return q == o.q && t == o.t; }
+};
+
+// A node's merged base: distinct vertices, faces, and each face's leaf
+// relative to the node's first leaf.
+struct BaseMesh {
+  std::vector<VertexKey> vertices;
+  std::vector<Triangle> faces;
+  std::vector<uint32_t> face_leaf;
+};
+
+// One leaf's base in the spec's local numbering: vertices sorted by key.
+struct LeafBase {
+  std::vector<VertexKey> vertices;
+  std::vector<Triangle> faces;
+};
+
+// Splits a node's base into its `leaf_count` leaves' bases.
+std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count);
+
+// Encodes a base chunk payload. `leaf_count` is the number of leaves under the
+// node (1 for a leaf node: no face_leaf stream is written).
+StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits);
+
+// Decodes and validates a base chunk payload. `costs`, if given, receives the
+// chunk's bytes by category.
+StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits, ByteCosts* costs);
+
+}  // namespace vdpm

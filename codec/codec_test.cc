@@ -1,0 +1,105 @@
+// End-to-end: encode, decode at full resolution, compare with the repaired
+// input on the grid.
+#include <gtest/gtest.h>
+
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "codec/grid.h"
+#include "codec/mesh_repair.h"
+#include "codec/test_support.h"
+
+namespace vdpm {
+namespace {
+
+// The repaired input's triangles with positions snapped to the file's grid,
+// as float: what a full-resolution decode must return exactly.
+std::vector<test::PositionTriangle> ExpectedFull(const Mesh& input, const Grid& grid) {
+  RepairReport report;
+  auto repaired = RepairMesh(input, &report);
+  EXPECT_TRUE(repaired.ok());
+  std::vector<float> positions;
+  for (const Vec3& p : repaired->positions)
+    for (double c : grid.Dequantize(grid.Quantize(p))) positions.push_back(static_cast<float>(c));
+  std::vector<uint32_t> indices;
+  for (const Triangle& t : repaired->triangles) indices.insert(indices.end(), t.begin(), t.end());
+  return test::CanonicalTriangles(positions, indices);
+}
+
+std::unique_ptr<Decoder> OpenOrDie(const std::vector<uint8_t>& bytes) {
+  auto d = Decoder::Open(std::make_unique<MemorySource>(bytes.data(), bytes.size()));
+  EXPECT_TRUE(d.ok()) << d.status().message();
+  return d.ok() ? std::move(d.value()) : nullptr;
+}
+
+std::vector<int> Full(const Decoder& d) {
+  std::vector<int> s(d.leaf_count());
+  for (uint32_t i = 0; i < d.leaf_count(); ++i) s[i] = d.layer_count(i);
+  return s;
+}
+
+void ExpectRoundTrip(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits = 12) {
+  std::vector<uint8_t> bytes = test::EncodeOrDie(mesh, k, levels, qbits);
+  auto d = OpenOrDie(bytes);
+  ASSERT_TRUE(d);
+  Status selected = d->Select(Full(*d));
+  ASSERT_TRUE(selected.ok()) << selected.message();
+  DecodedMesh out = d->Mesh();
+  EXPECT_EQ(test::CanonicalTriangles(out), ExpectedFull(mesh, d->hierarchy().grid));
+  EXPECT_EQ(out.vertex_count(), d->hierarchy().vertex_count);
+  // Positions within half a grid step of the input.
+  RepairReport report;
+  auto repaired = RepairMesh(mesh, &report);
+  const double half = d->hierarchy().grid.step / 2 * (1 + 1e-6);
+  Vec3 lo = repaired->positions[0], hi = lo;
+  for (const Vec3& p : repaired->positions)
+    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+  for (size_t v = 0; v < out.vertex_count(); ++v)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(out.positions[3 * v + c], lo[c] - half - 1e-5);
+      EXPECT_LE(out.positions[3 * v + c], hi[c] + half + 1e-5);
+    }
+}
+
+TEST(Codec, RoundTripsSphereAtFullResolution) { ExpectRoundTrip(test::UvSphere(38, 21), 3, 3); }
+TEST(Codec, RoundTripsCow) { ExpectRoundTrip(test::Cow(), 2, 5); }
+TEST(Codec, RoundTripsOpenGrid) { ExpectRoundTrip(test::Grid(20), 2, 3); }
+TEST(Codec, RoundTripsTwoComponents) { ExpectRoundTrip(test::TwoSpheres(), 2, 2); }
+TEST(Codec, RoundTripsSingleLeaf) { ExpectRoundTrip(test::UvSphere(16, 9), 2, 0); }
+TEST(Codec, RoundTripsChainOfSingleChildren) { ExpectRoundTrip(test::UvSphere(16, 9), 1, 3); }
+TEST(Codec, RoundTripsWideTree) { ExpectRoundTrip(test::UvSphere(20, 12), 9, 1); }
+TEST(Codec, RoundTripsCoarseGrid) { ExpectRoundTrip(test::Cow(), 2, 3, 6); }
+
+TEST(Codec, TinyMeshGivesEmptyLeavesNotACrash) {
+  Mesh tetra;
+  tetra.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  EncodeOptions options;
+  options.k = 2;
+  options.levels = 3;  // 8 leaves, 4 faces
+  EncodeReport report;
+  auto bytes = EncodeMesh(tetra, options, &report);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+  EXPECT_EQ(report.empty_leaves, 4u);
+  ExpectRoundTrip(tetra, 2, 3);
+}
+
+TEST(Codec, EncodingIsDeterministic) {
+  Mesh cow = test::Cow();
+  EXPECT_EQ(test::EncodeOrDie(cow, 2, 3), test::EncodeOrDie(cow, 2, 3));
+}
+
+TEST(Codec, LeavesHaveSeveralLayersAndSmallBases) {
+  std::vector<uint8_t> bytes = test::EncodeOrDie(test::Cow(), 2, 3);
+  auto d = OpenOrDie(bytes);
+  ASSERT_TRUE(d);
+  for (uint32_t leaf = 0; leaf < d->leaf_count(); ++leaf) {
+    const auto& layers = d->hierarchy().leaf_layers[leaf];
+    EXPECT_GE(d->layer_count(leaf), 3u) << "leaf " << leaf;
+    EXPECT_LT(layers[0].vertex_count * 2, layers.back().vertex_count) << "leaf " << leaf;
+    for (size_t l = 1; l < layers.size(); ++l) EXPECT_LE(layers[l].geometric_error, layers[l - 1].geometric_error);
+    EXPECT_EQ(layers.back().geometric_error, 0.0f);
+  }
+}
+
+}  // namespace
+}  // namespace vdpm

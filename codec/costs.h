@@ -1,0 +1,38 @@
+// Byte accounting for `vdpm info`: every byte of a file lands in exactly one
+// category.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace vdpm {
+
+struct ByteCosts {
+  std::map<std::string, uint64_t> bytes;
+  void Add(const std::string& category, uint64_t n) { bytes[category] += n; }
+  void Add(const ByteCosts& o) {
+    for (const auto& [k, v] : o.bytes) bytes[k] += v;
+  }
+  uint64_t total() const {
+    uint64_t t = 0;
+    for (const auto& [k, v] : bytes) t += v;
+    return t;
+  }
+};
+
+// Category names, as printed by `vdpm info`.
+namespace cost {
+constexpr const char* kHeader = "header";
+constexpr const char* kDirectory = "directory";
+constexpr const char* kChecksums = "checksums";
+constexpr const char* kHierarchy = "hierarchy";
+constexpr const char* kBaseMesh = "base_mesh";            // Draco connectivity and positions
+constexpr const char* kBaseVertexKeys = "base_vertex_keys";  // tie ranks: the Draco-order mapping
+constexpr const char* kBaseFaceLeaf = "base_face_leaf";    // leaf of each face in merged bases
+constexpr const char* kEnhancementConnectivity = "enhancement_connectivity";
+constexpr const char* kEnhancementGeometry = "enhancement_geometry";
+constexpr const char* kFraming = "framing";  // length fields inside chunks
+}  // namespace cost
+
+}  // namespace vdpm

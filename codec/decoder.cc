@@ -1,0 +1,280 @@
+#include "codec/decoder.h"
+
+#include <algorithm>
+#include <map>
+#include <unordered_map>
+
+#include "codec/base_layer.h"
+#include "codec/layer_coding.h"
+#include "codec/leaf_mesh.h"
+
+namespace vdpm {
+namespace {
+
+struct LeafState {
+  bool has_base = false;
+  std::vector<VertexKey> base_keys;
+  LeafMesh mesh;
+  std::vector<std::vector<VertexSplit>> decoded;  // layers decoded so far
+  std::vector<std::vector<SplitUndo>> undo;       // per applied layer
+  int selected = Decoder::kAbsent;
+  uint32_t applied() const { return static_cast<uint32_t>(undo.size()); }
+};
+
+struct KeyHash {
+  size_t operator()(const VertexKey& k) const {
+    return (size_t(k.q[0]) * 73856093u) ^ (size_t(k.q[1]) * 19349663u) ^ (size_t(k.q[2]) * 83492791u) ^ k.t;
+  }
+};
+
+}  // namespace
+
+struct Decoder::Impl {
+  std::unique_ptr<ByteSource> source;
+  ContainerIndex index;
+  Hierarchy hierarchy;
+  std::map<std::tuple<int, uint32_t, uint32_t>, size_t> chunk_of;  // (kind, node, layer) -> entry
+  std::vector<LeafState> leaves;
+  Stats stats;
+
+  StatusOr<std::vector<uint8_t>> Fetch(ChunkKind kind, uint32_t node, uint32_t layer) {
+    auto it = chunk_of.find({static_cast<int>(kind), node, layer});
+    if (it == chunk_of.end())
+      return Status::Error(std::string("missing ") + ChunkKindName(kind) + " chunk for node " + std::to_string(node) +
+                           (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : ""));
+    const ChunkEntry& e = index.chunks[it->second];
+    std::vector<uint8_t> bytes;
+    VDPM_RETURN_IF_ERROR(source->Read(e.offset, static_cast<size_t>(e.length), &bytes));
+    VDPM_RETURN_IF_ERROR(VerifyChunk(e, bytes.data(), bytes.size()).Context(ChunkKindName(kind) + std::string(" chunk")));
+    ++stats.chunks_fetched;
+    stats.bytes_fetched += bytes.size();
+    return bytes;
+  }
+
+  Status InstallBase(uint32_t leaf, LeafBase base) {
+    const LayerInfo& want = hierarchy.leaf_layers[leaf][0];
+    if (base.vertices.size() != want.vertex_count || base.faces.size() != want.face_count)
+      return Status::Error("base of leaf " + std::to_string(leaf) + " disagrees with the hierarchy's counts");
+    LeafState& s = leaves[leaf];
+    std::vector<GridPos> positions;
+    positions.reserve(base.vertices.size());
+    for (const VertexKey& k : base.vertices) positions.push_back(k.q);
+    s.mesh.Init(std::move(positions), std::move(base.faces));
+    s.base_keys = std::move(base.vertices);
+    s.has_base = true;
+    return Status();
+  }
+
+  // Fetches the bases of every leaf under `node` that needs one, using the
+  // node's merged base when all of them do.
+  Status FetchBases(uint32_t node, const std::vector<bool>& needs, std::vector<std::string>* failures) {
+    const Tree& tree = hierarchy.tree;
+    const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
+    uint32_t needed = 0;
+    for (uint32_t l = first; l < first + count; ++l) needed += needs[l];
+    if (needed == 0) return Status();
+    if (needed == count || tree.IsLeafNode(node)) {
+      Status st = FetchNodeBase(node);
+      if (st.ok()) return st;
+      if (tree.IsLeafNode(node)) {
+        failures->push_back("leaf " + std::to_string(first) + ": " + st.message());
+        return st;
+      }
+      // A damaged merged base: fall back to the children's own chunks.
+    }
+    for (uint32_t c = 0; c < tree.k; ++c) {
+      Status st = FetchBases(tree.Child(node, c), needs, failures);
+      (void)st;
+    }
+    return Status();
+  }
+
+  Status FetchNodeBase(uint32_t node) {
+    const Tree& tree = hierarchy.tree;
+    const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
+    std::vector<LeafBase> bases(count);
+    if (hierarchy.nodes[node].base_face_count != 0) {
+      auto bytes = Fetch(ChunkKind::kBase, node, 0);
+      if (!bytes.ok()) return bytes.status();
+      auto base = DecodeBaseChunk(bytes->data(), bytes->size(), count, hierarchy.grid.bits, nullptr);
+      if (!base.ok()) return base.status().Context("base chunk of node " + std::to_string(node));
+      if (base->vertices.size() != hierarchy.nodes[node].base_vertex_count ||
+          base->faces.size() != hierarchy.nodes[node].base_face_count)
+        return Status::Error("base chunk of node " + std::to_string(node) + " disagrees with the hierarchy's counts");
+      bases = SplitBaseByLeaf(base.value(), count);
+    }
+    for (uint32_t i = 0; i < count; ++i)
+      if (!leaves[first + i].has_base) VDPM_RETURN_IF_ERROR(InstallBase(first + i, std::move(bases[i])));
+    return Status();
+  }
+
+  Status SetLayers(uint32_t leaf, uint32_t target) {
+    LeafState& s = leaves[leaf];
+    while (s.applied() > target) {
+      for (auto it = s.undo.back().rbegin(); it != s.undo.back().rend(); ++it) s.mesh.UndoSplit(*it);
+      stats.vsplits_undone += s.undo.back().size();
+      s.undo.pop_back();
+    }
+    while (s.applied() < target) {
+      const uint32_t layer = s.applied() + 1;
+      std::vector<SplitUndo> undo;
+      if (layer <= s.decoded.size()) {
+        for (const VertexSplit& v : s.decoded[layer - 1]) {
+          SplitUndo u;
+          uint32_t vr;
+          s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &u, &vr);  // applied once before: cannot fail
+          undo.push_back(std::move(u));
+        }
+      } else {
+        auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
+        if (!bytes.ok()) return bytes.status();
+        auto splits = DecodeLayer(bytes->data(), bytes->size(), hierarchy.grid.bits, &s.mesh, &undo, nullptr);
+        if (!splits.ok()) return splits.status().Context("layer " + std::to_string(layer));
+        s.decoded.push_back(std::move(splits.value()));
+      }
+      stats.vsplits_applied += undo.size();
+      s.undo.push_back(std::move(undo));
+      const LayerInfo& want = hierarchy.leaf_layers[leaf][layer];
+      if (s.mesh.vertex_count() != want.vertex_count || s.mesh.faces().size() != want.face_count)
+        return Status::Error("layer " + std::to_string(layer) + " disagrees with the hierarchy's counts");
+    }
+    return Status();
+  }
+
+  // A leaf whose data failed is reset: left out, nothing half-applied kept.
+  void Discard(uint32_t leaf) { leaves[leaf] = LeafState(); }
+};
+
+Decoder::Decoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Decoder::~Decoder() = default;
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> source) {
+  auto impl = std::make_unique<Impl>();
+  const uint64_t file_size = source->size();
+  std::vector<uint8_t> head;
+  if (file_size < kFileHeaderSize) return Status::Error("file too short for a .vdpm header (" + std::to_string(file_size) + " bytes)");
+  VDPM_RETURN_IF_ERROR(source->Read(0, kFileHeaderSize, &head));
+  uint64_t directory_size;
+  uint32_t directory_checksum;
+  uint16_t version;
+  VDPM_RETURN_IF_ERROR(ParseFileHeader(head.data(), head.size(), &directory_size, &directory_checksum, &version));
+  if (kFileHeaderSize + directory_size > file_size) return Status::Error("directory reaches past the end of the file");
+  VDPM_RETURN_IF_ERROR(source->Read(0, static_cast<size_t>(kFileHeaderSize + directory_size), &head));
+  auto index = ParseContainerIndex(head.data(), head.size(), file_size);
+  if (!index.ok()) return index.status();
+  impl->index = std::move(index.value());
+  for (size_t i = 0; i < impl->index.chunks.size(); ++i) {
+    const ChunkEntry& e = impl->index.chunks[i];
+    impl->chunk_of[{static_cast<int>(e.kind), e.node, e.layer}] = i;
+  }
+  impl->source = std::move(source);
+  auto bytes = impl->Fetch(ChunkKind::kHierarchy, 0, 0);
+  if (!bytes.ok()) return bytes.status();
+  auto hierarchy = ReadHierarchy(bytes->data(), bytes->size());
+  if (!hierarchy.ok()) return hierarchy.status();
+  impl->hierarchy = std::move(hierarchy.value());
+  const Hierarchy& h = impl->hierarchy;
+  // Every chunk the hierarchy implies must exist, and no other.
+  size_t expected = 1;
+  for (uint32_t n = 0; n < h.tree.node_count(); ++n) {
+    if (h.nodes[n].base_face_count == 0) continue;
+    ++expected;
+    if (!impl->chunk_of.count({int(ChunkKind::kBase), n, 0}))
+      return Status::Error("missing base chunk for node " + std::to_string(n));
+  }
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+    for (uint32_t l = 1; l <= h.layer_count(leaf); ++l) {
+      ++expected;
+      if (!impl->chunk_of.count({int(ChunkKind::kLayer), h.tree.LeafNode(leaf), l}))
+        return Status::Error("missing layer chunk for leaf " + std::to_string(leaf) + " layer " + std::to_string(l));
+    }
+  if (expected != impl->index.chunks.size()) return Status::Error("directory lists chunks the hierarchy does not declare");
+  impl->leaves.resize(h.tree.leaf_count());
+  return std::unique_ptr<Decoder>(new Decoder(std::move(impl)));
+}
+
+const Hierarchy& Decoder::hierarchy() const { return impl_->hierarchy; }
+const ContainerIndex& Decoder::index() const { return impl_->index; }
+uint32_t Decoder::leaf_count() const { return impl_->hierarchy.tree.leaf_count(); }
+uint32_t Decoder::layer_count(uint32_t leaf) const { return impl_->hierarchy.layer_count(leaf); }
+int Decoder::selected(uint32_t leaf) const { return impl_->leaves[leaf].selected; }
+const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
+
+Status Decoder::Select(const std::vector<int>& layers) {
+  Impl& d = *impl_;
+  const uint32_t n = leaf_count();
+  if (layers.size() != n)
+    return Status::Error("selection names " + std::to_string(layers.size()) + " leaves; the file has " + std::to_string(n));
+  for (uint32_t leaf = 0; leaf < n; ++leaf)
+    if (layers[leaf] < kAbsent || (layers[leaf] > int(layer_count(leaf))))
+      return Status::Error("leaf " + std::to_string(leaf) + " has " + std::to_string(layer_count(leaf)) +
+                           " layers; " + std::to_string(layers[leaf]) + " requested");
+  std::vector<bool> needs(n);
+  for (uint32_t leaf = 0; leaf < n; ++leaf) needs[leaf] = layers[leaf] != kAbsent && !d.leaves[leaf].has_base;
+  std::vector<std::string> failures;
+  d.FetchBases(0, needs, &failures);
+  for (uint32_t leaf = 0; leaf < n; ++leaf) {
+    if (layers[leaf] == kAbsent) {
+      d.leaves[leaf].selected = kAbsent;
+      continue;
+    }
+    Status st = d.leaves[leaf].has_base ? d.SetLayers(leaf, static_cast<uint32_t>(layers[leaf]))
+                                        : Status::Error("base unavailable");
+    if (!st.ok()) {
+      if (d.leaves[leaf].has_base) failures.push_back("leaf " + std::to_string(leaf) + ": " + st.message());
+      else if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) {
+                 return f.rfind("leaf " + std::to_string(leaf) + ":", 0) == 0;
+               }))
+        failures.push_back("leaf " + std::to_string(leaf) + ": base unavailable");
+      d.Discard(leaf);
+      continue;
+    }
+    d.leaves[leaf].selected = layers[leaf];
+  }
+  if (failures.empty()) return Status();
+  std::string message = std::to_string(failures.size()) + " damaged leaves; first: " + failures[0];
+  return Status::Error(message);
+}
+
+Status Decoder::SetLeaf(uint32_t leaf, int layers) {
+  if (leaf >= leaf_count()) return Status::Error("no leaf " + std::to_string(leaf));
+  std::vector<int> all(leaf_count());
+  for (uint32_t i = 0; i < leaf_count(); ++i) all[i] = impl_->leaves[i].selected;
+  all[leaf] = layers;
+  return Select(all);
+}
+
+DecodedMesh Decoder::Mesh() const {
+  const Impl& d = *impl_;
+  DecodedMesh out;
+  std::unordered_map<VertexKey, uint32_t, KeyHash> shared;
+  std::vector<uint32_t> remap;
+  const Grid& grid = d.hierarchy.grid;
+  auto emit = [&](const GridPos& q) {
+    Vec3 p = grid.Dequantize(q);
+    for (double c : p) out.positions.push_back(static_cast<float>(c));
+    return static_cast<uint32_t>(out.positions.size() / 3 - 1);
+  };
+  for (uint32_t leaf = 0; leaf < d.leaves.size(); ++leaf) {
+    const LeafState& s = d.leaves[leaf];
+    if (s.selected == kAbsent) continue;
+    const auto& positions = s.mesh.positions();
+    remap.resize(positions.size());
+    for (uint32_t v = 0; v < positions.size(); ++v) {
+      if (v < s.base_keys.size()) {
+        auto [it, inserted] = shared.emplace(s.base_keys[v], 0);
+        if (inserted) it->second = emit(positions[v]);
+        remap[v] = it->second;
+      } else {
+        remap[v] = emit(positions[v]);
+      }
+    }
+    for (const Triangle& t : s.mesh.faces()) {
+      for (uint32_t v : t) out.indices.push_back(remap[v]);
+      out.face_leaf.push_back(leaf);
+    }
+  }
+  return out;
+}
+
+}  // namespace vdpm

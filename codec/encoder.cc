@@ -1,0 +1,246 @@
+#include "codec/encoder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "bitstream/container.h"
+#include "codec/base_layer.h"
+#include "codec/hierarchy.h"
+#include "codec/layer_coding.h"
+#include "codec/partition.h"
+
+namespace vdpm {
+namespace {
+
+// What the encoder knows about one leaf after simplification.
+struct LeafPlan {
+  std::vector<uint32_t> vertices;  // leaf-input id -> global vertex id
+  SimplifiedLeaf simplified;
+  std::vector<Triangle> base_faces_global;
+  std::vector<std::vector<uint8_t>> layer_payloads;  // layer 1..R
+  std::vector<LayerInfo> layers;                      // [0] base .. [R]
+};
+
+void FillNodeGeometry(const Mesh& mesh, const std::vector<uint32_t>& faces, NodeInfo* node) {
+  if (faces.empty()) return;
+  Vec3 lo = mesh.positions[mesh.triangles[faces[0]][0]], hi = lo;
+  Vec3 normal_sum{0, 0, 0};
+  std::vector<Vec3> normals;
+  normals.reserve(faces.size());
+  for (uint32_t f : faces) {
+    const Triangle& t = mesh.triangles[f];
+    for (uint32_t v : t)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], mesh.positions[v][k]);
+        hi[k] = std::max(hi[k], mesh.positions[v][k]);
+      }
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    Vec3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    for (int k = 0; k < 3; ++k) normal_sum[k] += n[k];  // area weighted
+    double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len > 0) normals.push_back({n[0] / len, n[1] / len, n[2] / len});
+  }
+  Vec3 centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double r2 = 0;
+  for (uint32_t f : faces)
+    for (uint32_t v : mesh.triangles[f]) {
+      const Vec3& p = mesh.positions[v];
+      r2 = std::max(r2, (p[0] - centre[0]) * (p[0] - centre[0]) + (p[1] - centre[1]) * (p[1] - centre[1]) +
+                            (p[2] - centre[2]) * (p[2] - centre[2]));
+    }
+  for (int k = 0; k < 3; ++k) node->center[k] = static_cast<float>(centre[k]);
+  // Round the radius up so the sphere still contains every vertex in float.
+  node->radius = std::nextafter(static_cast<float>(std::sqrt(r2)), INFINITY);
+  double len = std::sqrt(normal_sum[0] * normal_sum[0] + normal_sum[1] * normal_sum[1] + normal_sum[2] * normal_sum[2]);
+  if (len == 0 || normals.empty()) return;  // cone stays "every direction"
+  double min_cos = 1;
+  for (const Vec3& n : normals)
+    min_cos = std::min(min_cos, (n[0] * normal_sum[0] + n[1] * normal_sum[1] + n[2] * normal_sum[2]) / len);
+  for (int k = 0; k < 3; ++k) node->cone_axis[k] = static_cast<float>(normal_sum[k] / len);
+  // Widen slightly so float rounding never makes the cone too narrow.
+  node->cone_cos = static_cast<float>(std::max(-1.0, min_cos - 1e-6));
+}
+
+}  // namespace
+
+Status ValidateOptions(const EncodeOptions& o) {
+  if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
+  Tree t{o.k, o.levels};
+  if ((o.k == 1 && o.levels > 64) || (o.k > 1 && (o.levels > 16 || t.LevelSize(o.levels) > kMaxLeaves)))
+    return Status::Error("--levels too large: k^levels must not exceed " + std::to_string(kMaxLeaves) + " leaves");
+  if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 24");
+  if (o.simplify.max_passes > kMaxLayers) return Status::Error("at most 255 layers per leaf");
+  return Status();
+}
+
+StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions& options, EncodeReport* report) {
+  *report = EncodeReport();
+  VDPM_RETURN_IF_ERROR(ValidateOptions(options));
+  auto repaired = RepairMesh(input, &report->repair);
+  if (!repaired.ok()) return repaired.status();
+  const Mesh& mesh = repaired.value();
+  report->warnings = report->repair.warnings();
+  report->vertices = mesh.positions.size();
+  report->faces = mesh.triangles.size();
+
+  Hierarchy h;
+  h.tree = Tree{options.k, options.levels};
+  h.grid = Grid::Fit(mesh.positions, options.qbits);
+  h.vertex_count = mesh.positions.size();
+  h.face_count = mesh.triangles.size();
+  std::vector<GridPos> q(mesh.positions.size());
+  for (size_t v = 0; v < q.size(); ++v) q[v] = h.grid.Quantize(mesh.positions[v]);
+
+  const Partition partition = PartitionMesh(mesh, h.tree);
+  report->empty_leaves = partition.empty_leaves;
+  if (partition.empty_leaves)
+    report->warnings.push_back(std::to_string(partition.empty_leaves) +
+                               " leaves are empty (nodes with fewer faces than k children)");
+  const uint32_t leaf_count = h.tree.leaf_count();
+  std::vector<std::vector<uint32_t>> leaf_faces(leaf_count);
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f) leaf_faces[partition.face_leaf[f]].push_back(f);
+
+  // 1. Simplify each leaf.
+  std::vector<LeafPlan> plans(leaf_count);
+  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+    LeafPlan& plan = plans[leaf];
+    std::map<uint32_t, uint32_t> local;
+    for (uint32_t f : leaf_faces[leaf])
+      for (uint32_t v : mesh.triangles[f]) local.emplace(v, 0);
+    for (auto& [global, id] : local) {
+      id = static_cast<uint32_t>(plan.vertices.size());
+      plan.vertices.push_back(global);
+    }
+    std::vector<GridPos> positions;
+    for (uint32_t v : plan.vertices) positions.push_back(q[v]);
+    std::vector<Triangle> faces;
+    for (uint32_t f : leaf_faces[leaf])
+      faces.push_back({local[mesh.triangles[f][0]], local[mesh.triangles[f][1]], local[mesh.triangles[f][2]]});
+    plan.simplified = SimplifyLeaf(positions, faces, options.simplify);
+    for (const Triangle& t : plan.simplified.base_faces)
+      plan.base_faces_global.push_back({plan.vertices[t[0]], plan.vertices[t[1]], plan.vertices[t[2]]});
+  }
+
+  // 2. Vertex keys: tie ranks among all base vertices sharing a grid position.
+  std::vector<uint32_t> base_vertices;
+  for (const LeafPlan& plan : plans)
+    for (const Triangle& t : plan.base_faces_global) base_vertices.insert(base_vertices.end(), t.begin(), t.end());
+  std::sort(base_vertices.begin(), base_vertices.end());
+  base_vertices.erase(std::unique(base_vertices.begin(), base_vertices.end()), base_vertices.end());
+  std::stable_sort(base_vertices.begin(), base_vertices.end(), [&](uint32_t a, uint32_t b) { return q[a] < q[b]; });
+  std::vector<VertexKey> key(mesh.positions.size());
+  for (size_t i = 0; i < base_vertices.size(); ++i) {
+    uint32_t v = base_vertices[i];
+    key[v].q = q[v];
+    key[v].t = (i > 0 && q[base_vertices[i - 1]] == q[v]) ? key[base_vertices[i - 1]].t + 1 : 0;
+  }
+
+  // 3. Replay each leaf from its base, as the decoder will, coding each layer.
+  const double step = h.grid.step;
+  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+    LeafPlan& plan = plans[leaf];
+    BaseMesh single;
+    std::map<uint32_t, uint32_t> index_of;
+    for (const Triangle& t : plan.base_faces_global) {
+      Triangle local;
+      for (int k = 0; k < 3; ++k) {
+        auto [it, inserted] = index_of.emplace(t[k], static_cast<uint32_t>(single.vertices.size()));
+        if (inserted) single.vertices.push_back(key[t[k]]);
+        local[k] = it->second;
+      }
+      single.faces.push_back(local);
+      single.face_leaf.push_back(0);
+    }
+    LeafBase base = std::move(SplitBaseByLeaf(single, 1)[0]);
+    // local id of each leaf-input vertex (UINT32_MAX until it exists)
+    std::vector<uint32_t> local(plan.vertices.size(), UINT32_MAX);
+    for (auto& [global, idx] : index_of) {
+      auto it = std::lower_bound(base.vertices.begin(), base.vertices.end(), key[global]);
+      uint32_t input_id = static_cast<uint32_t>(
+          std::lower_bound(plan.vertices.begin(), plan.vertices.end(), global) - plan.vertices.begin());
+      local[input_id] = static_cast<uint32_t>(it - base.vertices.begin());
+      (void)idx;
+    }
+    std::vector<GridPos> positions;
+    for (const VertexKey& k : base.vertices) positions.push_back(k.q);
+    LeafMesh state;
+    state.Init(std::move(positions), base.faces);
+
+    const auto& passes = plan.simplified.passes;
+    std::vector<double> pass_error(passes.size(), 0);
+    for (size_t p = 0; p < passes.size(); ++p)
+      for (const Collapse& c : passes[p]) pass_error[p] = std::max(pass_error[p], c.error);
+    // error after applying l layers = the largest error of passes not yet undone
+    auto error_at = [&](size_t layers_applied) {
+      double e = 0;
+      for (size_t p = 0; p + layers_applied < passes.size(); ++p) e = std::max(e, pass_error[p]);
+      return static_cast<float>(e * step);
+    };
+    plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_at(0)});
+    for (size_t l = 1; l <= passes.size(); ++l) {
+      const std::vector<Collapse>& pass = passes[passes.size() - l];
+      std::vector<PlannedSplit> splits;
+      for (const Collapse& c : pass) splits.push_back({local[c.v1], local[c.vl], local[c.vr], q[plan.vertices[c.v0]]});
+      std::vector<size_t> order(pass.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return splits[a].vs < splits[b].vs; });
+      const uint32_t first_new = state.vertex_count();
+      for (size_t i = 0; i < order.size(); ++i) local[pass[order[i]].v0] = first_new + static_cast<uint32_t>(i);
+      auto payload = EncodeLayer(splits, &state);
+      if (!payload.ok()) return payload.status().Context("leaf " + std::to_string(leaf));
+      plan.layer_payloads.push_back(std::move(payload.value()));
+      plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_at(l)});
+    }
+    if (state.faces().size() != leaf_faces[leaf].size())
+      return Status::Error("internal: leaf " + std::to_string(leaf) + " does not refine back to full resolution");
+  }
+
+  // 4. Merged bases per node, node geometry, hierarchy.
+  const uint32_t node_count = h.tree.node_count();
+  h.nodes.resize(node_count);
+  h.leaf_layers.resize(leaf_count);
+  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.leaf_layers[leaf] = plans[leaf].layers;
+  ContainerWriter container;
+  std::vector<std::vector<uint8_t>> base_payloads(node_count);
+  for (uint32_t node = 0; node < node_count; ++node) {
+    const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
+    BaseMesh base;
+    std::map<uint32_t, uint32_t> index_of;
+    std::vector<uint32_t> faces;
+    for (uint32_t leaf = first; leaf < first + count; ++leaf) {
+      faces.insert(faces.end(), leaf_faces[leaf].begin(), leaf_faces[leaf].end());
+      for (const Triangle& t : plans[leaf].base_faces_global) {
+        Triangle local;
+        for (int k = 0; k < 3; ++k) {
+          auto [it, inserted] = index_of.emplace(t[k], static_cast<uint32_t>(base.vertices.size()));
+          if (inserted) base.vertices.push_back(key[t[k]]);
+          local[k] = it->second;
+        }
+        base.faces.push_back(local);
+        base.face_leaf.push_back(leaf - first);
+      }
+    }
+    FillNodeGeometry(mesh, faces, &h.nodes[node]);
+    h.nodes[node].base_vertex_count = static_cast<uint32_t>(base.vertices.size());
+    h.nodes[node].base_face_count = static_cast<uint32_t>(base.faces.size());
+    if (base.faces.empty()) continue;  // empty nodes have no base chunk
+    auto payload = EncodeBaseChunk(base, count, options.qbits);
+    if (!payload.ok()) return payload.status().Context("base of node " + std::to_string(node));
+    base_payloads[node] = std::move(payload.value());
+  }
+  container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
+  for (uint32_t node = 0; node < node_count; ++node)
+    if (h.nodes[node].base_face_count) container.AddChunk(ChunkKind::kBase, node, 0, std::move(base_payloads[node]));
+  uint32_t max_layers = 0;
+  for (const LeafPlan& plan : plans) max_layers = std::max<uint32_t>(max_layers, plan.layer_payloads.size());
+  for (uint32_t l = 1; l <= max_layers; ++l)
+    for (uint32_t leaf = 0; leaf < leaf_count; ++leaf)
+      if (l <= plans[leaf].layer_payloads.size())
+        container.AddChunk(ChunkKind::kLayer, h.tree.LeafNode(leaf), l, std::move(plans[leaf].layer_payloads[l - 1]));
+  return container.Finish();
+}
+
+}  // namespace vdpm

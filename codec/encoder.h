@@ -1,0 +1,43 @@
+// The vdpm encoder: mesh in, .vdpm bytes out (spec/vdpm-format.md).
+//
+//   repair (mesh_repair.h) -> quantize onto one grid (grid.h)
+//   -> hierarchical partition (partition.h) -> per leaf, simplify into a base
+//   and enhancement layers (simplify.h) -> code merged bases per node
+//   (base_layer.h) and vertex-split layers (layer_coding.h)
+//   -> hierarchy chunk (hierarchy.h) -> container (bitstream/container.h)
+//
+// Deterministic: the same mesh and options give the same bytes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bitstream/status.h"
+#include "codec/mesh.h"
+#include "codec/mesh_repair.h"
+#include "codec/simplify.h"
+
+namespace vdpm {
+
+struct EncodeOptions {
+  uint32_t k = 2;       // children per node, 1..64
+  uint32_t levels = 3;  // levels below the root; k^levels <= 65536 leaves
+  int qbits = 12;       // grid bits per coordinate, 1..24
+  SimplifyOptions simplify;
+};
+
+struct EncodeReport {
+  RepairReport repair;
+  uint32_t empty_leaves = 0;
+  uint64_t vertices = 0, faces = 0;  // after repair
+  // Everything the user should hear about: repairs, empty leaves.
+  std::vector<std::string> warnings;
+};
+
+// Checks options; the message names the bad option.
+Status ValidateOptions(const EncodeOptions& options);
+
+StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& mesh, const EncodeOptions& options, EncodeReport* report);
+
+}  // namespace vdpm

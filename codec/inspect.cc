@@ -1,0 +1,145 @@
+#include "codec/inspect.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "codec/base_layer.h"
+#include "codec/layer_coding.h"
+#include "codec/leaf_mesh.h"
+
+namespace vdpm {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
+  FileInfo info;
+  info.file_bytes = size;
+  auto index = ParseContainerIndex(data, size, size);
+  if (!index.ok()) return index.status();
+  info.index = std::move(index.value());
+  const ChunkEntry& hc = info.index.chunks[0];
+  VDPM_RETURN_IF_ERROR(VerifyChunk(hc, data + hc.offset, hc.length).Context("hierarchy chunk"));
+  auto hierarchy = ReadHierarchy(data + hc.offset, hc.length);
+  if (!hierarchy.ok()) return hierarchy.status();
+  info.hierarchy = std::move(hierarchy.value());
+  const Hierarchy& h = info.hierarchy;
+  const Tree& tree = h.tree;
+
+  info.categories.Add(cost::kHeader, kFileHeaderSize);
+  info.categories.Add(cost::kChecksums, info.index.checksum_bytes());
+  info.categories.Add(cost::kDirectory, info.index.directory_size - info.index.checksum_bytes());
+  info.categories.Add(cost::kHierarchy, hc.length);
+  info.base_bytes_by_level.assign(tree.levels + 1, 0);
+
+  std::vector<LeafMesh> leaf_mesh(tree.leaf_count());
+  for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
+  info.base_vertices_root = h.nodes[0].base_vertex_count;
+  for (const ChunkEntry& e : info.index.chunks) {
+    if (e.kind == ChunkKind::kHierarchy) continue;
+    const std::string where = std::string(ChunkKindName(e.kind)) + " chunk of node " + std::to_string(e.node) +
+                              (e.kind == ChunkKind::kLayer ? " layer " + std::to_string(e.layer) : "");
+    VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
+    if (e.node >= tree.node_count()) return Status::Error(where + ": no such node");
+    if (e.kind == ChunkKind::kBase) {
+      auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits, &info.categories);
+      if (!base.ok()) return base.status().Context(where);
+      info.base_bytes_by_level[tree.Level(e.node)] += e.length;
+      if (tree.IsLeafNode(e.node)) {
+        LeafBase lb = std::move(SplitBaseByLeaf(base.value(), 1)[0]);
+        std::vector<GridPos> positions;
+        for (const VertexKey& k : lb.vertices) positions.push_back(k.q);
+        leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces));
+      }
+    } else {
+      if (!tree.IsLeafNode(e.node)) return Status::Error(where + ": layer chunk of an inner node");
+      uint32_t leaf = e.node - tree.first_leaf_node();
+      std::vector<SplitUndo> undo;
+      auto splits = DecodeLayer(data + e.offset, e.length, h.grid.bits, &leaf_mesh[leaf], &undo, &info.categories);
+      if (!splits.ok()) return splits.status().Context(where);
+    }
+  }
+  return info;
+}
+
+std::string FormatInfoText(const FileInfo& info) {
+  const Hierarchy& h = info.hierarchy;
+  std::ostringstream s;
+  const double v = static_cast<double>(h.vertex_count);
+  s << "vdpm version " << info.index.version << ": " << h.vertex_count << " vertices, " << h.face_count
+    << " faces; k=" << h.tree.k << " levels=" << h.tree.levels << " (" << h.tree.leaf_count() << " leaves), qbits="
+    << h.grid.bits << "\n\n";
+  s << "category                      bytes   bits/vertex   share\n";
+  for (const auto& [name, bytes] : info.categories.bytes) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%-24s %10llu %13.2f %6.1f%%\n", name.c_str(), (unsigned long long)bytes,
+                  v ? bytes * 8.0 / v : 0.0, 100.0 * bytes / info.file_bytes);
+    s << line;
+  }
+  char total[160];
+  std::snprintf(total, sizeof total, "%-24s %10llu %13.2f %6.1f%%\n", "total", (unsigned long long)info.file_bytes,
+                v ? info.file_bytes * 8.0 / v : 0.0, 100.0);
+  s << total << "\nmerged base chunks per level (joint boundaries coded once per node):\n";
+  for (size_t l = 0; l < info.base_bytes_by_level.size(); ++l)
+    s << "  level " << l << ": " << info.base_bytes_by_level[l] << " bytes\n";
+  s << "base vertices: " << info.base_vertices_root << " in the root's merged base, " << info.base_vertices_leaves
+    << " summed over leaf bases (" << (info.base_vertices_leaves - info.base_vertices_root)
+    << " joint-boundary copies saved by merging)\n";
+  if (!info.base_bytes_by_level.empty() && info.base_bytes_by_level.back())
+    s << "full transmission, merged root base + every layer: "
+      << info.base_bytes_by_level[0] + info.categories.bytes.at(cost::kEnhancementConnectivity) +
+             info.categories.bytes.at(cost::kEnhancementGeometry)
+      << " bytes of payload; leaf bases instead of the root's: " << info.base_bytes_by_level.back() << " bytes vs "
+      << info.base_bytes_by_level[0] << "\n";
+  s << "\nleaf  layers  base v/f        full v/f        base error\n";
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    const auto& L = h.leaf_layers[leaf];
+    char line[160];
+    std::snprintf(line, sizeof line, "%4u  %6u  %6u/%-7u  %6u/%-7u  %s\n", leaf, h.layer_count(leaf), L[0].vertex_count,
+                  L[0].face_count, L.back().vertex_count, L.back().face_count, Fixed(L[0].geometric_error, 6).c_str());
+    s << line;
+  }
+  return s.str();
+}
+
+std::string FormatInfoJson(const FileInfo& info) {
+  const Hierarchy& h = info.hierarchy;
+  std::ostringstream s;
+  s << "{\"version\":" << info.index.version << ",\"file_bytes\":" << info.file_bytes << ",\"vertices\":" << h.vertex_count
+    << ",\"faces\":" << h.face_count << ",\"k\":" << h.tree.k << ",\"levels\":" << h.tree.levels
+    << ",\"qbits\":" << h.grid.bits << ",\"categories\":{";
+  bool first = true;
+  for (const auto& [name, bytes] : info.categories.bytes) {
+    s << (first ? "" : ",") << "\"" << name << "\":" << bytes;
+    first = false;
+  }
+  s << "},\"chunks\":[";
+  for (size_t i = 0; i < info.index.chunks.size(); ++i) {
+    const ChunkEntry& e = info.index.chunks[i];
+    s << (i ? "," : "") << "{\"offset\":" << e.offset << ",\"length\":" << e.length << ",\"kind\":\""
+      << ChunkKindName(e.kind) << "\",\"node\":" << e.node << ",\"level\":" << h.tree.Level(e.node);
+    if (h.tree.IsLeafNode(e.node)) s << ",\"leaf\":" << e.node - h.tree.first_leaf_node();
+    s << ",\"layer\":" << e.layer << "}";
+  }
+  s << "],\"leaves\":[";
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    s << (leaf ? "," : "") << "{\"id\":" << leaf << ",\"layers\":" << h.layer_count(leaf) << ",\"vertices\":[";
+    const auto& L = h.leaf_layers[leaf];
+    for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << L[l].vertex_count;
+    s << "],\"faces\":[";
+    for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << L[l].face_count;
+    s << "],\"geometric_error\":[";
+    for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << L[l].geometric_error;
+    s << "]}";
+  }
+  s << "]}\n";
+  return s.str();
+}
+
+}  // namespace vdpm

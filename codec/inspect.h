@@ -1,0 +1,33 @@
+// What `vdpm info` reports: the hierarchy and where every byte of a file
+// goes. Inspect decodes and validates every chunk, so it doubles as a full
+// check of a file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bitstream/container.h"
+#include "bitstream/status.h"
+#include "codec/costs.h"
+#include "codec/hierarchy.h"
+
+namespace vdpm {
+
+struct FileInfo {
+  uint64_t file_bytes = 0;
+  ContainerIndex index;
+  Hierarchy hierarchy;
+  ByteCosts categories;                  // add up to file_bytes
+  std::vector<uint64_t> base_bytes_by_level;  // merged base chunks per tree level
+  uint64_t base_vertices_leaves = 0;     // sum of the leaves' base vertex counts
+  uint64_t base_vertices_root = 0;       // the root's merged base vertex count
+};
+
+StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size);
+
+// Human-readable table and the JSON of spec'd keys.
+std::string FormatInfoText(const FileInfo& info);
+std::string FormatInfoJson(const FileInfo& info);
+
+}  // namespace vdpm

@@ -1,0 +1,62 @@
+// One leaf's mesh as the decoder refines it (spec/vdpm-format.md, "Vertex
+// split"): local vertex ids (base vertices in key order, then one new id per
+// vertex split), oriented triangles, and each vertex's incident faces.
+//
+// ApplySplit is the spec's vertex split: around vs, start at the face in
+// which vs is followed by vl, walk `wedge` faces counter-clockwise (each next
+// face is the one in which vs is followed by the previous face's third
+// vertex); vr is the last face's third vertex. The walked faces move from vs
+// to the new vertex vt, and faces (vt, vs, vl) and (vs, vt, vr) are added.
+// Splits are undone strictly in reverse order of application.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "codec/grid.h"
+#include "codec/mesh.h"
+
+namespace vdpm {
+
+struct SplitUndo {
+  uint32_t vs = 0;
+  std::vector<uint32_t> moved;  // faces that moved from vs to vt
+};
+
+class LeafMesh {
+ public:
+  // Faces must index positions. Face order is irrelevant to every operation.
+  void Init(std::vector<GridPos> positions, std::vector<Triangle> faces);
+
+  uint32_t vertex_count() const { return static_cast<uint32_t>(positions_.size()); }
+  const std::vector<GridPos>& positions() const { return positions_; }
+  const std::vector<Triangle>& faces() const { return faces_; }
+
+  // Distinct neighbours of v in ascending id order.
+  void SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const;
+
+  // Returns false, changing nothing, when the split is not possible: vs or vl
+  // out of range, no face in which vs is followed by vl, the walk leaves the
+  // fan or revisits a face, or vr == vl. On success sets *vr.
+  bool ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, SplitUndo* undo, uint32_t* vr);
+  void UndoSplit(const SplitUndo& undo);
+
+  // Number of faces walked from vl until the third vertex is vr (the wedge a
+  // split of vs between vl and vr moves), or 0 if the walk never gets there.
+  uint32_t WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const;
+  void SetPosition(uint32_t v, const GridPos& p) { positions_[v] = p; }
+  // The spec's position prediction for a vertex: the rounded mean of its
+  // distinct neighbours' grid positions.
+  GridPos PredictPosition(uint32_t v) const;
+
+ private:
+  // The face in which vs is directly followed by `next`, or UINT32_MAX.
+  uint32_t FaceWithDirectedEdge(uint32_t vs, uint32_t next) const;
+
+  std::vector<GridPos> positions_;
+  std::vector<Triangle> faces_;
+  std::vector<std::vector<uint32_t>> vertex_faces_;
+};
+
+}  // namespace vdpm

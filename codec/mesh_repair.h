@@ -1,0 +1,32 @@
+// Turns a mesh as read into the mesh the encoder codes: one vertex per
+// distinct position, consistently oriented, manifold.
+//
+// Rejected with an error: no triangles, non-manifold edges (an edge in three
+// or more faces), a non-orientable component. Repaired, each with a warning
+// that counts what changed: welded positions, faces made degenerate by
+// welding, duplicate faces, flipped faces, split pinched vertices, unused
+// vertices. Several components and open boundaries are normal input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bitstream/status.h"
+#include "codec/mesh.h"
+
+namespace vdpm {
+
+struct RepairReport {
+  size_t welded_vertices = 0;
+  size_t degenerate_faces = 0;
+  size_t duplicate_faces = 0;
+  size_t flipped_faces = 0;
+  size_t split_vertices = 0;
+  size_t unused_vertices = 0;
+  // One line per kind of change made, for the user.
+  std::vector<std::string> warnings() const;
+};
+
+StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report);
+
+}  // namespace vdpm

@@ -1,0 +1,197 @@
+#include "codec/partition.h"
+
+#include <algorithm>
+#include <limits>
+#include <unordered_map>
+
+namespace vdpm {
+namespace {
+
+constexpr uint32_t kNone = UINT32_MAX;
+constexpr int kMaxLloydIterations = 50;
+
+double Dist2(const Vec3& a, const Vec3& b) {
+  double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// K-means (thesis eq. 3.1-3.3) with a deterministic farthest-point start:
+// the first centre is the vertex nearest the centroid, each next one the
+// vertex farthest from the centres so far. Returns one seed vertex per
+// centre (the node's vertex nearest it), distinct where possible.
+std::vector<uint32_t> KMeansSeeds(const Mesh& mesh, const std::vector<uint32_t>& verts, uint32_t k) {
+  Vec3 mean{0, 0, 0};
+  for (uint32_t v : verts)
+    for (int c = 0; c < 3; ++c) mean[c] += mesh.positions[v][c] / verts.size();
+  std::vector<Vec3> centres;
+  std::vector<double> best(verts.size(), std::numeric_limits<double>::max());
+  auto nearest_to = [&](const Vec3& p) {
+    size_t arg = 0;
+    for (size_t i = 1; i < verts.size(); ++i)
+      if (Dist2(mesh.positions[verts[i]], p) < Dist2(mesh.positions[verts[arg]], p)) arg = i;
+    return arg;
+  };
+  centres.push_back(mesh.positions[verts[nearest_to(mean)]]);
+  while (centres.size() < k) {
+    size_t far = 0;
+    for (size_t i = 0; i < verts.size(); ++i) {
+      best[i] = std::min(best[i], Dist2(mesh.positions[verts[i]], centres.back()));
+      if (best[i] > best[far]) far = i;
+    }
+    centres.push_back(mesh.positions[verts[far]]);
+  }
+  std::vector<uint32_t> assign(verts.size(), 0);
+  for (int iter = 0; iter < kMaxLloydIterations; ++iter) {
+    bool changed = iter == 0;
+    for (size_t i = 0; i < verts.size(); ++i) {
+      uint32_t arg = 0;
+      for (uint32_t c = 1; c < k; ++c)
+        if (Dist2(mesh.positions[verts[i]], centres[c]) < Dist2(mesh.positions[verts[i]], centres[arg])) arg = c;
+      if (arg != assign[i]) changed = true;
+      assign[i] = arg;
+    }
+    if (!changed) break;
+    std::vector<Vec3> sum(k, Vec3{0, 0, 0});
+    std::vector<size_t> count(k, 0);
+    for (size_t i = 0; i < verts.size(); ++i) {
+      for (int c = 0; c < 3; ++c) sum[assign[i]][c] += mesh.positions[verts[i]][c];
+      ++count[assign[i]];
+    }
+    for (uint32_t c = 0; c < k; ++c)
+      if (count[c])
+        for (int d = 0; d < 3; ++d) centres[c][d] = sum[c][d] / count[c];
+  }
+  std::vector<uint32_t> seeds;
+  std::vector<bool> used(verts.size(), false);
+  for (const Vec3& centre : centres) {
+    size_t arg = kNone;
+    for (size_t i = 0; i < verts.size(); ++i)
+      if (!used[i] && (arg == kNone || Dist2(mesh.positions[verts[i]], centre) < Dist2(mesh.positions[verts[arg]], centre)))
+        arg = i;
+    if (arg == kNone) break;
+    used[arg] = true;
+    seeds.push_back(verts[arg]);
+  }
+  return seeds;
+}
+
+}  // namespace
+
+std::vector<std::array<uint32_t, 3>> FaceNeighbors(const Mesh& mesh) {
+  std::unordered_map<uint64_t, uint32_t> half;  // directed edge (a,b) -> face
+  half.reserve(mesh.triangles.size() * 3);
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      half[(uint64_t(mesh.triangles[f][k]) << 32) | mesh.triangles[f][(k + 1) % 3]] = f;
+  std::vector<std::array<uint32_t, 3>> nb(mesh.triangles.size(), {kNone, kNone, kNone});
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      auto it = half.find((uint64_t(mesh.triangles[f][(k + 1) % 3]) << 32) | mesh.triangles[f][k]);
+      if (it != half.end()) nb[f][k] = it->second;
+    }
+  return nb;
+}
+
+Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
+  Partition result;
+  result.tree = tree;
+  const auto neighbors = FaceNeighbors(mesh);
+  const uint32_t nf = static_cast<uint32_t>(mesh.triangles.size());
+  // node_of[f]: the node face f belongs to at the level being split.
+  std::vector<uint32_t> node_of(nf, 0);
+  std::vector<std::vector<uint32_t>> node_faces(1);
+  node_faces[0].resize(nf);
+  for (uint32_t f = 0; f < nf; ++f) node_faces[0][f] = f;
+  std::vector<uint32_t> vertex_mark(mesh.positions.size(), kNone);
+
+  for (uint32_t level = 0; level < tree.levels; ++level) {
+    std::vector<std::vector<uint32_t>> next(node_faces.size() * tree.k);
+    for (uint32_t local = 0; local < node_faces.size(); ++local) {
+      const uint32_t node = static_cast<uint32_t>(tree.FirstNodeOfLevel(level)) + local;
+      const std::vector<uint32_t>& faces = node_faces[local];
+      std::vector<std::vector<uint32_t>*> child(tree.k);
+      for (uint32_t c = 0; c < tree.k; ++c) child[c] = &next[local * tree.k + c];
+      if (faces.empty()) continue;
+      if (tree.k == 1) {
+        *child[0] = faces;
+        continue;
+      }
+      std::vector<uint32_t> verts;
+      for (uint32_t f : faces)
+        for (uint32_t v : mesh.triangles[f])
+          if (vertex_mark[v] != node) {
+            vertex_mark[v] = node;
+            verts.push_back(v);
+          }
+      std::sort(verts.begin(), verts.end());
+      std::vector<uint32_t> seeds = KMeansSeeds(mesh, verts, tree.k);
+
+      // Multi-seed traversal over the node's faces. claim[f] = child index.
+      std::unordered_map<uint32_t, uint32_t> claim;
+      claim.reserve(faces.size() * 2);
+      auto in_node = [&](uint32_t f) { return f != kNone && node_of[f] == node; };
+      std::vector<std::vector<uint32_t>> queue(tree.k);
+      std::vector<size_t> head(tree.k, 0);
+      for (uint32_t c = 0; c < seeds.size(); ++c) {
+        // Seed face: the lowest-numbered unclaimed face of the node at the seed vertex.
+        uint32_t seed_face = kNone;
+        for (uint32_t f : faces)
+          if (!claim.count(f) && (mesh.triangles[f][0] == seeds[c] || mesh.triangles[f][1] == seeds[c] ||
+                                  mesh.triangles[f][2] == seeds[c])) {
+            seed_face = f;
+            break;
+          }
+        if (seed_face == kNone)
+          for (uint32_t f : faces)
+            if (!claim.count(f)) {
+              seed_face = f;
+              break;
+            }
+        if (seed_face == kNone) break;
+        claim[seed_face] = c;
+        queue[c].push_back(seed_face);
+      }
+      size_t claimed = claim.size();
+      uint32_t next_unclaimed = 0;  // scan position for faces no seed reaches
+      while (claimed < faces.size()) {
+        bool progressed = false;
+        for (uint32_t c = 0; c < tree.k; ++c) {
+          if (head[c] >= queue[c].size()) continue;
+          uint32_t f = queue[c][head[c]++];
+          progressed = true;
+          for (uint32_t g : neighbors[f])
+            if (in_node(g) && !claim.count(g)) {
+              claim[g] = c;
+              queue[c].push_back(g);
+              ++claimed;
+            }
+        }
+        if (!progressed) {
+          // The node is disconnected: a component no seed reached goes to the
+          // child that currently holds the fewest faces, grown from there.
+          while (claim.count(faces[next_unclaimed])) ++next_unclaimed;
+          uint32_t smallest = 0;
+          for (uint32_t c = 1; c < tree.k; ++c)
+            if (queue[c].size() < queue[smallest].size()) smallest = c;
+          claim[faces[next_unclaimed]] = smallest;
+          queue[smallest].push_back(faces[next_unclaimed]);
+          ++claimed;
+        }
+      }
+      for (uint32_t f : faces) child[claim[f]]->push_back(f);
+    }
+    node_faces.swap(next);
+    for (uint32_t local = 0; local < node_faces.size(); ++local) {
+      std::sort(node_faces[local].begin(), node_faces[local].end());
+      for (uint32_t f : node_faces[local]) node_of[f] = static_cast<uint32_t>(tree.FirstNodeOfLevel(level + 1)) + local;
+    }
+  }
+  result.face_leaf.assign(nf, 0);
+  for (uint32_t leaf = 0; leaf < node_faces.size(); ++leaf) {
+    if (node_faces[leaf].empty()) ++result.empty_leaves;
+    for (uint32_t f : node_faces[leaf]) result.face_leaf[f] = leaf;
+  }
+  return result;
+}
+
+}  // namespace vdpm

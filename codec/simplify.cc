@@ -1,0 +1,215 @@
+#include "codec/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace vdpm {
+namespace {
+
+struct Quadric {
+  double a[10] = {0};  // symmetric 4x4: xx xy xz xw yy yz yw zz zw ww
+  void AddPlane(double nx, double ny, double nz, double d, double w) {
+    double p[4] = {nx, ny, nz, d};
+    int i = 0;
+    for (int r = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c) a[i++] += w * p[r] * p[c];
+  }
+  void Add(const Quadric& o) {
+    for (int i = 0; i < 10; ++i) a[i] += o.a[i];
+  }
+  double Eval(const double x[3]) const {
+    double v[4] = {x[0], x[1], x[2], 1};
+    double s = 0;
+    int i = 0;
+    for (int r = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c) s += (r == c ? 1 : 2) * a[i++] * v[r] * v[c];
+    return std::max(s, 0.0);
+  }
+};
+
+using V3 = std::array<double, 3>;
+V3 ToV3(const GridPos& p) { return {double(p[0]), double(p[1]), double(p[2])}; }
+V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 Cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+class Simplifier {
+ public:
+  Simplifier(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces)
+      : pos_(positions), faces_(faces), alive_(faces.size(), true), vf_(positions.size()),
+        removed_(positions.size(), false), locked_(positions.size(), false), quadric_(positions.size()) {
+    for (uint32_t f = 0; f < faces_.size(); ++f)
+      for (uint32_t v : faces_[f]) vf_[v].push_back(f);
+    // Boundary (and hence locked) vertices: those on an edge with one face.
+    std::unordered_map<uint64_t, int> edge_count;
+    for (const Triangle& t : faces_)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t a = t[k], b = t[(k + 1) % 3];
+        ++edge_count[(uint64_t(std::min(a, b)) << 32) | std::max(a, b)];
+      }
+    for (const auto& [key, count] : edge_count)
+      if (count == 1) locked_[key >> 32] = locked_[key & 0xFFFFFFFFu] = true;
+    for (const Triangle& t : faces_) {
+      V3 p0 = ToV3(pos_[t[0]]), p1 = ToV3(pos_[t[1]]), p2 = ToV3(pos_[t[2]]);
+      V3 n = Cross(Sub(p1, p0), Sub(p2, p0));
+      double len = std::sqrt(Dot(n, n));
+      if (len == 0) continue;
+      Quadric q;
+      q.AddPlane(n[0] / len, n[1] / len, n[2] / len, -Dot(n, p0) / len, len / 2);
+      for (uint32_t v : t) quadric_[v].Add(q);
+    }
+  }
+
+  SimplifiedLeaf Run(const SimplifyOptions& options) {
+    SimplifiedLeaf out;
+    std::vector<Collapse> candidates;
+    std::vector<uint32_t> touched(pos_.size(), 0);
+    for (uint32_t pass = 1; pass <= options.max_passes; ++pass) {
+      candidates.clear();
+      for (uint32_t v0 = 0; v0 < pos_.size(); ++v0) {
+        if (removed_[v0] || locked_[v0]) continue;
+        Collapse best;
+        bool found = false;
+        Neighbors(v0, &nb0_);
+        for (uint32_t v1 : nb0_) {
+          Collapse c;
+          if (!Legal(v0, v1, &c)) continue;
+          if (!found || c.error < best.error) best = c, found = true;
+        }
+        if (found) candidates.push_back(best);
+      }
+      if (candidates.empty()) break;
+      std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
+        return a.error != b.error ? a.error < b.error : a.v0 < b.v0;
+      });
+      size_t considered = std::max<size_t>(1, static_cast<size_t>(candidates.size() * options.pass_fraction));
+      std::vector<Collapse> accepted;
+      for (size_t i = 0; i < considered; ++i) {
+        const Collapse& c = candidates[i];
+        Neighbors(c.v0, &nb0_);
+        Neighbors(c.v1, &nb1_);
+        bool free = touched[c.v0] != pass && touched[c.v1] != pass;
+        for (uint32_t w : nb0_) free = free && touched[w] != pass;
+        for (uint32_t w : nb1_) free = free && touched[w] != pass;
+        if (!free) continue;
+        // Independence: no later collapse of this pass touches these
+        // neighbourhoods, so its legality, computed before the pass, holds.
+        touched[c.v0] = touched[c.v1] = pass;
+        for (uint32_t w : nb0_) touched[w] = pass;
+        for (uint32_t w : nb1_) touched[w] = pass;
+        Apply(c);
+        accepted.push_back(c);
+      }
+      out.passes.push_back(std::move(accepted));
+    }
+    for (uint32_t f = 0; f < faces_.size(); ++f)
+      if (alive_[f]) out.base_faces.push_back(faces_[f]);
+    out.removed = removed_;
+    return out;
+  }
+
+ private:
+  void Neighbors(uint32_t v, std::vector<uint32_t>* out) const {
+    out->clear();
+    for (uint32_t f : vf_[v])
+      for (uint32_t w : faces_[f])
+        if (w != v) out->push_back(w);
+    std::sort(out->begin(), out->end());
+    out->erase(std::unique(out->begin(), out->end()), out->end());
+  }
+
+  uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
+    for (uint32_t f : vf_[a])
+      for (int k = 0; k < 3; ++k)
+        if (faces_[f][k] == a && faces_[f][(k + 1) % 3] == b) return f;
+    return UINT32_MAX;
+  }
+
+  static uint32_t Third(const Triangle& t, uint32_t a, uint32_t b) {
+    for (uint32_t v : t)
+      if (v != a && v != b) return v;
+    return UINT32_MAX;
+  }
+
+  bool Legal(uint32_t v0, uint32_t v1, Collapse* c) {
+    uint32_t fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
+    if (fl == UINT32_MAX || fr == UINT32_MAX) return false;
+    c->v0 = v0;
+    c->v1 = v1;
+    c->vl = Third(faces_[fl], v0, v1);
+    c->vr = Third(faces_[fr], v0, v1);
+    if (c->vl == c->vr) return false;
+    // Link condition: v0 and v1 share exactly the neighbours vl and vr.
+    Neighbors(v0, &link0_);
+    Neighbors(v1, &link1_);
+    size_t common = 0;
+    for (uint32_t w : link0_)
+      if (std::binary_search(link1_.begin(), link1_.end(), w)) ++common;
+    if (common != 2) return false;
+    V3 target = ToV3(pos_[v1]);
+    for (uint32_t f : vf_[v0]) {
+      if (f == fl || f == fr) continue;
+      const Triangle& t = faces_[f];
+      // A face that would duplicate one of v1's faces (the tetrahedron case).
+      uint32_t a = UINT32_MAX, b = UINT32_MAX;
+      for (uint32_t w : t)
+        if (w != v0) (a == UINT32_MAX ? a : b) = w;
+      for (uint32_t g : vf_[v1]) {
+        const Triangle& u = faces_[g];
+        if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
+      }
+      // No flipped or degenerate face.
+      V3 p[3], q[3];
+      for (int k = 0; k < 3; ++k) {
+        p[k] = ToV3(pos_[t[k]]);
+        q[k] = t[k] == v0 ? target : p[k];
+      }
+      V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
+      V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
+      double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
+      if (len_new == 0) return false;
+      if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;
+    }
+    Quadric q = quadric_[v0];
+    q.Add(quadric_[v1]);
+    double x[3] = {target[0], target[1], target[2]};
+    c->error = std::sqrt(q.Eval(x));
+    return true;
+  }
+
+  void Apply(const Collapse& c) {
+    uint32_t fl = FaceWithDirectedEdge(c.v0, c.v1), fr = FaceWithDirectedEdge(c.v1, c.v0);
+    for (uint32_t f : {fl, fr}) {
+      alive_[f] = false;
+      for (uint32_t v : faces_[f]) vf_[v].erase(std::find(vf_[v].begin(), vf_[v].end(), f));
+    }
+    for (uint32_t f : vf_[c.v0]) {
+      for (uint32_t& v : faces_[f])
+        if (v == c.v0) v = c.v1;
+      vf_[c.v1].push_back(f);
+    }
+    vf_[c.v0].clear();
+    removed_[c.v0] = true;
+    quadric_[c.v1].Add(quadric_[c.v0]);
+  }
+
+  const std::vector<GridPos>& pos_;
+  std::vector<Triangle> faces_;
+  std::vector<bool> alive_;
+  std::vector<std::vector<uint32_t>> vf_;
+  std::vector<bool> removed_, locked_;
+  std::vector<Quadric> quadric_;
+  std::vector<uint32_t> nb0_, nb1_, link0_, link1_;
+};
+
+}  // namespace
+
+SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
+                            const SimplifyOptions& options) {
+  return Simplifier(positions, faces).Run(options);
+}
+
+}  // namespace vdpm

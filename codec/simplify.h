@@ -1,0 +1,43 @@
+// A leaf's multi-layer structure (thesis 3.2): the leaf is simplified by
+// half-edge collapses v0 -> v1 (v0 removed, v1 kept in place), ordered by
+// quadric error, in passes of independent collapses. Each pass becomes one
+// enhancement layer; the fully simplified leaf is the base layer.
+//
+// Every vertex on the leaf's boundary (a joint boundary with another leaf or
+// an open border of the mesh) is locked: never removed, never moved. So a
+// leaf's boundary is the same at every layer, and neighbouring leaves at any
+// mix of layers meet without cracks.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codec/grid.h"
+#include "codec/mesh.h"
+
+namespace vdpm {
+
+struct Collapse {
+  uint32_t v0 = 0, v1 = 0;  // v0 is removed onto v1
+  uint32_t vl = 0, vr = 0;  // third vertices of faces (v0, v1, vl) and (v1, v0, vr)
+  double error = 0;         // sqrt of the quadric error, in grid steps
+};
+
+struct SimplifyOptions {
+  // Upper bound on passes (= enhancement layers); simplification stops early
+  // when no legal collapse remains.
+  uint32_t max_passes = 64;
+  // Each pass considers only the cheapest fraction of candidate collapses.
+  double pass_fraction = 0.5;
+};
+
+struct SimplifiedLeaf {
+  std::vector<std::vector<Collapse>> passes;  // in collapse order
+  std::vector<Triangle> base_faces;           // what remains, in the input's vertex ids
+  std::vector<bool> removed;                  // per input vertex: collapsed away
+};
+
+SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
+                            const SimplifyOptions& options);
+
+}  // namespace vdpm

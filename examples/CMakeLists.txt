@@ -1,0 +1,7 @@
+# The `vdpm` command-line tool.
+add_executable(vdpm vdpm/main.cc)
+target_link_libraries(vdpm PRIVATE vdpm_codec)
+
+# A minimal program embedding the decoder: one leaf at a time, incrementally.
+add_executable(decode_progressively decode_progressively.cc)
+target_link_libraries(decode_progressively PRIVATE vdpm_codec)
