@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The whole test suite: install, fetch the cached test meshes, build, run CTest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+export VDPM_MESH_CACHE="$(scripts/fetch-meshes.sh)"
+scripts/build.sh
+cd build
+ctest --output-on-failure -j"$(nproc)"
