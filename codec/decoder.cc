@@ -45,7 +45,9 @@ struct Decoder::Impl {
     const ChunkEntry& e = index.chunks[it->second];
     std::vector<uint8_t> bytes;
     VDPM_RETURN_IF_ERROR(source->Read(e.offset, static_cast<size_t>(e.length), &bytes));
-    VDPM_RETURN_IF_ERROR(VerifyChunk(e, bytes.data(), bytes.size()).Context(ChunkKindName(kind) + std::string(" chunk")));
+    VDPM_RETURN_IF_ERROR(VerifyChunk(e, bytes.data(), bytes.size())
+                             .Context(std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
+                                      (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "")));
     ++stats.chunks_fetched;
     stats.bytes_fetched += bytes.size();
     return bytes;

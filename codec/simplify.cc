@@ -149,6 +149,12 @@ class Simplifier {
     for (uint32_t w : link0_)
       if (std::binary_search(link1_.begin(), link1_.end(), w)) ++common;
     if (common != 2) return false;
+    // No new edge between two boundary vertices: such a chord lets two
+    // neighbouring leaves both cut the same corner of their joint boundary,
+    // and their union would have an edge in four faces.
+    if (locked_[v1])
+      for (uint32_t w : link0_)
+        if (w != v1 && locked_[w] && !std::binary_search(link1_.begin(), link1_.end(), w)) return false;
     V3 target = ToV3(pos_[v1]);
     for (uint32_t f : vf_[v0]) {
       if (f == fl || f == fr) continue;

@@ -6,7 +6,8 @@
 // Every vertex on the leaf's boundary (a joint boundary with another leaf or
 // an open border of the mesh) is locked: never removed, never moved. So a
 // leaf's boundary is the same at every layer, and neighbouring leaves at any
-// mix of layers meet without cracks.
+// mix of layers meet without cracks. No collapse creates an edge between two
+// boundary vertices, so the union of any leaves stays edge-manifold.
 #pragma once
 
 #include <cstdint>

@@ -1,1 +1,55 @@
+#include "codec/simplify.h"
+
 #include <gtest/gtest.h>
+
+#include "codec/test_support.h"
+
+namespace vdpm {
+namespace {
+
+TEST(Simplify, KeepsBoundaryAndShrinksInterior) {
+  Mesh grid = test::Grid(12);
+  Grid g = Grid::Fit(grid.positions, 12);
+  std::vector<GridPos> q;
+  for (const Vec3& p : grid.positions) q.push_back(g.Quantize(p));
+  SimplifiedLeaf s = SimplifyLeaf(q, grid.triangles, SimplifyOptions());
+  ASSERT_FALSE(s.passes.empty());
+  size_t removed = 0;
+  for (uint32_t v = 0; v < q.size(); ++v) {
+    int x = v % 13, y = v / 13;
+    bool boundary = x == 0 || y == 0 || x == 12 || y == 12;
+    if (boundary) {
+      EXPECT_FALSE(s.removed[v]) << v;
+    }
+    removed += s.removed[v];
+  }
+  EXPECT_GE(removed, 11u * 11u * 9 / 10);  // nearly every interior vertex collapses away
+  size_t collapses = 0;
+  for (const auto& pass : s.passes) {
+    EXPECT_FALSE(pass.empty());
+    collapses += pass.size();
+  }
+  EXPECT_EQ(collapses, removed);
+  EXPECT_EQ(s.base_faces.size(), grid.triangles.size() - 2 * removed);
+}
+
+TEST(Simplify, PassesAreIndependent) {
+  Mesh sphere = test::UvSphere(24, 14);
+  Grid g = Grid::Fit(sphere.positions, 12);
+  std::vector<GridPos> q;
+  for (const Vec3& p : sphere.positions) q.push_back(g.Quantize(p));
+  SimplifiedLeaf s = SimplifyLeaf(q, sphere.triangles, SimplifyOptions());
+  for (const auto& pass : s.passes) {
+    std::vector<int> uses(q.size(), 0);
+    for (const Collapse& c : pass) {
+      EXPECT_EQ(++uses[c.v0], 1);
+      EXPECT_EQ(++uses[c.v1], 1);
+    }
+  }
+  // A closed sphere ends as a small closed mesh, never below a tetrahedron.
+  EXPECT_GE(s.base_faces.size(), 4u);
+  EXPECT_LT(s.base_faces.size(), sphere.triangles.size() / 4);
+}
+
+}  // namespace
+}  // namespace vdpm

@@ -5,3 +5,7 @@ target_link_libraries(vdpm PRIVATE vdpm_codec)
 # A minimal program embedding the decoder: one leaf at a time, incrementally.
 add_executable(decode_progressively decode_progressively.cc)
 target_link_libraries(decode_progressively PRIVATE vdpm_codec)
+
+if(VDPM_BUILD_TESTS)
+  add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:vdpm> ${CMAKE_SOURCE_DIR})
+endif()

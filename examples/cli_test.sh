@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Command-line behaviour: round trip, selections, and that bad input gives a
+# one-line error, a non-zero exit and no output file.
+# usage: cli_test.sh PATH/TO/vdpm SOURCE_DIR
+set -u
+vdpm="$1"; src="$2"
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+fails=0; passes=0
+ok()   { passes=$((passes + 1)); }
+bad()  { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# expect_error "description" expected-substring command...
+expect_error() {
+  local what="$1" needle="$2"; shift 2
+  rm -f "$work/out.vdpm" "$work/out.ply"
+  local err; err="$("$@" 2>&1 >/dev/null)"; local rc=$?
+  if [ $rc -eq 0 ]; then bad "$what: exit 0"; return; fi
+  if [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ]; then bad "$what: not one line: $err"; return; fi
+  case "$err" in *"$needle"*) ;; *) bad "$what: '$err' lacks '$needle'"; return;; esac
+  if ls "$work"/out.* >/dev/null 2>&1 || ls "$work"/*.tmp-* >/dev/null 2>&1; then bad "$what: left a file behind"; return; fi
+  ok
+}
+
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow.vdpm" --k 2 --levels 3 --qbits 11 2>/dev/null && ok || bad "encode cow"
+"$vdpm" decode "$work/cow.vdpm" -o "$work/full.ply" >/dev/null && ok || bad "decode full"
+grep -aq "property int leaf" "$work/full.ply" && ok || bad "ply lacks leaf property"
+"$vdpm" decode "$work/cow.vdpm" -o "$work/part.obj" --select 0:full,3:1 >/dev/null && ok || bad "decode subset"
+groups="$(grep -c '^g leaf_' "$work/part.obj")"; [ "$groups" = 2 ] && ok || bad "obj has $groups leaf groups, want 2"
+"$vdpm" info "$work/cow.vdpm" --json | grep -q '"file_bytes":' && ok || bad "info --json"
+size="$(stat -c %s "$work/cow.vdpm")"
+sum="$("$vdpm" info "$work/cow.vdpm" --json | sed 's/.*"categories":{\([^}]*\)}.*/\1/' | tr ',' '\n' | awk -F: '{s += $2} END {print s}')"
+[ "$sum" = "$size" ] && ok || bad "categories add to $sum, file is $size"
+
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n' > "$work/badindex.obj"
+printf 'v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n' > "$work/nan.obj"
+printf 'OFF\n0 0 0\n' > "$work/empty.off"
+printf 'OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n' > "$work/nonmanifold.off"
+printf 'OFF\n999999999 1 0\n0 0 0\n' > "$work/huge.off"
+head -c 100 "$work/cow.vdpm" > "$work/truncated.vdpm"
+expect_error "out-of-range index" "out of range" "$vdpm" encode "$work/badindex.obj" -o "$work/out.vdpm"
+expect_error "NaN coordinate" "NaN" "$vdpm" encode "$work/nan.obj" -o "$work/out.vdpm"
+expect_error "empty mesh" "empty mesh" "$vdpm" encode "$work/empty.off" -o "$work/out.vdpm"
+expect_error "non-manifold edge" "non-manifold edge" "$vdpm" encode "$work/nonmanifold.off" -o "$work/out.vdpm"
+expect_error "huge header" "more than the file can hold" "$vdpm" encode "$work/huge.off" -o "$work/out.vdpm"
+expect_error "missing input" "cannot open" "$vdpm" encode "$work/none.obj" -o "$work/out.vdpm"
+expect_error "bad k" "--k must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 0
+expect_error "too many leaves" "--levels too large" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 4 --levels 9
+expect_error "bad qbits" "--qbits must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --qbits 30
+expect_error "truncated file" "" "$vdpm" decode "$work/truncated.vdpm" -o "$work/out.ply"
+expect_error "not a vdpm file" "bad magic" "$vdpm" decode "$src/data/cow.off" -o "$work/out.ply"
+expect_error "bad selection" "no leaf 99" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.ply" --select 99:1
+expect_error "bad output extension" "must end in" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.stl"
+expect_error "unknown option" "unknown option" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --bogus
+expect_error "unknown command" "unknown command" "$vdpm" frobnicate
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]
