@@ -106,7 +106,7 @@ StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, u
     }
     e.kind = static_cast<ChunkKind>(kind);
     e.node = static_cast<uint32_t>(r.VarintAtMost(kMaxNodeId, "chunk node"));
-    e.layer = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "chunk layer"));
+    e.layer = static_cast<uint32_t>(r.VarintAtMost(kMaxChunkLayer, "chunk layer"));
     e.length = r.VarintAtMost(uint64_t(1) << 48, "chunk length");
     e.checksum = r.U32();
     e.offset = offset;

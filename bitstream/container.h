@@ -16,6 +16,7 @@ namespace vdpm {
 constexpr uint8_t kMagic[4] = {'V', 'D', 'P', 'M'};
 constexpr uint16_t kFormatVersion = 1;
 constexpr size_t kFileHeaderSize = 16;
+constexpr uint32_t kMaxChunkLayer = 255;
 
 enum class ChunkKind : uint8_t {
   kHierarchy = 1,  // node 0, layer 0; exactly one, first
