@@ -89,17 +89,16 @@ class Simplifier {
       std::vector<Collapse> accepted;
       for (size_t i = 0; i < considered; ++i) {
         const Collapse& c = candidates[i];
+        // Independence: a collapse changes only the faces around v0, so it
+        // marks v0 and v0's ring. A later collapse of the pass whose v0 and
+        // v1 are both unmarked has faces disjoint from every earlier one and
+        // a v1 whose ring is unchanged: its legality, found before the pass,
+        // still holds, and the pass's vertex splits move disjoint wedges that
+        // no other split's new faces enter, so they apply in any order.
+        if (touched[c.v0] == pass || touched[c.v1] == pass) continue;
         Neighbors(c.v0, &nb0_);
-        Neighbors(c.v1, &nb1_);
-        bool free = touched[c.v0] != pass && touched[c.v1] != pass;
-        for (uint32_t w : nb0_) free = free && touched[w] != pass;
-        for (uint32_t w : nb1_) free = free && touched[w] != pass;
-        if (!free) continue;
-        // Independence: no later collapse of this pass touches these
-        // neighbourhoods, so its legality, computed before the pass, holds.
-        touched[c.v0] = touched[c.v1] = pass;
+        touched[c.v0] = pass;
         for (uint32_t w : nb0_) touched[w] = pass;
-        for (uint32_t w : nb1_) touched[w] = pass;
         Apply(c);
         accepted.push_back(c);
       }
@@ -208,7 +207,7 @@ class Simplifier {
   std::vector<std::vector<uint32_t>> vf_;
   std::vector<bool> removed_, locked_;
   std::vector<Quadric> quadric_;
-  std::vector<uint32_t> nb0_, nb1_, link0_, link1_;
+  std::vector<uint32_t> nb0_, link0_, link1_;
 };
 
 }  // namespace

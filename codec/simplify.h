@@ -27,9 +27,9 @@ struct Collapse {
 struct SimplifyOptions {
   // Upper bound on passes (= enhancement layers); simplification stops early
   // when no legal collapse remains.
-  uint32_t max_passes = 64;
+  uint32_t max_passes = 255;
   // Each pass considers only the cheapest fraction of candidate collapses.
-  double pass_fraction = 0.5;
+  double pass_fraction = 1.0;
 };
 
 struct SimplifiedLeaf {
