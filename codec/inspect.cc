@@ -41,11 +41,13 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
   std::vector<LeafMesh> leaf_mesh(tree.leaf_count());
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
+  info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
   for (const ChunkEntry& e : info.index.chunks) {
     if (e.kind == ChunkKind::kHierarchy) continue;
     const std::string where = std::string(ChunkKindName(e.kind)) + " chunk of node " + std::to_string(e.node) +
                               (e.kind == ChunkKind::kLayer ? " layer " + std::to_string(e.layer) : "");
     VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
+    if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.node >= tree.node_count()) return Status::Error(where + ": no such node");
     if (e.kind == ChunkKind::kBase) {
       auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits, &info.categories);
@@ -91,12 +93,9 @@ std::string FormatInfoText(const FileInfo& info) {
   s << "base vertices: " << info.base_vertices_root << " in the root's merged base, " << info.base_vertices_leaves
     << " summed over leaf bases (" << (info.base_vertices_leaves - info.base_vertices_root)
     << " joint-boundary copies saved by merging)\n";
-  if (!info.base_bytes_by_level.empty() && info.base_bytes_by_level.back())
-    s << "full transmission, merged root base + every layer: "
-      << info.base_bytes_by_level[0] + info.categories.bytes.at(cost::kEnhancementConnectivity) +
-             info.categories.bytes.at(cost::kEnhancementGeometry)
-      << " bytes of payload; leaf bases instead of the root's: " << info.base_bytes_by_level.back() << " bytes vs "
-      << info.base_bytes_by_level[0] << "\n";
+  s << "full-resolution transmission (header, directory, hierarchy, root base, every layer): "
+    << info.full_transmission_bytes << " bytes, "
+    << Fixed(v ? info.full_transmission_bytes * 8.0 / v : 0.0, 2) << " bits/vertex\n";
   s << "\nleaf  layers  base v/f        full v/f        base error\n";
   for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
     const auto& L = h.leaf_layers[leaf];
@@ -113,7 +112,8 @@ std::string FormatInfoJson(const FileInfo& info) {
   std::ostringstream s;
   s << "{\"version\":" << info.index.version << ",\"file_bytes\":" << info.file_bytes << ",\"vertices\":" << h.vertex_count
     << ",\"faces\":" << h.face_count << ",\"k\":" << h.tree.k << ",\"levels\":" << h.tree.levels
-    << ",\"qbits\":" << h.grid.bits << ",\"categories\":{";
+    << ",\"qbits\":" << h.grid.bits << ",\"full_transmission_bytes\":" << info.full_transmission_bytes
+    << ",\"categories\":{";
   bool first = true;
   for (const auto& [name, bytes] : info.categories.bytes) {
     s << (first ? "" : ",") << "\"" << name << "\":" << bytes;

@@ -22,6 +22,9 @@ struct FileInfo {
   std::vector<uint64_t> base_bytes_by_level;  // merged base chunks per tree level
   uint64_t base_vertices_leaves = 0;     // sum of the leaves' base vertex counts
   uint64_t base_vertices_root = 0;       // the root's merged base vertex count
+  // What sending the whole mesh at full resolution costs: header, directory,
+  // hierarchy, the root's merged base and every layer chunk.
+  uint64_t full_transmission_bytes = 0;
 };
 
 StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size);

@@ -1,0 +1,116 @@
+// Encode and decode speed, beside Draco decoding the same mesh at the same
+// quantization, all in one run. Meshes: the bundled cow, and the bunny when
+// VDPM_MESH_CACHE points at scripts/fetch-meshes.sh's cache.
+// Quote medians (--benchmark_repetitions=5) and the ratios to Draco.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "codec/mesh_io.h"
+#include "draco/compression/decode.h"
+#include "draco_peer.h"
+
+namespace {
+
+struct Fixture {
+  vdpm::Mesh mesh;
+  std::vector<uint8_t> vdpm_file;
+  std::map<int, std::vector<char>> draco_file;  // by compression level
+};
+
+std::string MeshPath(const std::string& name) {
+  if (name == "cow") return std::string(VDPM_SOURCE_DIR) + "/data/cow.off";
+  const char* cache = std::getenv("VDPM_MESH_CACHE");
+  return cache ? std::string(cache) + "/" + name + ".obj" : "";
+}
+
+Fixture* Get(const std::string& name) {
+  static std::map<std::string, Fixture> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return &it->second;
+  std::string path = MeshPath(name);
+  if (path.empty()) return nullptr;
+  auto mesh = vdpm::ReadMeshFile(path);
+  if (!mesh.ok()) return nullptr;
+  Fixture f;
+  f.mesh = mesh.value();
+  vdpm::EncodeReport report;
+  f.vdpm_file = vdpm::EncodeMesh(f.mesh, vdpm::EncodeOptions(), &report).value();
+  f.draco_file[7] = DracoEncodeMesh(f.mesh, 7, 12);
+  f.draco_file[10] = DracoEncodeMesh(f.mesh, 10, 12);
+  return &cache.emplace(name, std::move(f)).first->second;
+}
+
+void BM_Encode(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  for (auto _ : state) {
+    vdpm::EncodeReport report;
+    auto bytes = vdpm::EncodeMesh(f->mesh, vdpm::EncodeOptions(), &report);
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["faces"] = double(f->mesh.triangles.size());
+}
+
+// Full resolution from a memory buffer to mesh arrays.
+void BM_DecodeFull(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  uint64_t splits = 0;
+  for (auto _ : state) {
+    auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
+    std::vector<int> sel(d.value()->leaf_count());
+    for (uint32_t i = 0; i < sel.size(); ++i) sel[i] = d.value()->layer_count(i);
+    d.value()->Select(sel);
+    vdpm::DecodedMesh m = d.value()->Mesh();
+    benchmark::DoNotOptimize(m);
+    splits = d.value()->stats().vsplits_applied;
+  }
+  state.counters["vsplits/s"] = benchmark::Counter(double(splits), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_DecodeBase(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  for (auto _ : state) {
+    auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
+    d.value()->Select(std::vector<int>(d.value()->leaf_count(), 0));
+    benchmark::DoNotOptimize(d.value()->Mesh());
+  }
+}
+
+void BM_DracoDecode(benchmark::State& state, const std::string& name, int level) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  const std::vector<char>& bytes = f->draco_file[level];
+  for (auto _ : state) {
+    draco::DecoderBuffer buf;
+    buf.Init(bytes.data(), bytes.size());
+    draco::Decoder dec;
+    auto m = dec.DecodeMeshFromBuffer(&buf);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["bytes"] = double(bytes.size());
+}
+
+void Register() {
+  for (std::string name : {"cow", "bunny"}) {
+    benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DecodeBase/" + name).c_str(), BM_DecodeBase, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Register();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
