@@ -88,6 +88,19 @@ TEST(Codec, EncodingIsDeterministic) {
   EXPECT_EQ(test::EncodeOrDie(cow, 2, 3), test::EncodeOrDie(cow, 2, 3));
 }
 
+TEST(Codec, GroupRoundsGrowsGeometrically) {
+  // 10 base vertices, rounds of 10, 20, ..., 70 splits (full = 290).
+  std::vector<size_t> rounds = {10, 20, 30, 40, 50, 60, 70};
+  std::vector<size_t> ends = GroupRounds(10, rounds, 3);
+  ASSERT_EQ(ends.size(), 3u);
+  EXPECT_EQ(ends.back(), rounds.size());
+  // targets 10 * 29^(1/3) = 30.7, 94.4: layer 1 ends after 2 rounds (40), layer 2 after 4 (110)
+  EXPECT_EQ(ends[0], 2u);
+  EXPECT_EQ(ends[1], 4u);
+  EXPECT_EQ(GroupRounds(10, rounds, 20).size(), rounds.size());  // never more layers than rounds
+  EXPECT_TRUE(GroupRounds(10, {}, 8).empty());
+}
+
 TEST(Codec, LeavesHaveSeveralLayersAndSmallBases) {
   std::vector<uint8_t> bytes = test::EncodeOrDie(test::Cow(), 2, 3);
   auto d = OpenOrDie(bytes);

@@ -130,7 +130,8 @@ struct Decoder::Impl {
       } else {
         auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
         if (!bytes.ok()) return bytes.status();
-        auto splits = DecodeLayer(bytes->data(), bytes->size(), hierarchy.grid.bits, &s.mesh, &undo, nullptr);
+        auto splits = DecodeLayer(bytes->data(), bytes->size(), hierarchy.grid.bits,
+                                  hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, &undo, nullptr);
         if (!splits.ok()) return splits.status().Context("layer " + std::to_string(layer));
         s.decoded.push_back(std::move(splits.value()));
       }

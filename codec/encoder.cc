@@ -66,13 +66,34 @@ void FillNodeGeometry(const Mesh& mesh, const std::vector<uint32_t>& faces, Node
 
 }  // namespace
 
+std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>& round_splits, uint32_t max_layers) {
+  const size_t rounds = round_splits.size();
+  const size_t layers = std::min<size_t>(rounds, max_layers);
+  std::vector<size_t> ends;
+  if (layers == 0) return ends;
+  size_t full = base_vertices;
+  for (size_t s : round_splits) full += s;
+  const double start = std::max<double>(1, base_vertices), ratio = double(full) / start;
+  size_t n = base_vertices, r = 0;
+  for (size_t j = 1; j <= layers; ++j) {
+    const double target = start * std::pow(ratio, double(j) / layers);
+    // At least one round per layer, and enough left for the layers after.
+    do n += round_splits[r++];
+    while (r < rounds - (layers - j) && n < target);
+    if (j == layers) r = rounds;
+    ends.push_back(r);
+  }
+  return ends;
+}
+
 Status ValidateOptions(const EncodeOptions& o) {
   if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
   Tree t{o.k, o.levels};
   if ((o.k == 1 && o.levels > 64) || (o.k > 1 && (o.levels > 16 || t.LevelSize(o.levels) > kMaxLeaves)))
     return Status::Error("--levels too large: k^levels must not exceed " + std::to_string(kMaxLeaves) + " leaves");
   if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 24");
-  if (o.simplify.max_passes > kMaxLayers) return Status::Error("at most 255 layers per leaf");
+  if (o.simplify.max_passes > 255) return Status::Error("at most 255 simplification passes per leaf");
+  if (o.max_layers < 1 || o.max_layers > kMaxLayers) return Status::Error("--layers must be between 1 and 255");
   return Status();
 }
 
@@ -169,30 +190,41 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     LeafMesh state;
     state.Init(std::move(positions), base.faces);
 
+    // Rounds in decoding order (the passes reversed), grouped into layers.
     const auto& passes = plan.simplified.passes;
+    std::vector<size_t> round_sizes;
+    for (size_t r = passes.size(); r-- > 0;) round_sizes.push_back(passes[r].size());
+    const std::vector<size_t> layer_end = GroupRounds(state.vertex_count(), round_sizes, options.max_layers);
+    // Error once `rounds_applied` rounds are undone: the largest error of the
+    // collapses still in place.
     std::vector<double> pass_error(passes.size(), 0);
     for (size_t p = 0; p < passes.size(); ++p)
       for (const Collapse& c : passes[p]) pass_error[p] = std::max(pass_error[p], c.error);
-    // error after applying l layers = the largest error of passes not yet undone
-    auto error_at = [&](size_t layers_applied) {
+    auto error_after = [&](size_t rounds_applied) {
       double e = 0;
-      for (size_t p = 0; p + layers_applied < passes.size(); ++p) e = std::max(e, pass_error[p]);
+      for (size_t p = 0; p + rounds_applied < passes.size(); ++p) e = std::max(e, pass_error[p]);
       return static_cast<float>(e * step);
     };
-    plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_at(0)});
-    for (size_t l = 1; l <= passes.size(); ++l) {
-      const std::vector<Collapse>& pass = passes[passes.size() - l];
-      std::vector<PlannedSplit> splits;
-      for (const Collapse& c : pass) splits.push_back({local[c.v1], local[c.vl], local[c.vr], q[plan.vertices[c.v0]]});
-      std::vector<size_t> order(pass.size());
-      std::iota(order.begin(), order.end(), 0);
-      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return splits[a].vs < splits[b].vs; });
-      const uint32_t first_new = state.vertex_count();
-      for (size_t i = 0; i < order.size(); ++i) local[pass[order[i]].v0] = first_new + static_cast<uint32_t>(i);
-      auto payload = EncodeLayer(splits, &state);
+    plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(0)});
+    size_t round = 0;
+    for (size_t end : layer_end) {
+      std::vector<std::vector<PlannedSplit>> rounds;
+      uint32_t next_id = state.vertex_count();
+      for (; round < end; ++round) {
+        const std::vector<Collapse>& pass = passes[passes.size() - 1 - round];
+        std::vector<PlannedSplit> splits;
+        for (const Collapse& c : pass) splits.push_back({local[c.v1], local[c.vl], local[c.vr], q[plan.vertices[c.v0]]});
+        // New vertices take ids in the order the decoder applies the splits.
+        std::vector<size_t> order(pass.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return splits[a].vs < splits[b].vs; });
+        for (size_t i : order) local[pass[i].v0] = next_id++;
+        rounds.push_back(std::move(splits));
+      }
+      auto payload = EncodeLayer(std::move(rounds), &state);
       if (!payload.ok()) return payload.status().Context("leaf " + std::to_string(leaf));
       plan.layer_payloads.push_back(std::move(payload.value()));
-      plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_at(l)});
+      plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(end)});
     }
     if (state.faces().size() != leaf_faces[leaf].size())
       return Status::Error("internal: leaf " + std::to_string(leaf) + " does not refine back to full resolution");

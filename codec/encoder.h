@@ -24,6 +24,10 @@ struct EncodeOptions {
   uint32_t k = 2;       // children per node, 1..64
   uint32_t levels = 3;  // levels below the root; k^levels <= 65536 leaves
   int qbits = 12;       // grid bits per coordinate, 1..24
+  // Enhancement layers per leaf, at most (the thesis's Rmax). The encoder's
+  // simplification rounds are grouped into this many layers so that the
+  // vertex count grows by about the same factor with each layer.
+  uint32_t max_layers = 8;
   SimplifyOptions simplify;
 };
 
@@ -34,6 +38,11 @@ struct EncodeReport {
   // Everything the user should hear about: repairs, empty leaves.
   std::vector<std::string> warnings;
 };
+
+// Groups rounds (in decoding order, `round_splits` vertex splits each) into at
+// most `max_layers` layers with roughly geometric growth of the vertex count
+// from `base_vertices`. Returns each layer's end (exclusive round index).
+std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>& round_splits, uint32_t max_layers);
 
 // Checks options; the message names the bad option.
 Status ValidateOptions(const EncodeOptions& options);

@@ -1,9 +1,10 @@
 // Enhancement layers (spec/vdpm-format.md, "Layer chunk"): one layer of a
-// leaf is a set of vertex splits applied in ascending order of the split
-// vertex's local id. Coded as four symbol streams: a split flag per current
-// vertex, the index of vl among vs's sorted neighbours, the wedge size minus
-// one, and the new vertex's position as a residual from the mean of its
-// neighbours after the split.
+// leaf is a sequence of rounds; a round is a set of independent vertex splits
+// applied in ascending order of the split vertex's local id. Coded as the
+// rounds' split counts, then four symbol streams over all rounds: a split
+// flag per vertex present at the start of each round, the index of vl among
+// vs's sorted neighbours, the wedge size minus one, and the new vertex's
+// position as a residual from the mean of its neighbours after the split.
 #pragma once
 
 #include <cstdint>
@@ -28,15 +29,17 @@ struct PlannedSplit {
   GridPos position{0, 0, 0};
 };
 
-// Encodes one layer and applies it to `mesh` (the state the decoder will have
-// before this layer). `splits` must have distinct vs. Fails if a split is not
-// possible on `mesh`.
-StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<PlannedSplit> splits, LeafMesh* mesh);
+// Encodes one layer of `rounds` and applies it to `mesh` (the state the
+// decoder will have before this layer). Each round must be nonempty with
+// distinct vs. Fails if a split is not possible on `mesh`.
+StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh);
 
 // Decodes one layer against `mesh`, applies it, and returns the splits in
-// application order (with undo records in `undo`). On error `mesh` holds
-// the splits applied before the bad one; the caller discards it.
-StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits, LeafMesh* mesh,
+// application order (with undo records in `undo`). The layer must bring the
+// leaf to `expected_vertex_count` vertices (the hierarchy's figure). On error
+// `mesh` holds the splits applied before the bad one; the caller discards it.
+StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
+                                               uint32_t expected_vertex_count, LeafMesh* mesh,
                                                std::vector<SplitUndo>* undo, ByteCosts* costs);
 
 }  // namespace vdpm

@@ -18,8 +18,8 @@ namespace {
 
 const char kUsage[] =
     "usage:\n"
-    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B]\n"
-    "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12\n"
+    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R]\n"
+    "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...]\n"
     "  vdpm info IN.vdpm [--json]\n";
 
@@ -80,7 +80,7 @@ bool ParseCount(const std::string& flag, const std::string& value, long lo, long
 int Encode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}}, &args, &error))
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}}, &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
   vdpm::EncodeOptions options;
@@ -96,6 +96,10 @@ int Encode(int argc, char** argv) {
   if (args.flags.count("--qbits")) {
     if (!ParseCount("--qbits", args.flags["--qbits"], vdpm::kMinQbits, vdpm::kMaxQbits, &v, &error)) return Fail(error);
     options.qbits = static_cast<int>(v);
+  }
+  if (args.flags.count("--layers")) {
+    if (!ParseCount("--layers", args.flags["--layers"], 1, vdpm::kMaxLayers, &v, &error)) return Fail(error);
+    options.max_layers = static_cast<uint32_t>(v);
   }
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
