@@ -14,7 +14,8 @@ add_library(vdpm_codec STATIC
   selection.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
-target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco)
+find_package(Threads REQUIRED)
+target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco Threads::Threads)
 
 if(VDPM_BUILD_TESTS)
   add_library(vdpm_test_support STATIC test_support.cc)

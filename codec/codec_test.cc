@@ -88,6 +88,22 @@ TEST(Codec, EncodingIsDeterministic) {
   EXPECT_EQ(test::EncodeOrDie(cow, 2, 3), test::EncodeOrDie(cow, 2, 3));
 }
 
+TEST(Codec, OutputDoesNotDependOnThreadCount) {
+  Mesh cow = test::Cow();
+  std::vector<std::vector<uint8_t>> outputs;
+  for (unsigned threads : {1u, 2u, 5u}) {
+    EncodeOptions options;
+    options.levels = 4;
+    options.threads = threads;
+    EncodeReport report;
+    auto bytes = EncodeMesh(cow, options, &report);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    outputs.push_back(bytes.value());
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[0], outputs[2]);
+}
+
 TEST(Codec, GroupRoundsGrowsGeometrically) {
   // 10 base vertices, rounds of 10, 20, ..., 70 splits (full = 290).
   std::vector<size_t> rounds = {10, 20, 30, 40, 50, 60, 70};

@@ -9,6 +9,7 @@
 #include "codec/base_layer.h"
 #include "codec/hierarchy.h"
 #include "codec/layer_coding.h"
+#include "codec/parallel.h"
 #include "codec/partition.h"
 
 namespace vdpm {
@@ -126,7 +127,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
 
   // 1. Simplify each leaf.
   std::vector<LeafPlan> plans(leaf_count);
-  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+  ParallelFor(leaf_count, options.threads, [&](size_t leaf) {
     LeafPlan& plan = plans[leaf];
     std::map<uint32_t, uint32_t> local;
     for (uint32_t f : leaf_faces[leaf])
@@ -143,7 +144,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     plan.simplified = SimplifyLeaf(positions, faces, options.simplify);
     for (const Triangle& t : plan.simplified.base_faces)
       plan.base_faces_global.push_back({plan.vertices[t[0]], plan.vertices[t[1]], plan.vertices[t[2]]});
-  }
+  });
 
   // 2. Vertex keys: tie ranks among all base vertices sharing a grid position.
   std::vector<uint32_t> base_vertices;
@@ -161,7 +162,8 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
 
   // 3. Replay each leaf from its base, as the decoder will, coding each layer.
   const double step = h.grid.step;
-  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+  std::vector<Status> leaf_status(leaf_count);
+  ParallelFor(leaf_count, options.threads, [&](size_t leaf) { leaf_status[leaf] = [&]() -> Status {
     LeafPlan& plan = plans[leaf];
     BaseMesh single;
     std::map<uint32_t, uint32_t> index_of;
@@ -228,7 +230,9 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     }
     if (state.faces().size() != leaf_faces[leaf].size())
       return Status::Error("internal: leaf " + std::to_string(leaf) + " does not refine back to full resolution");
-  }
+    return Status();
+  }(); });
+  for (const Status& st : leaf_status) VDPM_RETURN_IF_ERROR(st);
 
   // 4. Merged bases per node, node geometry, hierarchy.
   const uint32_t node_count = h.tree.node_count();
@@ -237,7 +241,9 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.leaf_layers[leaf] = plans[leaf].layers;
   ContainerWriter container;
   std::vector<std::vector<uint8_t>> base_payloads(node_count);
-  for (uint32_t node = 0; node < node_count; ++node) {
+  std::vector<Status> node_status(node_count);
+  ParallelFor(node_count, options.threads, [&](size_t node_index) { node_status[node_index] = [&]() -> Status {
+    const uint32_t node = static_cast<uint32_t>(node_index);
     const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
     BaseMesh base;
     std::map<uint32_t, uint32_t> index_of;
@@ -258,11 +264,13 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     FillNodeGeometry(mesh, faces, &h.nodes[node]);
     h.nodes[node].base_vertex_count = static_cast<uint32_t>(base.vertices.size());
     h.nodes[node].base_face_count = static_cast<uint32_t>(base.faces.size());
-    if (base.faces.empty()) continue;  // empty nodes have no base chunk
+    if (base.faces.empty()) return Status();  // empty nodes have no base chunk
     auto payload = EncodeBaseChunk(base, count, options.qbits);
     if (!payload.ok()) return payload.status().Context("base of node " + std::to_string(node));
     base_payloads[node] = std::move(payload.value());
-  }
+    return Status();
+  }(); });
+  for (const Status& st : node_status) VDPM_RETURN_IF_ERROR(st);
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
   for (uint32_t node = 0; node < node_count; ++node)
     if (h.nodes[node].base_face_count) container.AddChunk(ChunkKind::kBase, node, 0, std::move(base_payloads[node]));

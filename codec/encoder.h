@@ -6,7 +6,8 @@
 //   (base_layer.h) and vertex-split layers (layer_coding.h)
 //   -> hierarchy chunk (hierarchy.h) -> container (bitstream/container.h)
 //
-// Deterministic: the same mesh and options give the same bytes.
+// Deterministic: the same mesh and options give the same bytes, whatever the
+// thread count.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +30,9 @@ struct EncodeOptions {
   // vertex count grows by about the same factor with each layer.
   uint32_t max_layers = 8;
   SimplifyOptions simplify;
+  // Threads for the per-leaf and per-node work; 0: one per hardware thread.
+  // The output is byte-identical for every thread count.
+  unsigned threads = 0;
 };
 
 struct EncodeReport {
