@@ -29,25 +29,45 @@ struct KeyHash {
 
 }  // namespace
 
+// Chunks read from a ByteSource at the offsets the directory gives.
+class SourceFetcher : public ChunkFetcher {
+ public:
+  explicit SourceFetcher(std::unique_ptr<ByteSource> source) : source_(std::move(source)) {}
+  bool Available(const ChunkEntry&) const override { return true; }
+  Status Fetch(const ChunkEntry& e, std::vector<uint8_t>* bytes) override {
+    return source_->Read(e.offset, static_cast<size_t>(e.length), bytes);
+  }
+
+ private:
+  std::unique_ptr<ByteSource> source_;
+};
+
 struct Decoder::Impl {
-  std::unique_ptr<ByteSource> source;
+  std::unique_ptr<ChunkFetcher> fetcher;
   ContainerIndex index;
   Hierarchy hierarchy;
   std::map<std::tuple<int, uint32_t, uint32_t>, size_t> chunk_of;  // (kind, node, layer) -> entry
   std::vector<LeafState> leaves;
   Stats stats;
 
-  StatusOr<std::vector<uint8_t>> Fetch(ChunkKind kind, uint32_t node, uint32_t layer) {
+  const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
-    if (it == chunk_of.end())
-      return Status::Error(std::string("missing ") + ChunkKindName(kind) + " chunk for node " + std::to_string(node) +
-                           (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : ""));
-    const ChunkEntry& e = index.chunks[it->second];
+    return it == chunk_of.end() ? nullptr : &index.chunks[it->second];
+  }
+
+  bool Available(ChunkKind kind, uint32_t node, uint32_t layer) const {
+    const ChunkEntry* e = Entry(kind, node, layer);
+    return e && fetcher->Available(*e);
+  }
+
+  StatusOr<std::vector<uint8_t>> Fetch(ChunkKind kind, uint32_t node, uint32_t layer) {
+    const std::string name = std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
+                             (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "");
+    const ChunkEntry* e = Entry(kind, node, layer);
+    if (!e) return Status::Error("missing " + name);
     std::vector<uint8_t> bytes;
-    VDPM_RETURN_IF_ERROR(source->Read(e.offset, static_cast<size_t>(e.length), &bytes));
-    VDPM_RETURN_IF_ERROR(VerifyChunk(e, bytes.data(), bytes.size())
-                             .Context(std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
-                                      (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "")));
+    VDPM_RETURN_IF_ERROR(fetcher->Fetch(*e, &bytes).Context(name));
+    VDPM_RETURN_IF_ERROR(VerifyChunk(*e, bytes.data(), bytes.size()).Context(name));
     ++stats.chunks_fetched;
     stats.bytes_fetched += bytes.size();
     return bytes;
@@ -75,7 +95,12 @@ struct Decoder::Impl {
     uint32_t needed = 0;
     for (uint32_t l = first; l < first + count; ++l) needed += needs[l];
     if (needed == 0) return Status();
-    if (needed == count || tree.IsLeafNode(node)) {
+    const bool available = hierarchy.nodes[node].base_face_count == 0 || Available(ChunkKind::kBase, node, 0);
+    if (tree.IsLeafNode(node) && !available) {
+      failures->push_back("leaf " + std::to_string(first) + ": base not received");
+      return Status::Error("base not received");
+    }
+    if (available && (needed == count || tree.IsLeafNode(node))) {
       Status st = FetchNodeBase(node);
       if (st.ok()) return st;
       if (tree.IsLeafNode(node)) {
@@ -152,7 +177,6 @@ Decoder::Decoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Decoder::~Decoder() = default;
 
 StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> source) {
-  auto impl = std::make_unique<Impl>();
   const uint64_t file_size = source->size();
   std::vector<uint8_t> head;
   if (file_size < kFileHeaderSize) return Status::Error("file too short for a .vdpm header (" + std::to_string(file_size) + " bytes)");
@@ -165,30 +189,40 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> sou
   VDPM_RETURN_IF_ERROR(source->Read(0, static_cast<size_t>(kFileHeaderSize + directory_size), &head));
   auto index = ParseContainerIndex(head.data(), head.size(), file_size);
   if (!index.ok()) return index.status();
-  impl->index = std::move(index.value());
+  auto fetcher = std::make_unique<SourceFetcher>(std::move(source));
+  std::vector<uint8_t> hierarchy;
+  VDPM_RETURN_IF_ERROR(fetcher->Fetch(index->chunks[0], &hierarchy));
+  return OpenIndexed(std::move(index.value()), hierarchy, std::move(fetcher));
+}
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
+                                                        std::unique_ptr<ChunkFetcher> fetcher) {
+  auto impl = std::make_unique<Impl>();
+  impl->index = std::move(index);
   for (size_t i = 0; i < impl->index.chunks.size(); ++i) {
     const ChunkEntry& e = impl->index.chunks[i];
     impl->chunk_of[{static_cast<int>(e.kind), e.node, e.layer}] = i;
   }
-  impl->source = std::move(source);
-  auto bytes = impl->Fetch(ChunkKind::kHierarchy, 0, 0);
-  if (!bytes.ok()) return bytes.status();
-  auto hierarchy = ReadHierarchy(bytes->data(), bytes->size());
+  impl->fetcher = std::move(fetcher);
+  VDPM_RETURN_IF_ERROR(VerifyChunk(impl->index.chunks[0], hierarchy_chunk.data(), hierarchy_chunk.size())
+                           .Context("hierarchy chunk"));
+  auto hierarchy = ReadHierarchy(hierarchy_chunk.data(), hierarchy_chunk.size());
   if (!hierarchy.ok()) return hierarchy.status();
   impl->hierarchy = std::move(hierarchy.value());
+  impl->stats.chunks_fetched = 1;
+  impl->stats.bytes_fetched = hierarchy_chunk.size();
   const Hierarchy& h = impl->hierarchy;
-  // Every chunk the hierarchy implies must exist, and no other.
+  // Every chunk the hierarchy implies must be listed, and no other.
   size_t expected = 1;
   for (uint32_t n = 0; n < h.tree.node_count(); ++n) {
     if (h.nodes[n].base_face_count == 0) continue;
     ++expected;
-    if (!impl->chunk_of.count({int(ChunkKind::kBase), n, 0}))
-      return Status::Error("missing base chunk for node " + std::to_string(n));
+    if (!impl->Entry(ChunkKind::kBase, n, 0)) return Status::Error("missing base chunk for node " + std::to_string(n));
   }
   for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
     for (uint32_t l = 1; l <= h.layer_count(leaf); ++l) {
       ++expected;
-      if (!impl->chunk_of.count({int(ChunkKind::kLayer), h.tree.LeafNode(leaf), l}))
+      if (!impl->Entry(ChunkKind::kLayer, h.tree.LeafNode(leaf), l))
         return Status::Error("missing layer chunk for leaf " + std::to_string(leaf) + " layer " + std::to_string(l));
     }
   if (expected != impl->index.chunks.size()) return Status::Error("directory lists chunks the hierarchy does not declare");

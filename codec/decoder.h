@@ -41,6 +41,16 @@ struct DecodedMesh {
   size_t face_count() const { return indices.size() / 3; }
 };
 
+// Where the decoder's chunk bytes come from: a file's byte ranges, or the
+// packets of a stream received so far (stream_decoder.h). Fetch returns the
+// bytes the directory entry describes; the decoder checks their checksum.
+class ChunkFetcher {
+ public:
+  virtual ~ChunkFetcher() = default;
+  virtual bool Available(const ChunkEntry& entry) const = 0;
+  virtual Status Fetch(const ChunkEntry& entry, std::vector<uint8_t>* bytes) = 0;
+};
+
 class Decoder {
  public:
   static constexpr int kAbsent = -1;
@@ -54,6 +64,11 @@ class Decoder {
 
   // Reads and validates the header, directory and hierarchy.
   static StatusOr<std::unique_ptr<Decoder>> Open(std::unique_ptr<ByteSource> source);
+  // The same from an already parsed directory and hierarchy chunk, with chunk
+  // bytes from `fetcher`. A leaf whose base is not available (no chunk of its
+  // own or of an ancestor) cannot be selected; Select reports it.
+  static StatusOr<std::unique_ptr<Decoder>> OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
+                                                        std::unique_ptr<ChunkFetcher> fetcher);
   ~Decoder();
 
   const Hierarchy& hierarchy() const;
