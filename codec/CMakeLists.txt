@@ -12,6 +12,10 @@ add_library(vdpm_codec STATIC
   decoder.cc
   inspect.cc
   selection.cc
+  view.cc
+  transmission.cc
+  stream_decoder.cc
+  server.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)

@@ -1,6 +1,8 @@
 // vdpm: encode meshes to .vdpm, decode them (any leaves, any layers), and
 // report where the bytes go. Errors: one line on stderr, exit status 1, and
 // no output file left behind.
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -13,6 +15,8 @@
 #include "codec/inspect.h"
 #include "codec/mesh_io.h"
 #include "codec/selection.h"
+#include "codec/server.h"
+#include "codec/stream_decoder.h"
 
 namespace {
 
@@ -21,7 +25,13 @@ const char kUsage[] =
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...]\n"
-    "  vdpm info IN.vdpm [--json]\n";
+    "  vdpm info IN.vdpm [--json]\n"
+    "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--json]\n"
+    "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... -o OUT.vdps\n"
+    "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj   ('-' reads standard input)\n"
+    "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
+    "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
+    "      decode of streams exits 3 when packets were rejected (the mesh of the rest is written)\n";
 
 int Fail(const std::string& message) {
   std::fprintf(stderr, "vdpm: %s\n", message.c_str());
@@ -31,13 +41,16 @@ int Fail(const std::string& message) {
 // Parsed command line: one positional input, and flags with or without values.
 struct Args {
   std::string input;
+  std::vector<std::string> inputs;  // every positional argument, input first
   std::map<std::string, std::string> flags;
+  std::vector<std::string> have;  // every --have value
 };
 
-bool ParseArgs(int argc, char** argv, const std::map<std::string, bool>& known, Args* args, std::string* error) {
+bool ParseArgs(int argc, char** argv, const std::map<std::string, bool>& known, Args* args, std::string* error,
+               bool multiple_inputs = false) {
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.size() > 1 && a[0] == '-') {
+    if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'))) {
       auto it = known.find(a);
       if (it == known.end()) {
         *error = "unknown option " + a;
@@ -49,11 +62,13 @@ bool ParseArgs(int argc, char** argv, const std::map<std::string, bool>& known, 
           return false;
         }
         args->flags[a] = argv[++i];
+        if (a == "--have") args->have.push_back(argv[i]);
       } else {
         args->flags[a] = "";
       }
-    } else if (args->input.empty()) {
-      args->input = a;
+    } else if (args->input.empty() || multiple_inputs) {
+      if (args->input.empty()) args->input = a;
+      args->inputs.push_back(a);
     } else {
       *error = "unexpected argument " + a;
       return false;
@@ -117,14 +132,48 @@ int Encode(int argc, char** argv) {
   return 0;
 }
 
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+int DecodeStreams(const Args& args, const std::string& out) {
+  vdpm::StreamDecoder decoder;
+  for (const std::string& path : args.inputs) {
+    std::vector<uint8_t> bytes;
+    if (path == "-") {
+      uint8_t buf[1 << 16];
+      for (size_t n; (n = std::fread(buf, 1, sizeof buf, stdin)) > 0;) decoder.Feed(buf, n);
+    } else {
+      auto file = vdpm::ReadFileBytes(path);
+      if (!file.ok()) return Fail(file.status().message());
+      decoder.Feed(file->data(), file->size());
+    }
+    decoder.Finish();
+    if (!decoder.status().ok()) return Fail(path + ": " + decoder.status().message());
+  }
+  for (const std::string& p : decoder.problems()) std::fprintf(stderr, "vdpm: warning: %s\n", p.c_str());
+  if (!decoder.has_header()) return Fail("no stream header packet in the input (the first stream of a file starts with one)");
+  vdpm::DecodedMesh mesh = decoder.Mesh();
+  vdpm::Status st = vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
+  if (!st.ok()) return Fail(st.message());
+  std::printf("%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected)\n", args.inputs.size(),
+              mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.problems().size());
+  return decoder.problems().empty() ? 0 : 3;
+}
+
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}}, &args, &error)) return Fail(error);
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}}, &args, &error, true)) return Fail(error);
   if (!args.flags.count("-o")) return Fail("decode needs -o OUT.ply or -o OUT.obj");
   const std::string out = args.flags["-o"];
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
   if (ext != ".ply" && ext != ".obj") return Fail("-o " + out + ": output must end in .ply or .obj");
+  const bool streams = args.inputs.size() > 1 || args.input == "-" || EndsWith(args.input, ".vdps");
+  if (streams) {
+    if (args.flags.count("--select")) return Fail("--select applies to .vdpm files; a stream decodes what it carries");
+    return DecodeStreams(args, out);
+  }
   auto source = vdpm::FileSource::Open(args.input);
   if (!source.ok()) return Fail(source.status().message());
   auto decoder = vdpm::Decoder::Open(std::move(source.value()));
@@ -158,6 +207,220 @@ int Info(int argc, char** argv) {
   return 0;
 }
 
+
+bool ParseVec3(const std::string& flag, const std::string& text, vdpm::Vec3* out, std::string* error) {
+  double v[3];
+  char tail;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3 || !std::isfinite(v[0]) ||
+      !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+    *error = flag + " needs X,Y,Z, not '" + text + "'";
+    return false;
+  }
+  *out = {v[0], v[1], v[2]};
+  return true;
+}
+
+const std::map<std::string, bool> kViewFlags = {
+    {"--view", true},   {"--eye", true},         {"--fov", true},      {"--viewport", true},
+    {"--pixel-error", true}, {"--target", true}, {"--decision", true}};
+
+// The view from --view or --eye (exactly one) and the screen-space options.
+bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::string* error) {
+  if (args.flags.count("--view") == args.flags.count("--eye")) {
+    *error = "give exactly one of --view X,Y,Z and --eye X,Y,Z";
+    return false;
+  }
+  vdpm::Vec3 v;
+  if (args.flags.count("--view")) {
+    if (!ParseVec3("--view", args.flags["--view"], &v, error)) return false;
+    if (v[0] == 0 && v[1] == 0 && v[2] == 0) {
+      *error = "--view must not be the zero vector";
+      return false;
+    }
+    view->direction = v;
+  } else {
+    if (!ParseVec3("--eye", args.flags["--eye"], &v, error)) return false;
+    view->eye = v;
+  }
+  if (args.flags.count("--target")) {
+    if (!ParseVec3("--target", args.flags["--target"], &v, error)) return false;
+    view->target = v;
+  }
+  if (args.flags.count("--fov")) {
+    if (!view->eye) {
+      *error = "--fov needs --eye (the screen-space criterion is for perspective views)";
+      return false;
+    }
+    char* end = nullptr;
+    double fov = std::strtod(args.flags["--fov"].c_str(), &end);
+    if (*end || !(fov > 0 && fov < 180)) {
+      *error = "--fov must be between 0 and 180 degrees";
+      return false;
+    }
+    view->fov_degrees = fov;
+  }
+  if (args.flags.count("--viewport")) {
+    int w, h;
+    char tail;
+    if (std::sscanf(args.flags["--viewport"].c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0) {
+      *error = "--viewport needs WIDTHxHEIGHT in pixels";
+      return false;
+    }
+    view->viewport_height = h;
+    view->viewport_aspect = double(w) / h;
+  }
+  if (args.flags.count("--pixel-error")) {
+    char* end = nullptr;
+    double p = std::strtod(args.flags["--pixel-error"].c_str(), &end);
+    if (*end || !(p > 0)) {
+      *error = "--pixel-error must be a positive number of pixels";
+      return false;
+    }
+    view->pixel_error = p;
+  }
+  *source = vdpm::DecisionSource::kVertexNormals;
+  if (args.flags.count("--decision")) {
+    const std::string& d = args.flags["--decision"];
+    if (d == "hierarchy") *source = vdpm::DecisionSource::kHierarchy;
+    else if (d != "vertices") {
+      *error = "--decision must be vertices or hierarchy";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string Nodes(const vdpm::Hierarchy& h, const std::vector<uint32_t>& nodes, bool json) {
+  std::string s;
+  for (uint32_t n : nodes) {
+    uint32_t level = h.tree.Level(n), at = n - static_cast<uint32_t>(h.tree.FirstNodeOfLevel(level));
+    if (json) s += std::string(s.empty() ? "" : ",") + "{\"node\":" + std::to_string(n) + ",\"level\":" + std::to_string(level) + ",\"index\":" + std::to_string(at) + "}";
+    else s += (s.empty() ? "" : ", ") + std::to_string(at) + " at level " + std::to_string(level);
+  }
+  return s.empty() && !json ? "none" : s;
+}
+
+int Plan(int argc, char** argv) {
+  Args args;
+  std::string error;
+  std::map<std::string, bool> known = kViewFlags;
+  known["--from"] = true;
+  known["--json"] = false;
+  if (!ParseArgs(argc, argv, known, &args, &error)) return Fail(error);
+  vdpm::View view;
+  vdpm::DecisionSource source;
+  if (!ParseView(args, &view, &source, &error)) return Fail(error);
+  auto file = vdpm::ReadFileBytes(args.input);
+  if (!file.ok()) return Fail(file.status().message());
+  const uint64_t file_bytes = file->size();
+  auto server = vdpm::Server::Open(std::move(file.value()));
+  if (!server.ok()) return Fail(args.input + ": " + server.status().message());
+  vdpm::Server& s = *server.value();
+  const vdpm::Hierarchy& h = s.hierarchy();
+  vdpm::ReceiverState state = vdpm::ReceiverState::Empty(h);
+  const bool dynamic = args.flags.count("--from") > 0;
+  uint64_t before_bytes = 0;
+  if (dynamic) {
+    // The receiver first got the static transmission for the earlier view.
+    vdpm::View from = view;
+    vdpm::Vec3 v;
+    if (!ParseVec3("--from", args.flags["--from"], &v, &error)) return Fail(error);
+    if (view.eye) from.eye = v; else from.direction = v;
+    auto first = s.Transmit(from, vdpm::ViewingMode::kStatic, source, state);
+    if (!first.ok()) return Fail(first.status().message());
+    state = first->after;
+    before_bytes = first->stream.size();
+  }
+  const vdpm::ReceiverState before = state;
+  auto t = s.Transmit(view, dynamic ? vdpm::ViewingMode::kDynamic : vdpm::ViewingMode::kStatic, source, state);
+  if (!t.ok()) return Fail(t.status().message());
+  auto counts = s.DecodedCounts(t->after);
+  if (!counts.ok()) return Fail(counts.status().message());
+  std::vector<uint32_t> sent_layers(h.tree.leaf_count(), 0);
+  for (const auto& [leaf, layer] : t->plan.layers) sent_layers[leaf] = std::max(sent_layers[leaf], layer);
+  const size_t v0 = h.vertex_count, f0 = h.face_count;
+  const size_t v1 = counts->first, f1 = counts->second;
+  auto full = s.TransmitAll();
+  if (!full.ok()) return Fail(full.status().message());
+  const uint64_t bytes_full = full->stream.size();
+  if (args.flags.count("--json")) {
+    std::printf("{\"mode\":\"%s\",\"file_bytes\":%llu,\"bytes_full\":%llu,\"bytes_transmitted\":%zu,\"bytes_before\":%llu,"
+                "\"vertices_original\":%zu,\"faces_original\":%zu,\"vertices_transmitted\":%zu,\"faces_transmitted\":%zu,"
+                "\"merged_visible\":[%s],\"merged_invisible\":[%s],\"split\":[%s],\"leaves\":[",
+                dynamic ? "dynamic" : "static", (unsigned long long)file_bytes, (unsigned long long)bytes_full,
+                t->stream.size(), (unsigned long long)before_bytes, v0, f0, v1, f1,
+                Nodes(h, t->plan.merged_visible, true).c_str(), Nodes(h, t->plan.merged_invisible, true).c_str(),
+                Nodes(h, t->plan.split_nodes, true).c_str());
+    for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+      const vdpm::LeafDecision& d = t->decisions[leaf];
+      std::printf("%s{\"id\":%u,\"R\":%u,\"cos\":%.4f,\"visible\":%s,\"rmax\":%u,\"layers_held\":%u,\"layers_sent\":%u}",
+                  leaf ? "," : "", leaf, d.layers, d.cos_theta, d.visible ? "true" : "false", h.layer_count(leaf),
+                  before.layers[leaf], sent_layers[leaf] > before.layers[leaf] ? sent_layers[leaf] - before.layers[leaf] : 0);
+    }
+    std::printf("]}\n");
+    return 0;
+  }
+  std::printf("%s viewing, %s %s%s%s: %u leaves (K=%u, L=%u)\n\n", dynamic ? "dynamic" : "static",
+              view.eye ? "eye" : "view", args.flags.count("--view") ? args.flags["--view"].c_str() : args.flags["--eye"].c_str(),
+              dynamic ? ", changed from " : "", dynamic ? args.flags["--from"].c_str() : "", h.tree.leaf_count(), h.tree.k,
+              h.tree.levels);
+  std::printf("  PN   cos(theta)  Y/N   R/Rmax   held  sent\n");
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    const vdpm::LeafDecision& d = t->decisions[leaf];
+    const uint32_t sent = sent_layers[leaf] > before.layers[leaf] ? sent_layers[leaf] - before.layers[leaf] : 0;
+    std::printf("%4u  %+10.2f  %3s   %2u/%-3u   %4u  %4s\n", leaf, d.cos_theta, d.visible ? "Y" : "N", d.layers,
+                h.layer_count(leaf), before.layers[leaf], sent ? std::to_string(sent).c_str() : (dynamic ? "No" : "0"));
+  }
+  std::printf("\nmerged visible:   %s\nmerged invisible: %s\n", Nodes(h, t->plan.merged_visible, false).c_str(),
+              Nodes(h, t->plan.merged_invisible, false).c_str());
+  if (dynamic) std::printf("split:            %s\n", Nodes(h, t->plan.split_nodes, false).c_str());
+  std::printf("\n            vertices   faces      bytes\n");
+  std::printf("original    %8zu %7zu %10llu  (whole mesh at full resolution)\n", v0, f0, (unsigned long long)bytes_full);
+  std::printf("received    %8zu %7zu %10llu  (%s)\n", v1, f1, (unsigned long long)(before_bytes + t->stream.size()),
+              dynamic ? "both streams" : "this stream");
+  if (dynamic) std::printf("added now   %8s %7s %10zu\n", "", "", t->stream.size());
+  std::printf("gain        %7.1f%% %6.1f%% %9.1f%%\n", 100.0 * (1 - double(v1) / v0), 100.0 * (1 - double(f1) / f0),
+              100.0 * (1 - double(before_bytes + t->stream.size()) / bytes_full));
+  return 0;
+}
+
+int Stream(int argc, char** argv) {
+  Args args;
+  std::string error;
+  std::map<std::string, bool> known = kViewFlags;
+  known["--mode"] = true;
+  known["--have"] = true;
+  known["-o"] = true;
+  if (!ParseArgs(argc, argv, known, &args, &error)) return Fail(error);
+  if (!args.flags.count("-o")) return Fail("stream needs -o OUT.vdps");
+  vdpm::View view;
+  vdpm::DecisionSource source;
+  if (!ParseView(args, &view, &source, &error)) return Fail(error);
+  vdpm::ViewingMode mode = vdpm::ViewingMode::kStatic;
+  if (args.flags.count("--mode")) {
+    if (args.flags["--mode"] == "dynamic") mode = vdpm::ViewingMode::kDynamic;
+    else if (args.flags["--mode"] != "static") return Fail("--mode must be static or dynamic");
+  }
+  auto file = vdpm::ReadFileBytes(args.input);
+  if (!file.ok()) return Fail(file.status().message());
+  auto server = vdpm::Server::Open(std::move(file.value()));
+  if (!server.ok()) return Fail(args.input + ": " + server.status().message());
+  std::vector<std::vector<uint8_t>> have;
+  for (const std::string& path : args.have) {
+    auto bytes = vdpm::ReadFileBytes(path);
+    if (!bytes.ok()) return Fail(bytes.status().message());
+    have.push_back(std::move(bytes.value()));
+  }
+  auto state = server.value()->StateAfter(have);
+  if (!state.ok()) return Fail(state.status().message());
+  auto t = server.value()->Transmit(view, mode, source, state.value());
+  if (!t.ok()) return Fail(t.status().message());
+  vdpm::Status st = vdpm::WriteFileAtomically(args.flags["-o"], t->stream);
+  if (!st.ok()) return Fail(st.message());
+  std::printf("%s: %zu bytes: %s%zu base chunks, %zu layer chunks\n", args.flags["-o"].c_str(), t->stream.size(),
+              t->plan.send_header ? "header, " : "", t->plan.base_nodes.size(), t->plan.layers.size());
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -169,9 +432,11 @@ int main(int argc, char** argv) {
   if (command == "encode") return Encode(argc, argv);
   if (command == "decode") return Decode(argc, argv);
   if (command == "info") return Info(argc, argv);
+  if (command == "plan") return Plan(argc, argv);
+  if (command == "stream") return Stream(argc, argv);
   if (command == "-h" || command == "--help" || command == "help") {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  return Fail("unknown command '" + command + "' (expected encode, decode or info)");
+  return Fail("unknown command '" + command + "' (expected encode, decode, info, plan or stream)");
 }

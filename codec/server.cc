@@ -1,0 +1,90 @@
+#include "codec/server.h"
+
+#include "bitstream/packet.h"
+
+namespace vdpm {
+
+StatusOr<std::unique_ptr<Server>> Server::Open(std::vector<uint8_t> file) {
+  auto server = std::unique_ptr<Server>(new Server());
+  server->file_ = std::move(file);
+  auto d = Decoder::Open(std::make_unique<MemorySource>(server->file_.data(), server->file_.size()));
+  if (!d.ok()) return d.status();
+  server->decoder_ = std::move(d.value());
+  return server;
+}
+
+StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t>>& have) const {
+  ReceiverState state = ReceiverState::Empty(hierarchy());
+  for (size_t s = 0; s < have.size(); ++s) {
+    PacketReader reader;
+    reader.Push(have[s].data(), have[s].size());
+    reader.Finish(nullptr);
+    Packet p;
+    std::string problem;
+    for (;;) {
+      PacketReader::Result r = reader.Next(&p, &problem);
+      if (r == PacketReader::Result::kNeedMore) break;
+      if (r == PacketReader::Result::kDamaged) continue;  // the receiver lacks it: send it again
+      const ChunkKind kind = static_cast<ChunkKind>(p.type);
+      if (kind == ChunkKind::kHierarchy) {
+        const ChunkEntry& h = index().chunks[0];
+        if (p.payload.size() != h.offset + h.length ||
+            !std::equal(p.payload.begin(), p.payload.end(), file_.begin()))
+          return Status::Error("stream " + std::to_string(s + 1) + " was cut from a different file");
+      }
+      state.Receive(hierarchy(), kind, p.node, p.layer);
+    }
+  }
+  return state;
+}
+
+StatusOr<Transmission> Server::Transmit(const View& view, ViewingMode mode, DecisionSource source,
+                                        const ReceiverState& receiver) {
+  std::vector<LeafDecision> decisions;
+  if (source == DecisionSource::kVertexNormals) {
+    if (leaf_vertices_.empty()) {
+      std::vector<int> full(decoder_->leaf_count());
+      for (uint32_t leaf = 0; leaf < full.size(); ++leaf) full[leaf] = decoder_->layer_count(leaf);
+      VDPM_RETURN_IF_ERROR(decoder_->Select(full));
+      leaf_vertices_ = LeafVertexNormals(decoder_->Mesh(), decoder_->leaf_count());
+    }
+    decisions = DecideFromVertices(leaf_vertices_, hierarchy(), view, mode);
+  } else {
+    decisions = DecideFromHierarchy(hierarchy(), view, mode);
+  }
+  return TransmitDecisions(std::move(decisions), receiver);
+}
+
+StatusOr<Transmission> Server::TransmitAll() {
+  std::vector<LeafDecision> all(hierarchy().tree.leaf_count());
+  for (uint32_t leaf = 0; leaf < all.size(); ++leaf) all[leaf] = {1, true, hierarchy().layer_count(leaf)};
+  return TransmitDecisions(std::move(all), ReceiverState::Empty(hierarchy()));
+}
+
+StatusOr<Transmission> Server::TransmitDecisions(std::vector<LeafDecision> decisions, const ReceiverState& receiver) {
+  Transmission t;
+  t.decisions = std::move(decisions);
+  t.plan = PlanTransmission(hierarchy(), t.decisions, receiver);
+  auto stream = WriteStream(file_, index(), hierarchy(), t.plan);
+  if (!stream.ok()) return stream.status();
+  t.stream = std::move(stream.value());
+  t.after = receiver;
+  if (t.plan.send_header) t.after.Receive(hierarchy(), ChunkKind::kHierarchy, 0, 0);
+  for (uint32_t n : t.plan.base_nodes) t.after.Receive(hierarchy(), ChunkKind::kBase, n, 0);
+  for (const auto& [leaf, layer] : t.plan.layers)
+    t.after.Receive(hierarchy(), ChunkKind::kLayer, hierarchy().tree.LeafNode(leaf), layer);
+  return t;
+}
+
+StatusOr<std::pair<size_t, size_t>> Server::DecodedCounts(const ReceiverState& state) const {
+  auto d = Decoder::Open(std::make_unique<MemorySource>(file_.data(), file_.size()));
+  if (!d.ok()) return d.status();
+  std::vector<int> sel(d.value()->leaf_count(), Decoder::kAbsent);
+  for (uint32_t leaf = 0; leaf < sel.size(); ++leaf)
+    if (state.has_base[leaf]) sel[leaf] = static_cast<int>(state.layers[leaf]);
+  VDPM_RETURN_IF_ERROR(d.value()->Select(sel));
+  DecodedMesh m = d.value()->Mesh();
+  return std::make_pair(m.vertex_count(), m.face_count());
+}
+
+}  // namespace vdpm

@@ -1,0 +1,63 @@
+// StreamDecoder: decodes .vdps streams (spec/vdpm-format.md, "Streams") as
+// their bytes arrive, from any transport, in pieces of any size.
+//
+//   vdpm::StreamDecoder dec;
+//   while (n = read(fd, buf, sizeof buf)) dec.Feed(buf, n);  // applies packets as they complete
+//   dec.Finish();
+//   vdpm::DecodedMesh mesh = dec.Mesh();
+//
+// Every complete packet is checked (its own checksum, then the chunk's
+// checksum from the file's directory) and applied at once: a leaf appears
+// when its base (or an ancestor's merged base) arrives and refines with each
+// further layer, through the same incremental Decoder as files use. A
+// damaged or truncated packet is reported in problems() and skipped; the
+// packets after it still apply unless they depend on what was lost (a
+// layer waits for the layers before it; a leaf without a base waits).
+// Several streams of one file can be fed one after another.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bitstream/packet.h"
+#include "codec/decoder.h"
+
+namespace vdpm {
+
+class StreamDecoder {
+ public:
+  StreamDecoder();
+  ~StreamDecoder();
+
+  void Feed(const uint8_t* data, size_t size);
+  // The stream (or the last of several) has ended.
+  void Finish();
+
+  // A problem that stops decoding altogether (a header packet from another
+  // file), or ok.
+  const Status& status() const { return fatal_; }
+  // One line per rejected packet or leaf that could not be decoded.
+  const std::vector<std::string>& problems() const { return problems_; }
+  bool has_header() const { return decoder_ != nullptr; }
+  // The leaves received so far, each at the layers received.
+  DecodedMesh Mesh() const;
+  // Valid once has_header().
+  const Decoder& decoder() const { return *decoder_; }
+
+ private:
+  class Received;
+  void Apply(Packet packet);
+  void Refresh();
+
+  PacketReader reader_;
+  std::unique_ptr<Decoder> decoder_;
+  Received* received_ = nullptr;  // owned by decoder_ once it exists
+  std::unique_ptr<Received> pending_;
+  std::vector<uint8_t> header_payload_;
+  std::vector<bool> damaged_;  // per leaf: gave up on it
+  std::vector<std::string> problems_;
+  Status fatal_;
+};
+
+}  // namespace vdpm

@@ -1,0 +1,69 @@
+// Resolution decision (thesis 3.3; spec/vdpm-format.md section 17 is the
+// normative statement of the rules): from a view, how many enhancement
+// layers each leaf needs, and whether it is visible at all.
+//
+// Two sources for the decision:
+//  * DecideFromVertices: the thesis's rule, from the full-resolution vertex
+//    normals (eq. 3.6, 3.7) and the angle theta between each normal and the
+//    view vector (eq. 3.8). Static viewing uses the mean of theta over the
+//    leaf's vertices, dynamic viewing the smallest theta (the vertex that
+//    faces the viewer most, so the leaf refines as soon as any part faces
+//    the viewer). R = round(Rmax * cos(theta_A)); invisible when cos <= 0.
+//  * DecideFromHierarchy: the same from the hierarchy chunk alone (normal
+//    cones, bounding spheres), so a client can decide without geometry.
+// With a screen-space tolerance (Eye with fov, viewport and pixel error),
+// a visible leaf gets the fewest layers whose projected geometric error is
+// within the tolerance, and leaves outside the view frustum are invisible.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "codec/decoder.h"
+#include "codec/hierarchy.h"
+#include "codec/mesh.h"
+
+namespace vdpm {
+
+struct View {
+  // Orthographic: `direction` points from the model toward the viewer.
+  // Perspective: `eye` is the camera position; each point's view vector
+  // points from it to the eye.
+  std::optional<Vec3> direction;
+  std::optional<Vec3> eye;
+  // Screen-space criterion (perspective only): vertical field of view,
+  // viewport height in pixels, tolerated error in pixels, and the point the
+  // camera looks at (default: the root's bounding-sphere centre).
+  std::optional<double> fov_degrees;
+  int viewport_height = 1080;
+  double viewport_aspect = 16.0 / 9.0;
+  double pixel_error = 1.0;
+  std::optional<Vec3> target;
+};
+
+enum class ViewingMode { kStatic, kDynamic };
+
+struct LeafDecision {
+  double cos_theta = -1;  // cos of the leaf's representative angle
+  bool visible = false;
+  uint32_t layers = 0;    // enhancement layers the view needs (0 if invisible)
+};
+
+// Each leaf's full-resolution vertices: positions and unit vertex normals.
+struct LeafVertices {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+};
+
+// Vertex normals as the thesis defines them: unit face normals (eq. 3.6)
+// averaged over each vertex's faces (eq. 3.7), over the whole mesh, so a
+// joint-boundary vertex has the same normal in every leaf. `mesh` must hold
+// every leaf at full resolution (or the leaves wanted).
+std::vector<LeafVertices> LeafVertexNormals(const DecodedMesh& mesh, uint32_t leaf_count);
+
+std::vector<LeafDecision> DecideFromVertices(const std::vector<LeafVertices>& leaves, const Hierarchy& hierarchy,
+                                             const View& view, ViewingMode mode);
+std::vector<LeafDecision> DecideFromHierarchy(const Hierarchy& hierarchy, const View& view, ViewingMode mode);
+
+}  // namespace vdpm
