@@ -64,7 +64,7 @@ PacketReader::Parse PacketReader::TryParse(size_t pos, Packet* packet, size_t* e
   packet->node = static_cast<uint32_t>(node);
   packet->layer = static_cast<uint32_t>(layer);
   packet->payload.assign(buffer_.begin() + static_cast<std::ptrdiff_t>(pos + header_size),
-                         buffer_.begin() + static_cast<std::ptrdiff_t>(crc_at));
+                         buffer_.begin() + static_cast<std::ptrdiff_t>(pos + crc_at));
   *end = pos + crc_at + 4;
   return Parse::kOk;
 }

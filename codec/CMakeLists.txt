@@ -34,6 +34,7 @@ if(VDPM_BUILD_TESTS)
     codec_test.cc
     decoder_test.cc
     selection_test.cc
+    transmission_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -9,14 +9,17 @@ namespace {
 
 struct Quadric {
   double a[10] = {0};  // symmetric 4x4: xx xy xz xw yy yz yw zz zw ww
+  double weight = 0;   // total area of the planes
   void AddPlane(double nx, double ny, double nz, double d, double w) {
     double p[4] = {nx, ny, nz, d};
     int i = 0;
     for (int r = 0; r < 4; ++r)
       for (int c = r; c < 4; ++c) a[i++] += w * p[r] * p[c];
+    weight += w;
   }
   void Add(const Quadric& o) {
     for (int i = 0; i < 10; ++i) a[i] += o.a[i];
+    weight += o.weight;
   }
   double Eval(const double x[3]) const {
     double v[4] = {x[0], x[1], x[2], 1};
@@ -77,13 +80,13 @@ class Simplifier {
         for (uint32_t v1 : nb0_) {
           Collapse c;
           if (!Legal(v0, v1, &c)) continue;
-          if (!found || c.error < best.error) best = c, found = true;
+          if (!found || c.cost < best.cost) best = c, found = true;
         }
         if (found) candidates.push_back(best);
       }
       if (candidates.empty()) break;
       std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
-        return a.error != b.error ? a.error < b.error : a.v0 < b.v0;
+        return a.cost != b.cost ? a.cost < b.cost : a.v0 < b.v0;
       });
       size_t considered = std::max<size_t>(1, static_cast<size_t>(candidates.size() * options.pass_fraction));
       std::vector<Collapse> accepted;
@@ -181,7 +184,9 @@ class Simplifier {
     Quadric q = quadric_[v0];
     q.Add(quadric_[v1]);
     double x[3] = {target[0], target[1], target[2]};
-    c->error = std::sqrt(q.Eval(x));
+    c->cost = q.Eval(x);
+    // RMS distance to the planes the kept vertex now stands for.
+    c->error = q.weight > 0 ? std::sqrt(c->cost / q.weight) : 0;
     return true;
   }
 

@@ -21,7 +21,8 @@ namespace vdpm {
 struct Collapse {
   uint32_t v0 = 0, v1 = 0;  // v0 is removed onto v1
   uint32_t vl = 0, vr = 0;  // third vertices of faces (v0, v1, vl) and (v1, v0, vr)
-  double error = 0;         // sqrt of the quadric error, in grid steps
+  double cost = 0;          // area-weighted quadric error (orders the collapses)
+  double error = 0;         // RMS distance to the merged quadric's planes, in grid steps
 };
 
 struct SimplifyOptions {
