@@ -13,3 +13,16 @@ add_executable(peer_sizes peer_sizes.cc)
 target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer OpenMeshCore OpenMeshTools zstd::libzstd_shared)
 # OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
 target_compile_options(peer_sizes PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
+
+# Surface distance where the viewer looks, for thesis_experiment.sh.
+add_executable(view_quality view_quality.cc)
+target_link_libraries(view_quality PRIVATE vdpm_codec)
+
+if(VDPM_BUILD_TESTS)
+  # The thesis experiment runs in CI on the small models (MUSHROOM comes from
+  # the mesh cache that scripts/test.sh fills).
+  add_test(NAME thesis_experiment COMMAND ${CMAKE_SOURCE_DIR}/bench/thesis_experiment.sh)
+  set_tests_properties(thesis_experiment PROPERTIES
+    PASS_REGULAR_EXPRESSION "BALL +after change of view"
+    FAIL_REGULAR_EXPRESSION "missing|rror")
+endif()

@@ -39,7 +39,7 @@ StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t
 }
 
 StatusOr<Transmission> Server::Transmit(const View& view, ViewingMode mode, DecisionSource source,
-                                        const ReceiverState& receiver) {
+                                        const ReceiverState& receiver, bool merge) {
   std::vector<LeafDecision> decisions;
   if (source == DecisionSource::kVertexNormals) {
     if (leaf_vertices_.empty()) {
@@ -52,7 +52,7 @@ StatusOr<Transmission> Server::Transmit(const View& view, ViewingMode mode, Deci
   } else {
     decisions = DecideFromHierarchy(hierarchy(), view, mode);
   }
-  return TransmitDecisions(std::move(decisions), receiver);
+  return TransmitDecisions(std::move(decisions), receiver, merge);
 }
 
 StatusOr<Transmission> Server::TransmitAll() {
@@ -61,10 +61,11 @@ StatusOr<Transmission> Server::TransmitAll() {
   return TransmitDecisions(std::move(all), ReceiverState::Empty(hierarchy()));
 }
 
-StatusOr<Transmission> Server::TransmitDecisions(std::vector<LeafDecision> decisions, const ReceiverState& receiver) {
+StatusOr<Transmission> Server::TransmitDecisions(std::vector<LeafDecision> decisions, const ReceiverState& receiver,
+                                                 bool merge) {
   Transmission t;
   t.decisions = std::move(decisions);
-  t.plan = PlanTransmission(hierarchy(), t.decisions, receiver);
+  t.plan = PlanTransmission(hierarchy(), t.decisions, receiver, merge);
   auto stream = WriteStream(file_, index(), hierarchy(), t.plan);
   if (!stream.ok()) return stream.status();
   t.stream = std::move(stream.value());

@@ -34,10 +34,12 @@ class Server {
   // What the receiver holds after the streams in `have` (their bytes).
   StatusOr<ReceiverState> StateAfter(const std::vector<std::vector<uint8_t>>& have) const;
 
+  // `merge` false sends every leaf's own base (Yang's flat scheme).
   StatusOr<Transmission> Transmit(const View& view, ViewingMode mode, DecisionSource source,
-                                  const ReceiverState& receiver);
+                                  const ReceiverState& receiver, bool merge = true);
   // The same for decisions made elsewhere.
-  StatusOr<Transmission> TransmitDecisions(std::vector<LeafDecision> decisions, const ReceiverState& receiver);
+  StatusOr<Transmission> TransmitDecisions(std::vector<LeafDecision> decisions, const ReceiverState& receiver,
+                                           bool merge = true);
   // The whole mesh at full resolution to an empty receiver: the merged root
   // base and every layer (the reference for a transmission's gain).
   StatusOr<Transmission> TransmitAll();

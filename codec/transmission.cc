@@ -35,7 +35,7 @@ void ReceiverState::Receive(const Hierarchy& h, ChunkKind kind, uint32_t node, u
 namespace {
 
 // Covers the leaves under `node` that need a base with merged nodes.
-void Cover(const Hierarchy& h, uint32_t node, const std::vector<LeafDecision>& d, const ReceiverState& r,
+void Cover(const Hierarchy& h, uint32_t node, const std::vector<LeafDecision>& d, const ReceiverState& r, bool merge,
            std::vector<uint32_t>* nodes) {
   const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
   bool all_need = true, any_need = false, same = true;
@@ -45,20 +45,21 @@ void Cover(const Hierarchy& h, uint32_t node, const std::vector<LeafDecision>& d
     same = same && d[l].visible == d[first].visible;
   }
   if (!any_need) return;
-  if ((all_need && same) || h.tree.IsLeafNode(node)) {
+  if ((merge && all_need && same) || h.tree.IsLeafNode(node)) {
     if (h.nodes[node].base_face_count > 0) nodes->push_back(node);
     return;
   }
-  for (uint32_t c = 0; c < h.tree.k; ++c) Cover(h, h.tree.Child(node, c), d, r, nodes);
+  for (uint32_t c = 0; c < h.tree.k; ++c) Cover(h, h.tree.Child(node, c), d, r, merge, nodes);
 }
 
 }  // namespace
 
-TransmissionPlan PlanTransmission(const Hierarchy& h, const std::vector<LeafDecision>& d, const ReceiverState& r) {
+TransmissionPlan PlanTransmission(const Hierarchy& h, const std::vector<LeafDecision>& d, const ReceiverState& r,
+                                  bool merge) {
   TransmissionPlan plan;
   plan.send_header = !r.has_header;
   std::vector<uint32_t> nodes;
-  Cover(h, 0, d, r, &nodes);
+  Cover(h, 0, d, r, merge, &nodes);
   // Visible merged bases first, then invisible; within each, node order.
   auto visible = [&](uint32_t node) { return d[h.tree.FirstLeafUnder(node)].visible; };
   std::stable_partition(nodes.begin(), nodes.end(), visible);

@@ -41,8 +41,10 @@ struct TransmissionPlan {
   std::vector<uint32_t> split_nodes;  // held merged nodes some of whose leaves now get layers
 };
 
+// `merge` false: every leaf's base is sent on its own (Yang's flat scheme,
+// the thesis's baseline), so joint boundaries travel once per leaf.
 TransmissionPlan PlanTransmission(const Hierarchy& h, const std::vector<LeafDecision>& decisions,
-                                  const ReceiverState& receiver);
+                                  const ReceiverState& receiver, bool merge = true);
 
 // The stream's bytes: packets for the plan's chunks, cut from the file.
 StatusOr<std::vector<uint8_t>> WriteStream(const std::vector<uint8_t>& file, const ContainerIndex& index,

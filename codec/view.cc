@@ -55,6 +55,9 @@ bool ScreenSpaceLayers(const Hierarchy& h, uint32_t leaf, const View& view, uint
 }
 
 void ApplyScreenSpace(const Hierarchy& h, const View& view, std::vector<LeafDecision>* out) {
+  if (view.visible_full)
+    for (uint32_t leaf = 0; leaf < out->size(); ++leaf)
+      if ((*out)[leaf].visible) (*out)[leaf].layers = h.layer_count(leaf);
   if (!view.eye || !view.fov_degrees) return;
   for (uint32_t leaf = 0; leaf < out->size(); ++leaf) {
     LeafDecision& d = (*out)[leaf];

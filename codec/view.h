@@ -40,6 +40,10 @@ struct View {
   double viewport_aspect = 16.0 / 9.0;
   double pixel_error = 1.0;
   std::optional<Vec3> target;
+  // Send every visible leaf at full resolution instead of Rmax * cos(theta):
+  // the visible part then decodes exactly (to the grid); cos(theta) still
+  // orders the transmission.
+  bool visible_full = false;
 };
 
 enum class ViewingMode { kStatic, kDynamic };

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fetches the larger test and benchmark meshes into a cache (never committed):
-#   bunny.obj  Stanford bunny, repaired, 34835 vertices (Debian glmark2-data)
+#   bunny.obj     Stanford bunny, repaired, 34835 vertices (Debian glmark2-data)
+#   mushroom.off  the thesis's MUSHROOM, 226 vertices (Debian geomview, GPL-2)
 # Usage: scripts/fetch-meshes.sh [CACHE_DIR]   (default: .cache/meshes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,16 +9,25 @@ cache="${1:-.cache/meshes}"
 mkdir -p "$cache"
 cache="$(cd "$cache" && pwd)"
 
-if [ ! -s "$cache/bunny.obj" ]; then
-  work="$(mktemp -d)"
-  trap 'rm -rf "$work"' EXIT
-  (cd "$work" && apt-get download glmark2-data >/dev/null 2>&1) || {
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+# fetch PACKAGE PATH-IN-PACKAGE NAME: one file out of a Debian package,
+# downloaded (not installed) into the cache.
+fetch() {
+  local package="$1" inner="$2" name="$3"
+  [ -s "$cache/$name" ] && return 0
+  (cd "$work" && apt-get download "$package" >/dev/null 2>&1) || {
     SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
     $SUDO apt-get -o DPkg::Lock::Timeout=300 update -qq
-    (cd "$work" && apt-get download glmark2-data >/dev/null)
+    (cd "$work" && apt-get download "$package" >/dev/null)
   }
-  dpkg -x "$work"/glmark2-data_*.deb "$work/x"
-  cp "$work/x/usr/share/glmark2/models/bunny.obj" "$cache/bunny.obj.part"
-  mv "$cache/bunny.obj.part" "$cache/bunny.obj"
-fi
+  rm -rf "$work/x"
+  dpkg -x "$work"/"${package}"_*.deb "$work/x"
+  cp "$work/x/$inner" "$cache/$name.part"
+  mv "$cache/$name.part" "$cache/$name"
+}
+
+fetch glmark2-data usr/share/glmark2/models/bunny.obj bunny.obj
+fetch geomview usr/share/geomview/geom/mushroom.off mushroom.off
 echo "$cache"

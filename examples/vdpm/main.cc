@@ -26,8 +26,8 @@ const char kUsage[] =
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...]\n"
     "  vdpm info IN.vdpm [--json]\n"
-    "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--json]\n"
-    "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... -o OUT.vdps\n"
+    "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--no-merge] [--json]\n"
+    "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... [--no-merge] -o OUT.vdps\n"
     "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj   ('-' reads standard input)\n"
     "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
     "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
@@ -222,7 +222,7 @@ bool ParseVec3(const std::string& flag, const std::string& text, vdpm::Vec3* out
 
 const std::map<std::string, bool> kViewFlags = {
     {"--view", true},   {"--eye", true},         {"--fov", true},      {"--viewport", true},
-    {"--pixel-error", true}, {"--target", true}, {"--decision", true}};
+    {"--pixel-error", true}, {"--target", true}, {"--decision", true}, {"--visible-full", false}};
 
 // The view from --view or --eye (exactly one) and the screen-space options.
 bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::string* error) {
@@ -278,6 +278,7 @@ bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::
     }
     view->pixel_error = p;
   }
+  view->visible_full = args.flags.count("--visible-full") > 0;
   *source = vdpm::DecisionSource::kVertexNormals;
   if (args.flags.count("--decision")) {
     const std::string& d = args.flags["--decision"];
@@ -306,6 +307,7 @@ int Plan(int argc, char** argv) {
   std::map<std::string, bool> known = kViewFlags;
   known["--from"] = true;
   known["--json"] = false;
+  known["--no-merge"] = false;
   if (!ParseArgs(argc, argv, known, &args, &error)) return Fail(error);
   vdpm::View view;
   vdpm::DecisionSource source;
@@ -319,6 +321,7 @@ int Plan(int argc, char** argv) {
   const vdpm::Hierarchy& h = s.hierarchy();
   vdpm::ReceiverState state = vdpm::ReceiverState::Empty(h);
   const bool dynamic = args.flags.count("--from") > 0;
+  const bool merge = !args.flags.count("--no-merge");
   uint64_t before_bytes = 0;
   if (dynamic) {
     // The receiver first got the static transmission for the earlier view.
@@ -326,13 +329,13 @@ int Plan(int argc, char** argv) {
     vdpm::Vec3 v;
     if (!ParseVec3("--from", args.flags["--from"], &v, &error)) return Fail(error);
     if (view.eye) from.eye = v; else from.direction = v;
-    auto first = s.Transmit(from, vdpm::ViewingMode::kStatic, source, state);
+    auto first = s.Transmit(from, vdpm::ViewingMode::kStatic, source, state, merge);
     if (!first.ok()) return Fail(first.status().message());
     state = first->after;
     before_bytes = first->stream.size();
   }
   const vdpm::ReceiverState before = state;
-  auto t = s.Transmit(view, dynamic ? vdpm::ViewingMode::kDynamic : vdpm::ViewingMode::kStatic, source, state);
+  auto t = s.Transmit(view, dynamic ? vdpm::ViewingMode::kDynamic : vdpm::ViewingMode::kStatic, source, state, merge);
   if (!t.ok()) return Fail(t.status().message());
   auto counts = s.DecodedCounts(t->after);
   if (!counts.ok()) return Fail(counts.status().message());
@@ -390,6 +393,7 @@ int Stream(int argc, char** argv) {
   std::map<std::string, bool> known = kViewFlags;
   known["--mode"] = true;
   known["--have"] = true;
+  known["--no-merge"] = false;
   known["-o"] = true;
   if (!ParseArgs(argc, argv, known, &args, &error)) return Fail(error);
   if (!args.flags.count("-o")) return Fail("stream needs -o OUT.vdps");
@@ -413,7 +417,7 @@ int Stream(int argc, char** argv) {
   }
   auto state = server.value()->StateAfter(have);
   if (!state.ok()) return Fail(state.status().message());
-  auto t = server.value()->Transmit(view, mode, source, state.value());
+  auto t = server.value()->Transmit(view, mode, source, state.value(), !args.flags.count("--no-merge"));
   if (!t.ok()) return Fail(t.status().message());
   vdpm::Status st = vdpm::WriteFileAtomically(args.flags["-o"], t->stream);
   if (!st.ok()) return Fail(st.message());
