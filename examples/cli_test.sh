@@ -31,6 +31,20 @@ size="$(stat -c %s "$work/cow.vdpm")"
 sum="$("$vdpm" info "$work/cow.vdpm" --json | sed 's/.*"categories":{\([^}]*\)}.*/\1/' | tr ',' '\n' | awk -F: '{s += $2} END {print s}')"
 [ "$sum" = "$size" ] && ok || bad "categories add to $sum, file is $size"
 
+# View-dependent transmission: static stream, dynamic stream after it, decode both.
+"$vdpm" plan "$work/cow.vdpm" --view 0,0,1 --json | grep -q '"bytes_transmitted":' && ok || bad "plan --json"
+"$vdpm" plan "$work/cow.vdpm" --view 1,0,-1 --from 0,0,1 | grep -q '^split:' && ok || bad "plan --from"
+"$vdpm" stream "$work/cow.vdpm" --view 0,0,1 -o "$work/s1.vdps" >/dev/null && ok || bad "stream static"
+"$vdpm" stream "$work/cow.vdpm" --view 1,0,-1 --mode dynamic --have "$work/s1.vdps" -o "$work/s2.vdps" >/dev/null && ok || bad "stream dynamic"
+"$vdpm" decode "$work/s1.vdps" "$work/s2.vdps" -o "$work/s.ply" >/dev/null && ok || bad "decode streams"
+cat "$work/s1.vdps" "$work/s2.vdps" | "$vdpm" decode - -o "$work/p.ply" >/dev/null && ok || bad "decode stdin"
+cmp -s "$work/s.ply" "$work/p.ply" && ok || bad "stdin decode differs from file decode"
+# A damaged packet: warning, exit 3, the rest still written.
+cp "$work/s1.vdps" "$work/d.vdps"
+printf '\x00\x00\x00' | dd of="$work/d.vdps" bs=1 seek=3000 conv=notrunc 2>/dev/null
+"$vdpm" decode "$work/d.vdps" -o "$work/d.ply" >/dev/null 2>"$work/d.err"; rc=$?
+[ $rc -eq 3 ] && [ -s "$work/d.ply" ] && grep -q "rejected" "$work/d.err" && ok || bad "damaged stream: rc $rc"
+
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n' > "$work/badindex.obj"
 printf 'v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n' > "$work/nan.obj"
 printf 'OFF\n0 0 0\n' > "$work/empty.off"
@@ -52,6 +66,10 @@ expect_error "bad selection" "no leaf 99" "$vdpm" decode "$work/cow.vdpm" -o "$w
 expect_error "bad output extension" "must end in" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.stl"
 expect_error "unknown option" "unknown option" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --bogus
 expect_error "unknown command" "unknown command" "$vdpm" frobnicate
+expect_error "plan without view" "exactly one of --view" "$vdpm" plan "$work/cow.vdpm"
+expect_error "zero view" "zero vector" "$vdpm" plan "$work/cow.vdpm" --view 0,0,0
+expect_error "bad mode" "--mode must be" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --mode fast -o "$work/out.vdps"
+expect_error "stream without header" "no stream header" "$vdpm" decode "$work/s2.vdps" -o "$work/out.ply"
 
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
