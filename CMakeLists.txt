@@ -11,6 +11,7 @@ endif()
 option(VDPM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VDPM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(VDPM_WERROR "Treat compiler warnings as errors" OFF)
+option(VDPM_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
 find_package(draco CONFIG REQUIRED)      # draco::draco
 find_package(zstd CONFIG REQUIRED)       # zstd::libzstd_shared
@@ -41,4 +42,7 @@ add_subdirectory(codec)
 add_subdirectory(examples)
 if(VDPM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VDPM_BUILD_FUZZERS)
+  add_subdirectory(conformance/fuzz)
 endif()

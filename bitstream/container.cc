@@ -90,7 +90,7 @@ StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, u
     return Status::Error("directory reaches past the end of the file");
   if (size - kFileHeaderSize < index.directory_size) return Status::Error("file truncated inside the directory");
   const uint8_t* dir = data + kFileHeaderSize;
-  if (Crc32c(dir, index.directory_size) != directory_checksum) return Status::Error("directory checksum mismatch");
+  if (!ChecksumMatches(dir, index.directory_size, directory_checksum)) return Status::Error("directory checksum mismatch");
 
   ByteReader r(dir, index.directory_size);
   uint64_t count = r.VarintAtMost(index.directory_size / kMinEntrySize, "directory chunk_count");
@@ -131,7 +131,7 @@ StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, u
 
 Status VerifyChunk(const ChunkEntry& entry, const uint8_t* data, size_t size) {
   if (size != entry.length) return Status::Error("chunk length mismatch");
-  if (Crc32c(data, size) != entry.checksum) return Status::Error("checksum mismatch");
+  if (!ChecksumMatches(data, size, entry.checksum)) return Status::Error("checksum mismatch");
   return Status();
 }
 

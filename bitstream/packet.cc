@@ -55,7 +55,7 @@ PacketReader::Parse PacketReader::TryParse(size_t pos, Packet* packet, size_t* e
   r.Bytes(static_cast<size_t>(length));
   const size_t crc_at = r.position();
   uint32_t crc = r.U32();
-  if (Crc32c(buffer_.data() + pos, crc_at) != crc) {
+  if (!ChecksumMatches(buffer_.data() + pos, crc_at, crc)) {
     *problem = "packet checksum mismatch (type " + std::to_string(type) + ", node " + std::to_string(node) +
                ", layer " + std::to_string(layer) + ")";
     return Parse::kBad;

@@ -48,6 +48,10 @@ std::vector<uint32_t> ReadSymbolStream(ByteReader& in, size_t count) {
     in.Fail("symbol stream is empty but symbols are expected");
     return {};
   }
+  if (count > kMaxSymbolsPerByte * length) {
+    in.Fail("symbol stream too short for " + std::to_string(count) + " symbols");
+    return {};
+  }
   ByteReader body(bytes, static_cast<size_t>(length));
   uint64_t coded_length = body.VarintAtMost(body.remaining(), "symbol stream coded length");
   const uint8_t* coded = body.Bytes(static_cast<size_t>(coded_length));

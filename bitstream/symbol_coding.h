@@ -19,6 +19,13 @@ constexpr uint32_t kSymbolEscape = 0xFFFF;
 // Appends the symbol stream for `symbols` to `out`. Any uint32 symbol.
 void WriteSymbolStream(const std::vector<uint32_t>& symbols, ByteWriter& out);
 
+// The most symbols a stream may hold per byte of coded data. Draco's rANS
+// codes with 12-bit probabilities, so a symbol costs at least
+// log2(4096/4095) bits: about 22700 symbols a byte at the very most. A
+// decoder refuses larger counts before allocating, which bounds its memory
+// by a multiple of the input.
+constexpr uint64_t kMaxSymbolsPerByte = 32768;
+
 // Reads a symbol stream that holds exactly `count` symbols. Fails the reader
 // (and returns an empty vector) when the stream is truncated, malformed, or
 // decodes to a different count. Never allocates more than `count` symbols, so

@@ -90,7 +90,7 @@ std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>&
 Status ValidateOptions(const EncodeOptions& o) {
   if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
   Tree t{o.k, o.levels};
-  if ((o.k == 1 && o.levels > 64) || (o.k > 1 && (o.levels > 16 || t.LevelSize(o.levels) > kMaxLeaves)))
+  if (o.levels > 64 || t.LevelSize(o.levels) > kMaxLeaves)
     return Status::Error("--levels too large: k^levels must not exceed " + std::to_string(kMaxLeaves) + " leaves");
   if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 24");
   if (o.simplify.max_passes > 255) return Status::Error("at most 255 simplification passes per leaf");

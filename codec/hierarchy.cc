@@ -37,11 +37,11 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
 StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   ByteReader r(data, size);
   Hierarchy h;
-  h.tree.k = static_cast<uint32_t>(r.Varint());
-  h.tree.levels = static_cast<uint32_t>(r.Varint());
+  h.tree.k = static_cast<uint32_t>(r.VarintAtMost(kMaxK, "k"));
+  h.tree.levels = static_cast<uint32_t>(r.VarintAtMost(64, "levels"));
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());
   if (h.tree.k < 1 || h.tree.k > kMaxK) return Status::Error("hierarchy: k out of range (1.." + std::to_string(kMaxK) + ")");
-  if (h.tree.k == 1 ? h.tree.levels > 64 : h.tree.LevelSize(std::min<uint32_t>(h.tree.levels, 17)) > kMaxLeaves)
+  if (h.tree.LevelSize(h.tree.levels) > kMaxLeaves)
     return Status::Error("hierarchy: more than " + std::to_string(kMaxLeaves) + " leaves or levels out of range");
   h.grid.bits = r.U8();
   for (double& c : h.grid.origin) c = r.F64();
@@ -75,6 +75,11 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   for (uint32_t leaf = 0; leaf < leaves && r.ok(); ++leaf) {
     uint64_t count = r.VarintAtMost(kMaxLayers, "layer_count");
     if (!r.ok()) break;
+    // Each layer record takes at least 6 bytes: bound before allocating.
+    if ((count + 1) * 6 > r.remaining()) {
+      r.Fail("truncated layer records");
+      break;
+    }
     auto& layers = h.leaf_layers[leaf];
     layers.resize(count + 1);
     for (uint64_t l = 0; l <= count && r.ok(); ++l) {

@@ -66,6 +66,9 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
   // The rounds must end at the hierarchy's vertex count, which bounds every
   // stream's length (at most 255 flags per vertex) before anything is allocated.
   if (in.ok() && n != expected_vertex_count) in.Fail("round sizes do not reach the hierarchy's vertex count");
+  // Streams hold at most kMaxSymbolsPerByte symbols a byte: refuse counts the
+  // chunk cannot hold before allocating anything for them.
+  if (in.ok() && flag_count > kMaxSymbolsPerByte * size) in.Fail("layer chunk too short for its round sizes");
   const size_t framing_end = in.position();
   std::vector<uint32_t> flags = in.ok() ? ReadSymbolStream(in, flag_count) : std::vector<uint32_t>();
   std::vector<uint32_t> vl_index = ReadSymbolStream(in, split_count);

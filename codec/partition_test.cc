@@ -89,6 +89,9 @@ TEST(Partition, TreeNumbering) {
   EXPECT_EQ(t.Parent(6), 2u);
   EXPECT_EQ(t.FirstLeafUnder(2), 4u);
   EXPECT_EQ(t.LeavesUnder(2), 4u);
+  // Hostile K and L cannot overflow the size checks.
+  EXPECT_GT((Tree{64, 16}.LevelSize(16)), uint64_t(1) << 32);
+  EXPECT_GT((Tree{64, 4000000000u}.LevelSize(4000000000u)), uint64_t(1) << 32);
   Tree chain{1, 3};
   EXPECT_EQ(chain.node_count(), 4u);
   EXPECT_EQ(chain.leaf_count(), 1u);

@@ -4,6 +4,7 @@
 // 0..K^L-1 left to right, as in the thesis's tables.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 namespace vdpm {
@@ -12,10 +13,12 @@ struct Tree {
   uint32_t k = 2;
   uint32_t levels = 3;
 
+  // K^level, saturating at 2^40 (far above any valid tree) so that checks
+  // on hostile K and L cannot be fooled by overflow.
   uint64_t LevelSize(uint32_t level) const {
     uint64_t n = 1;
-    for (uint32_t i = 0; i < level; ++i) n *= k;
-    return n;
+    for (uint32_t i = 0; i < level && n <= (uint64_t(1) << 40); ++i) n *= k;
+    return std::min<uint64_t>(n, uint64_t(1) << 40);
   }
   uint64_t FirstNodeOfLevel(uint32_t level) const {
     uint64_t first = 0;

@@ -1,0 +1,24 @@
+// libFuzzer target: any bytes as a layer chunk (vertex splits) applied to a
+// fixed leaf: a small closed fan mesh. Exercises the vsplit decoder and
+// LeafMesh's split and undo on hostile records.
+#include <cstddef>
+#include <cstdint>
+
+#include "codec/layer_coding.h"
+#include "codec/leaf_mesh.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  vdpm::LeafMesh mesh;
+  // An octahedron: 6 vertices, 8 faces.
+  std::vector<vdpm::GridPos> p = {{8, 8, 0}, {16, 8, 8}, {8, 16, 8}, {0, 8, 8}, {8, 0, 8}, {8, 8, 16}};
+  std::vector<vdpm::Triangle> f = {{0, 2, 1}, {0, 3, 2}, {0, 4, 3}, {0, 1, 4}, {5, 1, 2}, {5, 2, 3}, {5, 3, 4}, {5, 4, 1}};
+  mesh.Init(p, f);
+  // The first byte picks the vertex count the layer must reach.
+  const uint32_t expected = 6 + data[0] % 64;
+  std::vector<vdpm::SplitUndo> undo;
+  auto splits = vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, &undo, nullptr);
+  for (auto it = undo.rbegin(); it != undo.rend(); ++it) mesh.UndoSplit(*it);
+  if (mesh.vertex_count() != 6 || mesh.faces() != f) __builtin_trap();  // undo must restore exactly
+  return 0;
+}

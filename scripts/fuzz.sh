@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (conformance/fuzz/) with ASan and UBSan in
+# build-fuzz/, seeds them with small valid files and streams, and runs each
+# for FUZZ_SECONDS (default 20). A crash fails the run and leaves the input
+# in .cache/fuzz/crash-*. The corpus grows in .cache/fuzz/<target>/ between
+# runs. For a longer run: FUZZ_SECONDS=3600 scripts/fuzz.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${FUZZ_SECONDS:-20}"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDPM_BUILD_FUZZERS=ON \
+  -DVDPM_BUILD_TESTS=OFF -DVDPM_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION" >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target vdpm fuzz_container fuzz_stream fuzz_layer >/dev/null
+
+# Seeds from the bundled cow, written by the fuzz build's own tool.
+seeds=.cache/fuzz/seeds
+mkdir -p "$seeds/container" "$seeds/stream" "$seeds/layer"
+vdpm=build-fuzz/examples/vdpm
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n' > "$seeds/tetra.off"
+"$vdpm" encode "$seeds/tetra.off" -o "$seeds/container/tetra.vdpm" --k 2 --levels 1 >/dev/null 2>&1
+"$vdpm" encode data/cow.off -o "$seeds/container/cow.vdpm" --k 2 --levels 1 --qbits 8 --layers 2 >/dev/null 2>&1
+"$vdpm" encode data/cow.off -o "$seeds/container/cow3.vdpm" --k 3 --levels 1 --qbits 6 --layers 1 >/dev/null 2>&1
+"$vdpm" stream "$seeds/container/cow.vdpm" --view 0,0,1 -o "$seeds/stream/s1.vdps" >/dev/null
+"$vdpm" stream "$seeds/container/cow.vdpm" --view 1,0,-1 --mode dynamic --have "$seeds/stream/s1.vdps" \
+  -o "$seeds/stream/s2.vdps" >/dev/null
+printf '\001\001\000\000' > "$seeds/layer/one_round"
+
+for target in container stream layer; do
+  corpus=".cache/fuzz/$target"
+  mkdir -p "$corpus"
+  echo "fuzz_$target: ${seconds}s"
+  build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" 2>&1 |
+    grep -E "^(stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" || true
+  if ls .cache/fuzz/crash-$target-* >/dev/null 2>&1; then
+    echo "fuzz_$target found a crash: $(ls .cache/fuzz/crash-$target-*)" >&2
+    exit 1
+  fi
+done
