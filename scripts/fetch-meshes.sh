@@ -2,6 +2,7 @@
 # Fetches the larger test and benchmark meshes into a cache (never committed):
 #   bunny.obj     Stanford bunny, repaired, 34835 vertices (Debian glmark2-data)
 #   mushroom.off  the thesis's MUSHROOM, 226 vertices (Debian geomview, GPL-2)
+#   assimp/       the OBJ/OFF/PLY/STL files of Debian assimp-testmodels
 # Usage: scripts/fetch-meshes.sh [CACHE_DIR]   (default: .cache/meshes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,4 +31,16 @@ fetch() {
 
 fetch glmark2-data usr/share/glmark2/models/bunny.obj bunny.obj
 fetch geomview usr/share/geomview/geom/mushroom.off mushroom.off
+
+# Awkward and broken inputs for the encoder: every OBJ, OFF, PLY and STL file
+# of Debian's assimp-testmodels (its invalid/ folder among them).
+if [ ! -d "$cache/assimp" ]; then
+  (cd "$work" && apt-get download assimp-testmodels >/dev/null)
+  rm -rf "$work/x"
+  dpkg -x "$work"/assimp-testmodels_*.deb "$work/x"
+  mkdir -p "$cache/assimp.part"
+  find "$work/x/usr/share/assimp/models" -type f \( -iname '*.obj' -o -iname '*.off' -o -iname '*.ply' -o -iname '*.stl' \) |
+    while read -r f; do cp "$f" "$cache/assimp.part/$(basename "$(dirname "$f")")_$(basename "$f")"; done
+  mv "$cache/assimp.part" "$cache/assimp"
+fi
 echo "$cache"
