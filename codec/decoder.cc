@@ -16,9 +16,9 @@ struct LeafState {
   std::vector<VertexKey> base_keys;
   LeafMesh mesh;
   std::vector<std::vector<VertexSplit>> decoded;  // layers decoded so far
-  std::vector<std::vector<SplitUndo>> undo;       // per applied layer
+  std::vector<uint32_t> applied_splits;            // per applied layer: its split count
   int selected = Decoder::kAbsent;
-  uint32_t applied() const { return static_cast<uint32_t>(undo.size()); }
+  uint32_t applied() const { return static_cast<uint32_t>(applied_splits.size()); }
 };
 
 struct KeyHash {
@@ -82,6 +82,8 @@ struct Decoder::Impl {
     positions.reserve(base.vertices.size());
     for (const VertexKey& k : base.vertices) positions.push_back(k.q);
     s.mesh.Init(std::move(positions), std::move(base.faces));
+    const LayerInfo& full = hierarchy.leaf_layers[leaf].back();
+    s.mesh.Reserve(full.vertex_count, full.face_count);
     s.base_keys = std::move(base.vertices);
     s.has_base = true;
     return Status();
@@ -138,30 +140,29 @@ struct Decoder::Impl {
   Status SetLayers(uint32_t leaf, uint32_t target) {
     LeafState& s = leaves[leaf];
     while (s.applied() > target) {
-      for (auto it = s.undo.back().rbegin(); it != s.undo.back().rend(); ++it) s.mesh.UndoSplit(*it);
-      stats.vsplits_undone += s.undo.back().size();
-      s.undo.pop_back();
+      for (uint32_t i = 0; i < s.applied_splits.back(); ++i) s.mesh.UndoLastSplit();
+      stats.vsplits_undone += s.applied_splits.back();
+      s.applied_splits.pop_back();
     }
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;
-      std::vector<SplitUndo> undo;
+      const size_t before = s.mesh.applied_splits();
       if (layer <= s.decoded.size()) {
         for (const VertexSplit& v : s.decoded[layer - 1]) {
-          SplitUndo u;
           uint32_t vr;
-          s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &u, &vr);  // applied once before: cannot fail
-          undo.push_back(std::move(u));
+          s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr);  // applied once before: cannot fail
         }
       } else {
         auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
         if (!bytes.ok()) return bytes.status();
         auto splits = DecodeLayer(bytes->data(), bytes->size(), hierarchy.grid.bits,
-                                  hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, &undo, nullptr);
+                                  hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, nullptr);
         if (!splits.ok()) return splits.status().Context("layer " + std::to_string(layer));
         s.decoded.push_back(std::move(splits.value()));
       }
-      stats.vsplits_applied += undo.size();
-      s.undo.push_back(std::move(undo));
+      const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);
+      stats.vsplits_applied += count;
+      s.applied_splits.push_back(count);
       const LayerInfo& want = hierarchy.leaf_layers[leaf][layer];
       if (s.mesh.vertex_count() != want.vertex_count || s.mesh.faces().size() != want.face_count)
         return Status::Error("layer " + std::to_string(layer) + " disagrees with the hierarchy's counts");
@@ -284,7 +285,18 @@ Status Decoder::SetLeaf(uint32_t leaf, int layers) {
 DecodedMesh Decoder::Mesh() const {
   const Impl& d = *impl_;
   DecodedMesh out;
+  size_t vertices = 0, faces = 0, base_vertices = 0;
+  for (const LeafState& s : d.leaves)
+    if (s.selected != kAbsent) {
+      vertices += s.mesh.vertex_count();
+      faces += s.mesh.faces().size();
+      base_vertices += s.base_keys.size();
+    }
+  out.positions.reserve(3 * vertices);
+  out.indices.reserve(3 * faces);
+  out.face_leaf.reserve(faces);
   std::unordered_map<VertexKey, uint32_t, KeyHash> shared;
+  shared.reserve(base_vertices);
   std::vector<uint32_t> remap;
   const Grid& grid = d.hierarchy.grid;
   auto emit = [&](const GridPos& q) {

@@ -62,10 +62,9 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
     } else {
       if (!tree.IsLeafNode(e.node)) return Status::Error(where + ": layer chunk of an inner node");
       uint32_t leaf = e.node - tree.first_leaf_node();
-      std::vector<SplitUndo> undo;
       if (e.layer > h.layer_count(leaf)) return Status::Error(where + ": the leaf has fewer layers");
       auto splits = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                                &leaf_mesh[leaf], &undo, &info.categories);
+                                &leaf_mesh[leaf], &info.categories);
       if (!splits.ok()) return splits.status().Context(where);
     }
   }

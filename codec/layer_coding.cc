@@ -14,7 +14,6 @@ constexpr uint64_t kMaxRounds = 255;
 StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh) {
   std::vector<uint32_t> flags, vl_index, wedge, residual;
   std::vector<uint32_t> nb;
-  SplitUndo undo;
   ByteWriter out;
   out.Varint(rounds.size());
   for (std::vector<PlannedSplit>& splits : rounds) {
@@ -28,7 +27,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
       auto it = std::lower_bound(nb.begin(), nb.end(), s.vl);
       uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
       uint32_t vr = 0;
-      if (it == nb.end() || *it != s.vl || w == 0 || !mesh->ApplySplit(s.vs, s.vl, w, s.position, &undo, &vr) ||
+      if (it == nb.end() || *it != s.vl || w == 0 || !mesh->ApplySplit(s.vs, s.vl, w, s.position, &vr) ||
           vr != s.vr)
         return Status::Error("internal: planned vertex split does not fit the mesh");
       vl_index.push_back(static_cast<uint32_t>(it - nb.begin()));
@@ -45,8 +44,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
 }
 
 StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
-                                               uint32_t expected_vertex_count, LeafMesh* mesh,
-                                               std::vector<SplitUndo>* undo, ByteCosts* costs) {
+                                               uint32_t expected_vertex_count, LeafMesh* mesh, ByteCosts* costs) {
   ByteReader in(data, size);
   // Round sizes first: they fix every stream's symbol count. Each round's
   // splits add vertices, so round r's flags cover more vertices than r-1's.
@@ -100,9 +98,8 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
       s.vs = vs;
       s.vl = nb[vl_index[i]];
       s.wedge = wedge[i] + 1;
-      SplitUndo u;
       uint32_t vr;
-      if (wedge[i] == UINT32_MAX || !mesh->ApplySplit(vs, s.vl, s.wedge, GridPos{0, 0, 0}, &u, &vr))
+      if (wedge[i] == UINT32_MAX || !mesh->ApplySplit(vs, s.vl, s.wedge, GridPos{0, 0, 0}, &vr))
         return Status::Error("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       GridPos pred = mesh->PredictPosition(mesh->vertex_count() - 1);
       for (int k = 0; k < 3; ++k) {
@@ -112,7 +109,6 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
       }
       mesh->SetPosition(mesh->vertex_count() - 1, s.position);
       splits.push_back(s);
-      undo->push_back(std::move(u));
       ++i;
     }
     if (found != expected) return Status::Error("round has fewer split flags than its split_count");

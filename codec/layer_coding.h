@@ -35,11 +35,11 @@ struct PlannedSplit {
 StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh);
 
 // Decodes one layer against `mesh`, applies it, and returns the splits in
-// application order (with undo records in `undo`). The layer must bring the
-// leaf to `expected_vertex_count` vertices (the hierarchy's figure). On error
-// `mesh` holds the splits applied before the bad one; the caller discards it.
+// application order (mesh->UndoLastSplit() undoes them one by one). The layer
+// must bring the leaf to `expected_vertex_count` vertices (the hierarchy's
+// figure). On error `mesh` holds the splits applied before the bad one; the
+// caller undoes or discards them.
 StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
-                                               uint32_t expected_vertex_count, LeafMesh* mesh,
-                                               std::vector<SplitUndo>* undo, ByteCosts* costs);
+                                               uint32_t expected_vertex_count, LeafMesh* mesh, ByteCosts* costs);
 
 }  // namespace vdpm

@@ -12,6 +12,7 @@ int CornerOf(const Triangle& t, uint32_t v) {
   return -1;
 }
 
+
 void EraseValue(std::vector<uint32_t>& list, uint32_t value) {
   auto it = std::find(list.begin(), list.end(), value);
   if (it != list.end()) list.erase(it);
@@ -22,18 +23,28 @@ void EraseValue(std::vector<uint32_t>& list, uint32_t value) {
 void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces) {
   positions_ = std::move(positions);
   faces_ = std::move(faces);
+  split_vs_.clear();
+  split_moved_count_.clear();
+  moved_faces_.clear();
   vertex_faces_.assign(positions_.size(), {});
   for (uint32_t f = 0; f < faces_.size(); ++f)
     for (uint32_t v : faces_[f]) vertex_faces_[v].push_back(f);
 }
 
+void LeafMesh::Reserve(size_t vertices, size_t faces) {
+  positions_.reserve(vertices);
+  vertex_faces_.reserve(vertices);
+  faces_.reserve(faces);
+}
+
 void LeafMesh::SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const {
   out->clear();
+  // Each neighbour appears in two faces around v: skip repeats while
+  // gathering, so the sort sees each once.
   for (uint32_t f : vertex_faces_[v])
     for (uint32_t w : faces_[f])
-      if (w != v) out->push_back(w);
+      if (w != v && std::find(out->begin(), out->end(), w) == out->end()) out->push_back(w);
   std::sort(out->begin(), out->end());
-  out->erase(std::unique(out->begin(), out->end()), out->end());
 }
 
 uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
@@ -44,24 +55,32 @@ uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
   return UINT32_MAX;
 }
 
-bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, SplitUndo* undo,
-                          uint32_t* vr) {
+bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
   if (vs >= positions_.size() || vl >= positions_.size() || wedge == 0 || wedge > vertex_faces_[vs].size()) return false;
-  undo->vs = vs;
-  undo->moved.clear();
+  const size_t first = moved_faces_.size();
   uint32_t next = vl;
   for (uint32_t i = 0; i < wedge; ++i) {
     uint32_t f = FaceWithDirectedEdge(vs, next);
-    if (f == UINT32_MAX || std::find(undo->moved.begin(), undo->moved.end(), f) != undo->moved.end()) return false;
-    undo->moved.push_back(f);
+    if (f == UINT32_MAX || std::find(moved_faces_.begin() + first, moved_faces_.end(), f) != moved_faces_.end()) {
+      moved_faces_.resize(first);
+      return false;
+    }
+    moved_faces_.push_back(f);
     next = faces_[f][(CornerOf(faces_[f], vs) + 2) % 3];
   }
-  if (next == vl) return false;
+  if (next == vl) {
+    moved_faces_.resize(first);
+    return false;
+  }
+  split_vs_.push_back(vs);
+  split_moved_count_.push_back(wedge);
   *vr = next;
   const uint32_t vt = static_cast<uint32_t>(positions_.size());
   positions_.push_back(position);
   vertex_faces_.emplace_back();
-  for (uint32_t f : undo->moved) {
+  vertex_faces_.back().reserve(wedge + 2);
+  for (size_t i = first; i < moved_faces_.size(); ++i) {
+    const uint32_t f = moved_faces_[i];
     faces_[f][CornerOf(faces_[f], vs)] = vt;
     EraseValue(vertex_faces_[vs], f);
     vertex_faces_[vt].push_back(f);
@@ -86,28 +105,46 @@ uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {
 }
 
 GridPos LeafMesh::PredictPosition(uint32_t v) const {
-  std::vector<uint32_t> nb;
-  SortedNeighbors(v, &nb);
+  // Distinct neighbours, gathered without sorting (the mean ignores order).
+  uint32_t local[32];
+  std::vector<uint32_t> spill;
+  size_t count = 0;
+  auto seen = [&](uint32_t w) {
+    for (size_t i = 0; i < std::min<size_t>(count, 32); ++i)
+      if (local[i] == w) return true;
+    return std::find(spill.begin(), spill.end(), w) != spill.end();
+  };
   int64_t sum[3] = {0, 0, 0};
-  for (uint32_t w : nb)
-    for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
+  for (uint32_t f : vertex_faces_[v])
+    for (uint32_t w : faces_[f]) {
+      if (w == v || seen(w)) continue;
+      if (count < 32) local[count] = w;
+      else spill.push_back(w);
+      ++count;
+      for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
+    }
   GridPos p{0, 0, 0};
-  const int64_t n = static_cast<int64_t>(nb.size());
+  const int64_t n = static_cast<int64_t>(count);
   if (n)
     for (int k = 0; k < 3; ++k) p[k] = static_cast<int32_t>((sum[k] + n / 2) / n);
   return p;
 }
 
-void LeafMesh::UndoSplit(const SplitUndo& undo) {
+void LeafMesh::UndoLastSplit() {
+  const uint32_t vs = split_vs_.back(), count = split_moved_count_.back();
+  split_vs_.pop_back();
+  split_moved_count_.pop_back();
   const uint32_t vt = static_cast<uint32_t>(positions_.size() - 1);
   const uint32_t fl = static_cast<uint32_t>(faces_.size() - 2);
   for (uint32_t f = fl; f < fl + 2; ++f)
     for (uint32_t v : faces_[f]) EraseValue(vertex_faces_[v], f);
   faces_.resize(fl);
-  for (uint32_t f : undo.moved) {
-    faces_[f][CornerOf(faces_[f], vt)] = undo.vs;
-    vertex_faces_[undo.vs].push_back(f);
+  for (size_t i = moved_faces_.size() - count; i < moved_faces_.size(); ++i) {
+    const uint32_t f = moved_faces_[i];
+    faces_[f][CornerOf(faces_[f], vt)] = vs;
+    vertex_faces_[vs].push_back(f);
   }
+  moved_faces_.resize(moved_faces_.size() - count);
   positions_.pop_back();
   vertex_faces_.pop_back();
 }

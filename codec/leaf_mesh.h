@@ -7,7 +7,8 @@
 // face is the one in which vs is followed by the previous face's third
 // vertex); vr is the last face's third vertex. The walked faces move from vs
 // to the new vertex vt, and faces (vt, vs, vl) and (vs, vt, vr) are added.
-// Splits are undone strictly in reverse order of application.
+// Splits are undone strictly in reverse order of application; the mesh keeps
+// what each split moved on its own stack, so undoing needs no record.
 #pragma once
 
 #include <cstdint>
@@ -18,11 +19,6 @@
 #include "codec/mesh.h"
 
 namespace vdpm {
-
-struct SplitUndo {
-  uint32_t vs = 0;
-  std::vector<uint32_t> moved;  // faces that moved from vs to vt
-};
 
 class LeafMesh {
  public:
@@ -39,8 +35,10 @@ class LeafMesh {
   // Returns false, changing nothing, when the split is not possible: vs or vl
   // out of range, no face in which vs is followed by vl, the walk leaves the
   // fan or revisits a face, or vr == vl. On success sets *vr.
-  bool ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, SplitUndo* undo, uint32_t* vr);
-  void UndoSplit(const SplitUndo& undo);
+  bool ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
+  // Undoes the most recent split still applied. Needs one.
+  void UndoLastSplit();
+  size_t applied_splits() const { return split_vs_.size(); }
 
   // Number of faces walked from vl until the third vertex is vr (the wedge a
   // split of vs between vl and vr moves), or 0 if the walk never gets there.
@@ -49,6 +47,8 @@ class LeafMesh {
   // The spec's position prediction for a vertex: the rounded mean of its
   // distinct neighbours' grid positions.
   GridPos PredictPosition(uint32_t v) const;
+  // Room for this many vertices and faces without reallocation.
+  void Reserve(size_t vertices, size_t faces);
 
  private:
   // The face in which vs is directly followed by `next`, or UINT32_MAX.
@@ -57,6 +57,9 @@ class LeafMesh {
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;
   std::vector<std::vector<uint32_t>> vertex_faces_;
+  // Undo stack: per applied split its vs and how many faces it moved; the
+  // moved faces themselves, back to back.
+  std::vector<uint32_t> split_vs_, split_moved_count_, moved_faces_;
 };
 
 }  // namespace vdpm

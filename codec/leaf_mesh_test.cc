@@ -18,32 +18,31 @@ LeafMesh Fan() {
 TEST(LeafMesh, SplitMovesTheWedgeAndUndoRestores) {
   LeafMesh m = Fan();
   const auto before = m.faces();
-  SplitUndo undo;
   uint32_t vr = 0;
-  ASSERT_TRUE(m.ApplySplit(0, 1, 3, {12, 15, 0}, &undo, &vr));
+  ASSERT_TRUE(m.ApplySplit(0, 1, 3, {12, 15, 0}, &vr));
   EXPECT_EQ(vr, 4u);
   EXPECT_EQ(m.vertex_count(), 8u);
   EXPECT_EQ(m.faces().size(), 8u);
-  EXPECT_EQ(undo.moved.size(), 3u);
+  EXPECT_EQ(m.applied_splits(), 1u);
   EXPECT_EQ(m.faces()[6], (Triangle{7, 0, 1}));
   EXPECT_EQ(m.faces()[7], (Triangle{0, 7, 4}));
   EXPECT_EQ(m.WedgeSize(0, 4, 1), 3u);  // the rest of the fan, from vr back to vl
   std::vector<uint32_t> nb;
   m.SortedNeighbors(7, &nb);
   EXPECT_EQ(nb, (std::vector<uint32_t>{0, 1, 2, 3, 4}));
-  m.UndoSplit(undo);
+  m.UndoLastSplit();
   EXPECT_EQ(m.faces(), before);
   EXPECT_EQ(m.vertex_count(), 7u);
 }
 
 TEST(LeafMesh, RejectsImpossibleSplits) {
   LeafMesh m = Fan();
-  SplitUndo undo;
   uint32_t vr;
-  EXPECT_FALSE(m.ApplySplit(9, 1, 1, {0, 0, 0}, &undo, &vr));  // no such vertex
-  EXPECT_FALSE(m.ApplySplit(0, 1, 0, {0, 0, 0}, &undo, &vr));  // empty wedge
-  EXPECT_FALSE(m.ApplySplit(0, 1, 6, {0, 0, 0}, &undo, &vr));  // whole fan: vr == vl
-  EXPECT_FALSE(m.ApplySplit(1, 0, 2, {0, 0, 0}, &undo, &vr));  // walk leaves the boundary fan
+  EXPECT_FALSE(m.ApplySplit(9, 1, 1, {0, 0, 0}, &vr));  // no such vertex
+  EXPECT_FALSE(m.ApplySplit(0, 1, 0, {0, 0, 0}, &vr));  // empty wedge
+  EXPECT_FALSE(m.ApplySplit(0, 1, 6, {0, 0, 0}, &vr));  // whole fan: vr == vl
+  EXPECT_FALSE(m.ApplySplit(1, 0, 2, {0, 0, 0}, &vr));  // walk leaves the boundary fan
+  EXPECT_EQ(m.applied_splits(), 0u);
   EXPECT_EQ(m.vertex_count(), 7u);
   EXPECT_EQ(m.faces().size(), 6u);
 }

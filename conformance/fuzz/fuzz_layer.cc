@@ -16,9 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   mesh.Init(p, f);
   // The first byte picks the vertex count the layer must reach.
   const uint32_t expected = 6 + data[0] % 64;
-  std::vector<vdpm::SplitUndo> undo;
-  auto splits = vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, &undo, nullptr);
-  for (auto it = undo.rbegin(); it != undo.rend(); ++it) mesh.UndoSplit(*it);
+  auto splits = vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, nullptr);
+  while (mesh.applied_splits() > 0) mesh.UndoLastSplit();
   if (mesh.vertex_count() != 6 || mesh.faces() != f) __builtin_trap();  // undo must restore exactly
   return 0;
 }
