@@ -16,6 +16,7 @@ add_library(vdpm_codec STATIC
   transmission.cc
   stream_decoder.cc
   server.cc
+  canonical.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)

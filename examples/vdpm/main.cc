@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/inspect.h"
@@ -24,11 +25,12 @@ const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...]\n"
+    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash]\n"
     "  vdpm info IN.vdpm [--json]\n"
     "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--no-merge] [--json]\n"
     "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... [--no-merge] -o OUT.vdps\n"
-    "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj   ('-' reads standard input)\n"
+    "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj [--hash]   ('-' reads standard input)\n"
+    "      --hash prints the canonical hash of the decoded mesh (spec section 13); -o is then optional\n"
     "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
     "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
     "      decode of streams exits 3 when packets were rejected (the mesh of the rest is written)\n";
@@ -136,7 +138,21 @@ bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-int DecodeStreams(const Args& args, const std::string& out) {
+// Writes the mesh to `out` (if given) and with `hash` prints its canonical hash.
+int Emit(const vdpm::DecodedMesh& mesh, const std::string& out, bool hash) {
+  if (!out.empty()) {
+    vdpm::Status st = vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
+    if (!st.ok()) return Fail(st.message());
+  }
+  if (hash) std::printf("%s\n", vdpm::CanonicalHash(mesh).c_str());
+  return 0;
+}
+#define VDPM_RETURN_IF_FAILED(expr) \
+  do {                              \
+    if (int rc_ = (expr)) return rc_; \
+  } while (0)
+
+int DecodeStreams(const Args& args, const std::string& out, bool hash) {
   vdpm::StreamDecoder decoder;
   for (const std::string& path : args.inputs) {
     std::vector<uint8_t> bytes;
@@ -154,25 +170,27 @@ int DecodeStreams(const Args& args, const std::string& out) {
   for (const std::string& p : decoder.problems()) std::fprintf(stderr, "vdpm: warning: %s\n", p.c_str());
   if (!decoder.has_header()) return Fail("no stream header packet in the input (the first stream of a file starts with one)");
   vdpm::DecodedMesh mesh = decoder.Mesh();
-  vdpm::Status st = vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
-  if (!st.ok()) return Fail(st.message());
-  std::printf("%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected)\n", args.inputs.size(),
-              mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.problems().size());
+  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
+  if (!hash)
+    std::printf("%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected)\n", args.inputs.size(),
+                mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.problems().size());
   return decoder.problems().empty() ? 0 : 3;
 }
 
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}}, &args, &error, true)) return Fail(error);
-  if (!args.flags.count("-o")) return Fail("decode needs -o OUT.ply or -o OUT.obj");
-  const std::string out = args.flags["-o"];
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}}, &args, &error, true))
+    return Fail(error);
+  const bool hash = args.flags.count("--hash") > 0;
+  if (!args.flags.count("-o") && !hash) return Fail("decode needs -o OUT.ply or -o OUT.obj (or --hash)");
+  const std::string out = args.flags.count("-o") ? args.flags["-o"] : "";
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
-  if (ext != ".ply" && ext != ".obj") return Fail("-o " + out + ": output must end in .ply or .obj");
+  if (!out.empty() && ext != ".ply" && ext != ".obj") return Fail("-o " + out + ": output must end in .ply or .obj");
   const bool streams = args.inputs.size() > 1 || args.input == "-" || EndsWith(args.input, ".vdps");
   if (streams) {
     if (args.flags.count("--select")) return Fail("--select applies to .vdpm files; a stream decodes what it carries");
-    return DecodeStreams(args, out);
+    return DecodeStreams(args, out, hash);
   }
   auto source = vdpm::FileSource::Open(args.input);
   if (!source.ok()) return Fail(source.status().message());
@@ -184,9 +202,8 @@ int Decode(int argc, char** argv) {
   vdpm::Status st = decoder.value()->Select(selection.value());
   if (!st.ok()) return Fail(args.input + ": " + st.message());
   vdpm::DecodedMesh mesh = decoder.value()->Mesh();
-  st = vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
-  if (!st.ok()) return Fail(st.message());
-  std::printf("%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
+  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
+  if (!hash) std::printf("%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
               args.input.c_str(), mesh.vertex_count(), mesh.face_count(), out.c_str(),
               (unsigned long long)decoder.value()->stats().chunks_fetched,
               (unsigned long long)decoder.value()->stats().bytes_fetched,
