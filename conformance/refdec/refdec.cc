@@ -1,0 +1,729 @@
+// refdec: a reference decoder for .vdpm files and .vdps streams, written from
+// spec/vdpm-format.md section by section and sharing no code with the
+// production decoder (codec/, bitstream/). It uses Draco only where the spec
+// does: for base meshes (section 10) and symbol streams (section 5).
+//
+// It aims at clarity, not speed: it decodes a selection and prints the
+// canonical hash of the result (section 13).
+//
+//   refdec FILE.vdpm [all|base|LEAF:LAYERS,...]
+//   refdec STREAM.vdps [STREAM.vdps ...]
+//
+// Exit status: 0 with the hash on stdout; 1 with "refdec: <reason>" on
+// stderr when the input is rejected.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "draco/compression/config/compression_shared.h"
+#include "draco/compression/decode.h"
+#include "draco/compression/entropy/symbol_decoding.h"
+#include "draco/core/decoder_buffer.h"
+
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+
+struct Rejected {
+  std::string why;
+};
+[[noreturn]] void Reject(const std::string& why) { throw Rejected{why}; }
+
+// ---- Section 1: conventions -------------------------------------------------
+
+class Reader {
+ public:
+  Reader(const uint8_t* p, size_t n, std::string what) : p_(p), n_(n), what_(std::move(what)) {}
+  size_t pos() const { return pos_; }
+  size_t left() const { return n_ - pos_; }
+  bool done() const { return pos_ == n_; }
+  const uint8_t* take(size_t k) {
+    if (k > left()) Reject(what_ + ": truncated");
+    pos_ += k;
+    return p_ + pos_ - k;
+  }
+  uint64_t le(int bytes) {
+    const uint8_t* b = take(bytes);
+    uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) v |= uint64_t(b[i]) << (8 * i);
+    return v;
+  }
+  uint8_t u8() { return static_cast<uint8_t>(le(1)); }
+  uint16_t u16() { return static_cast<uint16_t>(le(2)); }
+  uint32_t u32() { return static_cast<uint32_t>(le(4)); }
+  float f32() {
+    uint32_t b = u32();
+    float f;
+    std::memcpy(&f, &b, 4);
+    return f;
+  }
+  double f64() {
+    uint64_t b = le(8);
+    double d;
+    std::memcpy(&d, &b, 8);
+    return d;
+  }
+  // LEB128, at most 10 bytes, minimal, below 2^64.
+  uint64_t varint() {
+    uint64_t v = 0;
+    for (int i = 0; i < 10; ++i) {
+      uint8_t b = u8();
+      if (i == 9 && b > 1) Reject(what_ + ": varint above 2^64");
+      v |= uint64_t(b & 0x7F) << (7 * i);
+      if (!(b & 0x80)) {
+        if (i > 0 && b == 0) Reject(what_ + ": non-minimal varint");
+        return v;
+      }
+    }
+    Reject(what_ + ": varint longer than 10 bytes");
+  }
+  uint64_t varint(uint64_t lo, uint64_t hi, const char* field) {
+    uint64_t v = varint();
+    if (v < lo || v > hi) Reject(what_ + ": " + field + " out of range");
+    return v;
+  }
+
+ private:
+  const uint8_t* p_;
+  size_t n_;
+  size_t pos_ = 0;
+  std::string what_;
+};
+
+uint32_t Crc32c(const uint8_t* p, size_t n) {
+  uint32_t crc = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) {
+    crc ^= p[i];
+    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? (crc >> 1) ^ 0x82F63B78u : crc >> 1;
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+uint32_t Unzigzag(uint32_t u) { return (u >> 1) ^ (0u - (u & 1)); }
+
+// ---- Section 5: symbol streams ---------------------------------------------
+
+std::vector<uint32_t> SymbolStream(Reader& r, uint64_t count) {
+  const uint64_t stream_length = r.varint();
+  Reader s(r.take(stream_length), stream_length, "symbol stream");
+  if (count == 0) {
+    if (stream_length != 0) Reject("symbol stream: bytes but no symbols");
+    return {};
+  }
+  if (stream_length == 0) Reject("symbol stream: empty but symbols expected");
+  const uint64_t coded_length = s.varint(1, s.left(), "coded_length");
+  if (count > 32768 * coded_length) Reject("symbol stream: more symbols than its bytes can hold");
+  const uint8_t* coded = s.take(coded_length);
+  std::vector<uint32_t> out(count);
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(coded), coded_length);
+  buffer.set_bitstream_version(DRACO_BITSTREAM_VERSION(2, 2));
+  if (!draco::DecodeSymbols(static_cast<uint32_t>(count), 1, &buffer, out.data())) Reject("symbol stream: bad rANS data");
+  for (uint32_t& v : out) {
+    if (v > 65535) Reject("symbol stream: symbol above 65535");
+    if (v == 65535) v = static_cast<uint32_t>(65535 + s.varint(0, 0xFFFFFFFFull - 65535, "escape"));
+  }
+  if (!s.done()) Reject("symbol stream: bytes left after the escapes");
+  return out;
+}
+
+// ---- Sections 3 and 4: header and directory --------------------------------
+
+struct Entry {
+  int kind;
+  uint64_t node, layer, offset, length;
+  uint32_t checksum;
+};
+
+struct Index {
+  std::vector<Entry> entries;
+  uint64_t end;  // header + directory + every chunk
+};
+
+Index ReadIndex(const uint8_t* p, size_t n, bool whole_file) {
+  Reader h(p, n, "file header");
+  const uint8_t* magic = h.take(4);
+  if (std::memcmp(magic, "VDPM", 4) != 0) Reject("bad magic");
+  if (h.u16() != 1) Reject("unsupported version");
+  if (h.u16() != 0) Reject("nonzero header_flags");
+  const uint32_t directory_size = h.u32();
+  const uint32_t directory_checksum = h.u32();
+  if (directory_size > h.left()) Reject("directory past the end of the data");
+  const uint8_t* dir = h.take(directory_size);
+  if (Crc32c(dir, directory_size) != directory_checksum) Reject("directory checksum mismatch");
+  Reader d(dir, directory_size, "directory");
+  const uint64_t count = d.varint(1, directory_size / 8, "chunk_count");
+  Index index;
+  uint64_t offset = 16 + directory_size;
+  for (uint64_t i = 0; i < count; ++i) {
+    Entry e;
+    e.kind = d.u8();
+    if (e.kind < 1 || e.kind > 3) Reject("directory: unknown kind");
+    e.node = d.varint(0, 1u << 24, "node");
+    e.layer = d.varint(0, e.kind == 3 ? 255 : 0, "layer");
+    if (e.kind == 3 && e.layer == 0) Reject("directory: layer chunk with layer 0");
+    e.length = d.varint(0, uint64_t(1) << 48, "length");
+    e.checksum = d.u32();
+    e.offset = offset;
+    offset += e.length;
+    if (i == 0 && (e.kind != 1 || e.node != 0)) Reject("directory: first entry is not the hierarchy");
+    if (i > 0) {
+      const Entry& b = index.entries.back();
+      if (std::make_tuple(b.kind, b.layer, b.node) >= std::make_tuple(e.kind, e.layer, e.node))
+        Reject("directory: entries out of order");
+    }
+    index.entries.push_back(e);
+  }
+  if (!d.done()) Reject("directory: trailing bytes");
+  index.end = offset;
+  if (whole_file && offset != n) Reject("file size differs from the directory's");
+  return index;
+}
+
+// ---- Section 6: node numbering ---------------------------------------------
+
+struct Shape {
+  uint64_t k, levels;
+  uint64_t level_size(uint64_t l) const {
+    uint64_t s = 1;
+    for (uint64_t i = 0; i < l; ++i) s *= k;
+    return s;
+  }
+  uint64_t first_of_level(uint64_t l) const {
+    uint64_t s = 0;
+    for (uint64_t i = 0; i < l; ++i) s += level_size(i);
+    return s;
+  }
+  uint64_t nodes() const { return first_of_level(levels + 1); }
+  uint64_t leaves() const { return level_size(levels); }
+  uint64_t leaf_node(uint64_t leaf) const { return first_of_level(levels) + leaf; }
+  uint64_t level_of(uint64_t node) const {
+    uint64_t l = 0;
+    while (first_of_level(l + 1) <= node) ++l;
+    return l;
+  }
+  uint64_t leaves_under(uint64_t node) const { return level_size(levels - level_of(node)); }
+  uint64_t first_leaf_under(uint64_t node) const {
+    uint64_t l = level_of(node);
+    return (node - first_of_level(l)) * level_size(levels - l);
+  }
+  uint64_t parent(uint64_t node) const { return (node - 1) / k; }
+};
+
+// ---- Section 8: hierarchy ---------------------------------------------------
+
+struct Layer {
+  uint64_t vertices, faces;
+};
+
+struct Hier {
+  Shape shape;
+  int qbits;
+  double origin[3], step;
+  std::vector<uint64_t> base_vertices, base_faces;  // per node
+  std::vector<std::vector<Layer>> layers;           // per leaf, [0] base
+};
+
+Hier ReadHierarchy(const uint8_t* p, size_t n) {
+  Reader r(p, n, "hierarchy");
+  Hier h;
+  h.shape.k = r.varint(1, 64, "k");
+  h.shape.levels = r.varint(0, 64, "levels");
+  // k^levels <= 65536, computed without overflow.
+  uint64_t leaves = 1;
+  for (uint64_t i = 0; i < h.shape.levels; ++i) {
+    leaves *= h.shape.k;
+    if (leaves > 65536) Reject("hierarchy: more than 65536 leaves");
+  }
+  h.qbits = r.u8();
+  if (h.qbits < 1 || h.qbits > 24) Reject("hierarchy: qbits out of range");
+  for (double& o : h.origin) o = r.f64();
+  h.step = r.f64();
+  if (!std::isfinite(h.origin[0]) || !std::isfinite(h.origin[1]) || !std::isfinite(h.origin[2]) ||
+      !std::isfinite(h.step) || !(h.step > 0))
+    Reject("hierarchy: bad grid");
+  r.varint(0, 0xFFFFFFFFu, "vertex_count");
+  const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
+  const uint64_t nodes = h.shape.nodes();
+  if (nodes * 34 > r.left()) Reject("hierarchy: truncated node records");
+  for (uint64_t i = 0; i < nodes; ++i) {
+    float v[8];
+    for (float& x : v) x = r.f32();
+    for (float x : v)
+      if (!std::isfinite(x)) Reject("hierarchy: node figures not finite");
+    if (v[3] < 0 || v[7] < -1 || v[7] > 1) Reject("hierarchy: node figures out of range");
+    h.base_vertices.push_back(r.varint(0, 0xFFFFFFFFu, "base_vertex_count"));
+    h.base_faces.push_back(r.varint(0, 0xFFFFFFFFu, "base_face_count"));
+  }
+  uint64_t total = 0;
+  for (uint64_t leaf = 0; leaf < h.shape.leaves(); ++leaf) {
+    const uint64_t count = r.varint(0, 255, "layer_count");
+    if ((count + 1) * 6 > r.left()) Reject("hierarchy: truncated layer records");
+    std::vector<Layer> ls;
+    for (uint64_t l = 0; l <= count; ++l) {
+      Layer x;
+      x.vertices = r.varint(0, 0xFFFFFFFFu, "layer vertex_count");
+      x.faces = r.varint(0, 0xFFFFFFFFu, "layer face_count");
+      float e = r.f32();
+      if (!std::isfinite(e) || e < 0) Reject("hierarchy: bad geometric_error");
+      if (l > 0 && (x.vertices < ls.back().vertices || x.faces != ls.back().faces + 2 * (x.vertices - ls.back().vertices)))
+        Reject("hierarchy: layer counts inconsistent");
+      ls.push_back(x);
+    }
+    if (ls[0].faces != h.base_faces[h.shape.leaf_node(leaf)]) Reject("hierarchy: leaf base faces differ from node's");
+    total += ls.back().faces;
+    h.layers.push_back(ls);
+  }
+  if (!r.done()) Reject("hierarchy: trailing bytes");
+  if (total != face_count) Reject("hierarchy: face counts do not add up");
+  for (uint64_t node = 0; node < h.shape.first_of_level(h.shape.levels); ++node) {
+    uint64_t sum = 0;
+    for (uint64_t c = 1; c <= h.shape.k; ++c) sum += h.base_faces[node * h.shape.k + c];
+    if (sum != h.base_faces[node]) Reject("hierarchy: base faces not the children's sum");
+  }
+  return h;
+}
+
+// ---- Sections 9 and 10: keys and base chunks --------------------------------
+
+using Key = std::array<int64_t, 4>;  // qx, qy, qz, t
+using Tri = std::array<uint32_t, 3>;
+
+struct LeafBase {
+  std::vector<Key> keys;  // sorted: local id = index
+  std::vector<Tri> faces;
+};
+
+// Decodes the base chunk of `node`, returning the bases of its leaves.
+std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64_t node) {
+  Reader r(p, n, "base chunk");
+  const uint64_t draco_size = r.varint(1, r.left(), "draco_size");
+  const uint8_t* draco_bytes = r.take(draco_size);
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(draco_bytes), draco_size);
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!decoded.ok()) Reject("base chunk: Draco mesh does not decode");
+  const draco::Mesh& mesh = *decoded.value();
+  const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (!pos || pos->num_components() != 3) Reject("base chunk: no position");
+  const uint32_t points = mesh.num_points();
+  std::vector<Key> key(points);
+  const double max_q = std::ldexp(1.0, h.qbits) - 1;
+  for (uint32_t i = 0; i < points; ++i) {
+    float v[3];
+    if (!pos->ConvertValue<float, 3>(pos->mapped_index(draco::PointIndex(i)), v)) Reject("base chunk: bad position");
+    for (int c = 0; c < 3; ++c) {
+      if (!(v[c] >= 0 && v[c] <= max_q && v[c] == std::floor(v[c]))) Reject("base chunk: position off the grid");
+      key[i][c] = static_cast<int64_t>(v[c]);
+    }
+    key[i][3] = 0;
+  }
+  const uint64_t ties = r.varint(0, points, "tie_count");
+  uint64_t point = 0;
+  for (uint64_t i = 0; i < ties; ++i) {
+    const uint64_t delta = r.varint();
+    point = i == 0 ? delta : point + 1 + delta;
+    const uint64_t t = r.varint(1, 0xFFFFFFFFu, "tie rank");
+    if (point >= points) Reject("base chunk: tie names no point");
+    key[point][3] = static_cast<int64_t>(t);
+  }
+  const uint64_t leaves = h.shape.leaves_under(node);
+  std::vector<uint64_t> face_leaf(mesh.num_faces(), 0);
+  if (leaves > 1) {
+    std::vector<uint32_t> d = SymbolStream(r, mesh.num_faces());
+    uint64_t prev = 0;
+    for (size_t f = 0; f < d.size(); ++f) {
+      if (d[f] >= leaves) Reject("base chunk: face_leaf out of range");
+      prev = (prev + d[f]) % leaves;
+      face_leaf[f] = prev;
+    }
+  }
+  if (!r.done()) Reject("base chunk: trailing bytes");
+  // Distinct keys of the node; every face as three keys.
+  std::vector<Key> all(key);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  if (all.size() != h.base_vertices[node] || mesh.num_faces() != h.base_faces[node])
+    Reject("base chunk: counts differ from the hierarchy");
+  std::vector<LeafBase> out(leaves);
+  std::vector<std::vector<std::array<Key, 3>>> leaf_faces(leaves);
+  for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
+    std::array<Key, 3> t;
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t pi = mesh.face(draco::FaceIndex(f))[c].value();
+      if (pi >= points) Reject("base chunk: face names no point");
+      t[c] = key[pi];
+    }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) Reject("base chunk: face repeats a vertex");
+    leaf_faces[face_leaf[f]].push_back(t);
+  }
+  const uint64_t first = h.shape.first_leaf_under(node);
+  for (uint64_t l = 0; l < leaves; ++l) {
+    for (const auto& t : leaf_faces[l])
+      for (const Key& k : t) out[l].keys.push_back(k);
+    std::sort(out[l].keys.begin(), out[l].keys.end());
+    out[l].keys.erase(std::unique(out[l].keys.begin(), out[l].keys.end()), out[l].keys.end());
+    for (const auto& t : leaf_faces[l]) {
+      Tri local;
+      for (int c = 0; c < 3; ++c)
+        local[c] = static_cast<uint32_t>(std::lower_bound(out[l].keys.begin(), out[l].keys.end(), t[c]) - out[l].keys.begin());
+      out[l].faces.push_back(local);
+    }
+    const Layer& want = h.layers[first + l][0];
+    if (out[l].keys.size() != want.vertices || out[l].faces.size() != want.faces)
+      Reject("base chunk: a leaf's counts differ from the hierarchy");
+  }
+  return out;
+}
+
+// ---- Sections 11 and 12: layers and the vertex split ------------------------
+
+struct Leaf {
+  std::vector<Key> keys;                   // base vertices' keys
+  std::vector<std::array<int64_t, 3>> q;   // every vertex's grid position
+  std::vector<Tri> faces;
+};
+
+std::vector<uint32_t> Neighbours(const Leaf& m, uint32_t v) {
+  std::vector<uint32_t> out;
+  for (const Tri& t : m.faces)
+    if (t[0] == v || t[1] == v || t[2] == v)
+      for (uint32_t w : t)
+        if (w != v) out.push_back(w);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The face (vs, a, b) with a == after, as an index, or -1.
+long FaceWhereFollows(const Leaf& m, uint32_t vs, uint32_t after) {
+  for (size_t f = 0; f < m.faces.size(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (m.faces[f][c] == vs && m.faces[f][(c + 1) % 3] == after) return static_cast<long>(f);
+  return -1;
+}
+
+void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
+  const uint32_t n = static_cast<uint32_t>(m.q.size());
+  if (vs >= n || vl >= n || w == 0) Reject("vsplit: bad vertex or wedge");
+  std::vector<long> wedge;
+  uint32_t next = vl;
+  for (uint64_t i = 0; i < w; ++i) {
+    long f = FaceWhereFollows(m, vs, next);
+    if (f < 0 || std::find(wedge.begin(), wedge.end(), f) != wedge.end()) Reject("vsplit: wedge does not fit");
+    wedge.push_back(f);
+    for (int c = 0; c < 3; ++c)
+      if (m.faces[f][c] == vs) next = m.faces[f][(c + 2) % 3];
+  }
+  const uint32_t vr = next;
+  if (vr == vl) Reject("vsplit: vr equals vl");
+  const uint32_t vt = n;
+  m.q.push_back({0, 0, 0});
+  for (long f : wedge)
+    for (uint32_t& c : m.faces[f])
+      if (c == vs) c = vt;
+  m.faces.push_back({vt, vs, vl});
+  m.faces.push_back({vs, vt, vr});
+}
+
+void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
+  Reader r(p, n, "layer chunk");
+  const uint64_t rounds = r.varint(1, 255, "round_count");
+  std::vector<uint64_t> split_count;
+  uint64_t vertices = m.q.size(), flags = 0, splits = 0;
+  for (uint64_t i = 0; i < rounds; ++i) {
+    uint64_t s = r.varint(1, vertices, "split_count");
+    split_count.push_back(s);
+    flags += vertices;
+    splits += s;
+    vertices += s;
+    if (vertices > want.vertices) Reject("layer chunk: rounds overshoot the hierarchy's vertex count");
+  }
+  if (vertices != want.vertices) Reject("layer chunk: rounds do not reach the hierarchy's vertex count");
+  if (flags > 32768 * n) Reject("layer chunk: too short for its rounds");
+  std::vector<uint32_t> flag = SymbolStream(r, flags), vl_index = SymbolStream(r, splits),
+                        wedge = SymbolStream(r, splits), residual = SymbolStream(r, 3 * splits);
+  if (!r.done()) Reject("layer chunk: trailing bytes");
+  const int64_t max_q = (int64_t(1) << h.qbits) - 1;
+  size_t fi = 0, j = 0;
+  for (uint64_t round = 0; round < rounds; ++round) {
+    const uint32_t present = static_cast<uint32_t>(m.q.size());
+    uint64_t ones = 0;
+    for (uint32_t vs = 0; vs < present; ++vs) {
+      const uint32_t f = flag[fi++];
+      if (f > 1) Reject("layer chunk: split flag above 1");
+      if (!f) continue;
+      ++ones;
+      std::vector<uint32_t> nb = Neighbours(m, vs);
+      if (vl_index[j] >= nb.size()) Reject("layer chunk: vl_index names no neighbour");
+      Split(m, vs, nb[vl_index[j]], uint64_t(wedge[j]) + 1);
+      const uint32_t vt = static_cast<uint32_t>(m.q.size() - 1);
+      std::vector<uint32_t> ring = Neighbours(m, vt);
+      for (int c = 0; c < 3; ++c) {
+        int64_t sum = 0;
+        for (uint32_t w : ring) sum += m.q[w][c];
+        const int64_t count = static_cast<int64_t>(ring.size());
+        const int64_t pred = count ? (sum + count / 2) / count : 0;
+        const int64_t v = pred + static_cast<int32_t>(Unzigzag(residual[3 * j + c]));
+        if (v < 0 || v > max_q) Reject("layer chunk: position off the grid");
+        m.q[vt][c] = v;
+      }
+      ++j;
+    }
+    if (ones != split_count[round]) Reject("layer chunk: flags disagree with split_count");
+  }
+  if (m.faces.size() != want.faces) Reject("layer chunk: face count differs from the hierarchy");
+}
+
+// ---- Section 13: canonical hash --------------------------------------------
+
+std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vector<int>& present) {
+  using Record = std::array<uint32_t, 10>;
+  std::vector<Record> records;
+  for (size_t leaf = 0; leaf < leaves.size(); ++leaf) {
+    if (present[leaf] < 0) continue;
+    const Leaf& m = leaves[leaf];
+    for (const Tri& t : m.faces) {
+      std::array<std::array<uint32_t, 3>, 3> c;
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) {
+          float f = static_cast<float>(h.origin[a] + static_cast<double>(m.q[t[k]][a]) * h.step);
+          std::memcpy(&c[k][a], &f, 4);
+        }
+      std::array<std::array<uint32_t, 3>, 3> best = c;
+      for (int r = 1; r < 3; ++r) best = std::min(best, {c[r], c[(r + 1) % 3], c[(r + 2) % 3]});
+      Record rec;
+      rec[0] = static_cast<uint32_t>(leaf);
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) rec[1 + 3 * k + a] = best[k][a];
+      records.push_back(rec);
+    }
+  }
+  std::sort(records.begin(), records.end());
+  uint64_t x = 0xcbf29ce484222325ull;
+  for (const Record& rec : records)
+    for (uint32_t word : rec)
+      for (int b = 0; b < 4; ++b) x = (x ^ ((word >> (8 * b)) & 0xFF)) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(x));
+  return hex;
+}
+
+// ---- Decoding a file (section 13) ------------------------------------------
+
+Bytes ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Reject("cannot open " + path);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The chunks a decoder holds, by (kind, node, layer).
+using Chunks = std::map<std::tuple<int, uint64_t, uint64_t>, Bytes>;
+
+struct Source {
+  Index index;
+  Hier h;
+  Chunks chunks;
+};
+
+Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
+  Source s;
+  s.index = index;
+  s.h = ReadHierarchy(hierarchy, length);
+  // Section 4: the directory lists exactly the chunks the hierarchy implies.
+  size_t expected = 1;
+  std::map<std::tuple<int, uint64_t, uint64_t>, int> listed;
+  for (const Entry& e : index.entries) listed[{e.kind, e.node, e.layer}] = 1;
+  for (uint64_t node = 0; node < s.h.shape.nodes(); ++node)
+    if (s.h.base_faces[node] > 0) {
+      ++expected;
+      if (!listed.count({2, node, 0})) Reject("directory lacks a base chunk");
+    }
+  for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf)
+    for (uint64_t l = 1; l < s.h.layers[leaf].size(); ++l) {
+      ++expected;
+      if (!listed.count({3, s.h.shape.leaf_node(leaf), l})) Reject("directory lacks a layer chunk");
+    }
+  if (expected != index.entries.size()) Reject("directory lists chunks the hierarchy does not declare");
+  return s;
+}
+
+// Builds each selected leaf from the nearest chunk holding its base (its
+// own first), then applies its layers.
+std::string DecodeSelection(const Source& s, const std::vector<int>& selection) {
+  std::vector<Leaf> leaves(s.h.shape.leaves());
+  for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) {
+    if (selection[leaf] < 0) continue;
+    Leaf& m = leaves[leaf];
+    if (s.h.layers[leaf][0].faces > 0) {
+      uint64_t node = s.h.shape.leaf_node(leaf);
+      for (;;) {
+        if (s.chunks.count({2, node, 0})) break;
+        if (node == 0) Reject("no base for leaf " + std::to_string(leaf));
+        node = s.h.shape.parent(node);
+      }
+      const Bytes& bytes = s.chunks.at({2, node, 0});
+      std::vector<LeafBase> bases = ReadBase(bytes.data(), bytes.size(), s.h, node);
+      LeafBase& b = bases[leaf - s.h.shape.first_leaf_under(node)];
+      m.keys = b.keys;
+      for (const Key& k : b.keys) m.q.push_back({k[0], k[1], k[2]});
+      m.faces = b.faces;
+    }
+    for (int l = 1; l <= selection[leaf]; ++l) {
+      const Bytes& bytes = s.chunks.at({3, s.h.shape.leaf_node(leaf), static_cast<uint64_t>(l)});
+      ApplyLayer(bytes.data(), bytes.size(), s.h, m, s.h.layers[leaf][l]);
+    }
+  }
+  return Hash(s.h, leaves, selection);
+}
+
+std::string DecodeFile(const std::string& path, const std::string& select) {
+  Bytes file = ReadFile(path);
+  Index index = ReadIndex(file.data(), file.size(), true);
+  const Entry& he = index.entries[0];
+  if (Crc32c(file.data() + he.offset, he.length) != he.checksum) Reject("hierarchy checksum mismatch");
+  Source s = Prepare(index, file.data() + he.offset, he.length);
+  for (const Entry& e : index.entries) {
+    if (e.kind == 1) continue;
+    if (Crc32c(file.data() + e.offset, e.length) != e.checksum) Reject("chunk checksum mismatch");
+    s.chunks[{e.kind, e.node, e.layer}] = Bytes(file.begin() + e.offset, file.begin() + e.offset + e.length);
+  }
+  // Files: each leaf from its own base chunk (section 13 allows any).
+  std::vector<int> selection(s.h.shape.leaves(), -1);
+  if (select == "all" || select == "base") {
+    for (uint64_t l = 0; l < selection.size(); ++l)
+      selection[l] = select == "all" ? static_cast<int>(s.h.layers[l].size() - 1) : 0;
+  } else {
+    size_t at = 0;
+    while (at < select.size()) {
+      size_t comma = select.find(',', at);
+      std::string item = select.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      size_t colon = item.find(':');
+      if (colon == std::string::npos) Reject("bad selection " + item);
+      const uint64_t leaf = std::stoull(item.substr(0, colon));
+      if (leaf >= selection.size()) Reject("bad selection " + item);
+      const std::string l = item.substr(colon + 1);
+      selection[leaf] = l == "full" ? static_cast<int>(s.h.layers[leaf].size() - 1) : std::stoi(l);
+      if (selection[leaf] < 0 || selection[leaf] >= static_cast<int>(s.h.layers[leaf].size())) Reject("bad selection " + item);
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+  }
+  return DecodeSelection(s, selection);
+}
+
+// ---- Section 16: streams ---------------------------------------------------
+
+std::string DecodeStreams(const std::vector<std::string>& paths) {
+  std::unique_ptr<Source> s;
+  Bytes header;
+  Chunks early;  // chunks that came before the header
+  for (const std::string& path : paths) {
+    Bytes b = ReadFile(path);
+    size_t at = 0;
+    while (at < b.size()) {
+      // Find a sync; try to read a packet there; on failure move one byte on.
+      if (b.size() - at < 2 || b[at] != 'V' || b[at + 1] != 'P') {
+        ++at;
+        continue;
+      }
+      int type = 0;
+      uint64_t node = 0, layer = 0;
+      Bytes bytes;
+      try {  // a packet that does not parse or check out is skipped a byte at a time
+        Reader r(b.data() + at, b.size() - at, "packet");
+        r.take(2);
+        type = r.u8();
+        node = r.varint();
+        layer = r.varint();
+        const uint64_t length = r.varint(0, uint64_t(1) << 32, "length");
+        if (type < 1 || type > 3) Reject("packet type");
+        const uint8_t* payload = r.take(length);
+        const size_t crc_at = r.pos();
+        if (Crc32c(b.data() + at, crc_at) != r.u32()) Reject("packet checksum");
+        bytes.assign(payload, payload + length);
+        at += r.pos();
+      } catch (const Rejected&) {
+        ++at;
+        continue;
+      }
+      try {  // a packet that checks out but that the file does not accept is dropped
+        if (type == 1) {
+          if (s) {
+            if (bytes != header) Reject("stream header from a different file");
+            continue;
+          }
+          Index index = ReadIndex(bytes.data(), bytes.size(), false);
+          const Entry& he = index.entries[0];
+          if (he.offset + he.length != bytes.size()) Reject("header packet does not end with the hierarchy");
+          if (Crc32c(bytes.data() + he.offset, he.length) != he.checksum) Reject("hierarchy checksum mismatch");
+          s = std::make_unique<Source>(Prepare(index, bytes.data() + he.offset, he.length));
+          header = bytes;
+          for (auto& [key, value] : early) s->chunks[key] = value;
+        } else if (s) {
+          for (const Entry& e : s->index.entries)
+            if (e.kind == type && e.node == node && e.layer == layer && e.length == bytes.size() &&
+                Crc32c(bytes.data(), bytes.size()) == e.checksum)
+              s->chunks[{type, node, layer}] = bytes;
+        } else {
+          early[{type, node, layer}] = bytes;
+        }
+      } catch (const Rejected& r) {
+        if (r.why == "stream header from a different file") throw;
+      }
+    }
+  }
+  if (!s) Reject("no stream header packet");
+  // What was received: a leaf with a base from any chunk, at its contiguous layers.
+  std::vector<int> selection(s->h.shape.leaves(), -1);
+  for (uint64_t leaf = 0; leaf < selection.size(); ++leaf) {
+    bool base = s->h.layers[leaf][0].faces == 0;
+    for (uint64_t node = s->h.shape.leaf_node(leaf);; node = s->h.shape.parent(node)) {
+      base = base || s->chunks.count({2, node, 0});
+      if (node == 0) break;
+    }
+    if (!base) continue;
+    int layers = 0;
+    while (layers + 1 < static_cast<int>(s->h.layers[leaf].size()) &&
+           s->chunks.count({3, s->h.shape.leaf_node(leaf), static_cast<uint64_t>(layers + 1)}))
+      ++layers;
+    selection[leaf] = layers;
+  }
+  return DecodeSelection(*s, selection);
+}
+
+bool EndsWith(const std::string& s, const std::string& t) {
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: refdec FILE.vdpm [all|base|LEAF:LAYERS,...] | refdec STREAM.vdps...\n");
+    return 2;
+  }
+  try {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    std::string hash = EndsWith(args[0], ".vdps") ? DecodeStreams(args)
+                                                  : DecodeFile(args[0], args.size() > 1 ? args[1] : "all");
+    std::printf("%s\n", hash.c_str());
+    return 0;
+  } catch (const Rejected& r) {
+    std::fprintf(stderr, "refdec: %s\n", r.why.c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "refdec: %s\n", e.what());
+    return 1;
+  }
+}
