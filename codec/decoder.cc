@@ -82,8 +82,6 @@ struct Decoder::Impl {
     positions.reserve(base.vertices.size());
     for (const VertexKey& k : base.vertices) positions.push_back(k.q);
     s.mesh.Init(std::move(positions), std::move(base.faces));
-    const LayerInfo& full = hierarchy.leaf_layers[leaf].back();
-    s.mesh.Reserve(full.vertex_count, full.face_count);
     s.base_keys = std::move(base.vertices);
     s.has_base = true;
     return Status();

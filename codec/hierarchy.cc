@@ -98,8 +98,8 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
     }
     if (!r.ok()) break;
     const NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
-    if (layers[0].face_count != node.base_face_count)
-      r.Fail("leaf " + std::to_string(leaf) + " base face count differs from its node's");
+    if (layers[0].face_count != node.base_face_count || layers[0].vertex_count != node.base_vertex_count)
+      r.Fail("leaf " + std::to_string(leaf) + " base counts differ from its node's");
     full_faces += layers.back().face_count;
   }
   if (r.ok() && !r.at_end()) r.Fail("trailing bytes");

@@ -16,6 +16,9 @@ Hierarchy Small() {
   h.nodes[0].base_face_count = 6;
   h.nodes[1].base_face_count = 2;
   h.nodes[2].base_face_count = 4;
+  h.nodes[0].base_vertex_count = 8;
+  h.nodes[1].base_vertex_count = 4;
+  h.nodes[2].base_vertex_count = 6;
   h.leaf_layers = {{{4, 2, 0.5f}, {5, 4, 0}}, {{6, 4, 0}}};
   h.face_count = 8;
   h.vertex_count = 9;

@@ -67,6 +67,8 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
   // Streams hold at most kMaxSymbolsPerByte symbols a byte: refuse counts the
   // chunk cannot hold before allocating anything for them.
   if (in.ok() && flag_count > kMaxSymbolsPerByte * size) in.Fail("layer chunk too short for its round sizes");
+  // Counts are now bounded by the chunk's size: room for the layer at once.
+  if (in.ok()) mesh->Reserve(n, mesh->faces().size() + 2 * split_count);
   const size_t framing_end = in.position();
   std::vector<uint32_t> flags = in.ok() ? ReadSymbolStream(in, flag_count) : std::vector<uint32_t>();
   std::vector<uint32_t> vl_index = ReadSymbolStream(in, split_count);

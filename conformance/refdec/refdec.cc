@@ -279,7 +279,8 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
         Reject("hierarchy: layer counts inconsistent");
       ls.push_back(x);
     }
-    if (ls[0].faces != h.base_faces[h.shape.leaf_node(leaf)]) Reject("hierarchy: leaf base faces differ from node's");
+    if (ls[0].faces != h.base_faces[h.shape.leaf_node(leaf)] || ls[0].vertices != h.base_vertices[h.shape.leaf_node(leaf)])
+      Reject("hierarchy: leaf base counts differ from its node's");
     total += ls.back().faces;
     h.layers.push_back(ls);
   }

@@ -1,0 +1,12 @@
+# The vector generator (the explicit update command, scripts/update-vectors.sh).
+add_executable(make_vectors make_vectors.cc)
+target_link_libraries(make_vectors PRIVATE vdpm_codec)
+
+if(VDPM_BUILD_TESTS)
+  # Both decoders against the frozen vectors; they must agree on every hash.
+  add_test(NAME conformance_refdec COMMAND ${CMAKE_SOURCE_DIR}/conformance/run)
+  add_test(NAME conformance_vdpm COMMAND ${CMAKE_SOURCE_DIR}/conformance/run vdpm)
+  set_tests_properties(conformance_refdec conformance_vdpm PROPERTIES
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} FAIL_REGULAR_EXPRESSION "FAIL"
+    ENVIRONMENT VDPM_BUILD_DIR=${CMAKE_BINARY_DIR})
+endif()

@@ -1,0 +1,445 @@
+// Writes the conformance vectors (conformance/vectors/): valid files and
+// streams with the canonical hashes of several selections, and invalid files
+// a decoder must reject, each with a README line. This is the explicit
+// update command: scripts/update-vectors.sh runs it; nothing else rewrites
+// the vectors.
+//
+// usage: make_vectors SOURCE_DIR OUT_DIR
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bitstream/byte_io.h"
+#include "bitstream/container.h"
+#include "bitstream/crc32c.h"
+#include "bitstream/symbol_coding.h"
+#include "codec/canonical.h"
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "codec/base_layer.h"
+#include "codec/hierarchy.h"
+#include "codec/leaf_mesh.h"
+#include "codec/mesh_io.h"
+#include "codec/server.h"
+#include "codec/stream_decoder.h"
+
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+std::string g_out;
+std::ostringstream g_valid_readme, g_invalid_readme, g_valid_expected, g_invalid_expected;
+
+void Die(const std::string& why) {
+  std::fprintf(stderr, "make_vectors: %s\n", why.c_str());
+  std::exit(1);
+}
+
+void Write(const std::string& path, const Bytes& bytes) {
+  std::ofstream out(g_out + "/" + path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) Die("cannot write " + path);
+}
+
+vdpm::Mesh Sphere(int slices, int stacks) {
+  vdpm::Mesh m;
+  m.positions.push_back({0, 0, 1});
+  for (int i = 1; i < stacks; ++i)
+    for (int j = 0; j < slices; ++j) {
+      double t = M_PI * i / stacks, p = 2 * M_PI * j / slices;
+      m.positions.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
+    }
+  m.positions.push_back({0, 0, -1});
+  const uint32_t south = static_cast<uint32_t>(m.positions.size() - 1);
+  auto at = [&](int i, int j) { return static_cast<uint32_t>(1 + (i - 1) * slices + j % slices); };
+  for (int j = 0; j < slices; ++j) m.triangles.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i + 1 < stacks; ++i)
+    for (int j = 0; j < slices; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  for (int j = 0; j < slices; ++j) m.triangles.push_back({at(stacks - 1, j), south, at(stacks - 1, j + 1)});
+  return m;
+}
+
+vdpm::Mesh OpenGrid(int n) {
+  vdpm::Mesh m;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) m.positions.push_back({double(x), double(y), 0.2 * std::sin(x * 0.6) * std::cos(y * 0.4)});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      uint32_t a = y * (n + 1) + x;
+      m.triangles.push_back({a, a + 1, a + n + 2});
+      m.triangles.push_back({a, a + n + 2, a + n + 1});
+    }
+  return m;
+}
+
+vdpm::Mesh Join(vdpm::Mesh a, const vdpm::Mesh& b, double dx) {
+  const uint32_t o = static_cast<uint32_t>(a.positions.size());
+  for (auto p : b.positions) a.positions.push_back({p[0] + dx, p[1], p[2]});
+  for (auto t : b.triangles) a.triangles.push_back({t[0] + o, t[1] + o, t[2] + o});
+  return a;
+}
+
+Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers) {
+  vdpm::EncodeOptions o;
+  o.k = k;
+  o.levels = levels;
+  o.qbits = qbits;
+  o.max_layers = layers;
+  vdpm::EncodeReport report;
+  auto bytes = vdpm::EncodeMesh(mesh, o, &report);
+  if (!bytes.ok()) Die(bytes.status().message());
+  return bytes.value();
+}
+
+std::string HashOf(const Bytes& file, const std::vector<int>& selection) {
+  auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size()));
+  if (!d.ok()) Die(d.status().message());
+  vdpm::Status st = d.value()->Select(selection);
+  if (!st.ok()) Die(st.message());
+  return vdpm::CanonicalHash(d.value()->Mesh());
+}
+
+// Records a valid file with hashes for: all, base, and a mixed selection.
+void Valid(const std::string& name, const Bytes& file, const std::string& what) {
+  Write("valid/" + name, file);
+  auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size())).value();
+  const uint32_t leaves = d->leaf_count();
+  std::vector<int> all(leaves), base(leaves, 0), mixed(leaves, vdpm::Decoder::kAbsent);
+  std::string mixed_spec;
+  for (uint32_t i = 0; i < leaves; ++i) {
+    all[i] = static_cast<int>(d->layer_count(i));
+    if (i % 3 == 2 && leaves > 1) continue;  // every third leaf left out
+    mixed[i] = static_cast<int>(std::min<uint32_t>(i % 4, d->layer_count(i)));
+    mixed_spec += (mixed_spec.empty() ? "" : ",") + std::to_string(i) + ":" + std::to_string(mixed[i]);
+  }
+  g_valid_expected << name << " all " << HashOf(file, all) << "\n";
+  g_valid_expected << name << " base " << HashOf(file, base) << "\n";
+  g_valid_expected << name << " " << mixed_spec << " " << HashOf(file, mixed) << "\n";
+  g_valid_readme << "| `" << name << "` | " << file.size() << " | " << what << " |\n";
+}
+
+void ValidStreams(const std::string& stem, const Bytes& file, const std::string& what) {
+  auto server = vdpm::Server::Open(file).value();
+  vdpm::View v;
+  v.direction = vdpm::Vec3{0, 0, 1};
+  auto s1 = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kVertexNormals,
+                             vdpm::ReceiverState::Empty(server->hierarchy()));
+  v.direction = vdpm::Vec3{1, 0, -1};
+  auto s2 = server->Transmit(v, vdpm::ViewingMode::kDynamic, vdpm::DecisionSource::kVertexNormals, s1->after);
+  if (!s1.ok() || !s2.ok()) Die("stream");
+  Write("valid/" + stem + "_static.vdps", s1->stream);
+  Write("valid/" + stem + "_dynamic.vdps", s2->stream);
+  auto hash = [](const std::vector<const Bytes*>& streams) {
+    vdpm::StreamDecoder dec;
+    for (const Bytes* b : streams) {
+      dec.Feed(b->data(), b->size());
+      dec.Finish();
+    }
+    if (!dec.problems().empty()) Die("stream problems");
+    return vdpm::CanonicalHash(dec.Mesh());
+  };
+  g_valid_expected << stem << "_static.vdps - " << hash({&s1->stream}) << "\n";
+  g_valid_expected << stem << "_static.vdps+" << stem << "_dynamic.vdps - " << hash({&s1->stream, &s2->stream}) << "\n";
+  g_valid_readme << "| `" << stem << "_static.vdps` | " << s1->stream.size() << " | " << what
+                 << ": static stream for view (0,0,1) |\n";
+  g_valid_readme << "| `" << stem << "_dynamic.vdps` | " << s2->stream.size() << " | " << what
+                 << ": after the static one, what the change of view to (1,0,-1) adds (decode both, in order) |\n";
+}
+
+void Invalid(const std::string& name, const Bytes& bytes, const std::string& error, const std::string& what) {
+  Write("invalid/" + name, bytes);
+  g_invalid_expected << name << " " << error << "\n";
+  g_invalid_readme << "| `" << name << "` | " << what << " | `" << error << "` |\n";
+}
+
+// The chunks of a valid file, to rebuild variants of it.
+struct Parts {
+  vdpm::ContainerIndex index;
+  vdpm::Hierarchy hierarchy;
+  std::vector<Bytes> payloads;
+};
+
+Parts Split(const Bytes& file) {
+  Parts p;
+  p.index = vdpm::ParseContainerIndex(file.data(), file.size(), file.size()).value();
+  for (const auto& e : p.index.chunks) p.payloads.emplace_back(file.begin() + e.offset, file.begin() + e.offset + e.length);
+  p.hierarchy = vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).value();
+  return p;
+}
+
+// Rebuilds a container (fresh checksums) from parts, optionally changed.
+Bytes Rebuild(const Parts& p) {
+  vdpm::ContainerWriter w;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i)
+    w.AddChunk(p.index.chunks[i].kind, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]);
+  return w.Finish();
+}
+
+// Writes header + directory by hand so that entries can break the rules;
+// checksums are computed, so only the rule breaks.
+Bytes RawContainer(const std::vector<vdpm::ChunkEntry>& entries, const std::vector<Bytes>& payloads,
+                   uint64_t claimed_count = UINT64_MAX) {
+  vdpm::ByteWriter dir;
+  dir.Varint(claimed_count == UINT64_MAX ? entries.size() : claimed_count);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    dir.U8(static_cast<uint8_t>(entries[i].kind));
+    dir.Varint(entries[i].node);
+    dir.Varint(entries[i].layer);
+    dir.Varint(entries[i].length);
+    dir.U32(i < payloads.size() ? vdpm::Crc32c(payloads[i].data(), payloads[i].size()) : 0);
+  }
+  vdpm::ByteWriter out;
+  out.Bytes(vdpm::kMagic, 4);
+  out.U16(1);
+  out.U16(0);
+  out.U32(static_cast<uint32_t>(dir.size()));
+  out.U32(vdpm::Crc32c(dir.bytes().data(), dir.size()));
+  out.Bytes(dir.bytes());
+  for (const Bytes& b : payloads) out.Bytes(b);
+  return out.Take();
+}
+
+size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
+  for (size_t i = 0; i < p.index.chunks.size(); ++i)
+    if (p.index.chunks[i].kind == kind && (layer_or_any == UINT32_MAX || p.index.chunks[i].layer == layer_or_any)) return i;
+  Die("no such chunk");
+  return 0;
+}
+
+// A layer chunk written field by field (spec section 11).
+Bytes LayerBytes(const std::vector<uint64_t>& split_counts, const std::vector<uint32_t>& flags,
+                 const std::vector<uint32_t>& vl, const std::vector<uint32_t>& wedge, const std::vector<uint32_t>& residual) {
+  vdpm::ByteWriter w;
+  w.Varint(split_counts.size());
+  for (uint64_t s : split_counts) w.Varint(s);
+  vdpm::WriteSymbolStream(flags, w);
+  vdpm::WriteSymbolStream(vl, w);
+  vdpm::WriteSymbolStream(wedge, w);
+  vdpm::WriteSymbolStream(residual, w);
+  return w.Take();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) Die("usage: make_vectors SOURCE_DIR OUT_DIR");
+  const std::string src = argv[1];
+  g_out = argv[2];
+  auto cow = vdpm::ReadMeshFile(src + "/data/cow.off");
+  if (!cow.ok()) Die(cow.status().message());
+  vdpm::Mesh tetra;
+  tetra.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+
+  // ---- valid files: real meshes and every structure's edge values
+  const Bytes cow_k2_l3 = Encode(cow.value(), 2, 3, 12, 8);
+  Valid("cow_k2_l3.vdpm", cow_k2_l3, "the bundled cow (CC0, data/README.md), K=2, L=3, 12-bit grid, 8 layers: the defaults");
+  Valid("cow_k2_l5_q10.vdpm", Encode(cow.value(), 2, 5, 10, 8), "cow, K=2, L=5 (the thesis's COW setup), 10-bit grid");
+  Valid("cow_k3_l2_layers1.vdpm", Encode(cow.value(), 3, 2, 12, 1), "cow, K=3, one enhancement layer per leaf (several rounds in one layer)");
+  Valid("ball_k3_l3.vdpm", Encode(Sphere(38, 21), 3, 3, 12, 8), "the thesis's BALL: 38 x 21 UV sphere, K=3, L=3");
+  Valid("sphere_l0.vdpm", Encode(Sphere(16, 9), 2, 0, 12, 8), "L=0: the root is the only leaf");
+  Valid("sphere_k1_l3.vdpm", Encode(Sphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf");
+  Valid("sphere_k9_l1.vdpm", Encode(Sphere(20, 12), 9, 1, 12, 8), "large K: 9 children of the root");
+  Valid("tetra_k2_l3.vdpm", Encode(tetra, 2, 3, 12, 8), "4 faces in 8 leaves: empty leaves, empty nodes without base chunks, leaves whose base is the whole leaf");
+  Valid("grid_open_k2_l2.vdpm", Encode(OpenGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
+  Valid("two_spheres_k2_l2.vdpm", Encode(Join(Sphere(12, 8), Sphere(10, 7), 3), 2, 2, 12, 8), "two components");
+  Valid("cow_q4_ties.vdpm", Encode(cow.value(), 2, 2, 4, 8), "4-bit grid: many base vertices share a grid position (tie ranks, Draco point copies)");
+  ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
+
+  // ---- invalid files, from the small sphere file
+  const Bytes good = Encode(Sphere(12, 8), 2, 1, 12, 3);
+  Write("invalid/_source.vdpm", good);  // not a vector: the file the others are cut from
+  auto with = [&](std::function<void(Bytes&)> change) {
+    Bytes b = good;
+    change(b);
+    return b;
+  };
+  Parts parts = Split(good);
+  const auto& hc = parts.index.chunks[0];
+  Invalid("bad_magic.vdpm", with([](Bytes& b) { b[0] = 'X'; }), "bad magic", "first byte of the magic changed");
+  Invalid("version_2.vdpm", with([](Bytes& b) { b[4] = 2; }), "unsupported .vdpm version 2", "version field 2");
+  Invalid("header_flags.vdpm", with([](Bytes& b) { b[6] = 1; }), "header_flags", "reserved header_flags set");
+  Invalid("truncated_header.vdpm", Bytes(good.begin(), good.begin() + 10), "too short", "file ends inside the header");
+  Invalid("truncated_directory.vdpm", Bytes(good.begin(), good.begin() + 16 + parts.index.directory_size / 2),
+          "directory reaches past the end", "file ends inside the directory");
+  Invalid("truncated_hierarchy.vdpm", Bytes(good.begin(), good.begin() + hc.offset + hc.length / 2), "",
+          "file ends inside the hierarchy chunk");
+  Invalid("truncated_last_chunk.vdpm", Bytes(good.begin(), good.end() - 1), "", "last chunk one byte short");
+  Invalid("trailing_byte.vdpm", with([](Bytes& b) { b.push_back(0); }), "after the last chunk", "one byte after the last chunk");
+  Invalid("directory_checksum.vdpm", with([](Bytes& b) { b[12] ^= 1; }), "directory checksum mismatch",
+          "directory_checksum off by one bit");
+  {
+    const auto& e = parts.index.chunks[EntryIndex(parts, vdpm::ChunkKind::kLayer, 1)];
+    Invalid("layer_checksum.vdpm", with([&](Bytes& b) { b[e.offset + e.length / 2] ^= 0x10; }), "checksum mismatch",
+            "a bit flipped inside the first layer chunk (no other chunk can stand in for it)");
+  }
+  {
+    auto entries = parts.index.chunks;
+    entries[1].kind = static_cast<vdpm::ChunkKind>(4);
+    Invalid("unknown_chunk_kind.vdpm", RawContainer(entries, parts.payloads), "unknown chunk kind 4", "a directory entry of kind 4");
+  }
+  {
+    auto entries = parts.index.chunks;
+    auto payloads = parts.payloads;
+    std::swap(entries[1], entries[2]);
+    std::swap(payloads[1], payloads[2]);
+    Invalid("entries_out_of_order.vdpm", RawContainer(entries, payloads), "out of order", "two base entries swapped");
+  }
+  {
+    auto entries = parts.index.chunks;
+    entries.back().length += 1000;
+    Invalid("chunk_past_end.vdpm", RawContainer(entries, parts.payloads), "past the end", "last entry's length reaches 1000 bytes past the file");
+  }
+  Invalid("chunk_count_huge.vdpm", RawContainer(parts.index.chunks, parts.payloads, 1u << 30), "chunk_count out of range",
+          "chunk_count claims 2^30 entries in a small directory");
+  {
+    auto entries = parts.index.chunks;
+    auto payloads = parts.payloads;
+    size_t i = EntryIndex(parts, vdpm::ChunkKind::kLayer, UINT32_MAX);
+    entries.erase(entries.begin() + i);
+    payloads.erase(payloads.begin() + i);
+    Invalid("missing_layer_chunk.vdpm", RawContainer(entries, payloads), "missing layer chunk", "a layer chunk the hierarchy declares is absent");
+  }
+  auto with_hierarchy = [&](std::function<void(vdpm::Hierarchy&)> change) {
+    Parts p = parts;
+    change(p.hierarchy);
+    p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+    return Rebuild(p);
+  };
+  auto with_hierarchy_bytes = [&](std::function<void(vdpm::ByteWriter&)> write) {
+    Parts p = parts;
+    vdpm::ByteWriter w;
+    write(w);
+    p.payloads[0] = w.Take();
+    return Rebuild(p);
+  };
+  Invalid("k_zero.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(0); w.Varint(1); }), "k out of range", "k = 0");
+  Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");
+  Invalid("too_many_leaves.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(64); w.Varint(16); w.U8(12); }),
+          "more than 65536 leaves", "k = 64, levels = 16: 2^96 leaves (must not overflow the check)");
+  Invalid("qbits_25.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.bits = 25; }), "qbits out of range", "qbits = 25");
+  Invalid("step_zero.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.step = 0; }), "grid origin or step", "grid step 0");
+  Invalid("origin_nan.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.origin[1] = NAN; }), "grid origin or step", "grid origin y is NaN");
+  Invalid("layer_counts_inconsistent.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) { h.leaf_layers[0].back().face_count += 1; }),
+          "inconsistent with vertex splits", "a layer adds one face more than two per vertex split");
+  Invalid("face_count_sum.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.face_count += 2; }), "do not add up",
+          "face_count is not the leaves' sum");
+  Invalid("base_count_mismatch.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) {
+            // Leaf 0 and every node above it claim one base vertex more, the
+            // hierarchy staying consistent: no chunk can match it.
+            for (auto& l : h.leaf_layers[0]) l.vertex_count += 1;
+            for (uint32_t n = h.tree.LeafNode(0);; n = h.tree.Parent(n)) {
+              h.nodes[n].base_vertex_count += 1;
+              if (n == 0) break;
+            }
+          }),
+          "disagrees with the hierarchy", "leaf 0's base vertex count is one more than any base chunk holds");
+  Invalid("layer_vertex_claim_huge.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) {
+            // Leaf 0 claims 1.5 billion vertices from layer 1 on, consistently.
+            auto& L = h.leaf_layers[0];
+            const uint32_t v = 1500000000u, f = L[0].face_count + 2 * (v - L[0].vertex_count);
+            h.face_count += f - L.back().face_count;
+            for (size_t l = 1; l < L.size(); ++l) L[l] = {v, f, 0};
+          }),
+          "", "leaf 0 claims 1.5 billion vertices: the decoder must refuse, not allocate for them");
+  // Vertex splits written by hand against leaf 0's base (spec sections 11, 12).
+  {
+    const uint32_t base_vertices = parts.hierarchy.leaf_layers[0][0].vertex_count;
+    const uint32_t leaf_node = parts.hierarchy.tree.LeafNode(0);
+    auto with_layer = [&](const Bytes& layer, uint32_t splits) {
+      Parts p = parts;
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer && p.index.chunks[i].node == leaf_node &&
+            p.index.chunks[i].layer == 1)
+          p.payloads[i] = layer;
+      // The hierarchy must agree with the new layer's split count, so that
+      // only the vertex split itself is wrong.
+      auto& L = p.hierarchy.leaf_layers[0];
+      const int32_t delta = int32_t(base_vertices + splits) - int32_t(L[1].vertex_count);
+      for (size_t l = 1; l < L.size(); ++l) {
+        L[l].vertex_count += delta;
+        L[l].face_count += 2 * delta;
+      }
+      p.hierarchy.face_count += 2 * delta;
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      return Rebuild(p);
+    };
+    // A split that fits: vs and vl from leaf 0's first base face (vs
+    // followed by vl), so only the field under test is wrong.
+    size_t base_at = parts.index.chunks.size();
+    for (size_t i = 0; i < parts.index.chunks.size(); ++i)
+      if (parts.index.chunks[i].kind == vdpm::ChunkKind::kBase && parts.index.chunks[i].node == leaf_node) base_at = i;
+    if (base_at == parts.index.chunks.size()) Die("no leaf base");
+    const auto& base_entry = parts.index.chunks[base_at];
+    auto leaf_base = vdpm::DecodeBaseChunk(good.data() + base_entry.offset, base_entry.length, 1, 12, nullptr).value();
+    vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
+    vdpm::LeafMesh m;
+    std::vector<vdpm::GridPos> q;
+    for (const auto& k : lb.vertices) q.push_back(k.q);
+    m.Init(q, lb.faces);
+    // The smallest vertex that starts a directed base edge, so that a second
+    // flag on the last vertex comes after it.
+    uint32_t vs = UINT32_MAX, vl = 0;
+    for (const auto& t : lb.faces)
+      for (int c = 0; c < 3; ++c)
+        if (t[c] < vs) vs = t[c], vl = t[(c + 1) % 3];
+    std::vector<uint32_t> nb;
+    m.SortedNeighbors(vs, &nb);
+    const uint32_t vl_index = static_cast<uint32_t>(std::lower_bound(nb.begin(), nb.end(), vl) - nb.begin());
+    std::vector<uint32_t> flags(base_vertices, 0);
+    flags[vs] = 1;
+    Invalid("vsplit_vl_out_of_range.vdpm", with_layer(LayerBytes({1}, flags, {99}, {0}, {0, 0, 0}), 1),
+            "neighbour that does not exist", "a vertex split whose vl_index names the 100th neighbour of a vertex with far fewer");
+    Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes({1}, flags, {vl_index}, {200}, {0, 0, 0}), 1),
+            "wedge does not fit", "a vertex split whose wedge is larger than the fan");
+    Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes({1}, flags, {vl_index}, {0}, {vdpm::ZigZag(-100000), 0, 0}), 1),
+            "outside the grid", "a new vertex's position leaves the 12-bit grid");
+    std::vector<uint32_t> two = flags;
+    two[base_vertices - 1] = 1;
+    Invalid("round_flag_count.vdpm", with_layer(LayerBytes({1}, two, {vl_index}, {0}, {0, 0, 0}), 1),
+            "more split flags than its split_count", "a round with two split flags and split_count 1");
+    Invalid("round_exceeds_vertices.vdpm", with_layer(LayerBytes({base_vertices + 1}, flags, {0}, {0}, {0, 0, 0}), base_vertices + 1),
+            "round split_count out of range", "a round claims more splits than there are vertices");
+  }
+  // A stream that does not start with a header packet.
+  {
+    auto server = vdpm::Server::Open(good).value();
+    vdpm::View v;
+    v.direction = vdpm::Vec3{0, 0, 1};
+    auto s = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy,
+                              vdpm::ReceiverState::Empty(server->hierarchy()));
+    vdpm::ReceiverState has_header = vdpm::ReceiverState::Empty(server->hierarchy());
+    has_header.has_header = true;
+    auto headless = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy, has_header);
+    Write("invalid/no_header.vdps", headless->stream);
+    g_invalid_expected << "no_header.vdps no stream header\n";
+    g_invalid_readme << "| `no_header.vdps` | a stream whose first packet is not a stream header | `no stream header` |\n";
+    (void)s;
+  }
+
+  std::ofstream(g_out + "/valid/expected.txt") << g_valid_expected.str();
+  std::ofstream(g_out + "/invalid/expected.txt") << g_invalid_expected.str();
+  std::ofstream(g_out + "/valid/README.md")
+      << "# Valid vectors (version 1)\n\nA decoder MUST decode these. `expected.txt` gives, per line, a file (or streams "
+         "joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for streams: what "
+         "they carry) and the canonical hash of the decoded mesh (spec section 13).\n\n| file | bytes | what it exercises |\n"
+         "| --- | --- | --- |\n"
+      << g_valid_readme.str();
+  std::ofstream(g_out + "/invalid/README.md")
+      << "# Invalid vectors (version 1)\n\nA decoder MUST reject these (decoding the full selection, or the stream). "
+         "`expected.txt` gives each file and the text the reference CLI's error contains (empty: any error). "
+         "`_source.vdpm` is the valid file the others are cut from.\n\n| file | what is wrong | error |\n| --- | --- | --- |\n"
+      << g_invalid_readme.str();
+  return 0;
+}
