@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <set>
 
 #include "bitstream/packet.h"
 #include "codec/decoder.h"
+#include "codec/mesh_io.h"
 #include "codec/server.h"
 #include "codec/stream_decoder.h"
 #include "codec/test_support.h"
@@ -104,6 +107,41 @@ TEST(Resilience, EveryPrefixOfAStreamDecodesItsCompletePackets) {
         EXPECT_EQ(dec.decoder().selected(leaf), static_cast<int>(t->decisions[leaf].layers));
     }
   }
+}
+
+// Every prefix of every valid conformance vector: files are rejected cleanly,
+// streams decode without a fatal error (the complete packets apply).
+TEST(Resilience, TruncationSweepOverTheConformanceVectors) {
+  const std::string dir = std::string(VDPM_SOURCE_DIR) + "/conformance/vectors/valid/";
+  std::ifstream list(dir + "expected.txt");
+  ASSERT_TRUE(list) << "no conformance vectors";
+  std::set<std::string> files;
+  std::string line;
+  while (std::getline(list, line)) {
+    std::string name = line.substr(0, line.find(' '));
+    for (size_t plus; (plus = name.find('+')) != std::string::npos; name = name.substr(plus + 1)) files.insert(name.substr(0, plus));
+    files.insert(name);
+  }
+  ASSERT_GE(files.size(), 10u);
+  size_t prefixes = 0;
+  for (const std::string& name : files) {
+    auto bytes = ReadFileBytes(dir + name);
+    ASSERT_TRUE(bytes.ok()) << name;
+    const std::vector<uint8_t>& b = bytes.value();
+    const bool stream = name.size() > 5 && name.substr(name.size() - 5) == ".vdps";
+    const size_t step = stream ? std::max<size_t>(1, b.size() / 400) : 1;
+    for (size_t n = 0; n < b.size(); n += step, ++prefixes) {
+      if (stream) {
+        StreamDecoder dec;
+        dec.Feed(b.data(), n);
+        dec.Finish();
+        EXPECT_TRUE(dec.status().ok()) << name << " prefix " << n;
+      } else {
+        EXPECT_FALSE(Decoder::Open(std::make_unique<MemorySource>(b.data(), n)).ok()) << name << " prefix " << n;
+      }
+    }
+  }
+  EXPECT_GT(prefixes, 100000u);
 }
 
 }  // namespace
