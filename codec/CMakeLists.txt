@@ -17,6 +17,7 @@ add_library(vdpm_codec STATIC
   stream_decoder.cc
   server.cc
   canonical.cc
+  shapes.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)

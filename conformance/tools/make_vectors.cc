@@ -27,6 +27,7 @@
 #include "codec/leaf_mesh.h"
 #include "codec/mesh_io.h"
 #include "codec/server.h"
+#include "codec/shapes.h"
 #include "codec/stream_decoder.h"
 
 namespace {
@@ -44,47 +45,6 @@ void Write(const std::string& path, const Bytes& bytes) {
   std::ofstream out(g_out + "/" + path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) Die("cannot write " + path);
-}
-
-vdpm::Mesh Sphere(int slices, int stacks) {
-  vdpm::Mesh m;
-  m.positions.push_back({0, 0, 1});
-  for (int i = 1; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      double t = M_PI * i / stacks, p = 2 * M_PI * j / slices;
-      m.positions.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
-    }
-  m.positions.push_back({0, 0, -1});
-  const uint32_t south = static_cast<uint32_t>(m.positions.size() - 1);
-  auto at = [&](int i, int j) { return static_cast<uint32_t>(1 + (i - 1) * slices + j % slices); };
-  for (int j = 0; j < slices; ++j) m.triangles.push_back({0, at(1, j), at(1, j + 1)});
-  for (int i = 1; i + 1 < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  for (int j = 0; j < slices; ++j) m.triangles.push_back({at(stacks - 1, j), south, at(stacks - 1, j + 1)});
-  return m;
-}
-
-vdpm::Mesh OpenGrid(int n) {
-  vdpm::Mesh m;
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) m.positions.push_back({double(x), double(y), 0.2 * std::sin(x * 0.6) * std::cos(y * 0.4)});
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      uint32_t a = y * (n + 1) + x;
-      m.triangles.push_back({a, a + 1, a + n + 2});
-      m.triangles.push_back({a, a + n + 2, a + n + 1});
-    }
-  return m;
-}
-
-vdpm::Mesh Join(vdpm::Mesh a, const vdpm::Mesh& b, double dx) {
-  const uint32_t o = static_cast<uint32_t>(a.positions.size());
-  for (auto p : b.positions) a.positions.push_back({p[0] + dx, p[1], p[2]});
-  for (auto t : b.triangles) a.triangles.push_back({t[0] + o, t[1] + o, t[2] + o});
-  return a;
 }
 
 Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers) {
@@ -235,27 +195,25 @@ int main(int argc, char** argv) {
   g_out = argv[2];
   auto cow = vdpm::ReadMeshFile(src + "/data/cow.off");
   if (!cow.ok()) Die(cow.status().message());
-  vdpm::Mesh tetra;
-  tetra.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  const vdpm::Mesh tetra = vdpm::shapes::Tetrahedron();
 
   // ---- valid files: real meshes and every structure's edge values
   const Bytes cow_k2_l3 = Encode(cow.value(), 2, 3, 12, 8);
   Valid("cow_k2_l3.vdpm", cow_k2_l3, "the bundled cow (CC0, data/README.md), K=2, L=3, 12-bit grid, 8 layers: the defaults");
   Valid("cow_k2_l5_q10.vdpm", Encode(cow.value(), 2, 5, 10, 8), "cow, K=2, L=5 (the thesis's COW setup), 10-bit grid");
   Valid("cow_k3_l2_layers1.vdpm", Encode(cow.value(), 3, 2, 12, 1), "cow, K=3, one enhancement layer per leaf (several rounds in one layer)");
-  Valid("ball_k3_l3.vdpm", Encode(Sphere(38, 21), 3, 3, 12, 8), "the thesis's BALL: 38 x 21 UV sphere, K=3, L=3");
-  Valid("sphere_l0.vdpm", Encode(Sphere(16, 9), 2, 0, 12, 8), "L=0: the root is the only leaf");
-  Valid("sphere_k1_l3.vdpm", Encode(Sphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf");
-  Valid("sphere_k9_l1.vdpm", Encode(Sphere(20, 12), 9, 1, 12, 8), "large K: 9 children of the root");
+  Valid("ball_k3_l3.vdpm", Encode(vdpm::shapes::UvSphere(38, 21), 3, 3, 12, 8), "the thesis's BALL: 38 x 21 UV sphere, K=3, L=3");
+  Valid("sphere_l0.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8), "L=0: the root is the only leaf");
+  Valid("sphere_k1_l3.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf");
+  Valid("sphere_k9_l1.vdpm", Encode(vdpm::shapes::UvSphere(20, 12), 9, 1, 12, 8), "large K: 9 children of the root");
   Valid("tetra_k2_l3.vdpm", Encode(tetra, 2, 3, 12, 8), "4 faces in 8 leaves: empty leaves, empty nodes without base chunks, leaves whose base is the whole leaf");
-  Valid("grid_open_k2_l2.vdpm", Encode(OpenGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
-  Valid("two_spheres_k2_l2.vdpm", Encode(Join(Sphere(12, 8), Sphere(10, 7), 3), 2, 2, 12, 8), "two components");
+  Valid("grid_open_k2_l2.vdpm", Encode(vdpm::shapes::WavyGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
+  Valid("two_spheres_k2_l2.vdpm", Encode(vdpm::shapes::Join(vdpm::shapes::UvSphere(12, 8), vdpm::shapes::UvSphere(10, 7), 3), 2, 2, 12, 8), "two components");
   Valid("cow_q4_ties.vdpm", Encode(cow.value(), 2, 2, 4, 8), "4-bit grid: many base vertices share a grid position (tie ranks, Draco point copies)");
   ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
 
   // ---- invalid files, from the small sphere file
-  const Bytes good = Encode(Sphere(12, 8), 2, 1, 12, 3);
+  const Bytes good = Encode(vdpm::shapes::UvSphere(12, 8), 2, 1, 12, 3);
   Write("invalid/_source.vdpm", good);  // not a vector: the file the others are cut from
   auto with = [&](std::function<void(Bytes&)> change) {
     Bytes b = good;
