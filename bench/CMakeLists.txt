@@ -25,4 +25,5 @@ if(VDPM_BUILD_TESTS)
   set_tests_properties(thesis_experiment PROPERTIES
     PASS_REGULAR_EXPRESSION "BALL +after change of view"
     FAIL_REGULAR_EXPRESSION "missing|rror")
+  add_test(NAME size_regression COMMAND ${CMAKE_SOURCE_DIR}/bench/check_sizes.sh)
 endif()

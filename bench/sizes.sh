@@ -2,19 +2,33 @@
 # Sizes on the same meshes at the same quantization: the whole .vdpm file and
 # a full-resolution transmission beside Draco single-rate (-cl 10, -cl 7) and
 # OpenMesh's progressive mesh (.pm, raw and zstd -19).
-# usage: bench/sizes.sh [QBITS] [K] [LEVELS]   (after scripts/build.sh; run
-# scripts/fetch-meshes.sh first to include the bunny)
+# usage: bench/sizes.sh [--csv] [--small] [QBITS] [K] [LEVELS]   (after
+# scripts/build.sh; run scripts/fetch-meshes.sh first to include the bunny,
+# and set VDPM_DRAGON to a dragon_vrip.ply to include the dragon).
+# --csv prints bench/results.csv's format; --small only the bundled cow.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+csv=0; small=0
+while [ $# -gt 0 ] && [ "${1#--}" != "$1" ]; do
+  case "$1" in --csv) csv=1;; --small) small=1;; *) echo "unknown option $1" >&2; exit 1;; esac
+  shift
+done
 qbits="${1:-12}"; k="${2:-2}"; levels="${3:-3}"
 cache="${VDPM_MESH_CACHE:-.cache/meshes}"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 meshes=(data/cow.off)
-[ -s "$cache/bunny.obj" ] && meshes+=("$cache/bunny.obj")
+if [ $small -eq 0 ]; then
+  [ -s "$cache/bunny.obj" ] && meshes+=("$cache/bunny.obj")
+  [ -n "${VDPM_DRAGON:-}" ] && [ -s "$VDPM_DRAGON" ] && meshes+=("$VDPM_DRAGON")
+fi
 
 json_field() { grep -o "\"$1\":[0-9]*" | head -n 1 | cut -d: -f2; }
 
-printf '%-10s %8s %9s %9s %9s %9s %9s %9s %7s %7s\n' mesh vertices vdpm full draco_cl10 draco_cl7 pm pm_zstd vdpm/d10 full/d10
+if [ $csv -eq 1 ]; then
+  echo "mesh,vertices,qbits,k,levels,vdpm_bytes,full_bytes,draco_cl10_bytes,draco_cl7_bytes,pm_bytes,pm_zstd_bytes"
+else
+  printf '%-10s %8s %9s %9s %9s %9s %9s %9s %7s %7s\n' mesh vertices vdpm full draco_cl10 draco_cl7 pm pm_zstd vdpm/d10 full/d10
+fi
 for m in "${meshes[@]}"; do
   name="$(basename "${m%.*}")"
   build/examples/vdpm encode "$m" -o "$work/$name.vdpm" --qbits "$qbits" --k "$k" --levels "$levels" >/dev/null 2>&1
@@ -23,6 +37,10 @@ for m in "${meshes[@]}"; do
   full="$(echo "$info" | json_field full_transmission_bytes)"
   verts="$(echo "$info" | json_field vertices)"
   read -r d10 d7 pm pmz splits < <(build/bench/peer_sizes "$m" "$qbits" "$work/$name.pm")
+  if [ $csv -eq 1 ]; then
+    echo "$name,$verts,$qbits,$k,$levels,$file,$full,$d10,$d7,$pm,$pmz"
+    continue
+  fi
   awk -v n="$name" -v v="$verts" -v f="$file" -v t="$full" -v a="$d10" -v b="$d7" -v p="$pm" -v z="$pmz" 'BEGIN {
     printf "%-10s %8d %9d %9d %9d %9d %9d %9d %7.2f %7.2f\n", n, v, f, t, a, b, p, z, f / a, t / a }'
 done
