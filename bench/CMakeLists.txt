@@ -14,6 +14,10 @@ target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer OpenMeshCore OpenMeshTo
 # OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
 target_compile_options(peer_sizes PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
 
+# Bytes against geometric error, beside Draco (bench/rate_distortion.sh).
+add_executable(rate_distortion rate_distortion.cc)
+target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer)
+
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
 target_link_libraries(view_quality PRIVATE vdpm_codec)
