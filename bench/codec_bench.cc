@@ -56,12 +56,14 @@ void BM_Encode(benchmark::State& state, const std::string& name) {
 }
 
 // Full resolution from a memory buffer to mesh arrays.
-void BM_DecodeFull(benchmark::State& state, const std::string& name) {
+// `threads` decoding threads (leaves are independent; Draco uses one).
+void BM_DecodeFull(benchmark::State& state, const std::string& name, unsigned threads) {
   Fixture* f = Get(name);
   if (!f) return state.SkipWithError("mesh not available");
   uint64_t splits = 0;
   for (auto _ : state) {
     auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
+    d.value()->set_threads(threads);
     std::vector<int> sel(d.value()->leaf_count());
     for (uint32_t i = 0; i < sel.size(); ++i) sel[i] = d.value()->layer_count(i);
     d.value()->Select(sel);
@@ -99,7 +101,10 @@ void BM_DracoDecode(benchmark::State& state, const std::string& name, int level)
 void Register() {
   for (std::string name : {"cow", "bunny"}) {
     benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("DecodeFull_2threads/" + name).c_str(), BM_DecodeFull, name, 2u)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeBase/" + name).c_str(), BM_DecodeBase, name)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);

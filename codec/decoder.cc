@@ -7,6 +7,7 @@
 #include "codec/base_layer.h"
 #include "codec/layer_coding.h"
 #include "codec/leaf_mesh.h"
+#include "codec/parallel.h"
 
 namespace vdpm {
 namespace {
@@ -49,6 +50,7 @@ struct Decoder::Impl {
   std::map<std::tuple<int, uint32_t, uint32_t>, size_t> chunk_of;  // (kind, node, layer) -> entry
   std::vector<LeafState> leaves;
   Stats stats;
+  unsigned threads = 1;
 
   const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
@@ -135,13 +137,31 @@ struct Decoder::Impl {
     return Status();
   }
 
-  Status SetLayers(uint32_t leaf, uint32_t target) {
-    LeafState& s = leaves[leaf];
+  // Fetches the layer chunks `leaf` needs to reach `target` that it has not
+  // decoded yet. Sequential: the byte source need not be thread-safe.
+  Status FetchLayers(uint32_t leaf, uint32_t target, std::vector<std::vector<uint8_t>>* chunks) {
+    const LeafState& s = leaves[leaf];
+    for (uint32_t layer = static_cast<uint32_t>(s.decoded.size()) + 1; layer <= target; ++layer) {
+      auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
+      if (!bytes.ok()) return bytes.status();  // names the chunk
+      chunks->push_back(std::move(bytes.value()));
+    }
+    return Status();
+  }
+
+  // Brings `leaf` to `target` layers: undoes, re-applies decoded layers, and
+  // decodes `chunks` (the next layers not yet decoded, in order). Touches
+  // only this leaf's state, so leaves can be set in parallel; the counts of
+  // splits applied and undone go to `applied` and `undone`.
+  Status SetLayers(uint32_t leaf, uint32_t target, const std::vector<std::vector<uint8_t>>& chunks, uint64_t* applied,
+                   uint64_t* undone) const {
+    LeafState& s = const_cast<LeafState&>(leaves[leaf]);
     while (s.applied() > target) {
       for (uint32_t i = 0; i < s.applied_splits.back(); ++i) s.mesh.UndoLastSplit();
-      stats.vsplits_undone += s.applied_splits.back();
+      *undone += s.applied_splits.back();
       s.applied_splits.pop_back();
     }
+    size_t next_chunk = 0;
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;
       const size_t before = s.mesh.applied_splits();
@@ -151,15 +171,15 @@ struct Decoder::Impl {
           s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr);  // applied once before: cannot fail
         }
       } else {
-        auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
-        if (!bytes.ok()) return bytes.status();
-        auto splits = DecodeLayer(bytes->data(), bytes->size(), hierarchy.grid.bits,
+        if (next_chunk >= chunks.size()) return Status::Error("internal: layer " + std::to_string(layer) + " not fetched");
+        const std::vector<uint8_t>& bytes = chunks[next_chunk++];
+        auto splits = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
                                   hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, nullptr);
         if (!splits.ok()) return splits.status().Context("layer " + std::to_string(layer));
         s.decoded.push_back(std::move(splits.value()));
       }
       const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);
-      stats.vsplits_applied += count;
+      *applied += count;
       s.applied_splits.push_back(count);
       const LayerInfo& want = hierarchy.leaf_layers[leaf][layer];
       if (s.mesh.vertex_count() != want.vertex_count || s.mesh.faces().size() != want.face_count)
@@ -235,6 +255,7 @@ uint32_t Decoder::leaf_count() const { return impl_->hierarchy.tree.leaf_count()
 uint32_t Decoder::layer_count(uint32_t leaf) const { return impl_->hierarchy.layer_count(leaf); }
 int Decoder::selected(uint32_t leaf) const { return impl_->leaves[leaf].selected; }
 const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
+void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 
 Status Decoder::Select(const std::vector<int>& layers) {
   Impl& d = *impl_;
@@ -249,19 +270,36 @@ Status Decoder::Select(const std::vector<int>& layers) {
   for (uint32_t leaf = 0; leaf < n; ++leaf) needs[leaf] = layers[leaf] != kAbsent && !d.leaves[leaf].has_base;
   std::vector<std::string> failures;
   d.FetchBases(0, needs, &failures);
+  // Fetch what each leaf lacks (sequentially), then decode the leaves in
+  // parallel: each touches only its own state.
+  std::vector<std::vector<std::vector<uint8_t>>> chunks(n);
+  std::vector<Status> result(n);
   for (uint32_t leaf = 0; leaf < n; ++leaf) {
+    if (layers[leaf] == kAbsent) continue;
+    if (!d.leaves[leaf].has_base) {
+      result[leaf] = Status::Error("base unavailable");
+      continue;
+    }
+    result[leaf] = d.FetchLayers(leaf, static_cast<uint32_t>(layers[leaf]), &chunks[leaf]);
+  }
+  std::vector<uint64_t> applied(n, 0), undone(n, 0);
+  ParallelFor(n, d.threads, [&](size_t leaf) {
+    if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
+    result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
+                               &applied[leaf], &undone[leaf]);
+  });
+  for (uint32_t leaf = 0; leaf < n; ++leaf) {
+    d.stats.vsplits_applied += applied[leaf];
+    d.stats.vsplits_undone += undone[leaf];
     if (layers[leaf] == kAbsent) {
       d.leaves[leaf].selected = kAbsent;
       continue;
     }
-    Status st = d.leaves[leaf].has_base ? d.SetLayers(leaf, static_cast<uint32_t>(layers[leaf]))
-                                        : Status::Error("base unavailable");
+    const Status& st = result[leaf];
     if (!st.ok()) {
-      if (d.leaves[leaf].has_base) failures.push_back("leaf " + std::to_string(leaf) + ": " + st.message());
-      else if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) {
-                 return f.rfind("leaf " + std::to_string(leaf) + ":", 0) == 0;
-               }))
-        failures.push_back("leaf " + std::to_string(leaf) + ": base unavailable");
+      const std::string prefix = "leaf " + std::to_string(leaf) + ":";
+      if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) { return f.rfind(prefix, 0) == 0; }))
+        failures.push_back(prefix + " " + st.message());
       d.Discard(leaf);
       continue;
     }

@@ -91,6 +91,12 @@ class Decoder {
 
   const Stats& stats() const;
 
+  // Threads for decoding leaves' layers (leaves are independent): 1 (the
+  // default) decodes on the calling thread, 0 uses one per hardware thread.
+  // The result never depends on it. Chunks are always fetched from the
+  // source on the calling thread.
+  void set_threads(unsigned threads);
+
  private:
   struct Impl;
   explicit Decoder(std::unique_ptr<Impl> impl);

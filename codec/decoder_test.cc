@@ -89,6 +89,20 @@ TEST_F(DecoderTest, IncrementalEqualsFromScratchAndNothingIsDecodedTwice) {
   EXPECT_LE(incremental->stats().chunks_fetched, max_chunks);
 }
 
+TEST_F(DecoderTest, ThreadsDoNotChangeTheResult) {
+  auto one = Open(*cow_), many = Open(*cow_);
+  ASSERT_TRUE(one && many);
+  many->set_threads(0);
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<int> s = RandomSelection(*one, rng, false);
+    ASSERT_TRUE(one->Select(s).ok());
+    ASSERT_TRUE(many->Select(s).ok());
+    EXPECT_EQ(test::CanonicalTriangles(one->Mesh()), test::CanonicalTriangles(many->Mesh()));
+    EXPECT_EQ(one->stats().vsplits_applied, many->stats().vsplits_applied);
+  }
+}
+
 TEST_F(DecoderTest, RaisingAndLoweringLayersIsIncremental) {
   auto d = Open(*cow_);
   ASSERT_TRUE(d);

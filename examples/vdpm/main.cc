@@ -196,6 +196,7 @@ int Decode(int argc, char** argv) {
   if (!source.ok()) return Fail(source.status().message());
   auto decoder = vdpm::Decoder::Open(std::move(source.value()));
   if (!decoder.ok()) return Fail(args.input + ": " + decoder.status().message());
+  decoder.value()->set_threads(0);
   auto selection = vdpm::ParseSelection(args.flags.count("--select") ? args.flags["--select"] : "all",
                                         decoder.value()->hierarchy());
   if (!selection.ok()) return Fail(selection.status().message());
