@@ -10,6 +10,7 @@
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/mesh_io.h"
+#include "codec/server.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 
@@ -74,6 +75,26 @@ void BM_DecodeFull(benchmark::State& state, const std::string& name, unsigned th
   state.counters["vsplits/s"] = benchmark::Counter(double(splits), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The first static view: every leaf's base, visible leaves at R = Rmax cos
+// (view (0,0,1)), as a receiver of `vdpm stream --view 0,0,1` decodes it.
+void BM_DecodeFirstView(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  auto server = vdpm::Server::Open(f->vdpm_file).value();
+  vdpm::View view;
+  view.direction = vdpm::Vec3{0, 0, 1};
+  auto t = server->Transmit(view, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kVertexNormals,
+                            vdpm::ReceiverState::Empty(server->hierarchy()));
+  std::vector<int> sel;
+  for (const vdpm::LeafDecision& d : t->decisions) sel.push_back(static_cast<int>(d.layers));
+  for (auto _ : state) {
+    auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
+    d.value()->Select(sel);
+    benchmark::DoNotOptimize(d.value()->Mesh());
+  }
+  state.counters["stream_bytes"] = double(t->stream.size());
+}
+
 void BM_DecodeBase(benchmark::State& state, const std::string& name) {
   Fixture* f = Get(name);
   if (!f) return state.SkipWithError("mesh not available");
@@ -106,6 +127,7 @@ void Register() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeBase/" + name).c_str(), BM_DecodeBase, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DecodeFirstView/" + name).c_str(), BM_DecodeFirstView, name)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
   }
