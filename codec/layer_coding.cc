@@ -32,7 +32,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
         return Status::Error("internal: planned vertex split does not fit the mesh");
       vl_index.push_back(static_cast<uint32_t>(it - nb.begin()));
       wedge.push_back(w - 1);
-      GridPos pred = mesh->PredictPosition(mesh->vertex_count() - 1);
+      GridPos pred = mesh->PredictLastSplit();
       for (int k = 0; k < 3; ++k) residual.push_back(ZigZag(s.position[k] - pred[k]));
     }
   }
@@ -85,7 +85,6 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
   const int32_t max_q = (int32_t(1) << qbits) - 1;
   std::vector<VertexSplit> splits;
   splits.reserve(split_count);
-  std::vector<uint32_t> nb;
   size_t i = 0, flag = 0;
   for (uint32_t expected : round_splits) {
     const uint32_t round_vertices = mesh->vertex_count();
@@ -94,16 +93,16 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
       if (flags[flag] > 1) return Status::Error("split flag above 1");
       if (!flags[flag]) continue;
       if (++found > expected) return Status::Error("round has more split flags than its split_count");
-      mesh->SortedNeighbors(vs, &nb);
-      if (vl_index[i] >= nb.size()) return Status::Error("vsplit names a neighbour that does not exist");
       VertexSplit s;
       s.vs = vs;
-      s.vl = nb[vl_index[i]];
       s.wedge = wedge[i] + 1;
       uint32_t vr;
-      if (wedge[i] == UINT32_MAX || !mesh->ApplySplit(vs, s.vl, s.wedge, GridPos{0, 0, 0}, &vr))
-        return Status::Error("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
-      GridPos pred = mesh->PredictPosition(mesh->vertex_count() - 1);
+      bool bad_index = false;
+      if (wedge[i] == UINT32_MAX ||
+          !mesh->ApplySplitByIndex(vs, vl_index[i], s.wedge, GridPos{0, 0, 0}, &s.vl, &vr, &bad_index))
+        return Status::Error(bad_index ? "vsplit names a neighbour that does not exist"
+                                       : "vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      GridPos pred = mesh->PredictLastSplit();
       for (int k = 0; k < 3; ++k) {
         int64_t v = int64_t(pred[k]) + UnZigZag(residual[3 * i + k]);
         if (v < 0 || v > max_q) return Status::Error("vsplit position outside the grid");

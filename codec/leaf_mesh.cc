@@ -55,42 +55,118 @@ uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
   return UINT32_MAX;
 }
 
+void LeafMesh::GatherFan(uint32_t vs) const {
+  fan_.clear();
+  for (uint32_t f : vertex_faces_[vs]) {
+    const int c = CornerOf(faces_[f], vs);
+    fan_.push_back({faces_[f][(c + 1) % 3], faces_[f][(c + 2) % 3], f});
+  }
+}
+
 bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
-  if (vs >= positions_.size() || vl >= positions_.size() || wedge == 0 || wedge > vertex_faces_[vs].size()) return false;
+  if (vs >= positions_.size() || vl >= positions_.size()) return false;
+  GatherFan(vs);
+  return SplitOnFan(vs, vl, wedge, position, vr);
+}
+
+bool LeafMesh::ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
+                                 uint32_t* vr, bool* bad_index) {
+  *bad_index = true;
+  if (vs >= positions_.size()) return false;
+  GatherFan(vs);
+  // Distinct neighbours from the fan: each appears as `next` or `third`.
+  uint32_t local[64];
+  size_t n = 0;
+  bool spilled = false;
+  for (const Corner& c : fan_)
+    for (uint32_t w : {c.next, c.third}) {
+      bool seen = false;
+      for (size_t i = 0; i < n && !seen; ++i) seen = local[i] == w;
+      if (seen) continue;
+      if (n == 64) {
+        spilled = true;
+        break;
+      }
+      local[n++] = w;
+    }
+  if (spilled) {  // a vertex with more than 64 neighbours: the general path
+    std::vector<uint32_t> nb;
+    SortedNeighbors(vs, &nb);
+    if (vl_index >= nb.size()) return false;
+    *vl = nb[vl_index];
+    *bad_index = false;
+    return SplitOnFan(vs, *vl, wedge, position, vr);
+  }
+  if (vl_index >= n) return false;
+  std::nth_element(local, local + vl_index, local + n);
+  *vl = local[vl_index];
+  *bad_index = false;
+  return SplitOnFan(vs, *vl, wedge, position, vr);
+}
+
+bool LeafMesh::SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
+  if (wedge == 0 || wedge > fan_.size()) return false;
   const size_t first = moved_faces_.size();
+  last_ring_.assign(1, vs);
   uint32_t next = vl;
   for (uint32_t i = 0; i < wedge; ++i) {
-    uint32_t f = FaceWithDirectedEdge(vs, next);
-    if (f == UINT32_MAX || std::find(moved_faces_.begin() + first, moved_faces_.end(), f) != moved_faces_.end()) {
+    size_t at = 0;
+    while (at < fan_.size() && fan_[at].next != next) ++at;
+    if (at == fan_.size() || fan_[at].face == UINT32_MAX) {  // no such face, or walked already
       moved_faces_.resize(first);
       return false;
     }
-    moved_faces_.push_back(f);
-    next = faces_[f][(CornerOf(faces_[f], vs) + 2) % 3];
+    moved_faces_.push_back(fan_[at].face);
+    last_ring_.push_back(next);
+    next = fan_[at].third;
+    fan_[at].face = UINT32_MAX;
   }
   if (next == vl) {
     moved_faces_.resize(first);
     return false;
   }
+  last_ring_.push_back(next);
   split_vs_.push_back(vs);
   split_moved_count_.push_back(wedge);
   *vr = next;
   const uint32_t vt = static_cast<uint32_t>(positions_.size());
   positions_.push_back(position);
   vertex_faces_.emplace_back();
-  vertex_faces_.back().reserve(wedge + 2);
+  std::vector<uint32_t>& vt_faces = vertex_faces_.back();
+  vt_faces.reserve(wedge + 2);
   for (size_t i = first; i < moved_faces_.size(); ++i) {
     const uint32_t f = moved_faces_[i];
     faces_[f][CornerOf(faces_[f], vs)] = vt;
-    EraseValue(vertex_faces_[vs], f);
-    vertex_faces_[vt].push_back(f);
+    vt_faces.push_back(f);
   }
+  // vs keeps the faces the walk did not take, in their order.
+  std::vector<uint32_t>& vs_faces = vertex_faces_[vs];
+  vs_faces.clear();
+  for (const Corner& c : fan_)
+    if (c.face != UINT32_MAX) vs_faces.push_back(c.face);
   const uint32_t fl = static_cast<uint32_t>(faces_.size());
   faces_.push_back({vt, vs, vl});
   faces_.push_back({vs, vt, *vr});
   for (uint32_t v : {vt, vs, vl}) vertex_faces_[v].push_back(fl);
   for (uint32_t v : {vs, vt, *vr}) vertex_faces_[v].push_back(fl + 1);
   return true;
+}
+
+GridPos LeafMesh::PredictLastSplit() const {
+  // The new vertex's faces are the walked wedge and the two added ones, so
+  // its neighbours are vs and the walk's vertices vl .. vr; hostile input
+  // can repeat one, hence the de-duplication the spec asks for.
+  int64_t sum[3] = {0, 0, 0};
+  int64_t n = 0;
+  for (size_t i = 0; i < last_ring_.size(); ++i) {
+    const uint32_t w = last_ring_[i];
+    if (std::find(last_ring_.begin(), last_ring_.begin() + i, w) != last_ring_.begin() + i) continue;
+    for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
+    ++n;
+  }
+  GridPos p{0, 0, 0};
+  for (int k = 0; k < 3; ++k) p[k] = static_cast<int32_t>((sum[k] + n / 2) / n);
+  return p;
 }
 
 uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {

@@ -36,6 +36,15 @@ class LeafMesh {
   // out of range, no face in which vs is followed by vl, the walk leaves the
   // fan or revisits a face, or vr == vl. On success sets *vr.
   bool ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
+  // The same with vl given as its index among vs's ascending distinct
+  // neighbours (how layer chunks name it). Sets *vl and *vr; on failure
+  // *bad_index says whether vl_index named no neighbour (else the wedge
+  // did not fit).
+  bool ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
+                         uint32_t* vr, bool* bad_index);
+  // PredictPosition() of the vertex the last split created, from the ring
+  // that split walked (no rescan).
+  GridPos PredictLastSplit() const;
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
   size_t applied_splits() const { return split_vs_.size(); }
@@ -53,6 +62,15 @@ class LeafMesh {
  private:
   // The face in which vs is directly followed by `next`, or UINT32_MAX.
   uint32_t FaceWithDirectedEdge(uint32_t vs, uint32_t next) const;
+  // vs's faces as (vertex after vs, vertex after that, face).
+  struct Corner {
+    uint32_t next, third, face;
+  };
+  void GatherFan(uint32_t vs) const;
+  bool SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
+
+  mutable std::vector<Corner> fan_;      // scratch for the split in progress
+  std::vector<uint32_t> last_ring_;      // distinct neighbours of the last split's new vertex
 
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;
