@@ -180,32 +180,6 @@ uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {
   return 0;
 }
 
-GridPos LeafMesh::PredictPosition(uint32_t v) const {
-  // Distinct neighbours, gathered without sorting (the mean ignores order).
-  uint32_t local[32];
-  std::vector<uint32_t> spill;
-  size_t count = 0;
-  auto seen = [&](uint32_t w) {
-    for (size_t i = 0; i < std::min<size_t>(count, 32); ++i)
-      if (local[i] == w) return true;
-    return std::find(spill.begin(), spill.end(), w) != spill.end();
-  };
-  int64_t sum[3] = {0, 0, 0};
-  for (uint32_t f : vertex_faces_[v])
-    for (uint32_t w : faces_[f]) {
-      if (w == v || seen(w)) continue;
-      if (count < 32) local[count] = w;
-      else spill.push_back(w);
-      ++count;
-      for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
-    }
-  GridPos p{0, 0, 0};
-  const int64_t n = static_cast<int64_t>(count);
-  if (n)
-    for (int k = 0; k < 3; ++k) p[k] = static_cast<int32_t>((sum[k] + n / 2) / n);
-  return p;
-}
-
 void LeafMesh::UndoLastSplit() {
   const uint32_t vs = split_vs_.back(), count = split_moved_count_.back();
   split_vs_.pop_back();

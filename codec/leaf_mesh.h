@@ -42,8 +42,9 @@ class LeafMesh {
   // did not fit).
   bool ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
                          uint32_t* vr, bool* bad_index);
-  // PredictPosition() of the vertex the last split created, from the ring
-  // that split walked (no rescan).
+  // The spec's prediction for the vertex the last split created: the
+  // rounded mean of its distinct neighbours' grid positions, from the ring
+  // the split walked (no rescan).
   GridPos PredictLastSplit() const;
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
@@ -53,9 +54,6 @@ class LeafMesh {
   // split of vs between vl and vr moves), or 0 if the walk never gets there.
   uint32_t WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const;
   void SetPosition(uint32_t v, const GridPos& p) { positions_[v] = p; }
-  // The spec's position prediction for a vertex: the rounded mean of its
-  // distinct neighbours' grid positions.
-  GridPos PredictPosition(uint32_t v) const;
   // Room for this many vertices and faces without reallocation.
   void Reserve(size_t vertices, size_t faces);
 

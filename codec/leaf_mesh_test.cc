@@ -49,8 +49,18 @@ TEST(LeafMesh, RejectsImpossibleSplits) {
 
 TEST(LeafMesh, PredictionIsRoundedNeighbourMean) {
   LeafMesh m = Fan();
-  EXPECT_EQ(m.PredictPosition(0), (GridPos{10, 10, 0}));
-  EXPECT_EQ(m.PredictPosition(1), (GridPos{13, 10, 0}));  // mean of 0, 2, 6 = (40/3, 30/3)
+  uint32_t vr;
+  ASSERT_TRUE(m.ApplySplit(0, 1, 3, {0, 0, 0}, &vr));
+  // The new vertex's neighbours: 0 (10,10), 1 (20,10), 2 (15,20), 3 (5,20),
+  // 4 (0,10): sum (50, 70) / 5 = (10, 14).
+  EXPECT_EQ(m.PredictLastSplit(), (GridPos{10, 14, 0}));
+  uint32_t vl;
+  bool bad_index;
+  // Vertex 0's neighbours now: 1, 4, 5, 6, 7; index 4 is 7.
+  ASSERT_TRUE(m.ApplySplitByIndex(0, 4, 1, {0, 0, 0}, &vl, &vr, &bad_index));
+  EXPECT_EQ(vl, 7u);
+  EXPECT_FALSE(m.ApplySplitByIndex(0, 9, 1, {0, 0, 0}, &vl, &vr, &bad_index));
+  EXPECT_TRUE(bad_index);
 }
 
 }  // namespace
