@@ -154,8 +154,8 @@ struct Decoder::Impl {
   // only this leaf's state, so leaves can be set in parallel; the counts of
   // splits applied and undone go to `applied` and `undone`.
   Status SetLayers(uint32_t leaf, uint32_t target, const std::vector<std::vector<uint8_t>>& chunks, uint64_t* applied,
-                   uint64_t* undone) const {
-    LeafState& s = const_cast<LeafState&>(leaves[leaf]);
+                   uint64_t* undone) {
+    LeafState& s = leaves[leaf];
     while (s.applied() > target) {
       for (uint32_t i = 0; i < s.applied_splits.back(); ++i) s.mesh.UndoLastSplit();
       *undone += s.applied_splits.back();
