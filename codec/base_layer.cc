@@ -148,16 +148,17 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
   ByteWriter out;
   out.Varint(plain->size());
   out.Bytes(*plain);
-  std::vector<std::pair<uint32_t, uint32_t>> ties;  // (point, t)
-  for (uint32_t p = 0; p < a.num_points(); ++p)
-    if (base.vertices[point_vertex[p]].t != 0) ties.push_back({p, base.vertices[point_vertex[p]].t});
-  out.Varint(ties.size());
-  uint32_t previous = 0;
-  for (size_t i = 0; i < ties.size(); ++i) {
-    out.Varint(ties[i].first - (i ? previous + 1 : 0));
-    out.Varint(ties[i].second);
-    previous = ties[i].first;
+  // Tie ranks: tie_mode 0 when every rank is 0, else 1 and a symbol stream
+  // of one rank per Draco point (mostly zeros, so rANS codes them in well
+  // under a bit each).
+  std::vector<uint32_t> ranks(a.num_points());
+  bool any_tie = false;
+  for (uint32_t p = 0; p < a.num_points(); ++p) {
+    ranks[p] = base.vertices[point_vertex[p]].t;
+    any_tie = any_tie || ranks[p] != 0;
   }
+  out.U8(any_tie ? 1 : 0);
+  if (any_tie) WriteSymbolStream(ranks, out);
   if (leaf_count > 1) {
     std::vector<uint32_t> deltas(decoded_face_leaf.size());
     uint32_t prev = 0;
@@ -197,16 +198,11 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     }
   }
   size_t keys_start = in.position();
-  uint64_t tie_count = in.VarintAtMost(np, "tie_count");
-  uint64_t point = 0;
-  for (uint64_t i = 0; i < tie_count && in.ok(); ++i) {
-    uint64_t delta = in.VarintAtMost(np, "tie point delta");
-    point += delta + (i ? 1 : 0);
-    uint64_t t = in.VarintAtMost(UINT32_MAX, "tie rank");
-    if (!in.ok()) break;
-    if (point >= np) in.Fail("tie entry names a point past the mesh");
-    else if (t == 0) in.Fail("tie rank 0 listed");
-    else point_key[point].t = static_cast<uint32_t>(t);
+  const uint8_t tie_mode = in.U8();
+  if (in.ok() && tie_mode > 1) in.Fail("tie_mode above 1");
+  if (in.ok() && tie_mode == 1) {
+    std::vector<uint32_t> ranks = ReadSymbolStream(in, np);
+    for (uint32_t p = 0; p < ranks.size(); ++p) point_key[p].t = ranks[p];
   }
   if (!in.ok()) return Status::Error(in.error());
   size_t keys_bytes = in.position() - keys_start;

@@ -329,14 +329,11 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     }
     key[i][3] = 0;
   }
-  const uint64_t ties = r.varint(0, points, "tie_count");
-  uint64_t point = 0;
-  for (uint64_t i = 0; i < ties; ++i) {
-    const uint64_t delta = r.varint();
-    point = i == 0 ? delta : point + 1 + delta;
-    const uint64_t t = r.varint(1, 0xFFFFFFFFu, "tie rank");
-    if (point >= points) Reject("base chunk: tie names no point");
-    key[point][3] = static_cast<int64_t>(t);
+  const uint8_t tie_mode = r.u8();
+  if (tie_mode > 1) Reject("base chunk: tie_mode above 1");
+  if (tie_mode == 1) {
+    std::vector<uint32_t> ranks = SymbolStream(r, points);
+    for (uint32_t i = 0; i < points; ++i) key[i][3] = ranks[i];
   }
   const uint64_t leaves = h.shape.leaves_under(node);
   std::vector<uint64_t> face_leaf(mesh.num_faces(), 0);
