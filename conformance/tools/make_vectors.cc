@@ -17,6 +17,7 @@
 
 #include "bitstream/byte_io.h"
 #include "bitstream/container.h"
+#include "bitstream/packet.h"
 #include "bitstream/crc32c.h"
 #include "bitstream/symbol_coding.h"
 #include "codec/canonical.h"
@@ -110,6 +111,24 @@ void ValidStreams(const std::string& stem, const Bytes& file, const std::string&
   g_valid_expected << stem << "_static.vdps+" << stem << "_dynamic.vdps - " << hash({&s1->stream, &s2->stream}) << "\n";
   g_valid_readme << "| `" << stem << "_static.vdps` | " << s1->stream.size() << " | " << what
                  << ": static stream for view (0,0,1) |\n";
+  // The same packets in reverse order (the header last) with one packet
+  // twice: receivers must accept packets in any order and ignore repeats.
+  {
+    vdpm::PacketReader reader;
+    reader.Push(s1->stream.data(), s1->stream.size());
+    std::vector<vdpm::Packet> packets;
+    vdpm::Packet p;
+    std::string problem;
+    while (reader.Next(&p, &problem) == vdpm::PacketReader::Result::kPacket) packets.push_back(p);
+    Bytes shuffled;
+    for (size_t i = packets.size(); i-- > 0;) vdpm::WritePacket(packets[i], &shuffled);
+    vdpm::WritePacket(packets[packets.size() / 2], &shuffled);
+    Write("valid/" + stem + "_reordered.vdps", shuffled);
+    g_valid_expected << stem << "_reordered.vdps - " << hash({&s1->stream}) << "\n";
+    g_valid_readme << "| `" << stem << "_reordered.vdps` | " << shuffled.size()
+                   << " | the static stream's packets in reverse order (stream header last), one packet repeated: "
+                      "same mesh as the static stream |\n";
+  }
   g_valid_readme << "| `" << stem << "_dynamic.vdps` | " << s2->stream.size() << " | " << what
                  << ": after the static one, what the change of view to (1,0,-1) adds (decode both, in order) |\n";
 }
