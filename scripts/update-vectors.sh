@@ -9,4 +9,4 @@ scripts/build.sh >/dev/null
 rm -rf conformance/vectors/valid conformance/vectors/invalid
 mkdir -p conformance/vectors/valid conformance/vectors/invalid
 build/conformance/tools/make_vectors . conformance/vectors
-echo "vectors written: $(ls conformance/vectors/valid | wc -l) valid files, $(ls conformance/vectors/invalid | wc -l) invalid files"
+echo "vectors written: $(wc -l < conformance/vectors/valid/expected.txt) valid hashes, $(wc -l < conformance/vectors/invalid/expected.txt) invalid vectors"
