@@ -2,6 +2,8 @@ find_package(benchmark CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 
 add_library(vdpm_draco_peer STATIC draco_peer.cc)
+add_library(vdpm_surface_distance STATIC surface_distance.cc)
+target_link_libraries(vdpm_surface_distance PUBLIC vdpm_codec)
 target_link_libraries(vdpm_draco_peer PUBLIC vdpm_codec draco::draco)
 
 add_executable(codec_bench codec_bench.cc)
@@ -16,11 +18,11 @@ target_compile_options(peer_sizes PRIVATE -Wno-maybe-uninitialized -Wno-deprecat
 
 # Bytes against geometric error, beside Draco (bench/rate_distortion.sh).
 add_executable(rate_distortion rate_distortion.cc)
-target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer)
+target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_surface_distance)
 
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
-target_link_libraries(view_quality PRIVATE vdpm_codec)
+target_link_libraries(view_quality PRIVATE vdpm_surface_distance)
 
 if(VDPM_BUILD_TESTS)
   # The thesis experiment runs in CI on the small models (MUSHROOM comes from

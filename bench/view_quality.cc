@@ -19,6 +19,7 @@
 #include "codec/mesh_io.h"
 #include "codec/mesh_repair.h"
 #include "codec/server.h"
+#include "surface_distance.h"
 
 namespace {
 
@@ -27,38 +28,6 @@ Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] 
 double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 Vec3 Cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-// Squared distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-double PointTriangle2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  Vec3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
-  double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
-  auto at = [&](const Vec3& q) { Vec3 d = Sub(p, q); return Dot(d, d); };
-  if (d1 <= 0 && d2 <= 0) return at(a);
-  Vec3 bp = Sub(p, b);
-  double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return at(b);
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    return at({a[0] + v * ab[0], a[1] + v * ab[1], a[2] + v * ab[2]});
-  }
-  Vec3 cp = Sub(p, c);
-  double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return at(c);
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    return at({a[0] + w * ac[0], a[1] + w * ac[1], a[2] + w * ac[2]});
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    Vec3 bc = Sub(c, b);
-    return at({b[0] + w * bc[0], b[1] + w * bc[1], b[2] + w * bc[2]});
-  }
-  double denom = 1 / (va + vb + vc), v = vb * denom, w = vc * denom;
-  return at({a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w});
 }
 
 bool ParseVec(const char* s, Vec3* v) { return std::sscanf(s, "%lf,%lf,%lf", &(*v)[0], &(*v)[1], &(*v)[2]) == 3; }
@@ -96,7 +65,13 @@ int main(int argc, char** argv) {
   if (!d->Select(sel).ok()) return std::fprintf(stderr, "decode failed\n"), 1;
   vdpm::DecodedMesh m = d->Mesh();
   std::vector<Vec3> tri;
-  for (uint32_t i : m.indices) tri.push_back({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (uint32_t i : m.indices) {
+    tri.push_back({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], tri.back()[k]), hi[k] = std::max(hi[k], tri.back()[k]);
+  }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-9});
+  const vdpm::bench::TriangleGrid grid(tri, lo, extent / std::max(8.0, std::cbrt(double(tri.size() / 3)) * 2));
 
   // The full-resolution mesh on the grid.
   auto full_decoder = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(bytes.data(), bytes.size())).value();
@@ -130,8 +105,7 @@ int main(int argc, char** argv) {
       double r1 = std::sqrt(u(rng)), r2 = u(rng);
       Vec3 p, a = corner(f, 0), b = corner(f, 1), c = corner(f, 2);
       for (int j = 0; j < 3; ++j) p[j] = (1 - r1) * a[j] + r1 * (1 - r2) * b[j] + r1 * r2 * c[j];
-      double best = INFINITY;
-      for (size_t j = 0; j + 2 < tri.size(); j += 3) best = std::min(best, PointTriangle2(p, tri[j], tri[j + 1], tri[j + 2]));
+      const double best = grid.Nearest2(p);
       for (int region = 0; region < 2; ++region) {
         if (region == 0 && !in_visible_leaf) continue;
         sum2[region] += best;
