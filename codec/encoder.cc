@@ -180,12 +180,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     LeafBase base = std::move(SplitBaseByLeaf(single, 1)[0]);
     // local id of each leaf-input vertex (UINT32_MAX until it exists)
     std::vector<uint32_t> local(plan.vertices.size(), UINT32_MAX);
-    for (auto& [global, idx] : index_of) {
+    for (const auto& entry : index_of) {
+      const uint32_t global = entry.first;
       auto it = std::lower_bound(base.vertices.begin(), base.vertices.end(), key[global]);
       uint32_t input_id = static_cast<uint32_t>(
           std::lower_bound(plan.vertices.begin(), plan.vertices.end(), global) - plan.vertices.begin());
       local[input_id] = static_cast<uint32_t>(it - base.vertices.begin());
-      (void)idx;
     }
     std::vector<GridPos> positions;
     for (const VertexKey& k : base.vertices) positions.push_back(k.q);

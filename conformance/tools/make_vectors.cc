@@ -394,15 +394,12 @@ int main(int argc, char** argv) {
     auto server = vdpm::Server::Open(good).value();
     vdpm::View v;
     v.direction = vdpm::Vec3{0, 0, 1};
-    auto s = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy,
-                              vdpm::ReceiverState::Empty(server->hierarchy()));
     vdpm::ReceiverState has_header = vdpm::ReceiverState::Empty(server->hierarchy());
     has_header.has_header = true;
     auto headless = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy, has_header);
     Write("invalid/no_header.vdps", headless->stream);
     g_invalid_expected << "no_header.vdps no stream header\n";
     g_invalid_readme << "| `no_header.vdps` | a stream whose first packet is not a stream header | `no stream header` |\n";
-    (void)s;
   }
 
   std::ofstream(g_out + "/valid/expected.txt") << g_valid_expected.str();
