@@ -3,26 +3,79 @@
 #include <algorithm>
 
 #include "bitstream/byte_io.h"
-#include "bitstream/symbol_coding.h"
+#include "bitstream/range_coder.h"
 
 namespace vdpm {
 
 namespace {
 constexpr uint64_t kMaxRounds = 255;
+constexpr uint64_t kMaxSplitsPerByte = 160;
+
+// The adaptive models of one layer chunk (spec section 11), all starting at
+// one half, so each chunk decodes on its own.
+struct LayerModels {
+  // Split flags by a context both sides know before the flag: base border
+  // vertices (locked in the encoder, they rarely split), then interior
+  // vertices by face count.
+  static constexpr int kFlagContexts = 4;
+  BitModel flag[kFlagContexts];
+  // vl_index by the bit length of the neighbour count, as a tree up to
+  // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
+  TreeModel vl[TreeModel::kMaxTreeBits + 1];
+  SIntModel wedge;
+  SIntModel residual[3];
+};
+
+int FlagContext(const LeafMesh& mesh, uint32_t v) {
+  if (mesh.OnBaseBorder(v)) return 0;
+  const size_t faces = mesh.FacesAround(v).size();
+  return faces <= 5 ? 1 : faces <= 7 ? 2 : 3;
+}
+
+// Bits needed for an index below `count`.
+int IndexBits(uint32_t count) {
+  int bits = 0;
+  while (count > 1 && ((count - 1) >> bits) != 0) ++bits;
+  return bits;
+}
+
+// Marks the neighbours of v, among the vertices that have flags this round.
+void BlockNeighbors(const LeafMesh& mesh, uint32_t v, std::vector<uint8_t>* blocked) {
+  for (uint32_t f : mesh.FacesAround(v))
+    for (uint32_t w : mesh.faces()[f])
+      if (w < blocked->size()) (*blocked)[w] = 1;
+}
+
+// The wedge is coded as its offset from half the split vertex's face count:
+// collapsing an edge between vertices of similar valence leaves the removed
+// vertex's faces as about half of the kept vertex's.
+int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
+  return static_cast<int32_t>(mesh.FacesAround(vs).size() / 2);
+}
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh) {
-  std::vector<uint32_t> flags, vl_index, wedge, residual;
-  std::vector<uint32_t> nb;
   ByteWriter out;
   out.Varint(rounds.size());
+  for (const std::vector<PlannedSplit>& splits : rounds) out.Varint(splits.size());
+  RangeEncoder rc;
+  LayerModels m;
+  std::vector<uint32_t> nb;
+  std::vector<uint8_t> blocked;
   for (std::vector<PlannedSplit>& splits : rounds) {
-    out.Varint(splits.size());
     std::sort(splits.begin(), splits.end(), [](const PlannedSplit& a, const PlannedSplit& b) { return a.vs < b.vs; });
-    const size_t first_flag = flags.size();
-    flags.resize(first_flag + mesh->vertex_count(), 0);
+    const uint32_t round_vertices = mesh->vertex_count();
+    blocked.assign(round_vertices, 0);
+    uint32_t next_flag = 0;  // the first vertex whose flag is not yet coded
     for (const PlannedSplit& s : splits) {
-      flags[first_flag + s.vs] = 1;
+      if (s.vs >= round_vertices || s.vs < next_flag || blocked[s.vs])
+        return Status::Error("internal: planned vertex splits are not independent");
+      for (; next_flag < s.vs; ++next_flag)
+        if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
+      rc.Bit(m.flag[FlagContext(*mesh, s.vs)], 1);
+      next_flag = s.vs + 1;
+      BlockNeighbors(*mesh, s.vs, &blocked);
+      const int32_t centre = WedgeCentre(*mesh, s.vs);
       mesh->SortedNeighbors(s.vs, &nb);
       auto it = std::lower_bound(nb.begin(), nb.end(), s.vl);
       uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
@@ -30,89 +83,113 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
       if (it == nb.end() || *it != s.vl || w == 0 || !mesh->ApplySplit(s.vs, s.vl, w, s.position, &vr) ||
           vr != s.vr)
         return Status::Error("internal: planned vertex split does not fit the mesh");
-      vl_index.push_back(static_cast<uint32_t>(it - nb.begin()));
-      wedge.push_back(w - 1);
-      GridPos pred = mesh->PredictLastSplit();
-      for (int k = 0; k < 3; ++k) residual.push_back(ZigZag(s.position[k] - pred[k]));
+      const uint32_t vl_index = static_cast<uint32_t>(it - nb.begin());
+      const int bits = IndexBits(static_cast<uint32_t>(nb.size()));
+      if (bits <= TreeModel::kMaxTreeBits)
+        rc.Tree(m.vl[bits], bits, vl_index);
+      else
+        rc.Direct(vl_index, bits);
+      rc.SInt(m.wedge, static_cast<int32_t>(w) - centre);
+      const GridPos pred = mesh->PredictLastSplit();
+      for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], s.position[k] - pred[k]);
     }
+    for (; next_flag < round_vertices; ++next_flag)
+      if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
   }
-  WriteSymbolStream(flags, out);
-  WriteSymbolStream(vl_index, out);
-  WriteSymbolStream(wedge, out);
-  WriteSymbolStream(residual, out);
+  out.Bytes(rc.Finish());
   return out.Take();
 }
 
 StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
                                                uint32_t expected_vertex_count, LeafMesh* mesh, ByteCosts* costs) {
   ByteReader in(data, size);
-  // Round sizes first: they fix every stream's symbol count. Each round's
-  // splits add vertices, so round r's flags cover more vertices than r-1's.
+  // Round sizes first. Each round's splits add vertices, so round r's flags
+  // cover more vertices than r-1's.
   const uint64_t round_count = in.VarintAtMost(kMaxRounds, "round_count");
   if (in.ok() && round_count == 0) in.Fail("layer with no rounds");
   std::vector<uint32_t> round_splits;
-  uint64_t n = mesh->vertex_count(), flag_count = 0, split_count = 0;
+  uint64_t n = mesh->vertex_count(), split_count = 0;
   for (uint64_t r = 0; r < round_count && in.ok(); ++r) {
     uint64_t s = in.VarintAtMost(std::min<uint64_t>(n, expected_vertex_count - std::min<uint64_t>(n, expected_vertex_count)),
                                  "round split_count");
     if (in.ok() && s == 0) in.Fail("round with no splits");
     round_splits.push_back(static_cast<uint32_t>(s));
-    flag_count += n;
     split_count += s;
     n += s;
   }
-  // The rounds must end at the hierarchy's vertex count, which bounds every
-  // stream's length (at most 255 flags per vertex) before anything is allocated.
+  // The rounds must end at the hierarchy's vertex count: that bounds the
+  // work (at most 255 flags per vertex) and what is allocated.
   if (in.ok() && n != expected_vertex_count) in.Fail("round sizes do not reach the hierarchy's vertex count");
-  // Streams hold at most kMaxSymbolsPerByte symbols a byte: refuse counts the
-  // chunk cannot hold before allocating anything for them.
-  if (in.ok() && flag_count > kMaxSymbolsPerByte * size) in.Fail("layer chunk too short for its round sizes");
-  // Counts are now bounded by the chunk's size: room for the layer at once.
-  if (in.ok()) mesh->Reserve(n, mesh->faces().size() + 2 * split_count);
-  const size_t framing_end = in.position();
-  std::vector<uint32_t> flags = in.ok() ? ReadSymbolStream(in, flag_count) : std::vector<uint32_t>();
-  std::vector<uint32_t> vl_index = ReadSymbolStream(in, split_count);
-  std::vector<uint32_t> wedge = ReadSymbolStream(in, split_count);
-  const size_t connectivity_end = in.position();
-  std::vector<uint32_t> residual = ReadSymbolStream(in, 3 * split_count);
+  // A split codes at least five adaptive bits, each of which costs at least
+  // log2(2048/2033) bits (spec 5.2): no chunk holds more than 151 splits a
+  // byte. This bounds what a hostile hierarchy count makes us allocate.
+  if (in.ok() && split_count > kMaxSplitsPerByte * size) in.Fail("layer chunk too short for its round sizes");
   if (!in.ok()) return Status::Error(in.error());
-  if (!in.at_end()) return Status::Error("trailing bytes after the layer's streams");
-  if (costs) {
-    costs->Add(cost::kFraming, framing_end);
-    costs->Add(cost::kEnhancementConnectivity, connectivity_end - framing_end);
-    costs->Add(cost::kEnhancementGeometry, in.position() - connectivity_end);
-  }
+  const size_t framing_end = in.position();
+  mesh->Reserve(n, mesh->faces().size() + 2 * split_count);
+
+  RangeDecoder rc(data + framing_end, size - framing_end);
+  LayerModels m;
+  double connectivity_bits = 0, geometry_bits = 0;
+  if (costs) rc.set_information_sink(&connectivity_bits);
   const int32_t max_q = (int32_t(1) << qbits) - 1;
   std::vector<VertexSplit> splits;
   splits.reserve(split_count);
-  size_t i = 0, flag = 0;
+  std::vector<uint8_t> blocked;
+  // On corrupt data the range decoder yields arbitrary values; report a
+  // truncation as such rather than as the nonsense it decodes to.
+  auto fail = [&](const std::string& what) {
+    return Status::Error(rc.overrun() ? "layer chunk truncated: range-coded data ends early" : what);
+  };
   for (uint32_t expected : round_splits) {
     const uint32_t round_vertices = mesh->vertex_count();
+    blocked.assign(round_vertices, 0);
     uint32_t found = 0;
-    for (uint32_t vs = 0; vs < round_vertices; ++vs, ++flag) {
-      if (flags[flag] > 1) return Status::Error("split flag above 1");
-      if (!flags[flag]) continue;
-      if (++found > expected) return Status::Error("round has more split flags than its split_count");
+    for (uint32_t vs = 0; vs < round_vertices; ++vs) {
+      if (blocked[vs]) continue;  // a neighbour of an earlier split: no flag
+      if (!rc.Bit(m.flag[FlagContext(*mesh, vs)])) continue;
+      if (++found > expected) return fail("round has more split flags than its split_count");
+      BlockNeighbors(*mesh, vs, &blocked);
+      const int32_t centre = WedgeCentre(*mesh, vs);
+      const uint32_t neighbors = mesh->PrepareSplit(vs);
+      const int bits = IndexBits(neighbors);
+      const uint32_t vl_index = bits <= TreeModel::kMaxTreeBits ? rc.Tree(m.vl[bits], bits) : rc.Direct(bits);
+      const int64_t w = int64_t(centre) + rc.SInt(m.wedge);
       VertexSplit s;
       s.vs = vs;
-      s.wedge = wedge[i] + 1;
       uint32_t vr;
       bool bad_index = false;
-      if (wedge[i] == UINT32_MAX ||
-          !mesh->ApplySplitByIndex(vs, vl_index[i], s.wedge, GridPos{0, 0, 0}, &s.vl, &vr, &bad_index))
-        return Status::Error(bad_index ? "vsplit names a neighbour that does not exist"
-                                       : "vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
-      GridPos pred = mesh->PredictLastSplit();
+      if (w < 1 || w > int64_t(mesh->FacesAround(vs).size()))
+        return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      s.wedge = static_cast<uint32_t>(w);
+      if (!mesh->ApplyPreparedSplit(vl_index, s.wedge, GridPos{0, 0, 0}, &s.vl, &vr, &bad_index))
+        return fail(bad_index ? "vsplit names a neighbour that does not exist"
+                              : "vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      const GridPos pred = mesh->PredictLastSplit();
+      if (costs) rc.set_information_sink(&geometry_bits);
       for (int k = 0; k < 3; ++k) {
-        int64_t v = int64_t(pred[k]) + UnZigZag(residual[3 * i + k]);
-        if (v < 0 || v > max_q) return Status::Error("vsplit position outside the grid");
+        const int64_t v = int64_t(pred[k]) + rc.SInt(m.residual[k]);
+        if (v < 0 || v > max_q) return fail("vsplit position outside the grid");
         s.position[k] = static_cast<int32_t>(v);
       }
+      if (costs) rc.set_information_sink(&connectivity_bits);
+      if (rc.invalid()) return fail("layer chunk holds an integer code longer than any encoder writes");
       mesh->SetPosition(mesh->vertex_count() - 1, s.position);
       splits.push_back(s);
-      ++i;
     }
-    if (found != expected) return Status::Error("round has fewer split flags than its split_count");
+    if (found != expected) return fail("round has fewer split flags than its split_count");
+  }
+  if (!rc.at_end())
+    return fail("trailing bytes after the layer's range-coded data");
+  if (costs) {
+    // Connectivity and geometry are interleaved in one range-coded piece:
+    // its bytes are shared out by the information each part carried.
+    const double total = connectivity_bits + geometry_bits;
+    const size_t coded = size - framing_end;
+    const size_t geometry = total > 0 ? static_cast<size_t>(coded * geometry_bits / total + 0.5) : 0;
+    costs->Add(cost::kFraming, framing_end);
+    costs->Add(cost::kEnhancementConnectivity, coded - geometry);
+    costs->Add(cost::kEnhancementGeometry, geometry);
   }
   return splits;
 }

@@ -1,10 +1,13 @@
 // Enhancement layers (spec/vdpm-format.md, "Layer chunk"): one layer of a
 // leaf is a sequence of rounds; a round is a set of independent vertex splits
-// applied in ascending order of the split vertex's local id. Coded as the
-// rounds' split counts, then four symbol streams over all rounds: a split
-// flag per vertex present at the start of each round, the index of vl among
-// vs's sorted neighbours, the wedge size minus one, and the new vertex's
-// position as a residual from the mean of its neighbours after the split.
+// applied in ascending order of the split vertex's local id, no two of whose
+// split vertices are neighbours. Coded as the rounds' split counts and the
+// number of split flags, then four symbol streams over all rounds: a split
+// flag per vertex present at the start of each round except the neighbours of
+// a vertex that split earlier in the round (they cannot split), the index of
+// vl among vs's sorted neighbours, the wedge size as an offset from half of
+// vs's face count, and the new vertex's position as a residual from the mean
+// of its neighbours after the split.
 #pragma once
 
 #include <cstdint>
@@ -31,7 +34,8 @@ struct PlannedSplit {
 
 // Encodes one layer of `rounds` and applies it to `mesh` (the state the
 // decoder will have before this layer). Each round must be nonempty with
-// distinct vs. Fails if a split is not possible on `mesh`.
+// distinct vs, no two of them neighbours in `mesh` as the round starts.
+// Fails if a split is not possible on `mesh` or breaks that rule.
 StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh);
 
 // Decodes one layer against `mesh`, applies it, and returns the splits in

@@ -29,6 +29,23 @@ void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
   vertex_faces_.assign(positions_.size(), {});
   for (uint32_t f = 0; f < faces_.size(); ++f)
     for (uint32_t v : faces_[f]) vertex_faces_[v].push_back(f);
+  // A base border vertex has an edge in one face: with every edge listed as
+  // (low, high), border edges are the values that occur once.
+  std::vector<uint64_t> edges;
+  edges.reserve(3 * faces_.size());
+  for (const Triangle& t : faces_)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  base_border_.assign(positions_.size(), false);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) base_border_[edges[i] >> 32] = base_border_[edges[i] & 0xFFFFFFFFu] = true;
+    i = j;
+  }
 }
 
 void LeafMesh::Reserve(size_t vertices, size_t faces) {
@@ -69,39 +86,32 @@ bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPo
   return SplitOnFan(vs, vl, wedge, position, vr);
 }
 
-bool LeafMesh::ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
-                                 uint32_t* vr, bool* bad_index) {
-  *bad_index = true;
-  if (vs >= positions_.size()) return false;
+uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
+  prepared_vs_ = vs;
+  prepared_neighbors_.clear();
+  if (vs >= positions_.size()) return 0;
   GatherFan(vs);
   // Distinct neighbours from the fan: each appears as `next` or `third`.
-  uint32_t local[64];
-  size_t n = 0;
-  bool spilled = false;
   for (const Corner& c : fan_)
-    for (uint32_t w : {c.next, c.third}) {
-      bool seen = false;
-      for (size_t i = 0; i < n && !seen; ++i) seen = local[i] == w;
-      if (seen) continue;
-      if (n == 64) {
-        spilled = true;
-        break;
-      }
-      local[n++] = w;
-    }
-  if (spilled) {  // a vertex with more than 64 neighbours: the general path
-    std::vector<uint32_t> nb;
-    SortedNeighbors(vs, &nb);
-    if (vl_index >= nb.size()) return false;
-    *vl = nb[vl_index];
-    *bad_index = false;
-    return SplitOnFan(vs, *vl, wedge, position, vr);
-  }
-  if (vl_index >= n) return false;
-  std::nth_element(local, local + vl_index, local + n);
-  *vl = local[vl_index];
-  *bad_index = false;
-  return SplitOnFan(vs, *vl, wedge, position, vr);
+    for (uint32_t w : {c.next, c.third})
+      if (std::find(prepared_neighbors_.begin(), prepared_neighbors_.end(), w) == prepared_neighbors_.end())
+        prepared_neighbors_.push_back(w);
+  std::sort(prepared_neighbors_.begin(), prepared_neighbors_.end());
+  return static_cast<uint32_t>(prepared_neighbors_.size());
+}
+
+bool LeafMesh::ApplyPreparedSplit(uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
+                                  uint32_t* vr, bool* bad_index) {
+  *bad_index = vl_index >= prepared_neighbors_.size();
+  if (*bad_index) return false;
+  *vl = prepared_neighbors_[vl_index];
+  return SplitOnFan(prepared_vs_, *vl, wedge, position, vr);
+}
+
+bool LeafMesh::ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
+                                 uint32_t* vr, bool* bad_index) {
+  PrepareSplit(vs);
+  return ApplyPreparedSplit(vl_index, wedge, position, vl, vr, bad_index);
 }
 
 bool LeafMesh::SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {

@@ -29,6 +29,11 @@ class LeafMesh {
   const std::vector<GridPos>& positions() const { return positions_; }
   const std::vector<Triangle>& faces() const { return faces_; }
 
+  // Whether v is a base vertex on an edge that lies in exactly one face of
+  // the base (the mesh Init was given). Vertices added by splits are not.
+  bool OnBaseBorder(uint32_t v) const { return v < base_border_.size() && base_border_[v]; }
+  // The faces that contain v, in no particular order.
+  const std::vector<uint32_t>& FacesAround(uint32_t v) const { return vertex_faces_[v]; }
   // Distinct neighbours of v in ascending id order.
   void SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const;
 
@@ -42,6 +47,13 @@ class LeafMesh {
   // did not fit).
   bool ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
                          uint32_t* vr, bool* bad_index);
+  // The same in two steps, for a decoder that needs the neighbour count to
+  // read vl_index: PrepareSplit returns the number of vs's distinct
+  // neighbours (0 if vs is not a vertex); ApplyPreparedSplit then splits the
+  // vertex last prepared, with nothing changed in between.
+  uint32_t PrepareSplit(uint32_t vs);
+  bool ApplyPreparedSplit(uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl, uint32_t* vr,
+                          bool* bad_index);
   // The spec's prediction for the vertex the last split created: the
   // rounded mean of its distinct neighbours' grid positions, from the ring
   // the split walked (no rescan).
@@ -68,10 +80,13 @@ class LeafMesh {
   bool SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
+  uint32_t prepared_vs_ = 0;
+  std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, ascending
   std::vector<uint32_t> last_ring_;      // distinct neighbours of the last split's new vertex
 
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;
+  std::vector<bool> base_border_;
   std::vector<std::vector<uint32_t>> vertex_faces_;
   // Undo stack: per applied split its vs and how many faces it moved; the
   // moved faces themselves, back to back.

@@ -92,17 +92,20 @@ class Simplifier {
       std::vector<Collapse> accepted;
       for (size_t i = 0; i < considered; ++i) {
         const Collapse& c = candidates[i];
-        // Independence: a collapse changes only the faces around v0, so it
-        // marks v0 and v0's ring. A later collapse of the pass whose v0 and
-        // v1 are both unmarked has faces disjoint from every earlier one and
-        // a v1 whose ring is unchanged: its legality, found before the pass,
-        // still holds, and the pass's vertex splits move disjoint wedges that
-        // no other split's new faces enter, so they apply in any order.
+        // Independence: a collapse changes only the faces around v0. After
+        // it, v1 and v1's new ring (which holds v0's old ring) are marked. A
+        // later collapse of the pass whose v0 and v1 are both unmarked has
+        // faces disjoint from every earlier one and a v1 whose ring is
+        // unchanged: its legality, found before the pass, still holds. The
+        // pass's vertex splits then move disjoint wedges, and no two of
+        // their split vertices are neighbours in the coarser mesh, which is
+        // what lets a layer chunk skip the flags of a split vertex's
+        // neighbours (spec section 11).
         if (touched[c.v0] == pass || touched[c.v1] == pass) continue;
-        Neighbors(c.v0, &nb0_);
-        touched[c.v0] = pass;
-        for (uint32_t w : nb0_) touched[w] = pass;
         Apply(c);
+        Neighbors(c.v1, &nb0_);
+        touched[c.v0] = touched[c.v1] = pass;
+        for (uint32_t w : nb0_) touched[w] = pass;
         accepted.push_back(c);
       }
       out.passes.push_back(std::move(accepted));

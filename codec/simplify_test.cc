@@ -51,5 +51,40 @@ TEST(Simplify, PassesAreIndependent) {
   EXPECT_LT(s.base_faces.size(), sphere.triangles.size() / 4);
 }
 
+// Layer chunks skip the flags of a split vertex's neighbours (spec section
+// 11), which is only right if no two kept vertices of a pass are neighbours
+// in the mesh the pass leaves.
+TEST(Simplify, KeptVerticesOfAPassAreNotNeighbours) {
+  Mesh sphere = test::UvSphere(30, 17);
+  Grid g = Grid::Fit(sphere.positions, 12);
+  std::vector<GridPos> q;
+  for (const Vec3& p : sphere.positions) q.push_back(g.Quantize(p));
+  SimplifiedLeaf s = SimplifyLeaf(q, sphere.triangles, SimplifyOptions());
+  std::vector<Triangle> faces = sphere.triangles;
+  size_t checked = 0;
+  for (const auto& pass : s.passes) {
+    for (const Collapse& c : pass) {
+      std::vector<Triangle> kept;
+      for (Triangle t : faces) {
+        const bool has0 = t[0] == c.v0 || t[1] == c.v0 || t[2] == c.v0;
+        const bool has1 = t[0] == c.v1 || t[1] == c.v1 || t[2] == c.v1;
+        if (has0 && has1) continue;
+        for (uint32_t& v : t)
+          if (v == c.v0) v = c.v1;
+        kept.push_back(t);
+      }
+      faces = std::move(kept);
+    }
+    std::vector<bool> is_kept(q.size(), false);
+    for (const Collapse& c : pass) is_kept[c.v1] = true;
+    for (const Triangle& t : faces)
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_FALSE(is_kept[t[k]] && is_kept[t[(k + 1) % 3]]) << t[k] << " " << t[(k + 1) % 3];
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 0u);
+}
+
 }  // namespace
 }  // namespace vdpm

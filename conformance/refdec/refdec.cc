@@ -1,7 +1,7 @@
 // refdec: a reference decoder for .vdpm files and .vdps streams, written from
 // spec/vdpm-format.md section by section and sharing no code with the
 // production decoder (codec/, bitstream/). It uses Draco only where the spec
-// does: for base meshes (section 10) and symbol streams (section 5).
+// does: for base meshes (section 10) and symbol streams (section 5.1).
 //
 // It aims at clarity, not speed: it decodes a selection and prints the
 // canonical hash of the result (section 13).
@@ -108,7 +108,6 @@ uint32_t Crc32c(const uint8_t* p, size_t n) {
   return crc ^ 0xFFFFFFFFu;
 }
 
-uint32_t Unzigzag(uint32_t u) { return (u >> 1) ^ (0u - (u & 1)); }
 
 // ---- Section 5: symbol streams ---------------------------------------------
 
@@ -134,6 +133,111 @@ std::vector<uint32_t> SymbolStream(Reader& r, uint64_t count) {
   }
   if (!s.done()) Reject("symbol stream: bytes left after the escapes");
   return out;
+}
+
+// ---- Section 5.2: range-coded data -----------------------------------------
+
+struct Prob {
+  uint32_t p0 = 1024;
+};
+
+class RangeData {
+ public:
+  RangeData(const uint8_t* p, size_t n) : p_(p), n_(n) {
+    range_ = 0xFFFFFFFFu;
+    for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next_byte();
+  }
+  uint32_t bit(Prob& m) {
+    const uint32_t bound = (range_ >> 11) * m.p0;
+    uint32_t b;
+    if (code_ < bound) {
+      range_ = bound;
+      m.p0 += (2048 - m.p0) >> 4;
+      b = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      m.p0 -= m.p0 >> 4;
+      b = 1;
+    }
+    normalize();
+    return b;
+  }
+  uint32_t direct(int n) {
+    uint32_t v = 0;
+    for (int i = 0; i < n; ++i) {
+      range_ >>= 1;
+      uint32_t b = 0;
+      if (code_ >= range_) {
+        code_ -= range_;
+        b = 1;
+      }
+      v = 2 * v + b;
+      normalize();
+    }
+    return v;
+  }
+  // End rule: every byte read, none beyond.
+  void end() const {
+    if (overrun_) Reject("range-coded data: read beyond its end");
+    if (pos_ != n_) Reject("range-coded data: bytes left over");
+  }
+  bool overrun() const { return overrun_; }
+
+ private:
+  uint8_t next_byte() {
+    if (pos_ < n_) return p_[pos_++];
+    overrun_ = true;
+    return 0;
+  }
+  void normalize() {
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | next_byte();
+    }
+  }
+  const uint8_t* p_;
+  size_t n_, pos_ = 0;
+  uint32_t range_ = 0, code_ = 0;
+  bool overrun_ = false;
+};
+
+// ---- Section 5.3: integer codes ---------------------------------------------
+
+struct UIntProbs {
+  Prob prefix[31], first[31];
+};
+struct SIntProbs {
+  Prob zero, sign;
+  UIntProbs magnitude;
+};
+struct TreeProbs {
+  Prob node[16];
+};
+
+uint32_t DecodeUInt(RangeData& d, UIntProbs& m) {
+  int k = 0;
+  while (d.bit(m.prefix[k])) {
+    ++k;
+    if (k == 31) Reject("range-coded data: uint prefix of 31 ones");
+  }
+  if (k == 0) return 0;
+  const uint32_t f = d.bit(m.first[k]);
+  const uint32_t r = d.direct(k - 1);
+  return static_cast<uint32_t>((uint64_t(1) << k) + (uint64_t(f) << (k - 1)) + r - 1);
+}
+
+int64_t DecodeSInt(RangeData& d, SIntProbs& m) {
+  if (!d.bit(m.zero)) return 0;
+  const uint32_t negative = d.bit(m.sign);
+  const int64_t a = int64_t(DecodeUInt(d, m.magnitude)) + 1;
+  return negative ? -a : a;
+}
+
+uint32_t DecodeTree(RangeData& d, TreeProbs& m, int b) {
+  uint32_t x = 1;
+  for (int i = 0; i < b; ++i) x = 2 * x + d.bit(m.node[x]);
+  return x - (1u << b);
 }
 
 // ---- Sections 3 and 4: header and directory --------------------------------
@@ -390,6 +494,7 @@ struct Leaf {
   std::vector<Key> keys;                   // base vertices' keys
   std::vector<std::array<int64_t, 3>> q;   // every vertex's grid position
   std::vector<Tri> faces;
+  std::vector<Tri> base_faces;             // the leaf's base, for flag contexts
 };
 
 std::vector<uint32_t> Neighbours(const Leaf& m, uint32_t v) {
@@ -434,52 +539,78 @@ void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
   m.faces.push_back({vs, vt, vr});
 }
 
+// Section 11, "Flag context": base border vertices, then face counts.
+int FlagContext(const Leaf& m, uint32_t v) {
+  if (v < m.keys.size()) {
+    std::map<std::pair<uint32_t, uint32_t>, int> edge_faces;
+    for (const Tri& t : m.base_faces)
+      for (int c = 0; c < 3; ++c) ++edge_faces[std::minmax(t[c], t[(c + 1) % 3])];
+    for (const auto& [edge, count] : edge_faces)
+      if (count == 1 && (edge.first == v || edge.second == v)) return 0;
+  }
+  size_t faces = 0;
+  for (const Tri& t : m.faces) faces += (t[0] == v || t[1] == v || t[2] == v);
+  return faces <= 5 ? 1 : faces <= 7 ? 2 : 3;
+}
+
 void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
   Reader r(p, n, "layer chunk");
   const uint64_t rounds = r.varint(1, 255, "round_count");
   std::vector<uint64_t> split_count;
-  uint64_t vertices = m.q.size(), flags = 0, splits = 0;
+  uint64_t vertices = m.q.size(), splits = 0;
   for (uint64_t i = 0; i < rounds; ++i) {
     uint64_t s = r.varint(1, vertices, "split_count");
     split_count.push_back(s);
-    flags += vertices;
     splits += s;
     vertices += s;
     if (vertices > want.vertices) Reject("layer chunk: rounds overshoot the hierarchy's vertex count");
   }
   if (vertices != want.vertices) Reject("layer chunk: rounds do not reach the hierarchy's vertex count");
-  if (flags > 32768 * n) Reject("layer chunk: too short for its rounds");
-  std::vector<uint32_t> flag = SymbolStream(r, flags), vl_index = SymbolStream(r, splits),
-                        wedge = SymbolStream(r, splits), residual = SymbolStream(r, 3 * splits);
-  if (!r.done()) Reject("layer chunk: trailing bytes");
+  if (splits > 160 * n) Reject("layer chunk: more than 160 splits per byte");
+  RangeData d(p + r.pos(), r.left());
+  Prob flag[4];
+  TreeProbs vl[5];
+  SIntProbs wedge, residual[3];
   const int64_t max_q = (int64_t(1) << h.qbits) - 1;
-  size_t fi = 0, j = 0;
+  // On an overrun the values are meaningless: report it rather than them.
+  auto reject = [&](const std::string& why) { Reject(d.overrun() ? "range-coded data: read beyond its end" : why); };
   for (uint64_t round = 0; round < rounds; ++round) {
     const uint32_t present = static_cast<uint32_t>(m.q.size());
+    std::vector<bool> blocked(present, false);
     uint64_t ones = 0;
     for (uint32_t vs = 0; vs < present; ++vs) {
-      const uint32_t f = flag[fi++];
-      if (f > 1) Reject("layer chunk: split flag above 1");
-      if (!f) continue;
-      ++ones;
+      if (blocked[vs]) continue;                                    // step 1
+      if (!d.bit(flag[FlagContext(m, vs)])) continue;               // step 2
+      if (++ones > split_count[round]) reject("layer chunk: more flags than split_count");
+      for (const Tri& t : m.faces)                                  // step 3
+        if (t[0] == vs || t[1] == vs || t[2] == vs)
+          for (uint32_t w : t)
+            if (w < present) blocked[w] = true;
+      uint64_t faces = 0;                                           // step 4
+      for (const Tri& t : m.faces) faces += (t[0] == vs || t[1] == vs || t[2] == vs);
       std::vector<uint32_t> nb = Neighbours(m, vs);
-      if (vl_index[j] >= nb.size()) Reject("layer chunk: vl_index names no neighbour");
-      Split(m, vs, nb[vl_index[j]], uint64_t(wedge[j]) + 1);
+      int b = 0;
+      while ((uint64_t(1) << b) < nb.size()) ++b;
+      const uint32_t vl_index = b <= 4 ? DecodeTree(d, vl[b], b) : d.direct(b);
+      if (vl_index >= nb.size()) reject("layer chunk: vl_index names no neighbour");
+      const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge);  // step 5
+      if (w < 1 || w > int64_t(faces)) reject("layer chunk: wedge out of range");
+      Split(m, vs, nb[vl_index], static_cast<uint64_t>(w));         // step 6
       const uint32_t vt = static_cast<uint32_t>(m.q.size() - 1);
-      std::vector<uint32_t> ring = Neighbours(m, vt);
+      std::vector<uint32_t> ring = Neighbours(m, vt);               // step 7
       for (int c = 0; c < 3; ++c) {
         int64_t sum = 0;
-        for (uint32_t w : ring) sum += m.q[w][c];
+        for (uint32_t x : ring) sum += m.q[x][c];
         const int64_t count = static_cast<int64_t>(ring.size());
         const int64_t pred = count ? (sum + count / 2) / count : 0;
-        const int64_t v = pred + static_cast<int32_t>(Unzigzag(residual[3 * j + c]));
-        if (v < 0 || v > max_q) Reject("layer chunk: position off the grid");
+        const int64_t v = pred + DecodeSInt(d, residual[c]);
+        if (v < 0 || v > max_q) reject("layer chunk: position off the grid");
         m.q[vt][c] = v;
       }
-      ++j;
     }
-    if (ones != split_count[round]) Reject("layer chunk: flags disagree with split_count");
+    if (ones != split_count[round]) reject("layer chunk: flags disagree with split_count");
   }
+  d.end();
   if (m.faces.size() != want.faces) Reject("layer chunk: face count differs from the hierarchy");
 }
 
@@ -576,6 +707,7 @@ std::string DecodeSelection(const Source& s, const std::vector<int>& selection) 
       m.keys = b.keys;
       for (const Key& k : b.keys) m.q.push_back({k[0], k[1], k[2]});
       m.faces = b.faces;
+      m.base_faces = b.faces;
     }
     for (int l = 1; l <= selection[leaf]; ++l) {
       const Bytes& bytes = s.chunks.at({3, s.h.shape.leaf_node(leaf), static_cast<uint64_t>(l)});

@@ -6,6 +6,7 @@
 //
 // usage: make_vectors SOURCE_DIR OUT_DIR
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,7 +20,7 @@
 #include "bitstream/container.h"
 #include "bitstream/packet.h"
 #include "bitstream/crc32c.h"
-#include "bitstream/symbol_coding.h"
+#include "bitstream/range_coder.h"
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
@@ -193,16 +194,68 @@ size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
   return 0;
 }
 
-// A layer chunk written field by field (spec section 11).
-Bytes LayerBytes(const std::vector<uint64_t>& split_counts, const std::vector<uint32_t>& flags,
-                 const std::vector<uint32_t>& vl, const std::vector<uint32_t>& wedge, const std::vector<uint32_t>& residual) {
+// One vertex split of a hand-written layer: vs, the raw vl_index, the wedge
+// (not its coded offset) and the residuals.
+struct HandSplit {
+  uint32_t vs = 0, vl_index = 0;
+  int64_t wedge = 1;
+  std::array<int32_t, 3> residual{0, 0, 0};
+};
+
+// A one-round layer chunk written field by field from spec section 11 against
+// `mesh` (the leaf before the layer), with `splits` in ascending vs. Writing
+// stops after the first split the mesh cannot take: a decoder must reject
+// the chunk there, so nothing after it matters.
+Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<HandSplit>& splits) {
   vdpm::ByteWriter w;
-  w.Varint(split_counts.size());
-  for (uint64_t s : split_counts) w.Varint(s);
-  vdpm::WriteSymbolStream(flags, w);
-  vdpm::WriteSymbolStream(vl, w);
-  vdpm::WriteSymbolStream(wedge, w);
-  vdpm::WriteSymbolStream(residual, w);
+  w.Varint(1);
+  w.Varint(split_count);
+  vdpm::RangeEncoder rc;
+  vdpm::BitModel flag[4];
+  vdpm::TreeModel vl[5];
+  vdpm::SIntModel wedge, residual[3];
+  auto context = [&](uint32_t v) {  // "Flag context"
+    if (mesh.OnBaseBorder(v)) return 0;
+    const size_t f = mesh.FacesAround(v).size();
+    return f <= 5 ? 1 : f <= 7 ? 2 : 3;
+  };
+  const uint32_t n = mesh.vertex_count();
+  std::vector<bool> blocked(n, false);
+  size_t next = 0;
+  for (uint32_t v = 0; v < n; ++v) {
+    const bool splits_here = next < splits.size() && splits[next].vs == v;
+    if (blocked[v]) {
+      if (splits_here) Die("hand-written split of a blocked vertex");
+      continue;
+    }
+    rc.Bit(flag[context(v)], splits_here);
+    if (!splits_here) continue;
+    const HandSplit& s = splits[next++];
+    const std::vector<uint32_t>& faces = mesh.FacesAround(v);
+    for (uint32_t f : faces)
+      for (uint32_t x : mesh.faces()[f])
+        if (x < n) blocked[x] = true;
+    std::vector<uint32_t> nb;
+    mesh.SortedNeighbors(v, &nb);
+    int b = 0;
+    while ((size_t(1) << b) < nb.size()) ++b;
+    if (b > 4 || s.vl_index >= (1u << b)) Die("hand-written vl_index does not fit its code");
+    rc.Tree(vl[b], b, s.vl_index);
+    rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces.size() / 2)));
+    uint32_t vl_id, vr;
+    bool bad_index;
+    if (s.wedge < 1 || s.wedge > int64_t(faces.size()) ||
+        !mesh.ApplySplitByIndex(v, s.vl_index, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vl_id, &vr, &bad_index))
+      break;
+    const vdpm::GridPos pred = mesh.PredictLastSplit();
+    vdpm::GridPos q;
+    for (int k = 0; k < 3; ++k) {
+      rc.SInt(residual[k], s.residual[k]);
+      q[k] = pred[k] + s.residual[k];
+    }
+    mesh.SetPosition(mesh.vertex_count() - 1, q);
+  }
+  w.Bytes(rc.Finish());
   return w.Take();
 }
 
@@ -374,19 +427,30 @@ int main(int argc, char** argv) {
     std::vector<uint32_t> nb;
     m.SortedNeighbors(vs, &nb);
     const uint32_t vl_index = static_cast<uint32_t>(std::lower_bound(nb.begin(), nb.end(), vl) - nb.begin());
-    std::vector<uint32_t> flags(base_vertices, 0);
-    flags[vs] = 1;
-    Invalid("vsplit_vl_out_of_range.vdpm", with_layer(LayerBytes({1}, flags, {99}, {0}, {0, 0, 0}), 1),
-            "neighbour that does not exist", "a vertex split whose vl_index names the 100th neighbour of a vertex with far fewer");
-    Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes({1}, flags, {vl_index}, {200}, {0, 0, 0}), 1),
+    std::vector<uint32_t> nb_before;
+    m.SortedNeighbors(vs, &nb_before);
+    if ((nb_before.size() & (nb_before.size() - 1)) == 0) Die("vs has a power-of-two neighbour count");
+    auto one = [&](uint32_t vl_idx, int64_t wedge, std::array<int32_t, 3> residual) {
+      HandSplit h;
+      h.vs = vs;
+      h.vl_index = vl_idx;
+      h.wedge = wedge;
+      h.residual = residual;
+      return h;
+    };
+    Invalid("vsplit_vl_out_of_range.vdpm",
+            with_layer(LayerBytes(1, m, {one(static_cast<uint32_t>(nb_before.size()), 1, {0, 0, 0})}), 1),
+            "neighbour that does not exist", "a vertex split whose vl_index equals its vertex's neighbour count");
+    Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 200, {0, 0, 0})}), 1),
             "wedge does not fit", "a vertex split whose wedge is larger than the fan");
-    Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes({1}, flags, {vl_index}, {0}, {vdpm::ZigZag(-100000), 0, 0}), 1),
+    Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {-100000, 0, 0})}), 1),
             "outside the grid", "a new vertex's position leaves the 12-bit grid");
-    std::vector<uint32_t> two = flags;
-    two[base_vertices - 1] = 1;
-    Invalid("round_flag_count.vdpm", with_layer(LayerBytes({1}, two, {vl_index}, {0}, {0, 0, 0}), 1),
+    HandSplit last = one(vl_index, 1, {0, 0, 0});
+    last.vs = base_vertices - 1;  // far from vs in id order; must not be its neighbour
+    Invalid("round_flag_count.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0}), last}), 1),
             "more split flags than its split_count", "a round with two split flags and split_count 1");
-    Invalid("round_exceeds_vertices.vdpm", with_layer(LayerBytes({base_vertices + 1}, flags, {0}, {0}, {0, 0, 0}), base_vertices + 1),
+    Invalid("round_exceeds_vertices.vdpm",
+            with_layer(LayerBytes(base_vertices + 1, m, {one(vl_index, 1, {0, 0, 0})}), base_vertices + 1),
             "round split_count out of range", "a round claims more splits than there are vertices");
   }
   // A stream that does not start with a header packet.

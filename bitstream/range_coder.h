@@ -1,0 +1,104 @@
+// Adaptive binary range coding (spec/vdpm-format.md section 5, "Range-coded
+// data"): the carry-propagating range coder of LZMA with 11-bit adaptive bit
+// probabilities, plus the three integer codes built on it that the format
+// uses. Every model starts at probability one half when a coder starts, so
+// each range-coded piece of a file decodes on its own.
+//
+// RangeDecoder never reads outside its buffer: past the end it reads zero
+// bytes and sets a sticky overrun flag, which callers check once after a
+// structure (as with ByteReader). Every decode call terminates in a bounded
+// number of steps whatever the bytes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace vdpm {
+
+// The probability, in 1/2048ths, that the next bit is 0.
+struct BitModel {
+  uint16_t p0 = 1024;
+};
+
+// Models for an unsigned adaptive Exp-Golomb code (spec 5.3): u + 1 written
+// as k leading bits in unary, an adaptive first bit below the leading one,
+// and the remaining k - 1 bits uncoded.
+struct UIntModel {
+  static constexpr int kMaxPrefix = 31;  // so u + 1 < 2^31
+  BitModel prefix[kMaxPrefix];
+  BitModel first[kMaxPrefix];
+};
+
+// Models for a signed value: zero or not, sign, then |v| - 1 as a UInt.
+struct SIntModel {
+  BitModel zero, sign;
+  UIntModel magnitude;
+};
+
+// Models for a value of `bits` bits (at most kMaxTreeBits) coded MSB first,
+// each bit's model picked by the bits above it.
+struct TreeModel {
+  static constexpr int kMaxTreeBits = 4;
+  BitModel node[1 << kMaxTreeBits];
+};
+
+class RangeEncoder {
+ public:
+  void Bit(BitModel& m, uint32_t bit);
+  // `count` (at most 32) bits of `value`, MSB first, each with probability 1/2.
+  void Direct(uint32_t value, int count);
+  // u must be below 2^31 - 1.
+  void UInt(UIntModel& m, uint32_t u);
+  // |v| must be below 2^31 - 1.
+  void SInt(SIntModel& m, int32_t v);
+  // value must be below 2^bits, bits at most TreeModel::kMaxTreeBits.
+  void Tree(TreeModel& m, int bits, uint32_t value);
+  // Flushes and returns the coded bytes; the encoder is spent afterwards.
+  std::vector<uint8_t> Finish();
+
+ private:
+  void ShiftLow();
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint8_t cache_ = 0;
+  uint64_t pending_ = 1;  // bytes waiting for a possible carry, cache included
+  bool first_ = true;     // LZMA's always-zero first byte is not written
+  std::vector<uint8_t> out_;
+};
+
+class RangeDecoder {
+ public:
+  RangeDecoder(const uint8_t* data, size_t size);
+
+  uint32_t Bit(BitModel& m);
+  uint32_t Direct(int count);
+  // Sets invalid() and returns 0 when the unary prefix reaches
+  // UIntModel::kMaxPrefix ones.
+  uint32_t UInt(UIntModel& m);
+  int32_t SInt(SIntModel& m);
+  uint32_t Tree(TreeModel& m, int bits);
+
+  // From now on, adds the information content of each decoded bit,
+  // -log2(its probability), to *sink (nullptr: stop). For cost reports.
+  void set_information_sink(double* sink) { sink_ = sink; }
+
+  // True once a read went past the end of the data.
+  bool overrun() const { return overrun_; }
+  // True once an integer code was longer than any encoder writes.
+  bool invalid() const { return invalid_; }
+  // Whether every byte was consumed, and no more: a well-formed piece of
+  // range-coded data is read exactly to its end.
+  bool at_end() const { return !overrun_ && pos_ == size_; }
+
+ private:
+  uint8_t NextByte();
+  void Normalize();
+  const uint8_t* data_;
+  size_t size_, pos_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu, code_ = 0;
+  bool overrun_ = false, invalid_ = false;
+  double* sink_ = nullptr;
+};
+
+}  // namespace vdpm
