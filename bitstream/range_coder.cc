@@ -1,14 +1,7 @@
 #include "bitstream/range_coder.h"
 
-#include <cmath>
 
 namespace vdpm {
-namespace {
-constexpr int kProbabilityBits = 11;
-constexpr uint32_t kProbabilityOne = 1u << kProbabilityBits;
-constexpr int kAdaptShift = 4;
-constexpr uint32_t kTop = 1u << 24;
-}  // namespace
 
 // ----- encoder -----
 
@@ -30,16 +23,16 @@ void RangeEncoder::ShiftLow() {
 }
 
 void RangeEncoder::Bit(BitModel& m, uint32_t bit) {
-  const uint32_t bound = (range_ >> kProbabilityBits) * m.p0;
+  const uint32_t bound = (range_ >> kRangeProbabilityBits) * m.p0;
   if (bit == 0) {
     range_ = bound;
-    m.p0 = static_cast<uint16_t>(m.p0 + ((kProbabilityOne - m.p0) >> kAdaptShift));
+    m.p0 = static_cast<uint16_t>(m.p0 + ((kRangeProbabilityOne - m.p0) >> kRangeAdaptShift));
   } else {
     low_ += bound;
     range_ -= bound;
-    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kAdaptShift));
+    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kRangeAdaptShift));
   }
-  while (range_ < kTop) {
+  while (range_ < kRangeTop) {
     range_ <<= 8;
     ShiftLow();
   }
@@ -49,7 +42,7 @@ void RangeEncoder::Direct(uint32_t value, int count) {
   for (int i = count - 1; i >= 0; --i) {
     range_ >>= 1;
     if ((value >> i) & 1) low_ += range_;
-    while (range_ < kTop) {
+    while (range_ < kRangeTop) {
       range_ <<= 8;
       ShiftLow();
     }
@@ -93,37 +86,6 @@ std::vector<uint8_t> RangeEncoder::Finish() {
 
 RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | NextByte();
-}
-
-uint8_t RangeDecoder::NextByte() {
-  if (pos_ < size_) return data_[pos_++];
-  overrun_ = true;
-  return 0;
-}
-
-void RangeDecoder::Normalize() {
-  while (range_ < kTop) {
-    range_ <<= 8;
-    code_ = (code_ << 8) | NextByte();
-  }
-}
-
-uint32_t RangeDecoder::Bit(BitModel& m) {
-  const uint32_t p0 = m.p0, bound = (range_ >> kProbabilityBits) * p0;
-  uint32_t bit;
-  if (code_ < bound) {
-    range_ = bound;
-    m.p0 = static_cast<uint16_t>(m.p0 + ((kProbabilityOne - m.p0) >> kAdaptShift));
-    bit = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kAdaptShift));
-    bit = 1;
-  }
-  if (sink_) *sink_ -= std::log2((bit ? kProbabilityOne - p0 : p0) / double(kProbabilityOne));
-  Normalize();
-  return bit;
 }
 
 uint32_t RangeDecoder::Direct(int count) {

@@ -11,10 +11,18 @@
 #pragma once
 
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace vdpm {
+
+// Section 5.2's constants: 11-bit probabilities adapting by a shift of 4,
+// renormalising below 2^24.
+constexpr int kRangeProbabilityBits = 11;
+constexpr uint32_t kRangeProbabilityOne = 1u << kRangeProbabilityBits;
+constexpr int kRangeAdaptShift = 4;
+constexpr uint32_t kRangeTop = 1u << 24;
 
 // The probability, in 1/2048ths, that the next bit is 0.
 struct BitModel {
@@ -100,5 +108,37 @@ class RangeDecoder {
   bool overrun_ = false, invalid_ = false;
   double* sink_ = nullptr;
 };
+
+// The decoder's per-bit steps, inline: they run for every coded bit.
+inline uint8_t RangeDecoder::NextByte() {
+  if (pos_ < size_) return data_[pos_++];
+  overrun_ = true;
+  return 0;
+}
+
+inline void RangeDecoder::Normalize() {
+  while (range_ < kRangeTop) {
+    range_ <<= 8;
+    code_ = (code_ << 8) | NextByte();
+  }
+}
+
+inline uint32_t RangeDecoder::Bit(BitModel& m) {
+  const uint32_t p0 = m.p0, bound = (range_ >> kRangeProbabilityBits) * p0;
+  uint32_t bit;
+  if (code_ < bound) {
+    range_ = bound;
+    m.p0 = static_cast<uint16_t>(m.p0 + ((kRangeProbabilityOne - m.p0) >> kRangeAdaptShift));
+    bit = 0;
+  } else {
+    code_ -= bound;
+    range_ -= bound;
+    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kRangeAdaptShift));
+    bit = 1;
+  }
+  if (sink_) *sink_ -= std::log2((bit ? kRangeProbabilityOne - p0 : p0) / double(kRangeProbabilityOne));
+  Normalize();
+  return bit;
+}
 
 }  // namespace vdpm

@@ -92,11 +92,15 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   if (vs >= positions_.size()) return 0;
   GatherFan(vs);
   // Distinct neighbours from the fan: each appears as `next` or `third`.
+  // Left unsorted: only the one vl_index names is ever needed.
   for (const Corner& c : fan_)
-    for (uint32_t w : {c.next, c.third})
-      if (std::find(prepared_neighbors_.begin(), prepared_neighbors_.end(), w) == prepared_neighbors_.end())
-        prepared_neighbors_.push_back(w);
-  std::sort(prepared_neighbors_.begin(), prepared_neighbors_.end());
+    for (uint32_t w : {c.next, c.third}) {
+      const uint32_t* begin = prepared_neighbors_.data();
+      const uint32_t* end = begin + prepared_neighbors_.size();
+      const uint32_t* it = begin;
+      while (it != end && *it != w) ++it;
+      if (it == end) prepared_neighbors_.push_back(w);
+    }
   return static_cast<uint32_t>(prepared_neighbors_.size());
 }
 
@@ -104,6 +108,7 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl_index, uint32_t wedge, const GridP
                                   uint32_t* vr, bool* bad_index) {
   *bad_index = vl_index >= prepared_neighbors_.size();
   if (*bad_index) return false;
+  std::nth_element(prepared_neighbors_.begin(), prepared_neighbors_.begin() + vl_index, prepared_neighbors_.end());
   *vl = prepared_neighbors_[vl_index];
   return SplitOnFan(prepared_vs_, *vl, wedge, position, vr);
 }
