@@ -449,6 +449,46 @@ int main(int argc, char** argv) {
     last.vs = base_vertices - 1;  // far from vs in id order; must not be its neighbour
     Invalid("round_flag_count.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0}), last}), 1),
             "more split flags than its split_count", "a round with two split flags and split_count 1");
+    // Valid, written by hand: leaf 0 keeps one layer holding one split the
+    // encoder never makes, of an interior vertex with its wedge one face
+    // short of the whole fan (far from the coded centre) and a residual
+    // that moves the new vertex to the middle of the grid (a long uint
+    // prefix).
+    {
+      uint32_t hv = UINT32_MAX, hl = 0;
+      for (uint32_t v = 0; v < base_vertices && hv == UINT32_MAX; ++v)
+        if (!m.OnBaseBorder(v) && m.FacesAround(v).size() >= 4) hv = v;
+      if (hv == UINT32_MAX) Die("no interior base vertex in leaf 0");
+      for (const auto& t : lb.faces)
+        for (int c = 0; c < 3; ++c)
+          if (t[c] == hv) hl = t[(c + 1) % 3];
+      std::vector<uint32_t> hnb;
+      m.SortedNeighbors(hv, &hnb);
+      HandSplit h;
+      h.vs = hv;
+      h.vl_index = static_cast<uint32_t>(std::lower_bound(hnb.begin(), hnb.end(), hl) - hnb.begin());
+      h.wedge = static_cast<int64_t>(m.FacesAround(hv).size()) - 1;
+      h.residual = {2048 - m.positions()[hv][0], 0, -1};
+      Parts p = parts;
+      auto& L = p.hierarchy.leaf_layers[0];
+      p.hierarchy.vertex_count -= L.back().vertex_count - (base_vertices + 1);
+      p.hierarchy.face_count -= L.back().face_count - (L[0].face_count + 2);
+      L.resize(2);
+      L[1] = {base_vertices + 1, L[0].face_count + 2, 0};
+      for (size_t i = p.index.chunks.size(); i-- > 0;) {
+        const auto& e = p.index.chunks[i];
+        if (e.kind != vdpm::ChunkKind::kLayer || e.node != leaf_node) continue;
+        if (e.layer == 1) {
+          p.payloads[i] = LayerBytes(1, m, {h});
+        } else {
+          p.index.chunks.erase(p.index.chunks.begin() + i);
+          p.payloads.erase(p.payloads.begin() + i);
+        }
+      }
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      Valid("hand_split_k2_l1.vdpm", Rebuild(p),
+            "written from the spec's syntax: one hand-made split in leaf 0 (wedge F - 1, residual of about 2000 grid steps), leaf 0 with 1 layer, leaf 1 with 3");
+    }
     Invalid("round_exceeds_vertices.vdpm",
             with_layer(LayerBytes(base_vertices + 1, m, {one(vl_index, 1, {0, 0, 0})}), base_vertices + 1),
             "round split_count out of range", "a round claims more splits than there are vertices");
