@@ -19,7 +19,7 @@ struct LayerModels {
   // vertices by face count.
   static constexpr int kFlagContexts = 4;
   BitModel flag[kFlagContexts];
-  // vl_index by the bit length of the neighbour count, as a tree up to
+  // vl_rank by the bit length of the neighbour count, as a tree up to
   // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
   TreeModel vl[TreeModel::kMaxTreeBits + 1];
   SIntModel wedge;
@@ -60,7 +60,6 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
   for (const std::vector<PlannedSplit>& splits : rounds) out.Varint(splits.size());
   RangeEncoder rc;
   LayerModels m;
-  std::vector<uint32_t> nb;
   std::vector<uint8_t> blocked;
   for (std::vector<PlannedSplit>& splits : rounds) {
     std::sort(splits.begin(), splits.end(), [](const PlannedSplit& a, const PlannedSplit& b) { return a.vs < b.vs; });
@@ -76,20 +75,18 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
       next_flag = s.vs + 1;
       BlockNeighbors(*mesh, s.vs, &blocked);
       const int32_t centre = WedgeCentre(*mesh, s.vs);
-      mesh->SortedNeighbors(s.vs, &nb);
-      auto it = std::lower_bound(nb.begin(), nb.end(), s.vl);
-      uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
+      const uint32_t neighbors = mesh->PrepareSplit(s.vs);
+      const uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
+      const uint32_t vl_rank = w == 0 ? UINT32_MAX : mesh->PreparedRankOf(s.vl, w);
       uint32_t vr = 0;
-      if (it == nb.end() || *it != s.vl || w == 0 || !mesh->ApplySplit(s.vs, s.vl, w, s.position, &vr) ||
-          vr != s.vr)
+      if (vl_rank == UINT32_MAX || !mesh->ApplyPreparedSplit(s.vl, w, s.position, &vr) || vr != s.vr)
         return Status::Error("internal: planned vertex split does not fit the mesh");
-      const uint32_t vl_index = static_cast<uint32_t>(it - nb.begin());
-      const int bits = IndexBits(static_cast<uint32_t>(nb.size()));
-      if (bits <= TreeModel::kMaxTreeBits)
-        rc.Tree(m.vl[bits], bits, vl_index);
-      else
-        rc.Direct(vl_index, bits);
       rc.SInt(m.wedge, static_cast<int32_t>(w) - centre);
+      const int bits = IndexBits(neighbors);
+      if (bits <= TreeModel::kMaxTreeBits)
+        rc.Tree(m.vl[bits], bits, vl_rank);
+      else
+        rc.Direct(vl_rank, bits);
       const GridPos pred = mesh->PredictLastSplit();
       for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], s.position[k] - pred[k]);
     }
@@ -152,19 +149,19 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
       BlockNeighbors(*mesh, vs, &blocked);
       const int32_t centre = WedgeCentre(*mesh, vs);
       const uint32_t neighbors = mesh->PrepareSplit(vs);
-      const int bits = IndexBits(neighbors);
-      const uint32_t vl_index = bits <= TreeModel::kMaxTreeBits ? rc.Tree(m.vl[bits], bits) : rc.Direct(bits);
       const int64_t w = int64_t(centre) + rc.SInt(m.wedge);
-      VertexSplit s;
-      s.vs = vs;
-      uint32_t vr;
-      bool bad_index = false;
       if (w < 1 || w > int64_t(mesh->FacesAround(vs).size()))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      const int bits = IndexBits(neighbors);
+      const uint32_t vl_rank = bits <= TreeModel::kMaxTreeBits ? rc.Tree(m.vl[bits], bits) : rc.Direct(bits);
+      VertexSplit s;
+      s.vs = vs;
       s.wedge = static_cast<uint32_t>(w);
-      if (!mesh->ApplyPreparedSplit(vl_index, s.wedge, GridPos{0, 0, 0}, &s.vl, &vr, &bad_index))
-        return fail(bad_index ? "vsplit names a neighbour that does not exist"
-                              : "vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      s.vl = mesh->PreparedNeighborByRank(vl_rank, s.wedge);
+      if (s.vl == UINT32_MAX) return fail("vsplit names a neighbour that does not exist");
+      uint32_t vr;
+      if (!mesh->ApplyPreparedSplit(s.vl, s.wedge, GridPos{0, 0, 0}, &vr))
+        return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const GridPos pred = mesh->PredictLastSplit();
       if (costs) rc.set_information_sink(&geometry_bits);
       for (int k = 0; k < 3; ++k) {

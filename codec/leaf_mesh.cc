@@ -81,18 +81,17 @@ void LeafMesh::GatherFan(uint32_t vs) const {
 }
 
 bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
-  if (vs >= positions_.size() || vl >= positions_.size()) return false;
-  GatherFan(vs);
-  return SplitOnFan(vs, vl, wedge, position, vr);
+  if (PrepareSplit(vs) == 0 || vl >= positions_.size()) return false;
+  return ApplyPreparedSplit(vl, wedge, position, vr);
 }
 
 uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
   prepared_neighbors_.clear();
+  ranked_wedge_ = 0;
   if (vs >= positions_.size()) return 0;
   GatherFan(vs);
   // Distinct neighbours from the fan: each appears as `next` or `third`.
-  // Left unsorted: only the one vl_index names is ever needed.
   for (const Corner& c : fan_)
     for (uint32_t w : {c.next, c.third}) {
       const uint32_t* begin = prepared_neighbors_.data();
@@ -104,55 +103,78 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   return static_cast<uint32_t>(prepared_neighbors_.size());
 }
 
-bool LeafMesh::ApplyPreparedSplit(uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
-                                  uint32_t* vr, bool* bad_index) {
-  *bad_index = vl_index >= prepared_neighbors_.size();
-  if (*bad_index) return false;
-  std::nth_element(prepared_neighbors_.begin(), prepared_neighbors_.begin() + vl_index, prepared_neighbors_.end());
-  *vl = prepared_neighbors_[vl_index];
-  return SplitOnFan(prepared_vs_, *vl, wedge, position, vr);
-}
-
-bool LeafMesh::ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
-                                 uint32_t* vr, bool* bad_index) {
-  PrepareSplit(vs);
-  return ApplyPreparedSplit(vl_index, wedge, position, vl, vr, bad_index);
-}
-
-bool LeafMesh::SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
-  if (wedge == 0 || wedge > fan_.size()) return false;
-  const size_t first = moved_faces_.size();
-  last_ring_.assign(1, vs);
+uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
+  walk_.clear();
+  if (wedge == 0 || wedge > fan_.size()) return UINT32_MAX;
   uint32_t next = vl;
   for (uint32_t i = 0; i < wedge; ++i) {
-    size_t at = 0;
+    // The first face of the fan in which vs is followed by `next`; walking
+    // it twice fails the walk.
+    uint32_t at = 0;
     while (at < fan_.size() && fan_[at].next != next) ++at;
-    if (at == fan_.size() || fan_[at].face == UINT32_MAX) {  // no such face, or walked already
-      moved_faces_.resize(first);
-      return false;
-    }
-    moved_faces_.push_back(fan_[at].face);
-    last_ring_.push_back(next);
+    if (at == fan_.size() || std::find(walk_.begin(), walk_.end(), at) != walk_.end()) return UINT32_MAX;
+    walk_.push_back(at);
     next = fan_[at].third;
-    fan_[at].face = UINT32_MAX;
   }
-  if (next == vl) {
-    moved_faces_.resize(first);
-    return false;
+  return next == vl ? UINT32_MAX : next;
+}
+
+void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
+  if (ranked_wedge_ == wedge && ranked_.size() == prepared_neighbors_.size()) return;
+  ranked_wedge_ = wedge;
+  ranked_.clear();
+  const GridPos& s = positions_[prepared_vs_];
+  for (uint32_t u : prepared_neighbors_) {
+    int64_t score = -1;
+    if (WalkFan(u, wedge) != UINT32_MAX) {
+      score = 0;
+      for (size_t i = 0; i + 1 < walk_.size(); ++i) {
+        const GridPos& b = positions_[fan_[walk_[i]].third];
+        for (int k = 0; k < 3; ++k) score += int64_t(b[k] - s[k]) * (b[k] - s[k]);
+      }
+    }
+    ranked_.push_back({score, u});
   }
-  last_ring_.push_back(next);
+  std::sort(ranked_.begin(), ranked_.end(), [](const RankedNeighbor& a, const RankedNeighbor& b) {
+    return a.score != b.score ? a.score > b.score : a.vertex < b.vertex;
+  });
+}
+
+uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
+  if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
+  RankPreparedNeighbors(wedge);
+  return ranked_[rank].vertex;
+}
+
+uint32_t LeafMesh::PreparedRankOf(uint32_t vl, uint32_t wedge) {
+  RankPreparedNeighbors(wedge);
+  for (uint32_t r = 0; r < ranked_.size(); ++r)
+    if (ranked_[r].vertex == vl) return r;
+  return UINT32_MAX;
+}
+
+bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
+  if (prepared_neighbors_.empty()) return false;  // nothing prepared, or spent
+  const uint32_t vs = prepared_vs_;
+  const uint32_t end = WalkFan(vl, wedge);
+  if (end == UINT32_MAX) return false;
+  *vr = end;
   split_vs_.push_back(vs);
   split_moved_count_.push_back(wedge);
-  *vr = next;
   const uint32_t vt = static_cast<uint32_t>(positions_.size());
   positions_.push_back(position);
   vertex_faces_.emplace_back();
   std::vector<uint32_t>& vt_faces = vertex_faces_.back();
   vt_faces.reserve(wedge + 2);
-  for (size_t i = first; i < moved_faces_.size(); ++i) {
-    const uint32_t f = moved_faces_[i];
+  last_ring_.assign(1, vs);
+  last_ring_.push_back(vl);
+  for (uint32_t at : walk_) {
+    const uint32_t f = fan_[at].face;
+    moved_faces_.push_back(f);
     faces_[f][CornerOf(faces_[f], vs)] = vt;
     vt_faces.push_back(f);
+    last_ring_.push_back(fan_[at].third);
+    fan_[at].face = UINT32_MAX;
   }
   // vs keeps the faces the walk did not take, in their order.
   std::vector<uint32_t>& vs_faces = vertex_faces_[vs];
@@ -164,6 +186,7 @@ bool LeafMesh::SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPo
   faces_.push_back({vs, vt, *vr});
   for (uint32_t v : {vt, vs, vl}) vertex_faces_[v].push_back(fl);
   for (uint32_t v : {vs, vt, *vr}) vertex_faces_[v].push_back(fl + 1);
+  prepared_neighbors_.clear();  // the fan is spent
   return true;
 }
 

@@ -41,19 +41,21 @@ class LeafMesh {
   // out of range, no face in which vs is followed by vl, the walk leaves the
   // fan or revisits a face, or vr == vl. On success sets *vr.
   bool ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
-  // The same with vl given as its index among vs's ascending distinct
-  // neighbours (how layer chunks name it). Sets *vl and *vr; on failure
-  // *bad_index says whether vl_index named no neighbour (else the wedge
-  // did not fit).
-  bool ApplySplitByIndex(uint32_t vs, uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl,
-                         uint32_t* vr, bool* bad_index);
-  // The same in two steps, for a decoder that needs the neighbour count to
-  // read vl_index: PrepareSplit returns the number of vs's distinct
-  // neighbours (0 if vs is not a vertex); ApplyPreparedSplit then splits the
-  // vertex last prepared, with nothing changed in between.
+
+  // The same in steps, as layer chunks name vl (spec section 11): by its rank
+  // among vs's distinct neighbours ordered by how far the wedge that starts
+  // at each lies from vs. PrepareSplit gathers vs's fan and returns the
+  // number of distinct neighbours (0 if vs is not a vertex); nothing may
+  // change the mesh until ApplyPreparedSplit.
   uint32_t PrepareSplit(uint32_t vs);
-  bool ApplyPreparedSplit(uint32_t vl_index, uint32_t wedge, const GridPos& position, uint32_t* vl, uint32_t* vr,
-                          bool* bad_index);
+  // The neighbour of rank `rank` for a wedge of `wedge` faces, or UINT32_MAX
+  // when rank is not below the neighbour count.
+  uint32_t PreparedNeighborByRank(uint32_t rank, uint32_t wedge);
+  // The inverse: vl's rank, or UINT32_MAX if vl is not a neighbour.
+  uint32_t PreparedRankOf(uint32_t vl, uint32_t wedge);
+  // Splits the prepared vertex between vl and the walk's end; false (nothing
+  // changed) when the split is not possible, as for ApplySplit.
+  bool ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
   // The spec's prediction for the vertex the last split created: the
   // rounded mean of its distinct neighbours' grid positions, from the ring
   // the split walked (no rescan).
@@ -77,11 +79,23 @@ class LeafMesh {
     uint32_t next, third, face;
   };
   void GatherFan(uint32_t vs) const;
-  bool SplitOnFan(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
+  // Spec section 12, step 1, on the gathered fan: walks `wedge` faces from
+  // vl, leaving their fan indices in walk_; returns vr, or UINT32_MAX when a
+  // face is missing or repeats, or vr == vl.
+  uint32_t WalkFan(uint32_t vl, uint32_t wedge) const;
+  // Orders prepared_neighbors_ into ranked_ (spec section 11, "vl rank").
+  void RankPreparedNeighbors(uint32_t wedge);
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
+  mutable std::vector<uint32_t> walk_;   // fan indices of the last walk
   uint32_t prepared_vs_ = 0;
-  std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, ascending
+  std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
+  struct RankedNeighbor {
+    int64_t score;
+    uint32_t vertex;
+  };
+  std::vector<RankedNeighbor> ranked_;
+  uint32_t ranked_wedge_ = 0;            // the wedge ranked_ was made for (0: none)
   std::vector<uint32_t> last_ring_;      // distinct neighbours of the last split's new vertex
 
   std::vector<GridPos> positions_;

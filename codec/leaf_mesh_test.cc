@@ -54,13 +54,28 @@ TEST(LeafMesh, PredictionIsRoundedNeighbourMean) {
   // The new vertex's neighbours: 0 (10,10), 1 (20,10), 2 (15,20), 3 (5,20),
   // 4 (0,10): sum (50, 70) / 5 = (10, 14).
   EXPECT_EQ(m.PredictLastSplit(), (GridPos{10, 14, 0}));
-  uint32_t vl;
-  bool bad_index;
-  // Vertex 0's neighbours now: 1, 4, 5, 6, 7; index 4 is 7.
-  ASSERT_TRUE(m.ApplySplitByIndex(0, 4, 1, {0, 0, 0}, &vl, &vr, &bad_index));
-  EXPECT_EQ(vl, 7u);
-  EXPECT_FALSE(m.ApplySplitByIndex(0, 9, 1, {0, 0, 0}, &vl, &vr, &bad_index));
-  EXPECT_TRUE(bad_index);
+}
+
+TEST(LeafMesh, NeighboursRankByTheDistanceOfTheirWedgeFromVs) {
+  LeafMesh m = Fan();
+  ASSERT_EQ(m.PrepareSplit(0), 6u);
+  // Wedges of 2 faces: from u the inner vertex is u + 1. Squared distances
+  // from vertex 0: 1 and 4 are 100 away, the others 125. So the starts rank
+  // 1, 2, 4, 5 (inner vertex at 125, by id), then 3, 6.
+  EXPECT_EQ(m.PreparedNeighborByRank(0, 2), 1u);
+  EXPECT_EQ(m.PreparedNeighborByRank(2, 2), 4u);
+  EXPECT_EQ(m.PreparedNeighborByRank(4, 2), 3u);
+  EXPECT_EQ(m.PreparedRankOf(6, 2), 5u);
+  EXPECT_EQ(m.PreparedNeighborByRank(6, 2), UINT32_MAX);
+  // A wedge of the whole fan ends where it started: no start is possible,
+  // so all rank equal, by id, and the split fails.
+  EXPECT_EQ(m.PreparedNeighborByRank(0, 6), 1u);
+  uint32_t vr;
+  EXPECT_FALSE(m.ApplyPreparedSplit(1, 6, {0, 0, 0}, &vr));
+  EXPECT_TRUE(m.ApplyPreparedSplit(4, 2, {0, 0, 0}, &vr));
+  EXPECT_EQ(vr, 6u);
+  // The fan is spent after a split.
+  EXPECT_FALSE(m.ApplyPreparedSplit(4, 2, {0, 0, 0}, &vr));
 }
 
 }  // namespace

@@ -516,27 +516,57 @@ long FaceWhereFollows(const Leaf& m, uint32_t vs, uint32_t after) {
   return -1;
 }
 
-void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
+// Section 12, steps 1 and 2: the walk of w faces from vl, as the last
+// vertices of its faces (b_1 .. b_w, b_w = vr); false if the split fails.
+bool Walk(const Leaf& m, uint32_t vs, uint32_t vl, uint64_t w, std::vector<long>* faces, std::vector<uint32_t>* thirds) {
   const uint32_t n = static_cast<uint32_t>(m.q.size());
-  if (vs >= n || vl >= n || w == 0) Reject("vsplit: bad vertex or wedge");
-  std::vector<long> wedge;
+  faces->clear();
+  thirds->clear();
+  if (vs >= n || vl >= n || w == 0) return false;
   uint32_t next = vl;
   for (uint64_t i = 0; i < w; ++i) {
     long f = FaceWhereFollows(m, vs, next);
-    if (f < 0 || std::find(wedge.begin(), wedge.end(), f) != wedge.end()) Reject("vsplit: wedge does not fit");
-    wedge.push_back(f);
+    if (f < 0 || std::find(faces->begin(), faces->end(), f) != faces->end()) return false;
+    faces->push_back(f);
     for (int c = 0; c < 3; ++c)
       if (m.faces[f][c] == vs) next = m.faces[f][(c + 2) % 3];
+    thirds->push_back(next);
   }
-  const uint32_t vr = next;
-  if (vr == vl) Reject("vsplit: vr equals vl");
-  const uint32_t vt = n;
+  return next != vl;
+}
+
+void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
+  std::vector<long> wedge;
+  std::vector<uint32_t> thirds;
+  if (!Walk(m, vs, vl, w, &wedge, &thirds)) Reject("vsplit: the wedge does not fit");
+  const uint32_t vr = thirds.back();
+  const uint32_t vt = static_cast<uint32_t>(m.q.size());
   m.q.push_back({0, 0, 0});
   for (long f : wedge)
     for (uint32_t& c : m.faces[f])
       if (c == vs) c = vt;
   m.faces.push_back({vt, vs, vl});
   m.faces.push_back({vs, vt, vr});
+}
+
+// Section 11, step 5: vs's neighbours by decreasing score, then id.
+std::vector<uint32_t> RankedNeighbours(const Leaf& m, uint32_t vs, uint64_t w) {
+  std::vector<std::pair<int64_t, uint32_t>> scored;
+  std::vector<long> faces;
+  std::vector<uint32_t> thirds;
+  for (uint32_t u : Neighbours(m, vs)) {
+    int64_t score = -1;
+    if (Walk(m, vs, u, w, &faces, &thirds)) {
+      score = 0;
+      for (size_t i = 0; i + 1 < thirds.size(); ++i)
+        for (int c = 0; c < 3; ++c) score += (m.q[thirds[i]][c] - m.q[vs][c]) * (m.q[thirds[i]][c] - m.q[vs][c]);
+    }
+    scored.push_back({-score, u});  // ascending -score = descending score, then id
+  }
+  std::sort(scored.begin(), scored.end());
+  std::vector<uint32_t> out;
+  for (const auto& su : scored) out.push_back(su.second);
+  return out;
 }
 
 // Section 11, "Flag context": base border vertices, then face counts.
@@ -588,14 +618,14 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
             if (w < present) blocked[w] = true;
       uint64_t faces = 0;                                           // step 4
       for (const Tri& t : m.faces) faces += (t[0] == vs || t[1] == vs || t[2] == vs);
-      std::vector<uint32_t> nb = Neighbours(m, vs);
+      const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge);
+      if (w < 1 || w > int64_t(faces)) reject("layer chunk: wedge out of range");
+      const std::vector<uint32_t> nb = RankedNeighbours(m, vs, static_cast<uint64_t>(w));  // step 5
       int b = 0;
       while ((uint64_t(1) << b) < nb.size()) ++b;
-      const uint32_t vl_index = b <= 4 ? DecodeTree(d, vl[b], b) : d.direct(b);
-      if (vl_index >= nb.size()) reject("layer chunk: vl_index names no neighbour");
-      const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge);  // step 5
-      if (w < 1 || w > int64_t(faces)) reject("layer chunk: wedge out of range");
-      Split(m, vs, nb[vl_index], static_cast<uint64_t>(w));         // step 6
+      const uint32_t vl_rank = b <= 4 ? DecodeTree(d, vl[b], b) : d.direct(b);
+      if (vl_rank >= nb.size()) reject("layer chunk: vl_rank names no neighbour");
+      Split(m, vs, nb[vl_rank], static_cast<uint64_t>(w));          // step 6
       const uint32_t vt = static_cast<uint32_t>(m.q.size() - 1);
       std::vector<uint32_t> ring = Neighbours(m, vt);               // step 7
       for (int c = 0; c < 3; ++c) {

@@ -194,10 +194,10 @@ size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
   return 0;
 }
 
-// One vertex split of a hand-written layer: vs, the raw vl_index, the wedge
+// One vertex split of a hand-written layer: vs, the raw vl_rank, the wedge
 // (not its coded offset) and the residuals.
 struct HandSplit {
-  uint32_t vs = 0, vl_index = 0;
+  uint32_t vs = 0, vl_rank = 0;
   int64_t wedge = 1;
   std::array<int32_t, 3> residual{0, 0, 0};
 };
@@ -235,18 +235,16 @@ Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<Ha
     for (uint32_t f : faces)
       for (uint32_t x : mesh.faces()[f])
         if (x < n) blocked[x] = true;
-    std::vector<uint32_t> nb;
-    mesh.SortedNeighbors(v, &nb);
+    const uint32_t d = mesh.PrepareSplit(v);
     int b = 0;
-    while ((size_t(1) << b) < nb.size()) ++b;
-    if (b > 4 || s.vl_index >= (1u << b)) Die("hand-written vl_index does not fit its code");
-    rc.Tree(vl[b], b, s.vl_index);
+    while ((uint32_t(1) << b) < d) ++b;
+    if (b > 4 || s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
     rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces.size() / 2)));
-    uint32_t vl_id, vr;
-    bool bad_index;
-    if (s.wedge < 1 || s.wedge > int64_t(faces.size()) ||
-        !mesh.ApplySplitByIndex(v, s.vl_index, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vl_id, &vr, &bad_index))
-      break;
+    rc.Tree(vl[b], b, s.vl_rank);
+    uint32_t vr;
+    if (s.wedge < 1 || s.wedge > int64_t(faces.size())) break;
+    const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
+    if (vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr)) break;
     const vdpm::GridPos pred = mesh.PredictLastSplit();
     vdpm::GridPos q;
     for (int k = 0; k < 3; ++k) {
@@ -424,23 +422,24 @@ int main(int argc, char** argv) {
     for (const auto& t : lb.faces)
       for (int c = 0; c < 3; ++c)
         if (t[c] < vs) vs = t[c], vl = t[(c + 1) % 3];
-    std::vector<uint32_t> nb;
-    m.SortedNeighbors(vs, &nb);
-    const uint32_t vl_index = static_cast<uint32_t>(std::lower_bound(nb.begin(), nb.end(), vl) - nb.begin());
+    // vl's rank for a one-face wedge (spec section 11, step 5).
+    vdpm::LeafMesh ranker = m;
+    ranker.PrepareSplit(vs);
+    const uint32_t vl_index = ranker.PreparedRankOf(vl, 1);
     std::vector<uint32_t> nb_before;
     m.SortedNeighbors(vs, &nb_before);
     if ((nb_before.size() & (nb_before.size() - 1)) == 0) Die("vs has a power-of-two neighbour count");
     auto one = [&](uint32_t vl_idx, int64_t wedge, std::array<int32_t, 3> residual) {
       HandSplit h;
       h.vs = vs;
-      h.vl_index = vl_idx;
+      h.vl_rank = vl_idx;
       h.wedge = wedge;
       h.residual = residual;
       return h;
     };
     Invalid("vsplit_vl_out_of_range.vdpm",
             with_layer(LayerBytes(1, m, {one(static_cast<uint32_t>(nb_before.size()), 1, {0, 0, 0})}), 1),
-            "neighbour that does not exist", "a vertex split whose vl_index equals its vertex's neighbour count");
+            "neighbour that does not exist", "a vertex split whose vl_rank equals its vertex's neighbour count");
     Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 200, {0, 0, 0})}), 1),
             "wedge does not fit", "a vertex split whose wedge is larger than the fan");
     Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {-100000, 0, 0})}), 1),
@@ -462,12 +461,12 @@ int main(int argc, char** argv) {
       for (const auto& t : lb.faces)
         for (int c = 0; c < 3; ++c)
           if (t[c] == hv) hl = t[(c + 1) % 3];
-      std::vector<uint32_t> hnb;
-      m.SortedNeighbors(hv, &hnb);
       HandSplit h;
       h.vs = hv;
-      h.vl_index = static_cast<uint32_t>(std::lower_bound(hnb.begin(), hnb.end(), hl) - hnb.begin());
       h.wedge = static_cast<int64_t>(m.FacesAround(hv).size()) - 1;
+      vdpm::LeafMesh ranker = m;
+      ranker.PrepareSplit(hv);
+      h.vl_rank = ranker.PreparedRankOf(hl, static_cast<uint32_t>(h.wedge));
       h.residual = {2048 - m.positions()[hv][0], 0, -1};
       Parts p = parts;
       auto& L = p.hierarchy.leaf_layers[0];
