@@ -33,3 +33,7 @@ if(VDPM_BUILD_TESTS)
     FAIL_REGULAR_EXPRESSION "missing|rror")
   add_test(NAME size_regression COMMAND ${CMAKE_SOURCE_DIR}/bench/check_sizes.sh)
 endif()
+
+# Peak heap of a full decode against Draco's, same run (issue 5's 3x target).
+add_executable(decode_memory decode_memory.cc)
+target_link_libraries(decode_memory PRIVATE vdpm_draco_peer)

@@ -16,7 +16,11 @@ struct LeafState {
   bool has_base = false;
   std::vector<VertexKey> base_keys;
   LeafMesh mesh;
-  std::vector<std::vector<VertexSplit>> decoded;  // layers decoded so far
+  uint32_t decoded = 0;                            // layers decoded so far
+  // Layers undone since they were decoded (decoded - applied of them), by
+  // layer - 1: their splits, captured when undone, so that re-applying them
+  // needs no decoding. Layers in place keep nothing (the mesh holds them).
+  std::vector<std::vector<VertexSplit>> undone;
   std::vector<uint32_t> applied_splits;            // per applied layer: its split count
   int selected = Decoder::kAbsent;
   uint32_t applied() const { return static_cast<uint32_t>(applied_splits.size()); }
@@ -141,7 +145,7 @@ struct Decoder::Impl {
   // decoded yet. Sequential: the byte source need not be thread-safe.
   Status FetchLayers(uint32_t leaf, uint32_t target, std::vector<std::vector<uint8_t>>* chunks) {
     const LeafState& s = leaves[leaf];
-    for (uint32_t layer = static_cast<uint32_t>(s.decoded.size()) + 1; layer <= target; ++layer) {
+    for (uint32_t layer = s.decoded + 1; layer <= target; ++layer) {
       auto bytes = Fetch(ChunkKind::kLayer, hierarchy.tree.LeafNode(leaf), layer);
       if (!bytes.ok()) return bytes.status();  // names the chunk
       chunks->push_back(std::move(bytes.value()));
@@ -157,7 +161,12 @@ struct Decoder::Impl {
                    uint64_t* undone) {
     LeafState& s = leaves[leaf];
     while (s.applied() > target) {
-      for (uint32_t i = 0; i < s.applied_splits.back(); ++i) s.mesh.UndoLastSplit();
+      std::vector<VertexSplit>& kept = s.undone[s.applied() - 1];
+      kept.resize(s.applied_splits.back());
+      for (size_t i = kept.size(); i-- > 0;) {
+        kept[i] = s.mesh.LastSplit();
+        s.mesh.UndoLastSplit();
+      }
       *undone += s.applied_splits.back();
       s.applied_splits.pop_back();
     }
@@ -165,18 +174,21 @@ struct Decoder::Impl {
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;
       const size_t before = s.mesh.applied_splits();
-      if (layer <= s.decoded.size()) {
-        for (const VertexSplit& v : s.decoded[layer - 1]) {
+      if (layer <= s.decoded) {
+        std::vector<VertexSplit>& kept = s.undone[layer - 1];
+        for (const VertexSplit& v : kept) {
           uint32_t vr;
           s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr);  // applied once before: cannot fail
         }
+        std::vector<VertexSplit>().swap(kept);
       } else {
         if (next_chunk >= chunks.size()) return Status::Error("internal: layer " + std::to_string(layer) + " not fetched");
         const std::vector<uint8_t>& bytes = chunks[next_chunk++];
-        auto splits = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
-                                  hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, nullptr);
-        if (!splits.ok()) return splits.status().Context("layer " + std::to_string(layer));
-        s.decoded.push_back(std::move(splits.value()));
+        Status st = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
+                                hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, nullptr);
+        if (!st.ok()) return st.Context("layer " + std::to_string(layer));
+        ++s.decoded;
+        s.undone.resize(s.decoded);
       }
       const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);
       *applied += count;

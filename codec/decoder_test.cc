@@ -114,11 +114,18 @@ TEST_F(DecoderTest, RaisingAndLoweringLayersIsIncremental) {
   ASSERT_TRUE(d->SetLeaf(3, 2).ok());
   EXPECT_EQ(d->stats().chunks_fetched, after_base + 2);
   const uint64_t applied = d->stats().vsplits_applied;
+  const auto at_two = test::CanonicalTriangles(d->Mesh());
+  ASSERT_TRUE(d->SetLeaf(3, 1).ok());
+  const auto at_one = test::CanonicalTriangles(d->Mesh());
+  EXPECT_NE(at_one, at_two);
   ASSERT_TRUE(d->SetLeaf(3, 0).ok());
   EXPECT_EQ(d->stats().vsplits_undone, applied);
+  ASSERT_TRUE(d->SetLeaf(3, 1).ok());
+  EXPECT_EQ(test::CanonicalTriangles(d->Mesh()), at_one);
   ASSERT_TRUE(d->SetLeaf(3, 2).ok());
   EXPECT_EQ(d->stats().chunks_fetched, after_base + 2);  // re-applied, not re-fetched
   EXPECT_EQ(d->stats().vsplits_applied, 2 * applied);
+  EXPECT_EQ(test::CanonicalTriangles(d->Mesh()), at_two);  // the same splits, kept when undone
   ASSERT_TRUE(d->SetLeaf(3, Decoder::kAbsent).ok());
   EXPECT_EQ(d->Mesh().face_count(), 0u);
   ASSERT_TRUE(d->SetLeaf(3, 2).ok());

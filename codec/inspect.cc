@@ -63,9 +63,9 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
       if (!tree.IsLeafNode(e.node)) return Status::Error(where + ": layer chunk of an inner node");
       uint32_t leaf = e.node - tree.first_leaf_node();
       if (e.layer > h.layer_count(leaf)) return Status::Error(where + ": the leaf has fewer layers");
-      auto splits = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                                &leaf_mesh[leaf], &info.categories);
-      if (!splits.ok()) return splits.status().Context(where);
+      Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
+                              &leaf_mesh[leaf], &info.categories);
+      if (!st.ok()) return st.Context(where);
     }
   }
   return info;

@@ -97,8 +97,8 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
   return out.Take();
 }
 
-StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
-                                               uint32_t expected_vertex_count, LeafMesh* mesh, ByteCosts* costs) {
+Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
+                   ByteCosts* costs) {
   ByteReader in(data, size);
   // Round sizes first. Each round's splits add vertices, so round r's flags
   // cover more vertices than r-1's.
@@ -130,8 +130,6 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
   double connectivity_bits = 0, geometry_bits = 0;
   if (costs) rc.set_information_sink(&connectivity_bits);
   const int32_t max_q = (int32_t(1) << qbits) - 1;
-  std::vector<VertexSplit> splits;
-  splits.reserve(split_count);
   std::vector<uint8_t> blocked;
   // On corrupt data the range decoder yields arbitrary values; report a
   // truncation as such rather than as the nonsense it decodes to.
@@ -154,25 +152,22 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const int bits = IndexBits(neighbors);
       const uint32_t vl_rank = bits <= TreeModel::kMaxTreeBits ? rc.Tree(m.vl[bits], bits) : rc.Direct(bits);
-      VertexSplit s;
-      s.vs = vs;
-      s.wedge = static_cast<uint32_t>(w);
-      s.vl = mesh->PreparedNeighborByRank(vl_rank, s.wedge);
-      if (s.vl == UINT32_MAX) return fail("vsplit names a neighbour that does not exist");
+      const uint32_t vl = mesh->PreparedNeighborByRank(vl_rank, static_cast<uint32_t>(w));
+      if (vl == UINT32_MAX) return fail("vsplit names a neighbour that does not exist");
       uint32_t vr;
-      if (!mesh->ApplyPreparedSplit(s.vl, s.wedge, GridPos{0, 0, 0}, &vr))
+      if (!mesh->ApplyPreparedSplit(vl, static_cast<uint32_t>(w), GridPos{0, 0, 0}, &vr))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const GridPos pred = mesh->PredictLastSplit();
       if (costs) rc.set_information_sink(&geometry_bits);
+      GridPos position;
       for (int k = 0; k < 3; ++k) {
         const int64_t v = int64_t(pred[k]) + rc.SInt(m.residual[k]);
         if (v < 0 || v > max_q) return fail("vsplit position outside the grid");
-        s.position[k] = static_cast<int32_t>(v);
+        position[k] = static_cast<int32_t>(v);
       }
       if (costs) rc.set_information_sink(&connectivity_bits);
       if (rc.invalid()) return fail("layer chunk holds an integer code longer than any encoder writes");
-      mesh->SetPosition(mesh->vertex_count() - 1, s.position);
-      splits.push_back(s);
+      mesh->SetPosition(mesh->vertex_count() - 1, position);
     }
     if (found != expected) return fail("round has fewer split flags than its split_count");
   }
@@ -188,7 +183,7 @@ StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size,
     costs->Add(cost::kEnhancementConnectivity, coded - geometry);
     costs->Add(cost::kEnhancementGeometry, geometry);
   }
-  return splits;
+  return Status();
 }
 
 }  // namespace vdpm

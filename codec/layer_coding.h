@@ -19,12 +19,6 @@
 
 namespace vdpm {
 
-// A split in the form the decoder keeps, to re-apply it without decoding.
-struct VertexSplit {
-  uint32_t vs = 0, vl = 0, wedge = 0;
-  GridPos position{0, 0, 0};
-};
-
 // The encoder's description of one split: which vertex splits, and the
 // vertices of the two faces it re-creates, in local ids.
 struct PlannedSplit {
@@ -38,12 +32,12 @@ struct PlannedSplit {
 // Fails if a split is not possible on `mesh` or breaks that rule.
 StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh);
 
-// Decodes one layer against `mesh`, applies it, and returns the splits in
-// application order (mesh->UndoLastSplit() undoes them one by one). The layer
+// Decodes one layer against `mesh` and applies it (mesh->UndoLastSplit()
+// undoes its splits one by one, mesh->LastSplit() describes each). The layer
 // must bring the leaf to `expected_vertex_count` vertices (the hierarchy's
 // figure). On error `mesh` holds the splits applied before the bad one; the
 // caller undoes or discards them.
-StatusOr<std::vector<VertexSplit>> DecodeLayer(const uint8_t* data, size_t size, int qbits,
-                                               uint32_t expected_vertex_count, LeafMesh* mesh, ByteCosts* costs);
+Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
+                   ByteCosts* costs);
 
 }  // namespace vdpm

@@ -218,6 +218,16 @@ uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {
   return 0;
 }
 
+VertexSplit LeafMesh::LastSplit() const {
+  // The split added (vt, vs, vl) and (vs, vt, vr) last and vt last.
+  VertexSplit s;
+  s.vs = split_vs_.back();
+  s.wedge = split_moved_count_.back();
+  s.vl = faces_[faces_.size() - 2][2];
+  s.position = positions_.back();
+  return s;
+}
+
 void LeafMesh::UndoLastSplit() {
   const uint32_t vs = split_vs_.back(), count = split_moved_count_.back();
   split_vs_.pop_back();

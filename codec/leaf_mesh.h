@@ -20,6 +20,12 @@
 
 namespace vdpm {
 
+// An applied vertex split, enough to apply it again (ApplySplit).
+struct VertexSplit {
+  uint32_t vs = 0, vl = 0, wedge = 0;
+  GridPos position{0, 0, 0};
+};
+
 class LeafMesh {
  public:
   // Faces must index positions. Face order is irrelevant to every operation.
@@ -62,6 +68,8 @@ class LeafMesh {
   GridPos PredictLastSplit() const;
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
+  // The most recent split still applied. Needs one.
+  VertexSplit LastSplit() const;
   size_t applied_splits() const { return split_vs_.size(); }
 
   // Number of faces walked from vl until the third vertex is vr (the wedge a

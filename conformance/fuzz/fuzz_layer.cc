@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   mesh.Init(p, f);
   // The first byte picks the vertex count the layer must reach.
   const uint32_t expected = 6 + data[0] % 64;
-  auto splits = vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, nullptr);
+  vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, nullptr);
   while (mesh.applied_splits() > 0) mesh.UndoLastSplit();
   if (mesh.vertex_count() != 6 || mesh.faces() != f) __builtin_trap();  // undo must restore exactly
   return 0;
