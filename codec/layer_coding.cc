@@ -28,7 +28,7 @@ struct LayerModels {
 
 int FlagContext(const LeafMesh& mesh, uint32_t v) {
   if (mesh.OnBaseBorder(v)) return 0;
-  const size_t faces = mesh.FacesAround(v).size();
+  const uint32_t faces = mesh.FaceCount(v);
   return faces <= 5 ? 1 : faces <= 7 ? 2 : 3;
 }
 
@@ -41,16 +41,17 @@ int IndexBits(uint32_t count) {
 
 // Marks the neighbours of v, among the vertices that have flags this round.
 void BlockNeighbors(const LeafMesh& mesh, uint32_t v, std::vector<uint8_t>* blocked) {
-  for (uint32_t f : mesh.FacesAround(v))
+  mesh.ForEachFace(v, [&](uint32_t f) {
     for (uint32_t w : mesh.faces()[f])
       if (w < blocked->size()) (*blocked)[w] = 1;
+  });
 }
 
 // The wedge is coded as its offset from half the split vertex's face count:
 // collapsing an edge between vertices of similar valence leaves the removed
 // vertex's faces as about half of the kept vertex's.
 int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
-  return static_cast<int32_t>(mesh.FacesAround(vs).size() / 2);
+  return static_cast<int32_t>(mesh.FaceCount(vs) / 2);
 }
 }  // namespace
 
@@ -148,7 +149,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       const int32_t centre = WedgeCentre(*mesh, vs);
       const uint32_t neighbors = mesh->PrepareSplit(vs);
       const int64_t w = int64_t(centre) + rc.SInt(m.wedge);
-      if (w < 1 || w > int64_t(mesh->FacesAround(vs).size()))
+      if (w < 1 || w > int64_t(mesh->FaceCount(vs)))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const int bits = IndexBits(neighbors);
       const uint32_t vl_rank = bits <= TreeModel::kMaxTreeBits ? rc.Tree(m.vl[bits], bits) : rc.Direct(bits);

@@ -12,23 +12,38 @@ int CornerOf(const Triangle& t, uint32_t v) {
   return -1;
 }
 
+}  // namespace
 
-void EraseValue(std::vector<uint32_t>& list, uint32_t value) {
-  auto it = std::find(list.begin(), list.end(), value);
-  if (it != list.end()) list.erase(it);
+void LeafMesh::PushCorner(uint32_t v, uint32_t corner) {
+  corner_next_[corner] = head_[v];
+  head_[v] = corner;
+  ++face_count_[v];
 }
 
-}  // namespace
+void LeafMesh::RemoveCorner(uint32_t v, uint32_t corner) {
+  uint32_t* link = &head_[v];
+  while (*link != corner) link = &corner_next_[*link];
+  *link = corner_next_[corner];
+  --face_count_[v];
+}
+
+void LeafMesh::AddFace(const Triangle& t) {
+  const uint32_t f = static_cast<uint32_t>(faces_.size());
+  faces_.push_back(t);
+  corner_next_.resize(3 * faces_.size());
+  for (int k = 0; k < 3; ++k) PushCorner(t[k], 3 * f + k);
+}
 
 void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces) {
   positions_ = std::move(positions);
   faces_ = std::move(faces);
   split_vs_.clear();
-  split_moved_count_.clear();
-  moved_faces_.clear();
-  vertex_faces_.assign(positions_.size(), {});
+  prepared_neighbors_.clear();
+  head_.assign(positions_.size(), kNone);
+  face_count_.assign(positions_.size(), 0);
+  corner_next_.assign(3 * faces_.size(), kNone);
   for (uint32_t f = 0; f < faces_.size(); ++f)
-    for (uint32_t v : faces_[f]) vertex_faces_[v].push_back(f);
+    for (int k = 0; k < 3; ++k) PushCorner(faces_[f][k], 3 * f + k);
   // A base border vertex has an edge in one face: with every edge listed as
   // (low, high), border edges are the values that occur once.
   std::vector<uint64_t> edges;
@@ -50,33 +65,34 @@ void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
 
 void LeafMesh::Reserve(size_t vertices, size_t faces) {
   positions_.reserve(vertices);
-  vertex_faces_.reserve(vertices);
+  head_.reserve(vertices);
+  face_count_.reserve(vertices);
   faces_.reserve(faces);
+  corner_next_.reserve(3 * faces);
 }
 
 void LeafMesh::SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const {
   out->clear();
   // Each neighbour appears in two faces around v: skip repeats while
   // gathering, so the sort sees each once.
-  for (uint32_t f : vertex_faces_[v])
+  ForEachFace(v, [&](uint32_t f) {
     for (uint32_t w : faces_[f])
       if (w != v && std::find(out->begin(), out->end(), w) == out->end()) out->push_back(w);
+  });
   std::sort(out->begin(), out->end());
 }
 
 uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
-  for (uint32_t f : vertex_faces_[vs]) {
-    int c = CornerOf(faces_[f], vs);
-    if (faces_[f][(c + 1) % 3] == next) return f;
-  }
+  for (uint32_t c = head_[vs]; c != kNone; c = corner_next_[c])
+    if (faces_[c / 3][(c % 3 + 1) % 3] == next) return c / 3;
   return UINT32_MAX;
 }
 
 void LeafMesh::GatherFan(uint32_t vs) const {
   fan_.clear();
-  for (uint32_t f : vertex_faces_[vs]) {
-    const int c = CornerOf(faces_[f], vs);
-    fan_.push_back({faces_[f][(c + 1) % 3], faces_[f][(c + 2) % 3], f});
+  for (uint32_t c = head_[vs]; c != kNone; c = corner_next_[c]) {
+    const Triangle& t = faces_[c / 3];
+    fan_.push_back({t[(c % 3 + 1) % 3], t[(c % 3 + 2) % 3], c / 3, c});
   }
 }
 
@@ -123,16 +139,42 @@ void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
   if (ranked_wedge_ == wedge && ranked_.size() == prepared_neighbors_.size()) return;
   ranked_wedge_ = wedge;
   ranked_.clear();
+  // WalkFan from every neighbour at once: the walk's step from fan corner i
+  // goes to the first corner whose `next` is i's `third`, so precompute that
+  // successor and each corner's squared distance from vs.
+  const size_t n = fan_.size();
+  auto first_with_next = [&](uint32_t x) {
+    uint32_t j = 0;
+    while (j < n && fan_[j].next != x) ++j;
+    return j == n ? kNone : j;
+  };
   const GridPos& s = positions_[prepared_vs_];
+  fan_succ_.resize(n);
+  fan_dist2_.resize(n);
+  fan_seen_.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    fan_succ_[i] = first_with_next(fan_[i].third);
+    const GridPos& b = positions_[fan_[i].third];
+    int64_t d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += int64_t(b[k] - s[k]) * (b[k] - s[k]);
+    fan_dist2_[i] = d2;
+  }
+  uint32_t stamp = 0;
   for (uint32_t u : prepared_neighbors_) {
-    int64_t score = -1;
-    if (WalkFan(u, wedge) != UINT32_MAX) {
-      score = 0;
-      for (size_t i = 0; i + 1 < walk_.size(); ++i) {
-        const GridPos& b = positions_[fan_[walk_[i]].third];
-        for (int k = 0; k < 3; ++k) score += int64_t(b[k] - s[k]) * (b[k] - s[k]);
+    ++stamp;
+    int64_t score = 0;
+    uint32_t at = wedge == 0 || wedge > n ? kNone : first_with_next(u), last = u;
+    for (uint32_t step = 0; step < wedge && score >= 0; ++step) {
+      if (at == kNone || fan_seen_[at] == stamp) {
+        score = -1;  // the walk fails (spec section 12, step 2)
+        break;
       }
+      fan_seen_[at] = stamp;
+      if (step + 1 < wedge) score += fan_dist2_[at];
+      last = fan_[at].third;
+      at = fan_succ_[at];
     }
+    if (last == u) score = -1;  // vr == vl
     ranked_.push_back({score, u});
   }
   std::sort(ranked_.begin(), ranked_.end(), [](const RankedNeighbor& a, const RankedNeighbor& b) {
@@ -160,32 +202,24 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
   if (end == UINT32_MAX) return false;
   *vr = end;
   split_vs_.push_back(vs);
-  split_moved_count_.push_back(wedge);
   const uint32_t vt = static_cast<uint32_t>(positions_.size());
   positions_.push_back(position);
-  vertex_faces_.emplace_back();
-  std::vector<uint32_t>& vt_faces = vertex_faces_.back();
-  vt_faces.reserve(wedge + 2);
+  head_.push_back(kNone);
+  face_count_.push_back(0);
   last_ring_.assign(1, vs);
   last_ring_.push_back(vl);
   for (uint32_t at : walk_) {
-    const uint32_t f = fan_[at].face;
-    moved_faces_.push_back(f);
-    faces_[f][CornerOf(faces_[f], vs)] = vt;
-    vt_faces.push_back(f);
+    faces_[fan_[at].face][fan_[at].corner % 3] = vt;
     last_ring_.push_back(fan_[at].third);
-    fan_[at].face = UINT32_MAX;
+    fan_[at].face = UINT32_MAX;  // walked
   }
-  // vs keeps the faces the walk did not take, in their order.
-  std::vector<uint32_t>& vs_faces = vertex_faces_[vs];
-  vs_faces.clear();
-  for (const Corner& c : fan_)
-    if (c.face != UINT32_MAX) vs_faces.push_back(c.face);
-  const uint32_t fl = static_cast<uint32_t>(faces_.size());
-  faces_.push_back({vt, vs, vl});
-  faces_.push_back({vs, vt, *vr});
-  for (uint32_t v : {vt, vs, vl}) vertex_faces_[v].push_back(fl);
-  for (uint32_t v : {vs, vt, *vr}) vertex_faces_[v].push_back(fl + 1);
+  // The walked corners become vt's list, the others stay vs's: both lists
+  // are rebuilt from the fan, in its order.
+  head_[vs] = kNone;
+  face_count_[vs] = 0;
+  for (size_t i = fan_.size(); i-- > 0;) PushCorner(fan_[i].face == UINT32_MAX ? vt : vs, fan_[i].corner);
+  AddFace({vt, vs, vl});
+  AddFace({vs, vt, *vr});
   prepared_neighbors_.clear();  // the fan is spent
   return true;
 }
@@ -209,7 +243,7 @@ GridPos LeafMesh::PredictLastSplit() const {
 
 uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {
   uint32_t next = vl;
-  for (uint32_t count = 1; count <= vertex_faces_[vs].size(); ++count) {
+  for (uint32_t count = 1; count <= face_count_[vs]; ++count) {
     uint32_t f = FaceWithDirectedEdge(vs, next);
     if (f == UINT32_MAX) return 0;
     next = faces_[f][(CornerOf(faces_[f], vs) + 2) % 3];
@@ -219,32 +253,36 @@ uint32_t LeafMesh::WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const {
 }
 
 VertexSplit LeafMesh::LastSplit() const {
-  // The split added (vt, vs, vl) and (vs, vt, vr) last and vt last.
+  // The split added vt last, and (vt, vs, vl) and (vs, vt, vr) last; vt's
+  // other faces are the wedge (later splits that touched vt are undone).
   VertexSplit s;
   s.vs = split_vs_.back();
-  s.wedge = split_moved_count_.back();
+  s.wedge = face_count_.back() - 2;
   s.vl = faces_[faces_.size() - 2][2];
   s.position = positions_.back();
   return s;
 }
 
 void LeafMesh::UndoLastSplit() {
-  const uint32_t vs = split_vs_.back(), count = split_moved_count_.back();
+  const uint32_t vs = split_vs_.back();
   split_vs_.pop_back();
-  split_moved_count_.pop_back();
   const uint32_t vt = static_cast<uint32_t>(positions_.size() - 1);
   const uint32_t fl = static_cast<uint32_t>(faces_.size() - 2);
-  for (uint32_t f = fl; f < fl + 2; ++f)
-    for (uint32_t v : faces_[f]) EraseValue(vertex_faces_[v], f);
+  for (uint32_t f = fl + 2; f-- > fl;)
+    for (int k = 0; k < 3; ++k) RemoveCorner(faces_[f][k], 3 * f + k);
   faces_.resize(fl);
-  for (size_t i = moved_faces_.size() - count; i < moved_faces_.size(); ++i) {
-    const uint32_t f = moved_faces_[i];
-    faces_[f][CornerOf(faces_[f], vt)] = vs;
-    vertex_faces_[vs].push_back(f);
+  corner_next_.resize(3 * fl);
+  // What is left of vt is its wedge: it goes back to vs.
+  for (uint32_t c = head_[vt]; c != kNone;) {
+    const uint32_t next = corner_next_[c];
+    faces_[c / 3][c % 3] = vs;
+    PushCorner(vs, c);
+    c = next;
   }
-  moved_faces_.resize(moved_faces_.size() - count);
+  prepared_neighbors_.clear();
   positions_.pop_back();
-  vertex_faces_.pop_back();
+  head_.pop_back();
+  face_count_.pop_back();
 }
 
 }  // namespace vdpm

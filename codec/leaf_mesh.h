@@ -7,8 +7,13 @@
 // face is the one in which vs is followed by the previous face's third
 // vertex); vr is the last face's third vertex. The walked faces move from vs
 // to the new vertex vt, and faces (vt, vs, vl) and (vs, vt, vr) are added.
-// Splits are undone strictly in reverse order of application; the mesh keeps
-// what each split moved on its own stack, so undoing needs no record.
+// Splits are undone strictly in reverse order of application; a split's new
+// vertex still holds exactly the faces it moved (plus the two it added), so
+// undoing needs only the split vertex's id.
+//
+// Storage: each vertex's incident faces are a singly linked list of corners
+// (corner 3f + k is position k of face f), 24 bytes a face and 8 a vertex
+// on top of the faces and positions, with no allocation per vertex.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +43,13 @@ class LeafMesh {
   // Whether v is a base vertex on an edge that lies in exactly one face of
   // the base (the mesh Init was given). Vertices added by splits are not.
   bool OnBaseBorder(uint32_t v) const { return v < base_border_.size() && base_border_[v]; }
-  // The faces that contain v, in no particular order.
-  const std::vector<uint32_t>& FacesAround(uint32_t v) const { return vertex_faces_[v]; }
+  // The number of faces that contain v.
+  uint32_t FaceCount(uint32_t v) const { return face_count_[v]; }
+  // Calls fn(face) for each face that contains v, in no particular order.
+  template <class Fn>
+  void ForEachFace(uint32_t v, Fn&& fn) const {
+    for (uint32_t c = head_[v]; c != kNone; c = corner_next_[c]) fn(c / 3);
+  }
   // Distinct neighbours of v in ascending id order.
   void SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const;
 
@@ -82,10 +92,14 @@ class LeafMesh {
  private:
   // The face in which vs is directly followed by `next`, or UINT32_MAX.
   uint32_t FaceWithDirectedEdge(uint32_t vs, uint32_t next) const;
-  // vs's faces as (vertex after vs, vertex after that, face).
+  static constexpr uint32_t kNone = UINT32_MAX;
+  // vs's faces as (vertex after vs, vertex after that, face, vs's corner).
   struct Corner {
-    uint32_t next, third, face;
+    uint32_t next, third, face, corner;
   };
+  void PushCorner(uint32_t v, uint32_t corner);
+  void RemoveCorner(uint32_t v, uint32_t corner);
+  void AddFace(const Triangle& t);
   void GatherFan(uint32_t vs) const;
   // Spec section 12, step 1, on the gathered fan: walks `wedge` faces from
   // vl, leaving their fan indices in walk_; returns vr, or UINT32_MAX when a
@@ -103,16 +117,18 @@ class LeafMesh {
     uint32_t vertex;
   };
   std::vector<RankedNeighbor> ranked_;
+  std::vector<uint32_t> fan_succ_, fan_seen_;  // ranking scratch, per fan corner
+  std::vector<int64_t> fan_dist2_;
   uint32_t ranked_wedge_ = 0;            // the wedge ranked_ was made for (0: none)
   std::vector<uint32_t> last_ring_;      // distinct neighbours of the last split's new vertex
 
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;
   std::vector<bool> base_border_;
-  std::vector<std::vector<uint32_t>> vertex_faces_;
-  // Undo stack: per applied split its vs and how many faces it moved; the
-  // moved faces themselves, back to back.
-  std::vector<uint32_t> split_vs_, split_moved_count_, moved_faces_;
+  std::vector<uint32_t> head_;         // per vertex: its first corner, or kNone
+  std::vector<uint32_t> face_count_;   // per vertex: its corners
+  std::vector<uint32_t> corner_next_;  // per corner: the next of its vertex's, or kNone
+  std::vector<uint32_t> split_vs_;     // undo stack: per applied split its vs
 };
 
 }  // namespace vdpm

@@ -216,7 +216,7 @@ Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<Ha
   vdpm::SIntModel wedge, residual[3];
   auto context = [&](uint32_t v) {  // "Flag context"
     if (mesh.OnBaseBorder(v)) return 0;
-    const size_t f = mesh.FacesAround(v).size();
+    const size_t f = mesh.FaceCount(v);
     return f <= 5 ? 1 : f <= 7 ? 2 : 3;
   };
   const uint32_t n = mesh.vertex_count();
@@ -231,18 +231,19 @@ Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<Ha
     rc.Bit(flag[context(v)], splits_here);
     if (!splits_here) continue;
     const HandSplit& s = splits[next++];
-    const std::vector<uint32_t>& faces = mesh.FacesAround(v);
-    for (uint32_t f : faces)
+    const uint32_t faces = mesh.FaceCount(v);
+    mesh.ForEachFace(v, [&](uint32_t f) {
       for (uint32_t x : mesh.faces()[f])
         if (x < n) blocked[x] = true;
+    });
     const uint32_t d = mesh.PrepareSplit(v);
     int b = 0;
     while ((uint32_t(1) << b) < d) ++b;
     if (b > 4 || s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
-    rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces.size() / 2)));
+    rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
     rc.Tree(vl[b], b, s.vl_rank);
     uint32_t vr;
-    if (s.wedge < 1 || s.wedge > int64_t(faces.size())) break;
+    if (s.wedge < 1 || s.wedge > int64_t(faces)) break;
     const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
     if (vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr)) break;
     const vdpm::GridPos pred = mesh.PredictLastSplit();
@@ -456,14 +457,14 @@ int main(int argc, char** argv) {
     {
       uint32_t hv = UINT32_MAX, hl = 0;
       for (uint32_t v = 0; v < base_vertices && hv == UINT32_MAX; ++v)
-        if (!m.OnBaseBorder(v) && m.FacesAround(v).size() >= 4) hv = v;
+        if (!m.OnBaseBorder(v) && m.FaceCount(v) >= 4) hv = v;
       if (hv == UINT32_MAX) Die("no interior base vertex in leaf 0");
       for (const auto& t : lb.faces)
         for (int c = 0; c < 3; ++c)
           if (t[c] == hv) hl = t[(c + 1) % 3];
       HandSplit h;
       h.vs = hv;
-      h.wedge = static_cast<int64_t>(m.FacesAround(hv).size()) - 1;
+      h.wedge = static_cast<int64_t>(m.FaceCount(hv)) - 1;
       vdpm::LeafMesh ranker = m;
       ranker.PrepareSplit(hv);
       h.vl_rank = ranker.PreparedRankOf(hl, static_cast<uint32_t>(h.wedge));
