@@ -101,6 +101,14 @@ bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPo
   return ApplyPreparedSplit(vl, wedge, position, vr);
 }
 
+namespace {
+// The rank order of spec section 11: decreasing score, then increasing id.
+template <class R>
+bool RanksBefore(const R& a, const R& b) {
+  return a.score != b.score ? a.score > b.score : a.vertex < b.vertex;
+}
+}  // namespace
+
 uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
   prepared_neighbors_.clear();
@@ -140,9 +148,10 @@ void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
   ranked_wedge_ = wedge;
   ranked_.clear();
   // WalkFan from every neighbour at once: the walk's step from fan corner i
-  // goes to the first corner whose `next` is i's `third`, so precompute that
-  // successor and each corner's squared distance from vs.
-  const size_t n = fan_.size();
+  // goes to the first corner whose `next` is i's `third`. Precompute that
+  // successor, each corner's squared distance from vs, and where each
+  // neighbour's walk starts.
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
   auto first_with_next = [&](uint32_t x) {
     uint32_t j = 0;
     while (j < n && fan_[j].next != x) ++j;
@@ -152,34 +161,38 @@ void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
   fan_succ_.resize(n);
   fan_dist2_.resize(n);
   fan_seen_.assign(n, 0);
-  for (size_t i = 0; i < n; ++i) {
+  for (uint32_t i = 0; i < n; ++i) {
     fan_succ_[i] = first_with_next(fan_[i].third);
     const GridPos& b = positions_[fan_[i].third];
-    int64_t d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += int64_t(b[k] - s[k]) * (b[k] - s[k]);
-    fan_dist2_[i] = d2;
+    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
+    fan_dist2_[i] = dx * dx + dy * dy + dz * dz;
   }
-  uint32_t stamp = 0;
+  const bool possible = wedge > 0 && wedge <= n;
   for (uint32_t u : prepared_neighbors_) {
-    ++stamp;
-    int64_t score = 0;
-    uint32_t at = wedge == 0 || wedge > n ? kNone : first_with_next(u), last = u;
-    for (uint32_t step = 0; step < wedge && score >= 0; ++step) {
-      if (at == kNone || fan_seen_[at] == stamp) {
-        score = -1;  // the walk fails (spec section 12, step 2)
-        break;
+    int64_t score = -1;
+    uint32_t at = possible ? first_with_next(u) : kNone;
+    if (at != kNone) {
+      // fan_seen_ holds the id of the last start that walked a corner.
+      const uint32_t walker = u + 1;
+      uint32_t last = u;
+      score = 0;
+      for (uint32_t step = 0; step < wedge; ++step) {
+        if (at == kNone || fan_seen_[at] == walker) {
+          score = -1;  // the walk fails (spec section 12, step 2)
+          break;
+        }
+        fan_seen_[at] = walker;
+        if (step + 1 < wedge) score += fan_dist2_[at];
+        last = fan_[at].third;
+        at = fan_succ_[at];
       }
-      fan_seen_[at] = stamp;
-      if (step + 1 < wedge) score += fan_dist2_[at];
-      last = fan_[at].third;
-      at = fan_succ_[at];
+      if (last == u) score = -1;  // vr == vl
     }
-    if (last == u) score = -1;  // vr == vl
     ranked_.push_back({score, u});
   }
-  std::sort(ranked_.begin(), ranked_.end(), [](const RankedNeighbor& a, const RankedNeighbor& b) {
-    return a.score != b.score ? a.score > b.score : a.vertex < b.vertex;
-  });
+  // Insertion sort: a handful of neighbours.
+  for (size_t i = 1; i < ranked_.size(); ++i)
+    for (size_t j = i; j > 0 && RanksBefore(ranked_[j], ranked_[j - 1]); --j) std::swap(ranked_[j], ranked_[j - 1]);
 }
 
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
