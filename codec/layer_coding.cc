@@ -11,6 +11,11 @@ namespace {
 constexpr uint64_t kMaxRounds = 255;
 constexpr uint64_t kMaxSplitsPerByte = 160;
 
+// The position predictors a layer chunk chooses from (spec section 11,
+// step 7). The encoder tries each and keeps the shortest chunk.
+constexpr SplitPredictor kPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
+constexpr uint64_t kPredictorCount = sizeof kPredictors / sizeof kPredictors[0];
+
 // The adaptive models of one layer chunk (spec section 11), all starting at
 // one half, so each chunk decodes on its own.
 struct LayerModels {
@@ -53,12 +58,13 @@ void BlockNeighbors(const LeafMesh& mesh, uint32_t v, std::vector<uint8_t>* bloc
 int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
   return static_cast<int32_t>(mesh.FaceCount(vs) / 2);
 }
-}  // namespace
 
-StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh) {
+StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSplit>> rounds, uint8_t predictor,
+                                               LeafMesh* mesh) {
   ByteWriter out;
   out.Varint(rounds.size());
   for (const std::vector<PlannedSplit>& splits : rounds) out.Varint(splits.size());
+  out.U8(predictor);
   RangeEncoder rc;
   LayerModels m;
   std::vector<uint8_t> blocked;
@@ -88,7 +94,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
         rc.Tree(m.vl[bits], bits, vl_rank);
       else
         rc.Direct(vl_rank, bits);
-      const GridPos pred = mesh->PredictLastSplit();
+      const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], s.position[k] - pred[k]);
     }
     for (; next_flag < round_vertices; ++next_flag)
@@ -96,6 +102,24 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>
   }
   out.Bytes(rc.Finish());
   return out.Take();
+}
+}  // namespace
+
+StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh) {
+  size_t split_count = 0;
+  for (const auto& splits : rounds) split_count += splits.size();
+  std::vector<uint8_t> best;
+  uint8_t best_predictor = 0;
+  for (uint8_t p = 0; p < kPredictorCount; ++p) {
+    auto bytes = EncodeLayerWith(rounds, p, mesh);
+    if (!bytes.ok()) return bytes.status();
+    if (p == 0 || bytes->size() < best.size()) best = std::move(bytes.value()), best_predictor = p;
+    if (p + 1 == kPredictorCount && best_predictor == p) return best;  // the mesh holds the layer already
+    for (size_t i = 0; i < split_count; ++i) mesh->UndoLastSplit();
+  }
+  auto again = EncodeLayerWith(rounds, best_predictor, mesh);
+  if (!again.ok()) return again.status();
+  return best;
 }
 
 Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
@@ -118,6 +142,8 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   // The rounds must end at the hierarchy's vertex count: that bounds the
   // work (at most 255 flags per vertex) and what is allocated.
   if (in.ok() && n != expected_vertex_count) in.Fail("round sizes do not reach the hierarchy's vertex count");
+  const uint8_t predictor = in.U8();
+  if (in.ok() && predictor >= kPredictorCount) in.Fail("unknown position predictor " + std::to_string(predictor));
   // A split codes at least five adaptive bits, each of which costs at least
   // log2(2048/2033) bits (spec 5.2): no chunk holds more than 151 splits a
   // byte. This bounds what a hostile hierarchy count makes us allocate.
@@ -158,7 +184,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       uint32_t vr;
       if (!mesh->ApplyPreparedSplit(vl, static_cast<uint32_t>(w), GridPos{0, 0, 0}, &vr))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
-      const GridPos pred = mesh->PredictLastSplit();
+      const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       if (costs) rc.set_information_sink(&geometry_bits);
       GridPos position;
       for (int k = 0; k < 3; ++k) {

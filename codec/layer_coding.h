@@ -1,13 +1,13 @@
-// Enhancement layers (spec/vdpm-format.md, "Layer chunk"): one layer of a
-// leaf is a sequence of rounds; a round is a set of independent vertex splits
+// Enhancement layers (spec/vdpm-format.md section 11): one layer of a leaf
+// is a sequence of rounds; a round is a set of independent vertex splits
 // applied in ascending order of the split vertex's local id, no two of whose
-// split vertices are neighbours. Coded as the rounds' split counts and the
-// number of split flags, then four symbol streams over all rounds: a split
-// flag per vertex present at the start of each round except the neighbours of
-// a vertex that split earlier in the round (they cannot split), the index of
-// vl among vs's sorted neighbours, the wedge size as an offset from half of
-// vs's face count, and the new vertex's position as a residual from the mean
-// of its neighbours after the split.
+// split vertices are neighbours. Coded as the rounds' split counts, the
+// chunk's position predictor, then one range-coded piece: per vertex a split
+// flag (none for the neighbours of a vertex that split earlier in the
+// round), and per split the wedge size (as an offset from half of vs's face
+// count), vl by its geometric rank among vs's neighbours, and the new
+// vertex's position as a residual from the predictor's weighting of vs, the
+// vertex across the new ring and the rest of the ring.
 #pragma once
 
 #include <cstdint>
@@ -26,11 +26,12 @@ struct PlannedSplit {
   GridPos position{0, 0, 0};
 };
 
-// Encodes one layer of `rounds` and applies it to `mesh` (the state the
+// Encodes one layer of `rounds` with whichever predictor gives the shortest
+// chunk, and applies it to `mesh` (the state the
 // decoder will have before this layer). Each round must be nonempty with
 // distinct vs, no two of them neighbours in `mesh` as the round starts.
 // Fails if a split is not possible on `mesh` or breaks that rule.
-StatusOr<std::vector<uint8_t>> EncodeLayer(std::vector<std::vector<PlannedSplit>> rounds, LeafMesh* mesh);
+StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh);
 
 // Decodes one layer against `mesh` and applies it (mesh->UndoLastSplit()
 // undoes its splits one by one, mesh->LastSplit() describes each). The layer

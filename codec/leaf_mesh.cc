@@ -237,20 +237,28 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
   return true;
 }
 
-GridPos LeafMesh::PredictLastSplit() const {
+GridPos LeafMesh::PredictLastSplit(const SplitPredictor& predictor) const {
   // The new vertex's faces are the walked wedge and the two added ones, so
-  // its neighbours are vs and the walk's vertices vl .. vr; hostile input
-  // can repeat one, hence the de-duplication the spec asks for.
+  // its neighbours are vs and the walk's vertices b_0 = vl, b_1 .. b_w = vr
+  // (last_ring_ holds vs then those); hostile input can repeat one, hence
+  // the de-duplication the spec asks for.
+  const uint32_t vs = last_ring_[0];
+  const uint32_t across = last_ring_[1 + (last_ring_.size() - 2) / 2];  // b_(floor(w/2))
   int64_t sum[3] = {0, 0, 0};
   int64_t n = 0;
-  for (size_t i = 0; i < last_ring_.size(); ++i) {
+  for (size_t i = 1; i < last_ring_.size(); ++i) {
     const uint32_t w = last_ring_[i];
-    if (std::find(last_ring_.begin(), last_ring_.begin() + i, w) != last_ring_.begin() + i) continue;
+    if (w == vs || std::find(last_ring_.begin() + 1, last_ring_.begin() + i, w) != last_ring_.begin() + i) continue;
     for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
     ++n;
   }
   GridPos p{0, 0, 0};
-  for (int k = 0; k < 3; ++k) p[k] = static_cast<int32_t>((sum[k] + n / 2) / n);
+  const int64_t den = int64_t(SplitPredictor::kWeightSum) * n;
+  for (int k = 0; k < 3; ++k) {
+    const int64_t num = (int64_t(predictor.vs) * positions_[vs][k] + int64_t(predictor.across) * positions_[across][k]) * n +
+                        int64_t(predictor.others) * sum[k];
+    p[k] = static_cast<int32_t>((num + den / 2) / den);
+  }
   return p;
 }
 

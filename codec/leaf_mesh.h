@@ -31,6 +31,14 @@ struct VertexSplit {
   GridPos position{0, 0, 0};
 };
 
+// A layer chunk's position predictor (spec section 11, step 7): weights, out
+// of kWeightSum, of vs, of the walk vertex across the new vertex's ring from
+// vs, and of the mean of the new vertex's other neighbours.
+struct SplitPredictor {
+  static constexpr int kWeightSum = 10;
+  int vs, across, others;
+};
+
 class LeafMesh {
  public:
   // Faces must index positions. Face order is irrelevant to every operation.
@@ -72,10 +80,9 @@ class LeafMesh {
   // Splits the prepared vertex between vl and the walk's end; false (nothing
   // changed) when the split is not possible, as for ApplySplit.
   bool ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr);
-  // The spec's prediction for the vertex the last split created: the
-  // rounded mean of its distinct neighbours' grid positions, from the ring
-  // the split walked (no rescan).
-  GridPos PredictLastSplit() const;
+  // The spec's prediction for the vertex the last split created (section
+  // 11, step 7), from the ring the split walked (no rescan).
+  GridPos PredictLastSplit(const SplitPredictor& predictor) const;
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
   // The most recent split still applied. Needs one.

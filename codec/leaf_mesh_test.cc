@@ -47,13 +47,19 @@ TEST(LeafMesh, RejectsImpossibleSplits) {
   EXPECT_EQ(m.faces().size(), 6u);
 }
 
-TEST(LeafMesh, PredictionIsRoundedNeighbourMean) {
+TEST(LeafMesh, PredictionWeighsVsTheVertexAcrossAndTheRest) {
   LeafMesh m = Fan();
   uint32_t vr;
   ASSERT_TRUE(m.ApplySplit(0, 1, 3, {0, 0, 0}, &vr));
-  // The new vertex's neighbours: 0 (10,10), 1 (20,10), 2 (15,20), 3 (5,20),
-  // 4 (0,10): sum (50, 70) / 5 = (10, 14).
-  EXPECT_EQ(m.PredictLastSplit(), (GridPos{10, 14, 0}));
+  // vs = 0 (10,10); the walk b_0..b_3 = 1 (20,10), 2 (15,20), 3 (5,20),
+  // 4 (0,10); across = b_1 = 2; the others sum to (40, 60) over n = 4.
+  // Weights 4,1,5: x = ((40 + 15) * 4 + 200 + 20) / 40 = 11,
+  // y = ((40 + 20) * 4 + 300 + 20) / 40 = 14.
+  EXPECT_EQ(m.PredictLastSplit({4, 1, 5}), (GridPos{11, 14, 0}));
+  // Weights 5,5,0: the midpoint of vs and across, (12.5, 15) rounded up.
+  EXPECT_EQ(m.PredictLastSplit({5, 5, 0}), (GridPos{13, 15, 0}));
+  // Weights 0,0,10: the mean of the others, (10, 15).
+  EXPECT_EQ(m.PredictLastSplit({0, 0, 10}), (GridPos{10, 15, 0}));
 }
 
 TEST(LeafMesh, NeighboursRankByTheDistanceOfTheirWedgeFromVs) {

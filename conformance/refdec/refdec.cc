@@ -535,7 +535,8 @@ bool Walk(const Leaf& m, uint32_t vs, uint32_t vl, uint64_t w, std::vector<long>
   return next != vl;
 }
 
-void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
+// Returns the walk's vertices b_1 .. b_w.
+std::vector<uint32_t> Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
   std::vector<long> wedge;
   std::vector<uint32_t> thirds;
   if (!Walk(m, vs, vl, w, &wedge, &thirds)) Reject("vsplit: the wedge does not fit");
@@ -547,6 +548,7 @@ void Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
       if (c == vs) c = vt;
   m.faces.push_back({vt, vs, vl});
   m.faces.push_back({vs, vt, vr});
+  return thirds;
 }
 
 // Section 11, step 5: vs's neighbours by decreasing score, then id.
@@ -597,6 +599,12 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   }
   if (vertices != want.vertices) Reject("layer chunk: rounds do not reach the hierarchy's vertex count");
   if (splits > 160 * n) Reject("layer chunk: more than 160 splits per byte");
+  // Section 11, step 7: the predictor table, weights of vs, of the vertex
+  // across, and of the mean of the others.
+  static const int64_t kWeights[4][3] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
+  const uint8_t predictor = r.u8();
+  if (predictor > 3) Reject("layer chunk: unknown position predictor " + std::to_string(predictor));
+  const int64_t* weight = kWeights[predictor];
   RangeData d(p + r.pos(), r.left());
   Prob flag[4];
   TreeProbs vl[5];
@@ -625,14 +633,22 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       while ((uint64_t(1) << b) < nb.size()) ++b;
       const uint32_t vl_rank = b <= 4 ? DecodeTree(d, vl[b], b) : d.direct(b);
       if (vl_rank >= nb.size()) reject("layer chunk: vl_rank names no neighbour");
-      Split(m, vs, nb[vl_rank], static_cast<uint64_t>(w));          // step 6
+      const uint32_t vl = nb[vl_rank];
+      const std::vector<uint32_t> walk = Split(m, vs, vl, static_cast<uint64_t>(w));  // step 6
       const uint32_t vt = static_cast<uint32_t>(m.q.size() - 1);
-      std::vector<uint32_t> ring = Neighbours(m, vt);               // step 7
+      const uint64_t half = static_cast<uint64_t>(w) / 2;          // step 7
+      const uint32_t across = half == 0 ? vl : walk[half - 1];
+      std::vector<uint32_t> others{vl};
+      for (uint32_t x : walk) others.push_back(x);
+      std::sort(others.begin(), others.end());
+      others.erase(std::unique(others.begin(), others.end()), others.end());
+      others.erase(std::remove(others.begin(), others.end(), vs), others.end());
       for (int c = 0; c < 3; ++c) {
         int64_t sum = 0;
-        for (uint32_t x : ring) sum += m.q[x][c];
-        const int64_t count = static_cast<int64_t>(ring.size());
-        const int64_t pred = count ? (sum + count / 2) / count : 0;
+        for (uint32_t x : others) sum += m.q[x][c];
+        const int64_t n_o = static_cast<int64_t>(others.size());
+        const int64_t num = (weight[0] * m.q[vs][c] + weight[1] * m.q[across][c]) * n_o + weight[2] * sum;
+        const int64_t pred = (num + 5 * n_o) / (10 * n_o);
         const int64_t v = pred + DecodeSInt(d, residual[c]);
         if (v < 0 || v > max_q) reject("layer chunk: position off the grid");
         m.q[vt][c] = v;

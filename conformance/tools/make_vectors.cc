@@ -206,10 +206,14 @@ struct HandSplit {
 // `mesh` (the leaf before the layer), with `splits` in ascending vs. Writing
 // stops after the first split the mesh cannot take: a decoder must reject
 // the chunk there, so nothing after it matters.
-Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<HandSplit>& splits) {
+// The predictor table of section 11, step 7, as the spec writes it.
+constexpr vdpm::SplitPredictor kSpecPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
+
+Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<HandSplit>& splits, uint8_t predictor = 0) {
   vdpm::ByteWriter w;
   w.Varint(1);
   w.Varint(split_count);
+  w.U8(predictor);
   vdpm::RangeEncoder rc;
   vdpm::BitModel flag[4];
   vdpm::TreeModel vl[5];
@@ -246,7 +250,8 @@ Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<Ha
     if (s.wedge < 1 || s.wedge > int64_t(faces)) break;
     const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
     if (vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr)) break;
-    const vdpm::GridPos pred = mesh.PredictLastSplit();
+    if (predictor >= 4) break;  // a decoder rejects the chunk before the splits
+    const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
     vdpm::GridPos q;
     for (int k = 0; k < 3; ++k) {
       rc.SInt(residual[k], s.residual[k]);
@@ -445,6 +450,8 @@ int main(int argc, char** argv) {
             "wedge does not fit", "a vertex split whose wedge is larger than the fan");
     Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {-100000, 0, 0})}), 1),
             "outside the grid", "a new vertex's position leaves the 12-bit grid");
+    Invalid("layer_predictor_4.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0})}, 4), 1),
+            "unknown position predictor 4", "a layer chunk naming position predictor 4 (the table has 0 to 3)");
     HandSplit last = one(vl_index, 1, {0, 0, 0});
     last.vs = base_vertices - 1;  // far from vs in id order; must not be its neighbour
     Invalid("round_flag_count.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0}), last}), 1),
@@ -479,7 +486,7 @@ int main(int argc, char** argv) {
         const auto& e = p.index.chunks[i];
         if (e.kind != vdpm::ChunkKind::kLayer || e.node != leaf_node) continue;
         if (e.layer == 1) {
-          p.payloads[i] = LayerBytes(1, m, {h});
+          p.payloads[i] = LayerBytes(1, m, {h}, 3);
         } else {
           p.index.chunks.erase(p.index.chunks.begin() + i);
           p.payloads.erase(p.payloads.begin() + i);
@@ -487,7 +494,7 @@ int main(int argc, char** argv) {
       }
       p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
       Valid("hand_split_k2_l1.vdpm", Rebuild(p),
-            "written from the spec's syntax: one hand-made split in leaf 0 (wedge F - 1, residual of about 2000 grid steps), leaf 0 with 1 layer, leaf 1 with 3");
+            "written from the spec's syntax: one hand-made split in leaf 0 (wedge F - 1, residual of about 2000 grid steps, predictor 3), leaf 0 with 1 layer, leaf 1 with 3");
     }
     Invalid("round_exceeds_vertices.vdpm",
             with_layer(LayerBytes(base_vertices + 1, m, {one(vl_index, 1, {0, 0, 0})}), base_vertices + 1),
