@@ -115,6 +115,10 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   ranked_wedge_ = 0;
   if (vs >= positions_.size()) return 0;
   GatherFan(vs);
+  if (OrderClosedFan()) {
+    for (uint32_t at : cycle_) prepared_neighbors_.push_back(fan_[at].next);
+    return static_cast<uint32_t>(prepared_neighbors_.size());
+  }
   // Distinct neighbours from the fan: each appears as `next` or `third`.
   for (const Corner& c : fan_)
     for (uint32_t w : {c.next, c.third}) {
@@ -127,9 +131,44 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   return static_cast<uint32_t>(prepared_neighbors_.size());
 }
 
+bool LeafMesh::OrderClosedFan() {
+  // The fan of an interior vertex of a manifold mesh is one cycle: each
+  // face's third vertex is the next vertex of exactly one other face. Then
+  // every walk is a run of consecutive faces of the cycle, and the first
+  // face with a given next vertex (what WalkFan looks for) is the only one.
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  cycle_.clear();
+  if (n < 3) return false;
+  fan_seen_.assign(n, 0);
+  uint32_t at = 0;
+  for (uint32_t k = 0; k < n; ++k) {
+    cycle_.push_back(at);
+    fan_seen_[at] = 1;
+    const uint32_t third = fan_[at].third;
+    uint32_t j = 0;
+    while (j < n && fan_[j].next != third) ++j;
+    // Open (vs on a border), a shorter cycle, or a repeated next vertex.
+    if (j == n || (k + 1 < n && fan_seen_[j]) || (k + 1 == n && j != cycle_[0])) break;
+    if (k + 1 == n) return true;
+    at = j;
+  }
+  cycle_.clear();
+  return false;
+}
+
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
   walk_.clear();
   if (wedge == 0 || wedge > fan_.size()) return UINT32_MAX;
+  if (!cycle_.empty()) {
+    // A closed fan: the walk leaves from vl's position in the cycle, and
+    // fails exactly when it would come round to vl again.
+    const uint32_t n = static_cast<uint32_t>(cycle_.size());
+    uint32_t p = 0;
+    while (p < n && fan_[cycle_[p]].next != vl) ++p;
+    if (p == n || wedge >= n) return UINT32_MAX;
+    for (uint32_t i = 0; i < wedge; ++i) walk_.push_back(cycle_[(p + i) % n]);
+    return fan_[walk_.back()].third;
+  }
   uint32_t next = vl;
   for (uint32_t i = 0; i < wedge; ++i) {
     // The first face of the fan in which vs is followed by `next`; walking
@@ -143,29 +182,47 @@ uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
   return next == vl ? UINT32_MAX : next;
 }
 
-void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
+void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   if (ranked_wedge_ == wedge && ranked_.size() == prepared_neighbors_.size()) return;
   ranked_wedge_ = wedge;
   ranked_.clear();
+  const GridPos& s = positions_[prepared_vs_];
+  auto dist2 = [&](uint32_t v) {
+    const GridPos& b = positions_[v];
+    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
+    return dx * dx + dy * dy + dz * dz;
+  };
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  if (!cycle_.empty()) {
+    // The walk from cycle position i scores the thirds of positions
+    // i .. i + wedge - 2: a sliding window round the cycle.
+    const uint32_t len = static_cast<uint32_t>(cycle_.size());
+    fan_dist2_.resize(len);
+    for (uint32_t i = 0; i < len; ++i) fan_dist2_[i] = dist2(fan_[cycle_[i]].third);
+    int64_t window = 0;
+    if (wedge < len)
+      for (uint32_t j = 0; j + 1 < wedge; ++j) window += fan_dist2_[j];
+    for (uint32_t i = 0; i < len; ++i) {
+      ranked_.push_back({wedge < len && wedge > 0 ? window : -1, fan_[cycle_[i]].next});
+      if (wedge > 1 && wedge < len) window += fan_dist2_[(i + wedge - 1) % len] - fan_dist2_[i];
+    }
+    return;
+  }
   // WalkFan from every neighbour at once: the walk's step from fan corner i
   // goes to the first corner whose `next` is i's `third`. Precompute that
   // successor, each corner's squared distance from vs, and where each
   // neighbour's walk starts.
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
   auto first_with_next = [&](uint32_t x) {
     uint32_t j = 0;
     while (j < n && fan_[j].next != x) ++j;
     return j == n ? kNone : j;
   };
-  const GridPos& s = positions_[prepared_vs_];
   fan_succ_.resize(n);
   fan_dist2_.resize(n);
   fan_seen_.assign(n, 0);
   for (uint32_t i = 0; i < n; ++i) {
     fan_succ_[i] = first_with_next(fan_[i].third);
-    const GridPos& b = positions_[fan_[i].third];
-    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
-    fan_dist2_[i] = dx * dx + dy * dy + dz * dz;
+    fan_dist2_[i] = dist2(fan_[i].third);
   }
   const bool possible = wedge > 0 && wedge <= n;
   for (uint32_t u : prepared_neighbors_) {
@@ -190,22 +247,30 @@ void LeafMesh::RankPreparedNeighbors(uint32_t wedge) {
     }
     ranked_.push_back({score, u});
   }
-  // Insertion sort: a handful of neighbours.
-  for (size_t i = 1; i < ranked_.size(); ++i)
-    for (size_t j = i; j > 0 && RanksBefore(ranked_[j], ranked_[j - 1]); --j) std::swap(ranked_[j], ranked_[j - 1]);
 }
 
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
   if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
-  RankPreparedNeighbors(wedge);
+  ScorePreparedNeighbors(wedge);
+  // Selection up to `rank`: rank 0, the common case, is one scan.
+  for (uint32_t k = 0; k <= rank; ++k) {
+    uint32_t best = k;
+    for (uint32_t i = k + 1; i < ranked_.size(); ++i)
+      if (RanksBefore(ranked_[i], ranked_[best])) best = i;
+    std::swap(ranked_[k], ranked_[best]);
+  }
   return ranked_[rank].vertex;
 }
 
 uint32_t LeafMesh::PreparedRankOf(uint32_t vl, uint32_t wedge) {
-  RankPreparedNeighbors(wedge);
-  for (uint32_t r = 0; r < ranked_.size(); ++r)
-    if (ranked_[r].vertex == vl) return r;
-  return UINT32_MAX;
+  ScorePreparedNeighbors(wedge);
+  const RankedNeighbor* mine = nullptr;
+  for (const RankedNeighbor& r : ranked_)
+    if (r.vertex == vl) mine = &r;
+  if (!mine) return UINT32_MAX;
+  uint32_t rank = 0;
+  for (const RankedNeighbor& r : ranked_) rank += RanksBefore(r, *mine);
+  return rank;
 }
 
 bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {

@@ -112,11 +112,17 @@ class LeafMesh {
   // vl, leaving their fan indices in walk_; returns vr, or UINT32_MAX when a
   // face is missing or repeats, or vr == vl.
   uint32_t WalkFan(uint32_t vl, uint32_t wedge) const;
-  // Orders prepared_neighbors_ into ranked_ (spec section 11, "vl rank").
-  void RankPreparedNeighbors(uint32_t wedge);
+  // Orders the gathered fan as a cycle in cycle_ when vs is an interior
+  // vertex of a manifold fan; otherwise leaves cycle_ empty (the general,
+  // slower walks then apply).
+  bool OrderClosedFan();
+  // Fills ranked_, unordered, with each neighbour's score for a wedge of
+  // `wedge` faces (spec section 11, "vl rank").
+  void ScorePreparedNeighbors(uint32_t wedge);
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
   mutable std::vector<uint32_t> walk_;   // fan indices of the last walk
+  std::vector<uint32_t> cycle_;          // fan indices in cycle order (closed fans only)
   uint32_t prepared_vs_ = 0;
   std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
   struct RankedNeighbor {
