@@ -22,11 +22,12 @@ namespace {
 // pass through exactly.
 //
 // With `id_positions`, each vertex's position instead spells its index
-// (24 bits per coordinate). Draco's Edgebreaker traversal, and so its output
+// (16 bits per coordinate: well inside what Draco's float quantizer keeps
+// exact, which ends below 2^23). Draco's Edgebreaker traversal, and so its output
 // order, depends on connectivity only; encoding the same connectivity with
 // id positions shows where each vertex went. The encoder checks that
 // assumption on every chunk.
-constexpr int kIdBits = 24;
+constexpr int kIdBits = 16;
 
 std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions) {
   auto mesh = std::make_unique<draco::Mesh>();

@@ -92,7 +92,7 @@ Status ValidateOptions(const EncodeOptions& o) {
   Tree t{o.k, o.levels};
   if (o.levels > 64 || t.LevelSize(o.levels) > kMaxLeaves)
     return Status::Error("--levels too large: k^levels must not exceed " + std::to_string(kMaxLeaves) + " leaves");
-  if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 24");
+  if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 23");
   if (o.simplify.max_passes > 255) return Status::Error("at most 255 simplification passes per leaf");
   if (o.max_layers < 1 || o.max_layers > kMaxLayers) return Status::Error("--layers must be between 1 and 255");
   return Status();

@@ -24,7 +24,7 @@ namespace vdpm {
 struct EncodeOptions {
   uint32_t k = 2;       // children per node, 1..64
   uint32_t levels = 3;  // levels below the root; k^levels <= 65536 leaves
-  int qbits = 12;       // grid bits per coordinate, 1..24
+  int qbits = 12;       // grid bits per coordinate, 1..23
   // Enhancement layers per leaf, at most (the thesis's Rmax). The encoder's
   // simplification rounds are grouped into this many layers so that the
   // vertex count grows by about the same factor with each layer.

@@ -46,7 +46,7 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   h.grid.bits = r.U8();
   for (double& c : h.grid.origin) c = r.F64();
   h.grid.step = r.F64();
-  if (h.grid.bits < kMinQbits || h.grid.bits > kMaxQbits) return Status::Error("hierarchy: qbits out of range (1..24)");
+  if (h.grid.bits < kMinQbits || h.grid.bits > kMaxQbits) return Status::Error("hierarchy: qbits out of range (1..23)");
   if (!std::isfinite(h.grid.origin[0]) || !std::isfinite(h.grid.origin[1]) || !std::isfinite(h.grid.origin[2]) ||
       !std::isfinite(h.grid.step) || !(h.grid.step > 0))
     return Status::Error("hierarchy: grid origin or step not finite and positive");

@@ -44,7 +44,7 @@ constexpr uint32_t kMaxK = 64;
 constexpr uint32_t kMaxLeaves = 1u << 16;
 constexpr uint32_t kMaxLayers = 255;
 constexpr int kMinQbits = 1;
-constexpr int kMaxQbits = 24;
+constexpr int kMaxQbits = 23;  // Draco cannot carry 24-bit grid values exactly (spec section 8)
 
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h);
 StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size);

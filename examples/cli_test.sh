@@ -59,7 +59,7 @@ expect_error "huge header" "more than the file can hold" "$vdpm" encode "$work/h
 expect_error "missing input" "cannot open" "$vdpm" encode "$work/none.obj" -o "$work/out.vdpm"
 expect_error "bad k" "--k must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 0
 expect_error "too many leaves" "--levels too large" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 4 --levels 9
-expect_error "bad qbits" "--qbits must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --qbits 30
+expect_error "bad qbits" "--qbits must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --qbits 24
 expect_error "truncated file" "" "$vdpm" decode "$work/truncated.vdpm" -o "$work/out.ply"
 expect_error "not a vdpm file" "bad magic" "$vdpm" decode "$src/data/cow.off" -o "$work/out.ply"
 expect_error "bad selection" "no leaf 99" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.ply" --select 99:1

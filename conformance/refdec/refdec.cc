@@ -349,7 +349,7 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
     if (leaves > 65536) Reject("hierarchy: more than 65536 leaves");
   }
   h.qbits = r.u8();
-  if (h.qbits < 1 || h.qbits > 24) Reject("hierarchy: qbits out of range");
+  if (h.qbits < 1 || h.qbits > 23) Reject("hierarchy: qbits out of range");
   for (double& o : h.origin) o = r.f64();
   h.step = r.f64();
   if (!std::isfinite(h.origin[0]) || !std::isfinite(h.origin[1]) || !std::isfinite(h.origin[2]) ||

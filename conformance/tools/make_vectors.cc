@@ -285,6 +285,9 @@ int main(int argc, char** argv) {
   Valid("tetra_k2_l3.vdpm", Encode(tetra, 2, 3, 12, 8), "4 faces in 8 leaves: empty leaves, empty nodes without base chunks, leaves whose base is the whole leaf");
   Valid("grid_open_k2_l2.vdpm", Encode(vdpm::shapes::WavyGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
   Valid("two_spheres_k2_l2.vdpm", Encode(vdpm::shapes::Join(vdpm::shapes::UvSphere(12, 8), vdpm::shapes::UvSphere(10, 7), 3), 2, 2, 12, 8), "two components");
+  Valid("cow_q23.vdpm", Encode(cow.value(), 2, 2, 23, 8), "cow on the largest grid, qbits = 23");
+  Valid("cow_q1.vdpm", Encode(cow.value(), 2, 1, 1, 8), "cow on the smallest grid, qbits = 1: every vertex on a corner of the unit cube (tie ranks throughout)");
+  Valid("sphere_k64_l1.vdpm", Encode(vdpm::shapes::UvSphere(40, 24), 64, 1, 12, 8), "the largest K: 64 children of the root");
   Valid("cow_q4_ties.vdpm", Encode(cow.value(), 2, 2, 4, 8), "4-bit grid: many base vertices share a grid position (tie ranks, Draco point copies)");
   ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
 
@@ -359,7 +362,7 @@ int main(int argc, char** argv) {
   Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");
   Invalid("too_many_leaves.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(64); w.Varint(16); w.U8(12); }),
           "more than 65536 leaves", "k = 64, levels = 16: 2^96 leaves (must not overflow the check)");
-  Invalid("qbits_25.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.bits = 25; }), "qbits out of range", "qbits = 25");
+  Invalid("qbits_24.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.bits = 24; }), "qbits out of range", "qbits = 24 (one above the largest)");
   Invalid("step_zero.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.step = 0; }), "grid origin or step", "grid step 0");
   Invalid("origin_nan.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.origin[1] = NAN; }), "grid origin or step", "grid origin y is NaN");
   Invalid("layer_counts_inconsistent.vdpm",
