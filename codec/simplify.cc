@@ -180,9 +180,12 @@ class Simplifier {
       }
       V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
       V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
+      // A face already of zero area on the grid may stay so: on a coarse
+      // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
+      // of a leaf's 56k vertices in its base).
       double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
-      if (len_new == 0) return false;
-      if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;
+      if (len_new == 0 && len_old > 0) return false;
+      if (len_old > 0 && len_new > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;
     }
     Quadric q = quadric_[v0];
     q.Add(quadric_[v1]);

@@ -33,6 +33,18 @@ TEST(Simplify, KeepsBoundaryAndShrinksInterior) {
   EXPECT_EQ(s.base_faces.size(), grid.triangles.size() - 2 * removed);
 }
 
+TEST(Simplify, FacesAlreadyFlatOnTheGridDoNotBlockCollapses) {
+  // Rows 2j and 2j + 1 of a grid share one y on the grid, so every face
+  // between them has zero area, as on a scan quantized coarsely.
+  Mesh grid = test::Grid(12);
+  std::vector<GridPos> q;
+  for (int32_t v = 0; v < 13 * 13; ++v) q.push_back({v % 13 * 10, v / 13 / 2 * 20, 0});
+  SimplifiedLeaf s = SimplifyLeaf(q, grid.triangles, SimplifyOptions());
+  size_t removed = 0;
+  for (bool r : s.removed) removed += r;
+  EXPECT_GE(removed, 11u * 11u * 9 / 10);
+}
+
 TEST(Simplify, PassesAreIndependent) {
   Mesh sphere = test::UvSphere(24, 14);
   Grid g = Grid::Fit(sphere.positions, 12);
