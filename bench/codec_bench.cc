@@ -1,6 +1,7 @@
 // Encode and decode speed, beside Draco decoding the same mesh at the same
-// quantization, all in one run. Meshes: the bundled cow, and the bunny when
-// VDPM_MESH_CACHE points at scripts/fetch-meshes.sh's cache.
+// quantization, all in one run. Meshes: the bundled cow, the bunny when
+// VDPM_MESH_CACHE points at scripts/fetch-meshes.sh's cache, and the dragon
+// when VDPM_DRAGON names its PLY (bench/README.md says where to get it).
 // Quote medians (--benchmark_repetitions=5) and the ratios to Draco.
 #include <benchmark/benchmark.h>
 
@@ -24,6 +25,10 @@ struct Fixture {
 
 std::string MeshPath(const std::string& name) {
   if (name == "cow") return std::string(VDPM_SOURCE_DIR) + "/data/cow.off";
+  if (name == "dragon") {
+    const char* dragon = std::getenv("VDPM_DRAGON");
+    return dragon ? dragon : "";
+  }
   const char* cache = std::getenv("VDPM_MESH_CACHE");
   return cache ? std::string(cache) + "/" + name + ".obj" : "";
 }
@@ -120,7 +125,7 @@ void BM_DracoDecode(benchmark::State& state, const std::string& name, int level)
 }
 
 void Register() {
-  for (std::string name : {"cow", "bunny"}) {
+  for (std::string name : {"cow", "bunny", "dragon"}) {
     benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeFull_2threads/" + name).c_str(), BM_DecodeFull, name, 2u)

@@ -27,6 +27,10 @@ grep -aq "property int leaf" "$work/full.ply" && ok || bad "ply lacks leaf prope
 "$vdpm" decode "$work/cow.vdpm" -o "$work/part.obj" --select 0:full,3:1 >/dev/null && ok || bad "decode subset"
 groups="$(grep -c '^g leaf_' "$work/part.obj")"; [ "$groups" = 2 ] && ok || bad "obj has $groups leaf groups, want 2"
 "$vdpm" info "$work/cow.vdpm" --json | grep -q '"file_bytes":' && ok || bad "info --json"
+# --threads changes nothing in what is written.
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow1.vdpm" --k 2 --levels 3 --qbits 11 --threads 1 2>/dev/null && ok || bad "encode --threads 1"
+cmp -s "$work/cow.vdpm" "$work/cow1.vdpm" && ok || bad "encode --threads 1 differs from the default"
+[ "$("$vdpm" decode "$work/cow.vdpm" --hash --threads 1)" = "$("$vdpm" decode "$work/cow.vdpm" --hash --threads 2)" ] && ok || bad "decode --threads 1 and 2 differ"
 size="$(stat -c %s "$work/cow.vdpm")"
 sum="$("$vdpm" info "$work/cow.vdpm" --json | sed 's/.*"categories":{\([^}]*\)}.*/\1/' | tr ',' '\n' | awk -F: '{s += $2} END {print s}')"
 [ "$sum" = "$size" ] && ok || bad "categories add to $sum, file is $size"
@@ -59,6 +63,7 @@ expect_error "huge header" "more than the file can hold" "$vdpm" encode "$work/h
 expect_error "missing input" "cannot open" "$vdpm" encode "$work/none.obj" -o "$work/out.vdpm"
 expect_error "bad k" "--k must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 0
 expect_error "too many leaves" "--levels too large" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 4 --levels 9
+expect_error "bad threads" "--threads" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --threads -1
 expect_error "bad qbits" "--qbits must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --qbits 24
 expect_error "truncated file" "" "$vdpm" decode "$work/truncated.vdpm" -o "$work/out.ply"
 expect_error "not a vdpm file" "bad magic" "$vdpm" decode "$src/data/cow.off" -o "$work/out.ply"

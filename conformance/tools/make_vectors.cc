@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bitstream/byte_io.h"
@@ -26,6 +27,7 @@
 #include "codec/encoder.h"
 #include "codec/base_layer.h"
 #include "codec/hierarchy.h"
+#include "codec/layer_coding.h"
 #include "codec/leaf_mesh.h"
 #include "codec/mesh_io.h"
 #include "codec/server.h"
@@ -72,7 +74,9 @@ std::string HashOf(const Bytes& file, const std::vector<int>& selection) {
 // Records a valid file with hashes for: all, base, and a mixed selection.
 void Valid(const std::string& name, const Bytes& file, const std::string& what) {
   Write("valid/" + name, file);
-  auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size())).value();
+  auto opened = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size()));
+  if (!opened.ok()) Die(name + ": " + opened.status().message());
+  auto d = std::move(opened.value());
   const uint32_t leaves = d->leaf_count();
   std::vector<int> all(leaves), base(leaves, 0), mixed(leaves, vdpm::Decoder::kAbsent);
   std::string mixed_spec;
@@ -202,17 +206,19 @@ struct HandSplit {
   std::array<int32_t, 3> residual{0, 0, 0};
 };
 
-// A one-round layer chunk written field by field from spec section 11 against
-// `mesh` (the leaf before the layer), with `splits` in ascending vs. Writing
-// stops after the first split the mesh cannot take: a decoder must reject
-// the chunk there, so nothing after it matters.
 // The predictor table of section 11, step 7, as the spec writes it.
 constexpr vdpm::SplitPredictor kSpecPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
 
-Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<HandSplit>& splits, uint8_t predictor = 0) {
+// A layer chunk written field by field from spec section 11 against `mesh`
+// (the leaf before the layer): round r declares split_counts[r] and holds
+// rounds[r], in ascending vs. Writing stops after the first split the mesh
+// cannot take: a decoder must reject the chunk there, so nothing after it
+// matters.
+Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
+                 const std::vector<std::vector<HandSplit>>& rounds, uint8_t predictor = 0) {
   vdpm::ByteWriter w;
-  w.Varint(1);
-  w.Varint(split_count);
+  w.Varint(split_counts.size());
+  for (uint64_t c : split_counts) w.Varint(c);
   w.U8(predictor);
   vdpm::RangeEncoder rc;
   vdpm::BitModel flag[4];
@@ -223,44 +229,170 @@ Bytes LayerBytes(uint64_t split_count, vdpm::LeafMesh mesh, const std::vector<Ha
     const size_t f = mesh.FaceCount(v);
     return f <= 5 ? 1 : f <= 7 ? 2 : 3;
   };
-  const uint32_t n = mesh.vertex_count();
-  std::vector<bool> blocked(n, false);
-  size_t next = 0;
-  for (uint32_t v = 0; v < n; ++v) {
-    const bool splits_here = next < splits.size() && splits[next].vs == v;
-    if (blocked[v]) {
-      if (splits_here) Die("hand-written split of a blocked vertex");
-      continue;
+  bool stopped = false;
+  for (const std::vector<HandSplit>& splits : rounds) {
+    const uint32_t n = mesh.vertex_count();
+    std::vector<bool> blocked(n, false);
+    size_t next = 0;
+    for (uint32_t v = 0; v < n && !stopped; ++v) {
+      const bool splits_here = next < splits.size() && splits[next].vs == v;
+      if (blocked[v]) {
+        if (splits_here) Die("hand-written split of a blocked vertex");
+        continue;
+      }
+      rc.Bit(flag[context(v)], splits_here);
+      if (!splits_here) continue;
+      const HandSplit& s = splits[next++];
+      const uint32_t faces = mesh.FaceCount(v);
+      mesh.ForEachFace(v, [&](uint32_t f) {
+        for (uint32_t x : mesh.faces()[f])
+          if (x < n) blocked[x] = true;
+      });
+      const uint32_t d = mesh.PrepareSplit(v);
+      int b = 0;
+      while ((uint32_t(1) << b) < d) ++b;
+      if (s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
+      rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
+      if (b <= 4)
+        rc.Tree(vl[b], b, s.vl_rank);
+      else
+        rc.Direct(s.vl_rank, b);
+      uint32_t vr;
+      stopped = s.wedge < 1 || s.wedge > int64_t(faces);
+      if (stopped) break;
+      const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
+      stopped = vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr) ||
+                predictor >= 4;  // a decoder rejects an unknown predictor before the splits
+      if (stopped) break;
+      const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
+      vdpm::GridPos q;
+      for (int k = 0; k < 3; ++k) {
+        rc.SInt(residual[k], s.residual[k]);
+        q[k] = pred[k] + s.residual[k];
+      }
+      mesh.SetPosition(mesh.vertex_count() - 1, q);
     }
-    rc.Bit(flag[context(v)], splits_here);
-    if (!splits_here) continue;
-    const HandSplit& s = splits[next++];
-    const uint32_t faces = mesh.FaceCount(v);
-    mesh.ForEachFace(v, [&](uint32_t f) {
-      for (uint32_t x : mesh.faces()[f])
-        if (x < n) blocked[x] = true;
-    });
-    const uint32_t d = mesh.PrepareSplit(v);
-    int b = 0;
-    while ((uint32_t(1) << b) < d) ++b;
-    if (b > 4 || s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
-    rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
-    rc.Tree(vl[b], b, s.vl_rank);
-    uint32_t vr;
-    if (s.wedge < 1 || s.wedge > int64_t(faces)) break;
-    const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
-    if (vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr)) break;
-    if (predictor >= 4) break;  // a decoder rejects the chunk before the splits
-    const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
-    vdpm::GridPos q;
-    for (int k = 0; k < 3; ++k) {
-      rc.SInt(residual[k], s.residual[k]);
-      q[k] = pred[k] + s.residual[k];
-    }
-    mesh.SetPosition(mesh.vertex_count() - 1, q);
+    if (stopped) break;
   }
   w.Bytes(rc.Finish());
   return w.Take();
+}
+
+Bytes LayerBytes(uint64_t split_count, const vdpm::LeafMesh& mesh, const std::vector<HandSplit>& splits,
+                 uint8_t predictor = 0) {
+  return LayerBytes(std::vector<uint64_t>{split_count}, mesh, {splits}, predictor);
+}
+
+// The hand-written form (predictor 0) of a split the mesh can take.
+HandSplit ToHandSplit(const vdpm::LeafMesh& mesh, const vdpm::VertexSplit& v) {
+  vdpm::LeafMesh m = mesh;
+  HandSplit h;
+  h.vs = v.vs;
+  h.wedge = v.wedge;
+  m.PrepareSplit(v.vs);
+  h.vl_rank = m.PreparedRankOf(v.vl, v.wedge);
+  uint32_t vr;
+  if (h.vl_rank == UINT32_MAX || !m.ApplyPreparedSplit(v.vl, v.wedge, {0, 0, 0}, &vr)) Die("split does not fit");
+  const vdpm::GridPos pred = m.PredictLastSplit(kSpecPredictors[0]);
+  for (int k = 0; k < 3; ++k) h.residual[k] = v.position[k] - pred[k];
+  return h;
+}
+
+// Leaf 0 of `file` rewritten with 255 layers: its first 254 splits one per
+// layer, the next 255 as 255 one-split rounds of layer 255; later splits are
+// dropped (the leaf's full resolution is what they reach).
+Bytes LongestLeaf(const Bytes& file) {
+  constexpr uint32_t kLayers = 255, kRounds = 255;
+  Parts p = Split(file);
+  const vdpm::Tree& tree = p.hierarchy.tree;
+  const uint32_t leaf_node = tree.LeafNode(0);
+  const int qbits = p.hierarchy.grid.bits;
+  vdpm::LeafMesh full;
+  std::vector<size_t> layer_entries;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+    const auto& e = p.index.chunks[i];
+    if (e.node != leaf_node) continue;
+    if (e.kind == vdpm::ChunkKind::kBase) {
+      auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), 1, qbits, nullptr).value();
+      vdpm::LeafBase lb = std::move(vdpm::SplitBaseByLeaf(base, 1)[0]);
+      std::vector<vdpm::GridPos> q;
+      for (const auto& k : lb.vertices) q.push_back(k.q);
+      full.Init(q, lb.faces);
+    } else if (e.kind == vdpm::ChunkKind::kLayer) {
+      layer_entries.push_back(i);
+    }
+  }
+  auto& L = p.hierarchy.leaf_layers[0];
+  for (size_t i : layer_entries) {
+    const uint32_t layer = p.index.chunks[i].layer;
+    if (!vdpm::DecodeLayer(p.payloads[i].data(), p.payloads[i].size(), qbits, L[layer].vertex_count, &full, nullptr).ok())
+      Die("cannot decode the source leaf");
+  }
+  std::vector<vdpm::VertexSplit> splits;
+  while (full.applied_splits() > 0) {
+    splits.push_back(full.LastSplit());
+    full.UndoLastSplit();
+  }
+  std::reverse(splits.begin(), splits.end());
+  const uint32_t used = (kLayers - 1) + kRounds;
+  if (splits.size() < used) Die("source leaf has too few splits for 255 layers");
+  vdpm::LeafMesh mesh = full;  // the base again
+  std::vector<Bytes> layers;
+  size_t next = 0;
+  auto take = [&]() {
+    const vdpm::VertexSplit& v = splits[next++];
+    HandSplit h = ToHandSplit(mesh, v);
+    uint32_t vr;
+    if (!mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr)) Die("split does not fit");
+    return h;
+  };
+  for (uint32_t l = 1; l < kLayers; ++l) {
+    const vdpm::LeafMesh before = mesh;
+    layers.push_back(LayerBytes(1, before, {take()}));
+  }
+  const vdpm::LeafMesh before = mesh;
+  std::vector<std::vector<HandSplit>> rounds;
+  for (uint32_t r = 0; r < kRounds; ++r) rounds.push_back({take()});
+  layers.push_back(LayerBytes(std::vector<uint64_t>(kRounds, 1), before, rounds));
+
+  // The hierarchy: one vertex and two faces per split, errors falling to 0.
+  const vdpm::LayerInfo old_full = L.back();
+  const float error0 = L[0].geometric_error;
+  L.resize(kLayers + 1);
+  for (uint32_t l = 1; l <= kLayers; ++l) {
+    const uint32_t added = l < kLayers ? l : used;
+    L[l] = {L[0].vertex_count + added, L[0].face_count + 2 * added, error0 * float(kLayers - l) / kLayers};
+  }
+  p.hierarchy.vertex_count -= old_full.vertex_count - L.back().vertex_count;
+  p.hierarchy.face_count -= old_full.face_count - L.back().face_count;
+  p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+  // The new layer chunks replace the old, the directory in its order
+  // (section 4: kind, then layer, then node).
+  for (size_t k = layer_entries.size(); k-- > 0;) {
+    p.index.chunks.erase(p.index.chunks.begin() + layer_entries[k]);
+    p.payloads.erase(p.payloads.begin() + layer_entries[k]);
+  }
+  for (uint32_t l = 1; l <= kLayers; ++l) {
+    vdpm::ChunkEntry e;
+    e.kind = vdpm::ChunkKind::kLayer;
+    e.node = leaf_node;
+    e.layer = l;
+    p.index.chunks.push_back(e);
+    p.payloads.push_back(layers[l - 1]);
+  }
+  std::vector<size_t> order(p.index.chunks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](size_t i) {
+    const auto& e = p.index.chunks[i];
+    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
+  };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  Parts sorted = p;
+  for (size_t i = 0; i < order.size(); ++i) {
+    sorted.index.chunks[i] = p.index.chunks[order[i]];
+    sorted.payloads[i] = p.payloads[order[i]];
+  }
+  return Rebuild(sorted);
 }
 
 }  // namespace
@@ -290,6 +422,9 @@ int main(int argc, char** argv) {
   Valid("sphere_k64_l1.vdpm", Encode(vdpm::shapes::UvSphere(40, 24), 64, 1, 12, 8), "the largest K: 64 children of the root");
   Valid("cow_q4_ties.vdpm", Encode(cow.value(), 2, 2, 4, 8), "4-bit grid: many base vertices share a grid position (tie ranks, Draco point copies)");
   ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
+  Valid("layers_255_rounds_255.vdpm", LongestLeaf(Encode(vdpm::shapes::UvSphere(48, 30), 2, 1, 12, 8)),
+        "written from the spec's syntax: leaf 0 with the most layers a leaf may have (255), layers 1-254 of one split each, "
+        "layer 255 of the most rounds a layer may have (255), one split each");
 
   // ---- invalid files, from the small sphere file
   const Bytes good = Encode(vdpm::shapes::UvSphere(12, 8), 2, 1, 12, 3);

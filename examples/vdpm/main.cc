@@ -23,9 +23,10 @@ namespace {
 
 const char kUsage[] =
     "usage:\n"
-    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R]\n"
+    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash]\n"
+    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N]\n"
+    "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
     "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--no-merge] [--json]\n"
     "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... [--no-merge] -o OUT.vdps\n"
@@ -94,10 +95,21 @@ bool ParseCount(const std::string& flag, const std::string& value, long lo, long
   return true;
 }
 
+// --threads N: 0 (every core) unless given.
+bool ParseThreads(Args& args, unsigned* threads, std::string* error) {
+  if (!args.flags.count("--threads")) return true;
+  long v;
+  if (!ParseCount("--threads", args.flags["--threads"], 0, 1024, &v, error)) return false;
+  *threads = static_cast<unsigned>(v);
+  return true;
+}
+
 int Encode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}}, &args, &error))
+  if (!ParseArgs(argc, argv,
+                 {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true}},
+                 &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
   vdpm::EncodeOptions options;
@@ -118,6 +130,7 @@ int Encode(int argc, char** argv) {
     if (!ParseCount("--layers", args.flags["--layers"], 1, vdpm::kMaxLayers, &v, &error)) return Fail(error);
     options.max_layers = static_cast<uint32_t>(v);
   }
+  if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
   auto mesh = vdpm::ReadMeshFile(args.input);
@@ -180,8 +193,10 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}}, &args, &error, true))
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}}, &args, &error, true))
     return Fail(error);
+  unsigned threads = 0;
+  if (!ParseThreads(args, &threads, &error)) return Fail(error);
   const bool hash = args.flags.count("--hash") > 0;
   if (!args.flags.count("-o") && !hash) return Fail("decode needs -o OUT.ply or -o OUT.obj (or --hash)");
   const std::string out = args.flags.count("-o") ? args.flags["-o"] : "";
@@ -196,7 +211,7 @@ int Decode(int argc, char** argv) {
   if (!source.ok()) return Fail(source.status().message());
   auto decoder = vdpm::Decoder::Open(std::move(source.value()));
   if (!decoder.ok()) return Fail(args.input + ": " + decoder.status().message());
-  decoder.value()->set_threads(0);
+  decoder.value()->set_threads(threads);
   auto selection = vdpm::ParseSelection(args.flags.count("--select") ? args.flags["--select"] : "all",
                                         decoder.value()->hierarchy());
   if (!selection.ok()) return Fail(selection.status().message());
