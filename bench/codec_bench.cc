@@ -13,7 +13,9 @@
 #include "codec/mesh_io.h"
 #include "codec/server.h"
 #include "draco/compression/decode.h"
+#include "codec/mesh_repair.h"
 #include "draco_peer.h"
+#include "meshopt_peer.h"
 
 namespace {
 
@@ -21,6 +23,7 @@ struct Fixture {
   vdpm::Mesh mesh;
   std::vector<uint8_t> vdpm_file;
   std::map<int, std::vector<char>> draco_file;  // by compression level
+  MeshoptFile meshopt_file;
 };
 
 std::string MeshPath(const std::string& name) {
@@ -42,11 +45,15 @@ Fixture* Get(const std::string& name) {
   auto mesh = vdpm::ReadMeshFile(path);
   if (!mesh.ok()) return nullptr;
   Fixture f;
-  f.mesh = mesh.value();
+  vdpm::RepairReport repair;
+  auto repaired = vdpm::RepairMesh(mesh.value(), &repair);  // every peer codes what vdpm codes
+  if (!repaired.ok()) return nullptr;
+  f.mesh = repaired.value();
   vdpm::EncodeReport report;
   f.vdpm_file = vdpm::EncodeMesh(f.mesh, vdpm::EncodeOptions(), &report).value();
   f.draco_file[7] = DracoEncodeMesh(f.mesh, 7, 12);
   f.draco_file[10] = DracoEncodeMesh(f.mesh, 10, 12);
+  f.meshopt_file = MeshoptEncodeMesh(f.mesh, 12);
   return &cache.emplace(name, std::move(f)).first->second;
 }
 
@@ -124,6 +131,20 @@ void BM_DracoDecode(benchmark::State& state, const std::string& name, int level)
   state.counters["bytes"] = double(bytes.size());
 }
 
+// meshoptimizer's codecs after zstd: the speed reference.
+void BM_MeshoptDecode(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  std::vector<uint16_t> positions;
+  std::vector<uint32_t> indices;
+  for (auto _ : state) {
+    if (!MeshoptDecodeMesh(f->meshopt_file, &positions, &indices)) return state.SkipWithError("meshopt decode failed");
+    benchmark::DoNotOptimize(positions.data());
+    benchmark::DoNotOptimize(indices.data());
+  }
+  state.counters["bytes"] = double(f->meshopt_file.bytes());
+}
+
 void Register() {
   for (std::string name : {"cow", "bunny", "dragon"}) {
     benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name)->Unit(benchmark::kMillisecond);
@@ -135,6 +156,7 @@ void Register() {
     benchmark::RegisterBenchmark(("DecodeFirstView/" + name).c_str(), BM_DecodeFirstView, name)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("MeshoptZstdDecode/" + name).c_str(), BM_MeshoptDecode, name)->Unit(benchmark::kMillisecond);
   }
 }
 

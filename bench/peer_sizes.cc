@@ -2,8 +2,9 @@
 //  * Draco single-rate at -cl 10 and -cl 7, positions at QBITS;
 //  * OpenMesh's progressive mesh: the Decimater (quadric error) records every
 //    collapse with ModProgMeshT and writes a .pm file (float positions, 24
-//    bytes a vertex split), raw and after zstd -19.
-// Prints "draco_cl10 draco_cl7 pm pm_zstd vertex_splits" in bytes.
+//    bytes a vertex split), raw and after zstd -19;
+//  * meshoptimizer's vertex and index codecs with zstd -19, positions at QBITS.
+// Prints "draco_cl10 draco_cl7 pm pm_zstd vertex_splits meshopt_zstd" in bytes.
 // usage: peer_sizes INPUT QBITS SCRATCH.pm
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -19,6 +20,7 @@
 #include "codec/mesh_io.h"
 #include "codec/mesh_repair.h"
 #include "draco_peer.h"
+#include "meshopt_peer.h"
 
 struct Traits : OpenMesh::DefaultTraits {
   VertexAttributes(OpenMesh::Attributes::Status);
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
   std::string pm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::string z(ZSTD_compressBound(pm.size()), '\0');
   size_t zsize = ZSTD_compress(&z[0], z.size(), pm.data(), pm.size(), 19);
-  std::printf("%zu %zu %zu %zu %zu\n", DracoEncodeMesh(mesh.value(), 10, qbits).size(),
-              DracoEncodeMesh(mesh.value(), 7, qbits).size(), pm.size(), zsize, splits);
+  std::printf("%zu %zu %zu %zu %zu %zu\n", DracoEncodeMesh(mesh.value(), 10, qbits).size(),
+              DracoEncodeMesh(mesh.value(), 7, qbits).size(), pm.size(), zsize, splits,
+              MeshoptEncodeMesh(mesh.value(), qbits).bytes());
   return 0;
 }

@@ -3,7 +3,7 @@
 # Installs only what is missing; safe to run again.
 set -euo pipefail
 
-packages=(g++ make cmake libdraco-dev draco libopenmesh-dev libzstd-dev libgtest-dev libbenchmark-dev
+packages=(g++ make cmake libdraco-dev draco libopenmesh-dev libzstd-dev libgtest-dev libbenchmark-dev libmeshoptimizer-dev
   clang libclang-rt-14-dev)  # clang: sanitizer and fuzzing builds
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,59 @@
+#include "meshopt_peer.h"
+
+#include <meshoptimizer.h>
+#include <zstd.h>
+
+#include "codec/grid.h"
+
+namespace {
+constexpr size_t kVertexSize = 4 * sizeof(uint16_t);
+
+std::vector<uint8_t> Zstd(const std::vector<uint8_t>& in) {
+  std::vector<uint8_t> out(ZSTD_compressBound(in.size()));
+  out.resize(ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 19));
+  return out;
+}
+
+bool Unzstd(const std::vector<uint8_t>& in, std::vector<uint8_t>* out) {
+  const unsigned long long size = ZSTD_getFrameContentSize(in.data(), in.size());
+  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN) return false;
+  out->resize(size);
+  return !ZSTD_isError(ZSTD_decompress(out->data(), out->size(), in.data(), in.size()));
+}
+}  // namespace
+
+MeshoptFile MeshoptEncodeMesh(const vdpm::Mesh& mesh, int qbits) {
+  const vdpm::Grid grid = vdpm::Grid::Fit(mesh.positions, qbits);
+  std::vector<uint16_t> vertices;
+  for (const vdpm::Vec3& p : mesh.positions) {
+    const vdpm::GridPos q = grid.Quantize(p);
+    vertices.insert(vertices.end(), {uint16_t(q[0]), uint16_t(q[1]), uint16_t(q[2]), 0});
+  }
+  std::vector<uint32_t> indices;
+  for (const vdpm::Triangle& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  MeshoptFile f;
+  f.vertex_count = static_cast<uint32_t>(mesh.positions.size());
+  f.index_count = static_cast<uint32_t>(indices.size());
+  meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), f.vertex_count);
+  std::vector<uint16_t> fetched(vertices.size());
+  f.vertex_count = static_cast<uint32_t>(
+      meshopt_optimizeVertexFetch(fetched.data(), indices.data(), indices.size(), vertices.data(), f.vertex_count, kVertexSize));
+  fetched.resize(4 * size_t(f.vertex_count));
+  std::vector<uint8_t> vb(meshopt_encodeVertexBufferBound(f.vertex_count, kVertexSize));
+  vb.resize(meshopt_encodeVertexBuffer(vb.data(), vb.size(), fetched.data(), f.vertex_count, kVertexSize));
+  meshopt_encodeIndexVersion(1);
+  std::vector<uint8_t> ib(meshopt_encodeIndexBufferBound(indices.size(), f.vertex_count));
+  ib.resize(meshopt_encodeIndexBuffer(ib.data(), ib.size(), indices.data(), indices.size()));
+  f.vertices = Zstd(vb);
+  f.indices = Zstd(ib);
+  return f;
+}
+
+bool MeshoptDecodeMesh(const MeshoptFile& file, std::vector<uint16_t>* positions, std::vector<uint32_t>* indices) {
+  std::vector<uint8_t> vb, ib;
+  if (!Unzstd(file.vertices, &vb) || !Unzstd(file.indices, &ib)) return false;
+  positions->resize(4 * size_t(file.vertex_count));
+  indices->resize(file.index_count);
+  return meshopt_decodeVertexBuffer(positions->data(), file.vertex_count, kVertexSize, vb.data(), vb.size()) == 0 &&
+         meshopt_decodeIndexBuffer(indices->data(), file.index_count, sizeof(uint32_t), ib.data(), ib.size()) == 0;
+}
