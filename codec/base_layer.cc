@@ -47,10 +47,13 @@ std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positi
   return mesh;
 }
 
-StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int qbits) {
+StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int qbits,
+                                           int prediction = draco::PREDICTION_UNDEFINED) {
   draco::Encoder encoder;
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   encoder.SetSpeedOptions(0, 0);
+  if (prediction != draco::PREDICTION_UNDEFINED)
+    encoder.SetAttributePredictionScheme(draco::GeometryAttribute::POSITION, prediction);
   const float origin[3] = {0, 0, 0};
   encoder.SetAttributeExplicitQuantization(draco::GeometryAttribute::POSITION, qbits, 3, origin,
                                            float((1 << qbits) - 1));
@@ -110,8 +113,15 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
   // decode to the same order.
   auto with_ids = DracoEncode(*BuildDracoMesh(base, true), kIdBits);
   if (!with_ids.ok()) return with_ids.status();
-  auto plain = DracoEncode(*BuildDracoMesh(base, false), qbits);
+  // Draco's default position prediction (parallelograms) suits filled
+  // meshes; the plain difference from the previous vertex suits the thin
+  // strips along joint boundaries that most leaf bases are (cow: 2% off the
+  // file). Any Draco decoder reads either: keep the shorter.
+  const auto draco_mesh = BuildDracoMesh(base, false);
+  auto plain = DracoEncode(*draco_mesh, qbits);
   if (!plain.ok()) return plain.status();
+  auto difference = DracoEncode(*draco_mesh, qbits, draco::PREDICTION_DIFFERENCE);
+  if (difference.ok() && difference->size() < plain->size()) plain = std::move(difference);
   auto decoded_ids = DracoDecode(with_ids->data(), with_ids->size());
   auto decoded = DracoDecode(plain->data(), plain->size());
   if (!decoded_ids.ok() || !decoded.ok()) return Status::Error("Draco could not decode its own base mesh");
