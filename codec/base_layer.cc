@@ -87,22 +87,33 @@ struct TriangleHash {
 }  // namespace
 
 std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count) {
+  // Local ids follow key order (spec section 9). Rank the vertices by key
+  // once; a decoded base is in key order already, so that costs nothing.
+  const uint32_t n = static_cast<uint32_t>(base.vertices.size());
+  std::vector<uint32_t> by_rank(n);
+  for (uint32_t v = 0; v < n; ++v) by_rank[v] = v;
+  if (!std::is_sorted(base.vertices.begin(), base.vertices.end()))
+    std::sort(by_rank.begin(), by_rank.end(), [&](uint32_t a, uint32_t b) { return base.vertices[a] < base.vertices[b]; });
+  std::vector<uint32_t> rank(n);
+  for (uint32_t r = 0; r < n; ++r) rank[by_rank[r]] = r;
+  std::vector<std::vector<uint32_t>> leaf_faces(leaf_count);
+  for (uint32_t f = 0; f < base.faces.size(); ++f) leaf_faces[base.face_leaf[f]].push_back(f);
+
   std::vector<LeafBase> leaves(leaf_count);
-  std::vector<std::vector<uint32_t>> used(leaf_count);
-  for (size_t f = 0; f < base.faces.size(); ++f)
-    for (uint32_t v : base.faces[f]) used[base.face_leaf[f]].push_back(v);
-  std::vector<uint32_t> local(base.vertices.size());
+  std::vector<uint32_t> local(n), ranks;
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
-    auto& u = used[leaf];
-    std::sort(u.begin(), u.end(), [&](uint32_t a, uint32_t b) { return base.vertices[a] < base.vertices[b]; });
-    u.erase(std::unique(u.begin(), u.end()), u.end());
-    for (uint32_t i = 0; i < u.size(); ++i) {
-      local[u[i]] = i;
-      leaves[leaf].vertices.push_back(base.vertices[u[i]]);
+    ranks.clear();
+    for (uint32_t f : leaf_faces[leaf])
+      for (uint32_t v : base.faces[f]) ranks.push_back(rank[v]);
+    std::sort(ranks.begin(), ranks.end());
+    ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+    LeafBase& out = leaves[leaf];
+    for (uint32_t i = 0; i < ranks.size(); ++i) {
+      local[by_rank[ranks[i]]] = i;
+      out.vertices.push_back(base.vertices[by_rank[ranks[i]]]);
     }
-    for (size_t f = 0; f < base.faces.size(); ++f)
-      if (base.face_leaf[f] == leaf)
-        leaves[leaf].faces.push_back({local[base.faces[f][0]], local[base.faces[f][1]], local[base.faces[f][2]]});
+    for (uint32_t f : leaf_faces[leaf])
+      out.faces.push_back({local[base.faces[f][0]], local[base.faces[f][1]], local[base.faces[f][2]]});
   }
   return leaves;
 }
