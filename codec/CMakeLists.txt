@@ -4,6 +4,7 @@ add_library(vdpm_codec STATIC
   partition.cc
   simplify.cc
   leaf_mesh.cc
+  residual_frame.cc
   base_layer.cc
   layer_coding.cc
   hierarchy.cc
@@ -32,6 +33,7 @@ if(VDPM_BUILD_TESTS)
     mesh_repair_test.cc
     partition_test.cc
     leaf_mesh_test.cc
+    residual_frame_test.cc
     simplify_test.cc
     codec_test.cc
     decoder_test.cc

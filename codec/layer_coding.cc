@@ -1,9 +1,11 @@
 #include "codec/layer_coding.h"
 
 #include <algorithm>
+#include <array>
 
 #include "bitstream/byte_io.h"
 #include "bitstream/range_coder.h"
+#include "codec/residual_frame.h"
 
 namespace vdpm {
 
@@ -95,7 +97,10 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
       else
         rc.Direct(vl_rank, bits);
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
-      for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], s.position[k] - pred[k]);
+      const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
+      const std::array<int64_t, 3> coded = frame.ToCoded(
+          {int64_t(s.position[0]) - pred[0], int64_t(s.position[1]) - pred[1], int64_t(s.position[2]) - pred[2]});
+      for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], static_cast<int32_t>(coded[k]));
     }
     for (; next_flag < round_vertices; ++next_flag)
       if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
@@ -186,9 +191,13 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       if (costs) rc.set_information_sink(&geometry_bits);
+      std::array<int64_t, 3> coded;
+      for (int k = 0; k < 3; ++k) coded[k] = rc.SInt(m.residual[k]);
+      const std::array<int64_t, 3> residual =
+          ResidualFrame::FromRing(mesh->positions(), mesh->LastRing()).FromCoded(coded);
       GridPos position;
       for (int k = 0; k < 3; ++k) {
-        const int64_t v = int64_t(pred[k]) + rc.SInt(m.residual[k]);
+        const int64_t v = int64_t(pred[k]) + residual[k];
         if (v < 0 || v > max_q) return fail("vsplit position outside the grid");
         position[k] = static_cast<int32_t>(v);
       }

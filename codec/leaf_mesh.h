@@ -83,6 +83,10 @@ class LeafMesh {
   // The spec's prediction for the vertex the last split created (section
   // 11, step 7), from the ring the split walked (no rescan).
   GridPos PredictLastSplit(const SplitPredictor& predictor) const;
+  // The last split's new vertex's neighbours in counterclockwise order: vs,
+  // then the walk's vertices b_0 = vl, b_1 .. b_w = vr (hostile input can
+  // repeat one).
+  const std::vector<uint32_t>& LastRing() const { return last_ring_; }
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
   // The most recent split still applied. Needs one.
@@ -133,7 +137,7 @@ class LeafMesh {
   std::vector<uint32_t> fan_succ_, fan_seen_;  // ranking scratch, per fan corner
   std::vector<int64_t> fan_dist2_;
   uint32_t ranked_wedge_ = 0;            // the wedge ranked_ was made for (0: none)
-  std::vector<uint32_t> last_ring_;      // distinct neighbours of the last split's new vertex
+  std::vector<uint32_t> last_ring_;      // see LastRing()
 
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;

@@ -643,13 +643,52 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       std::sort(others.begin(), others.end());
       others.erase(std::unique(others.begin(), others.end()), others.end());
       others.erase(std::remove(others.begin(), others.end(), vs), others.end());
+      int64_t pred[3];
       for (int c = 0; c < 3; ++c) {
         int64_t sum = 0;
         for (uint32_t x : others) sum += m.q[x][c];
         const int64_t n_o = static_cast<int64_t>(others.size());
         const int64_t num = (weight[0] * m.q[vs][c] + weight[1] * m.q[across][c]) * n_o + weight[2] * sum;
-        const int64_t pred = (num + 5 * n_o) / (10 * n_o);
-        const int64_t v = pred + DecodeSInt(d, residual[c]);
+        pred[c] = (num + 5 * n_o) / (10 * n_o);
+      }
+      // The residual in the ring's frame: ring = vs, vl, b_1 .. b_w.
+      std::vector<uint32_t> ring{vs, vl};
+      for (uint32_t x : walk) ring.push_back(x);
+      int64_t N[3] = {0, 0, 0};
+      if (ring.size() <= 32768) {
+        auto q = [&](size_t i, int c) { return m.q[ring[i % ring.size()]][c] - m.q[ring[0]][c]; };
+        for (size_t i = 0; i < ring.size(); ++i) {
+          N[0] += (q(i, 1) - q(i + 1, 1)) * (q(i, 2) + q(i + 1, 2));
+          N[1] += (q(i, 2) - q(i + 1, 2)) * (q(i, 0) + q(i + 1, 0));
+          N[2] += (q(i, 0) - q(i + 1, 0)) * (q(i, 1) + q(i + 1, 1));
+        }
+      }
+      auto floor_div = [](int64_t p, int64_t den) {  // den > 0
+        int64_t r = p / den;
+        return (p % den != 0 && p < 0) ? r - 1 : r;
+      };
+      int dom = 0;
+      for (int c = 1; c < 3; ++c)
+        if ((N[c] < 0 ? -N[c] : N[c]) > (N[dom] < 0 ? -N[dom] : N[dom])) dom = c;
+      const int ax = dom == 0 ? 1 : 0, bx = dom == 2 ? 1 : 2;
+      int64_t t = 1;
+      while ((N[dom] < 0 ? -N[dom] : N[dom]) / t >= (int64_t(1) << 24)) t *= 2;
+      const int64_t n_a = floor_div(N[ax], t), n_b = floor_div(N[bx], t);
+      int64_t nd = floor_div(N[dom], t);
+      int64_t coded[3];
+      for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, residual[c]);
+      int64_t h = 0;
+      if (nd != 0) {
+        int64_t P = n_a * coded[0] + n_b * coded[1];
+        if (nd < 0) P = -P, nd = -nd;
+        h = floor_div(2 * P + nd, 2 * nd);
+      }
+      int64_t res[3];
+      res[ax] = coded[0];
+      res[bx] = coded[1];
+      res[dom] = coded[2] - h;
+      for (int c = 0; c < 3; ++c) {
+        const int64_t v = pred[c] + res[c];
         if (v < 0 || v > max_q) reject("layer chunk: position off the grid");
         m.q[vt][c] = v;
       }

@@ -30,6 +30,7 @@
 #include "codec/layer_coding.h"
 #include "codec/leaf_mesh.h"
 #include "codec/mesh_io.h"
+#include "codec/residual_frame.h"
 #include "codec/server.h"
 #include "codec/shapes.h"
 #include "codec/stream_decoder.h"
@@ -199,7 +200,8 @@ size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
 }
 
 // One vertex split of a hand-written layer: vs, the raw vl_rank, the wedge
-// (not its coded offset) and the residuals.
+// (not its coded offset) and the residual per axis (before the residual
+// frame of section 11, step 7).
 struct HandSplit {
   uint32_t vs = 0, vl_rank = 0;
   int64_t wedge = 1;
@@ -265,9 +267,11 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
                 predictor >= 4;  // a decoder rejects an unknown predictor before the splits
       if (stopped) break;
       const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
+      const std::array<int64_t, 3> coded = vdpm::ResidualFrame::FromRing(mesh.positions(), mesh.LastRing())
+                                               .ToCoded({s.residual[0], s.residual[1], s.residual[2]});
       vdpm::GridPos q;
       for (int k = 0; k < 3; ++k) {
-        rc.SInt(residual[k], s.residual[k]);
+        rc.SInt(residual[k], static_cast<int32_t>(coded[k]));
         q[k] = pred[k] + s.residual[k];
       }
       mesh.SetPosition(mesh.vertex_count() - 1, q);

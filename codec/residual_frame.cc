@@ -1,0 +1,63 @@
+#include "codec/residual_frame.h"
+
+#include <cstdlib>
+
+namespace vdpm {
+namespace {
+// floor(p / q) for q > 0.
+int64_t FloorDiv(int64_t p, int64_t q) { return p >= 0 ? p / q : -((-p + q - 1) / q); }
+}  // namespace
+
+ResidualFrame ResidualFrame::FromRing(const std::vector<GridPos>& positions, const std::vector<uint32_t>& ring) {
+  ResidualFrame f;
+  if (ring.size() < 3 || ring.size() > kMaxRing) return f;
+  // Newell's normal of the closed polygon, relative to its first point:
+  // each term is below 2^48 in magnitude, so kMaxRing terms fit.
+  const GridPos& o = positions[ring[0]];
+  int64_t n[3] = {0, 0, 0};
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const GridPos& p = positions[ring[i]];
+    const GridPos& q = positions[ring[(i + 1) % ring.size()]];
+    int64_t u[3], v[3];
+    for (int k = 0; k < 3; ++k) u[k] = int64_t(p[k]) - o[k], v[k] = int64_t(q[k]) - o[k];
+    n[0] += (u[1] - v[1]) * (u[2] + v[2]);
+    n[1] += (u[2] - v[2]) * (u[0] + v[0]);
+    n[2] += (u[0] - v[0]) * (u[1] + v[1]);
+  }
+  int d = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::llabs(n[k]) > std::llabs(n[d])) d = k;
+  // Scale below 2^24 (floor division by a power of two), so that the shear's
+  // products stay far inside 64 bits.
+  int64_t scale = 1;
+  while (std::llabs(n[d]) / scale >= (int64_t(1) << 24)) scale *= 2;
+  f.d = d;
+  f.a = d == 0 ? 1 : 0;
+  f.b = d == 2 ? 1 : 2;
+  f.na = FloorDiv(n[f.a], scale);
+  f.nb = FloorDiv(n[f.b], scale);
+  f.nd = FloorDiv(n[d], scale);
+  return f;
+}
+
+int64_t ResidualFrame::Shear(int64_t ra, int64_t rb) const {
+  if (nd == 0) return 0;
+  // round(num / nd), halves up: floor((2 num + nd) / (2 nd)) with nd > 0.
+  int64_t num = na * ra + nb * rb, den = nd;
+  if (den < 0) num = -num, den = -den;
+  return FloorDiv(2 * num + den, 2 * den);
+}
+
+std::array<int64_t, 3> ResidualFrame::ToCoded(const std::array<int64_t, 3>& r) const {
+  return {r[a], r[b], r[d] + Shear(r[a], r[b])};
+}
+
+std::array<int64_t, 3> ResidualFrame::FromCoded(const std::array<int64_t, 3>& c) const {
+  std::array<int64_t, 3> r;
+  r[a] = c[0];
+  r[b] = c[1];
+  r[d] = c[2] - Shear(c[0], c[1]);
+  return r;
+}
+
+}  // namespace vdpm
