@@ -30,7 +30,9 @@ struct LayerModels {
   // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
   TreeModel vl[TreeModel::kMaxTreeBits + 1];
   SIntModel wedge;
-  SIntModel residual[3];
+  // The residual in the ring's frame: two components along the surface
+  // (alike, so one model), one across it.
+  SIntModel tangent, normal;
 };
 
 int FlagContext(const LeafMesh& mesh, uint32_t v) {
@@ -100,7 +102,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
       const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
       const std::array<int64_t, 3> coded = frame.ToCoded(
           {int64_t(s.position[0]) - pred[0], int64_t(s.position[1]) - pred[1], int64_t(s.position[2]) - pred[2]});
-      for (int k = 0; k < 3; ++k) rc.SInt(m.residual[k], static_cast<int32_t>(coded[k]));
+      for (int k = 0; k < 3; ++k) rc.SInt(k < 2 ? m.tangent : m.normal, static_cast<int32_t>(coded[k]));
     }
     for (; next_flag < round_vertices; ++next_flag)
       if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
@@ -192,7 +194,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       if (costs) rc.set_information_sink(&geometry_bits);
       std::array<int64_t, 3> coded;
-      for (int k = 0; k < 3; ++k) coded[k] = rc.SInt(m.residual[k]);
+      for (int k = 0; k < 3; ++k) coded[k] = rc.SInt(k < 2 ? m.tangent : m.normal);
       const std::array<int64_t, 3> residual =
           ResidualFrame::FromRing(mesh->positions(), mesh->LastRing()).FromCoded(coded);
       GridPos position;

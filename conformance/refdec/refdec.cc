@@ -608,7 +608,7 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   RangeData d(p + r.pos(), r.left());
   Prob flag[4];
   TreeProbs vl[5];
-  SIntProbs wedge, residual[3];
+  SIntProbs wedge, tangent, normal;
   const int64_t max_q = (int64_t(1) << h.qbits) - 1;
   // On an overrun the values are meaningless: report it rather than them.
   auto reject = [&](const std::string& why) { Reject(d.overrun() ? "range-coded data: read beyond its end" : why); };
@@ -676,7 +676,7 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       const int64_t n_a = floor_div(N[ax], t), n_b = floor_div(N[bx], t);
       int64_t nd = floor_div(N[dom], t);
       int64_t coded[3];
-      for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, residual[c]);
+      for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, c < 2 ? tangent : normal);  // c_0, c_1, c_2
       int64_t h = 0;
       if (nd != 0) {
         int64_t P = n_a * coded[0] + n_b * coded[1];

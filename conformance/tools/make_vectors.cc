@@ -225,7 +225,7 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
   vdpm::RangeEncoder rc;
   vdpm::BitModel flag[4];
   vdpm::TreeModel vl[5];
-  vdpm::SIntModel wedge, residual[3];
+  vdpm::SIntModel wedge, tangent, normal;
   auto context = [&](uint32_t v) {  // "Flag context"
     if (mesh.OnBaseBorder(v)) return 0;
     const size_t f = mesh.FaceCount(v);
@@ -271,7 +271,7 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
                                                .ToCoded({s.residual[0], s.residual[1], s.residual[2]});
       vdpm::GridPos q;
       for (int k = 0; k < 3; ++k) {
-        rc.SInt(residual[k], static_cast<int32_t>(coded[k]));
+        rc.SInt(k < 2 ? tangent : normal, static_cast<int32_t>(coded[k]));
         q[k] = pred[k] + s.residual[k];
       }
       mesh.SetPosition(mesh.vertex_count() - 1, q);
