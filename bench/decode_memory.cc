@@ -19,6 +19,7 @@
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "codec/mesh_io.h"
+#include "codec/mesh_repair.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 
@@ -64,7 +65,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int qbits = argc > 2 ? std::atoi(argv[2]) : 12;
-  auto mesh = vdpm::ReadMeshFile(argv[1]);
+  auto input = vdpm::ReadMeshFile(argv[1]);
+  vdpm::RepairReport repair;
+  auto mesh = input.ok() ? vdpm::RepairMesh(input.value(), &repair) : input;  // both codecs code the repaired mesh
   if (!mesh.ok()) {
     std::fprintf(stderr, "decode_memory: %s\n", mesh.status().message().c_str());
     return 1;
