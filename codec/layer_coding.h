@@ -7,7 +7,8 @@
 // round), and per split the wedge size (as an offset from half of vs's face
 // count), vl by its geometric rank among vs's neighbours, and the new
 // vertex's position as a residual from the predictor's weighting of vs, the
-// vertex across the new ring and the rest of the ring.
+// vertex across the new ring and the rest of the ring, coded in the ring's
+// frame (codec/residual_frame.h).
 #pragma once
 
 #include <cstdint>
