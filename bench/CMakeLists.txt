@@ -2,6 +2,8 @@ find_package(benchmark CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)  # meshoptimizer::meshoptimizer (Debian libmeshoptimizer-dev)
 
+add_library(vdpm_repaired_input STATIC repaired_input.cc)
+target_link_libraries(vdpm_repaired_input PUBLIC vdpm_codec)
 add_library(vdpm_draco_peer STATIC draco_peer.cc)
 add_library(vdpm_surface_distance STATIC surface_distance.cc)
 target_link_libraries(vdpm_surface_distance PUBLIC vdpm_codec)
@@ -10,18 +12,18 @@ add_library(vdpm_meshopt_peer STATIC meshopt_peer.cc)
 target_link_libraries(vdpm_meshopt_peer PUBLIC vdpm_codec PRIVATE meshoptimizer::meshoptimizer zstd::libzstd_shared)
 
 add_executable(codec_bench codec_bench.cc)
-target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer benchmark::benchmark)
+target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_repaired_input benchmark::benchmark)
 target_compile_definitions(codec_bench PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Draco and OpenMesh .pm sizes for sizes.sh.
 add_executable(peer_sizes peer_sizes.cc)
-target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer OpenMeshCore OpenMeshTools zstd::libzstd_shared)
+target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_repaired_input OpenMeshCore OpenMeshTools zstd::libzstd_shared)
 # OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
 target_compile_options(peer_sizes PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
 
 # Bytes against geometric error, beside Draco (bench/rate_distortion.sh).
 add_executable(rate_distortion rate_distortion.cc)
-target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_surface_distance)
+target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_surface_distance vdpm_repaired_input)
 
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
@@ -39,4 +41,4 @@ endif()
 
 # Peak heap of a full decode against Draco's, same run (issue 5's 3x target).
 add_executable(decode_memory decode_memory.cc)
-target_link_libraries(decode_memory PRIVATE vdpm_draco_peer)
+target_link_libraries(decode_memory PRIVATE vdpm_draco_peer vdpm_repaired_input)

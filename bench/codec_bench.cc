@@ -10,12 +10,11 @@
 
 #include "codec/decoder.h"
 #include "codec/encoder.h"
-#include "codec/mesh_io.h"
 #include "codec/server.h"
 #include "draco/compression/decode.h"
-#include "codec/mesh_repair.h"
 #include "draco_peer.h"
 #include "meshopt_peer.h"
+#include "repaired_input.h"
 
 namespace {
 
@@ -42,13 +41,10 @@ Fixture* Get(const std::string& name) {
   if (it != cache.end()) return &it->second;
   std::string path = MeshPath(name);
   if (path.empty()) return nullptr;
-  auto mesh = vdpm::ReadMeshFile(path);
+  auto mesh = ReadRepairedMesh(path);
   if (!mesh.ok()) return nullptr;
   Fixture f;
-  vdpm::RepairReport repair;
-  auto repaired = vdpm::RepairMesh(mesh.value(), &repair);  // every peer codes what vdpm codes
-  if (!repaired.ok()) return nullptr;
-  f.mesh = repaired.value();
+  f.mesh = mesh.value();
   vdpm::EncodeReport report;
   f.vdpm_file = vdpm::EncodeMesh(f.mesh, vdpm::EncodeOptions(), &report).value();
   f.draco_file[7] = DracoEncodeMesh(f.mesh, 7, 12);

@@ -18,10 +18,9 @@
 
 #include "codec/decoder.h"
 #include "codec/encoder.h"
-#include "codec/mesh_io.h"
-#include "codec/mesh_repair.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
+#include "repaired_input.h"
 
 namespace {
 std::atomic<size_t> g_live{0}, g_peak{0};
@@ -65,9 +64,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int qbits = argc > 2 ? std::atoi(argv[2]) : 12;
-  auto input = vdpm::ReadMeshFile(argv[1]);
-  vdpm::RepairReport repair;
-  auto mesh = input.ok() ? vdpm::RepairMesh(input.value(), &repair) : input;  // both codecs code the repaired mesh
+  auto mesh = ReadRepairedMesh(argv[1]);
   if (!mesh.ok()) {
     std::fprintf(stderr, "decode_memory: %s\n", mesh.status().message().c_str());
     return 1;

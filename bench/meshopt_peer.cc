@@ -3,6 +3,9 @@
 #include <meshoptimizer.h>
 #include <zstd.h>
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "codec/grid.h"
 
 namespace {
@@ -46,6 +49,23 @@ MeshoptFile MeshoptEncodeMesh(const vdpm::Mesh& mesh, int qbits) {
   ib.resize(meshopt_encodeIndexBuffer(ib.data(), ib.size(), indices.data(), indices.size()));
   f.vertices = Zstd(vb);
   f.indices = Zstd(ib);
+  // What the benchmarks time must be a decode that gives the mesh back (the
+  // index codec keeps triangle order but may rotate a triangle's corners).
+  std::vector<uint16_t> decoded_vertices;
+  std::vector<uint32_t> decoded_indices;
+  bool same = MeshoptDecodeMesh(f, &decoded_vertices, &decoded_indices) && decoded_vertices == fetched &&
+              decoded_indices.size() == indices.size();
+  for (size_t t = 0; same && t < indices.size(); t += 3) {
+    bool rotation = false;
+    for (int r = 0; r < 3; ++r)
+      rotation = rotation || (decoded_indices[t] == indices[t + r] && decoded_indices[t + 1] == indices[t + (r + 1) % 3] &&
+                              decoded_indices[t + 2] == indices[t + (r + 2) % 3]);
+    same = rotation;
+  }
+  if (!same) {
+    std::fprintf(stderr, "meshopt_peer: the encoded mesh does not decode back\n");
+    std::abort();
+  }
   return f;
 }
 

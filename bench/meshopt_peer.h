@@ -17,6 +17,7 @@ struct MeshoptFile {
   size_t bytes() const { return vertices.size() + indices.size(); }
 };
 
+// Aborts if the result does not decode back to the buffers it encoded.
 MeshoptFile MeshoptEncodeMesh(const vdpm::Mesh& mesh, int qbits);
 
 // Decodes into 4 x uint16 per vertex and 32-bit indices; false when the data

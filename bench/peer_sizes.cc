@@ -17,9 +17,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "codec/mesh_io.h"
-#include "codec/mesh_repair.h"
 #include "draco_peer.h"
+#include "repaired_input.h"
 #include "meshopt_peer.h"
 
 struct Traits : OpenMesh::DefaultTraits {
@@ -34,10 +33,7 @@ int main(int argc, char** argv) {
   if (argc != 4) return std::fprintf(stderr, "usage: peer_sizes INPUT QBITS SCRATCH.pm\n"), 1;
   const int qbits = std::atoi(argv[2]);
   const char* pm_path = argv[3];
-  auto input = vdpm::ReadMeshFile(argv[1]);
-  if (!input.ok()) return std::fprintf(stderr, "%s\n", input.status().message().c_str()), 1;
-  vdpm::RepairReport report;
-  auto mesh = vdpm::RepairMesh(input.value(), &report);  // same welded input as vdpm's
+  auto mesh = ReadRepairedMesh(argv[1]);
   if (!mesh.ok()) return std::fprintf(stderr, "%s\n", mesh.status().message().c_str()), 1;
   TriMesh tm;
   std::vector<TriMesh::VertexHandle> vh;

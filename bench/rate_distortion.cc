@@ -20,13 +20,12 @@
 
 #include "codec/decoder.h"
 #include "codec/encoder.h"
-#include "codec/mesh_io.h"
-#include "codec/mesh_repair.h"
 #include "bitstream/packet.h"
 #include "codec/server.h"
 #include "codec/stream_decoder.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
+#include "repaired_input.h"
 #include "surface_distance.h"
 
 namespace {
@@ -45,10 +44,9 @@ struct Point {
 int main(int argc, char** argv) {
   if (argc < 3) return std::fprintf(stderr, "usage: rate_distortion INPUT_MESH OUT.svg [SAMPLES]\n"), 1;
   const size_t samples = argc > 3 ? std::stoul(argv[3]) : 20000;
-  auto input = vdpm::ReadMeshFile(argv[1]);
+  auto input = ReadRepairedMesh(argv[1]);
   if (!input.ok()) return std::fprintf(stderr, "%s\n", input.status().message().c_str()), 1;
-  vdpm::RepairReport report;
-  const vdpm::Mesh mesh = vdpm::RepairMesh(input.value(), &report).value();
+  const vdpm::Mesh& mesh = input.value();
   Vec3 lo = mesh.positions[0], hi = lo;
   for (const Vec3& p : mesh.positions)
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
