@@ -124,8 +124,10 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<Planned
     if (p + 1 == kPredictorCount && best_predictor == p) return best;  // the mesh holds the layer already
     for (size_t i = 0; i < split_count; ++i) mesh->UndoLastSplit();
   }
+  // Once more with the best, for its splits: the mesh must end holding them.
   auto again = EncodeLayerWith(rounds, best_predictor, mesh);
   if (!again.ok()) return again.status();
+  if (again.value() != best) return Status::Error("internal: layer coding is not deterministic");
   return best;
 }
 

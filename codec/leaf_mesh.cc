@@ -196,15 +196,17 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   if (!cycle_.empty()) {
     // The walk from cycle position i scores the thirds of positions
     // i .. i + wedge - 2: a sliding window round the cycle.
+    // Every start fails when the wedge is empty or comes round to vl.
     const uint32_t len = static_cast<uint32_t>(cycle_.size());
+    const bool possible = wedge > 0 && wedge < len;
     fan_dist2_.resize(len);
     for (uint32_t i = 0; i < len; ++i) fan_dist2_[i] = dist2(fan_[cycle_[i]].third);
     int64_t window = 0;
-    if (wedge < len)
+    if (possible)
       for (uint32_t j = 0; j + 1 < wedge; ++j) window += fan_dist2_[j];
     for (uint32_t i = 0; i < len; ++i) {
-      ranked_.push_back({wedge < len && wedge > 0 ? window : -1, fan_[cycle_[i]].next});
-      if (wedge > 1 && wedge < len) window += fan_dist2_[(i + wedge - 1) % len] - fan_dist2_[i];
+      ranked_.push_back({possible ? window : -1, fan_[cycle_[i]].next});
+      if (possible) window += fan_dist2_[(i + wedge - 1) % len] - fan_dist2_[i];
     }
     return;
   }

@@ -185,7 +185,7 @@ class Simplifier {
       // of a leaf's 56k vertices in its base).
       double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
       if (len_new == 0 && len_old > 0) return false;
-      if (len_old > 0 && len_new > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;
+      if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
     }
     Quadric q = quadric_[v0];
     q.Add(quadric_[v1]);
