@@ -88,6 +88,10 @@ RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | NextByte();
 }
 
+void RangeDecoder::AddInformation(uint32_t bit, uint32_t p0) {
+  *sink_ -= std::log2((bit ? kRangeProbabilityOne - p0 : p0) / double(kRangeProbabilityOne));
+}
+
 uint32_t RangeDecoder::Direct(int count) {
   uint32_t value = 0;
   for (int i = 0; i < count; ++i) {

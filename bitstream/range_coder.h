@@ -102,6 +102,8 @@ class RangeDecoder {
  private:
   uint8_t NextByte();
   void Normalize();
+  // Out of line, so the per-bit path stays free of branches on the bit.
+  [[gnu::noinline]] void AddInformation(uint32_t bit, uint32_t p0);
   const uint8_t* data_;
   size_t size_, pos_ = 0;
   uint32_t range_ = 0xFFFFFFFFu, code_ = 0;
@@ -117,26 +119,27 @@ inline uint8_t RangeDecoder::NextByte() {
 }
 
 inline void RangeDecoder::Normalize() {
-  while (range_ < kRangeTop) {
+  // One step is enough after any bit: range >= 2^24 before it, and each
+  // outcome keeps at least (range >> 11) * 15 of it (probabilities stay in
+  // 15 .. 2033), which one shift of 8 bits lifts back above 2^24.
+  if (range_ < kRangeTop) {
     range_ <<= 8;
     code_ = (code_ << 8) | NextByte();
   }
 }
 
 inline uint32_t RangeDecoder::Bit(BitModel& m) {
+  // Branch-free: the outcome of a well-modelled bit is unpredictable, and a
+  // mispredicted branch costs more than computing both sides.
   const uint32_t p0 = m.p0, bound = (range_ >> kRangeProbabilityBits) * p0;
-  uint32_t bit;
-  if (code_ < bound) {
-    range_ = bound;
-    m.p0 = static_cast<uint16_t>(m.p0 + ((kRangeProbabilityOne - m.p0) >> kRangeAdaptShift));
-    bit = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kRangeAdaptShift));
-    bit = 1;
-  }
-  if (sink_) *sink_ -= std::log2((bit ? kRangeProbabilityOne - p0 : p0) / double(kRangeProbabilityOne));
+  const uint32_t bit = code_ >= bound;
+  const uint32_t mask = 0u - bit;
+  code_ -= bound & mask;
+  range_ = bit ? range_ - bound : bound;
+  const uint32_t up = p0 + ((kRangeProbabilityOne - p0) >> kRangeAdaptShift);
+  const uint32_t down = p0 - (p0 >> kRangeAdaptShift);
+  m.p0 = static_cast<uint16_t>(bit ? down : up);
+  if (sink_) AddInformation(bit, p0);
   Normalize();
   return bit;
 }

@@ -11,18 +11,21 @@ int64_t FloorDiv(int64_t p, int64_t q) { return p >= 0 ? p / q : -((-p + q - 1) 
 ResidualFrame ResidualFrame::FromRing(const std::vector<GridPos>& positions, const std::vector<uint32_t>& ring) {
   ResidualFrame f;
   if (ring.size() < 3 || ring.size() > kMaxRing) return f;
-  // Newell's normal of the closed polygon, relative to its first point:
-  // each term is below 2^48 in magnitude, so kMaxRing terms fit.
+  // Newell's normal of the closed polygon, relative to its first point o:
+  // summed over the edges it is the sum of the cross products u_i x u_(i+1)
+  // (u = p - o), in which the two edges at o vanish. With coordinates below
+  // 2^23 each term is below 2^47 in magnitude, so kMaxRing terms fit.
   const GridPos& o = positions[ring[0]];
   int64_t n[3] = {0, 0, 0};
-  for (size_t i = 0; i < ring.size(); ++i) {
-    const GridPos& p = positions[ring[i]];
-    const GridPos& q = positions[ring[(i + 1) % ring.size()]];
-    int64_t u[3], v[3];
-    for (int k = 0; k < 3; ++k) u[k] = int64_t(p[k]) - o[k], v[k] = int64_t(q[k]) - o[k];
-    n[0] += (u[1] - v[1]) * (u[2] + v[2]);
-    n[1] += (u[2] - v[2]) * (u[0] + v[0]);
-    n[2] += (u[0] - v[0]) * (u[1] + v[1]);
+  const GridPos* p = &positions[ring[1]];
+  int64_t ux = int64_t((*p)[0]) - o[0], uy = int64_t((*p)[1]) - o[1], uz = int64_t((*p)[2]) - o[2];
+  for (size_t i = 2; i < ring.size(); ++i) {
+    p = &positions[ring[i]];
+    const int64_t vx = int64_t((*p)[0]) - o[0], vy = int64_t((*p)[1]) - o[1], vz = int64_t((*p)[2]) - o[2];
+    n[0] += uy * vz - uz * vy;
+    n[1] += uz * vx - ux * vz;
+    n[2] += ux * vy - uy * vx;
+    ux = vx, uy = vy, uz = vz;
   }
   int d = 0;
   for (int k = 1; k < 3; ++k)
