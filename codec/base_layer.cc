@@ -249,6 +249,15 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return Status::Error("base face repeats a vertex");
     base.faces.push_back(t);
   }
+  // Spec section 10: no directed edge in two faces (it makes the vertex
+  // split's walk unique).
+  std::vector<uint64_t> directed;
+  directed.reserve(3 * base.faces.size());
+  for (const Triangle& t : base.faces)
+    for (int k = 0; k < 3; ++k) directed.push_back(uint64_t(t[k]) << 32 | t[(k + 1) % 3]);
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end())
+    return Status::Error("base mesh has a directed edge in two faces");
   size_t leaf_start = in.position();
   if (leaf_count > 1) {
     std::vector<uint32_t> deltas = ReadSymbolStream(in, base.faces.size());

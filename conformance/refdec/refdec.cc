@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -469,6 +470,12 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) Reject("base chunk: face repeats a vertex");
     leaf_faces[face_leaf[f]].push_back(t);
   }
+  // No directed edge (a key followed by a key, cyclically) in two faces.
+  std::set<std::pair<Key, Key>> directed;
+  for (const auto& faces : leaf_faces)
+    for (const auto& t : faces)
+      for (int c = 0; c < 3; ++c)
+        if (!directed.insert({t[c], t[(c + 1) % 3]}).second) Reject("base chunk: a directed edge in two faces");
   const uint64_t first = h.shape.first_leaf_under(node);
   for (uint64_t l = 0; l < leaves; ++l) {
     for (const auto& t : leaf_faces[l])

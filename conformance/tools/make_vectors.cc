@@ -642,6 +642,27 @@ int main(int argc, char** argv) {
             with_layer(LayerBytes(base_vertices + 1, m, {one(vl_index, 1, {0, 0, 0})}), base_vertices + 1),
             "round split_count out of range", "a round claims more splits than there are vertices");
   }
+  // A base whose faces hold one directed edge twice (spec section 10): the
+  // one-leaf sphere with one face turned over, so that it runs along its
+  // neighbour's shared edge in the same direction. Counts are unchanged.
+  {
+    Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
+    const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+    auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12, nullptr).value();
+    const vdpm::Triangle first = base.faces[0];
+    bool flipped = false;
+    for (size_t f = 1; f < base.faces.size() && !flipped; ++f) {
+      vdpm::Triangle& t = base.faces[f];
+      for (int c = 0; c < 3 && !flipped; ++c)
+        if (t[c] == first[1] && t[(c + 1) % 3] == first[0]) std::swap(t[c], t[(c + 1) % 3]), flipped = true;
+    }
+    if (!flipped) Die("no face shares the first face's first edge");
+    auto bytes = vdpm::EncodeBaseChunk(base, 1, 12);
+    if (!bytes.ok()) Die(bytes.status().message());
+    p.payloads[at] = bytes.value();
+    Invalid("base_directed_edge_twice.vdpm", Rebuild(p), "directed edge in two faces",
+            "a base with two faces that both run from one vertex to another (one face turned over)");
+  }
   // A stream that does not start with a header packet.
   {
     auto server = vdpm::Server::Open(good).value();
