@@ -30,7 +30,7 @@ void LeafMesh::RemoveCorner(uint32_t v, uint32_t corner) {
 void LeafMesh::AddFace(const Triangle& t) {
   const uint32_t f = static_cast<uint32_t>(faces_.size());
   faces_.push_back(t);
-  corner_next_.resize(3 * faces_.size());
+  if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
   for (int k = 0; k < 3; ++k) PushCorner(t[k], 3 * f + k);
 }
 
@@ -53,6 +53,14 @@ void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
       const uint32_t a = t[k], b = t[(k + 1) % 3];
       edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
+  // The fast paths below rely on no directed edge lying in two faces (spec
+  // section 10 makes decoders reject such bases; splits keep it so).
+  std::vector<uint64_t> directed;
+  directed.reserve(edges.size());
+  for (const Triangle& t : faces_)
+    for (int k = 0; k < 3; ++k) directed.push_back(uint64_t(t[k]) << 32 | t[(k + 1) % 3]);
+  std::sort(directed.begin(), directed.end());
+  unique_directed_edges_ = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
   std::sort(edges.begin(), edges.end());
   base_border_.assign(positions_.size(), false);
   for (size_t i = 0; i < edges.size();) {
@@ -68,7 +76,8 @@ void LeafMesh::Reserve(size_t vertices, size_t faces) {
   head_.reserve(vertices);
   face_count_.reserve(vertices);
   faces_.reserve(faces);
-  corner_next_.reserve(3 * faces);
+  // corner_next_ may be longer than 3 faces: sized once here, not per split.
+  if (corner_next_.size() < 3 * faces) corner_next_.resize(3 * faces, kNone);
 }
 
 void LeafMesh::SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const {
@@ -89,10 +98,12 @@ uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
 }
 
 void LeafMesh::GatherFan(uint32_t vs) const {
-  fan_.clear();
+  fan_.resize(face_count_[vs]);
+  Corner* out = fan_.data();
   for (uint32_t c = head_[vs]; c != kNone; c = corner_next_[c]) {
-    const Triangle& t = faces_[c / 3];
-    fan_.push_back({t[(c % 3 + 1) % 3], t[(c % 3 + 2) % 3], c / 3, c});
+    const uint32_t f = c / 3, k = c - 3 * f;
+    const Triangle& t = faces_[f];
+    *out++ = {t[k == 2 ? 0 : k + 1], t[k == 0 ? 2 : k - 1], f, c};
   }
 }
 
@@ -139,6 +150,17 @@ bool LeafMesh::OrderClosedFan() {
   const uint32_t n = static_cast<uint32_t>(fan_.size());
   cycle_.clear();
   if (n < 3) return false;
+  if (unique_directed_edges_) {
+    // Lists are kept in cycle order where possible (ApplyPreparedSplit,
+    // UndoLastSplit), so first try the list's own order. With no directed
+    // edge in two faces, next vertices are distinct and it is the cycle.
+    uint32_t k = 0;
+    while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
+    if (k == n) {
+      for (uint32_t i = 0; i < n; ++i) cycle_.push_back(i);
+      return true;
+    }
+  }
   fan_seen_.assign(n, 0);
   uint32_t at = 0;
   for (uint32_t k = 0; k < n; ++k) {
@@ -149,7 +171,11 @@ bool LeafMesh::OrderClosedFan() {
     while (j < n && fan_[j].next != third) ++j;
     // Open (vs on a border), a shorter cycle, or a repeated next vertex.
     if (j == n || (k + 1 < n && fan_seen_[j]) || (k + 1 == n && j != cycle_[0])) break;
-    if (k + 1 == n) return true;
+    if (k + 1 == n) {
+      // Relink vs's list in cycle order, so that the next visit is quick.
+      LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[cycle_[i]].corner; });
+      return true;
+    }
     at = j;
   }
   cycle_.clear();
@@ -166,7 +192,8 @@ uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
     uint32_t p = 0;
     while (p < n && fan_[cycle_[p]].next != vl) ++p;
     if (p == n || wedge >= n) return UINT32_MAX;
-    for (uint32_t i = 0; i < wedge; ++i) walk_.push_back(cycle_[(p + i) % n]);
+    walk_start_ = p;
+    for (uint32_t i = 0, at = p; i < wedge; ++i, at = at + 1 == n ? 0 : at + 1) walk_.push_back(cycle_[at]);
     return fan_[walk_.back()].third;
   }
   uint32_t next = vl;
@@ -198,15 +225,18 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     // i .. i + wedge - 2: a sliding window round the cycle.
     // Every start fails when the wedge is empty or comes round to vl.
     const uint32_t len = static_cast<uint32_t>(cycle_.size());
-    const bool possible = wedge > 0 && wedge < len;
+    ranked_.resize(len);
+    if (wedge == 0 || wedge >= len) {
+      for (uint32_t i = 0; i < len; ++i) ranked_[i] = {-1, fan_[cycle_[i]].next};
+      return;
+    }
     fan_dist2_.resize(len);
     for (uint32_t i = 0; i < len; ++i) fan_dist2_[i] = dist2(fan_[cycle_[i]].third);
     int64_t window = 0;
-    if (possible)
-      for (uint32_t j = 0; j + 1 < wedge; ++j) window += fan_dist2_[j];
-    for (uint32_t i = 0; i < len; ++i) {
-      ranked_.push_back({possible ? window : -1, fan_[cycle_[i]].next});
-      if (possible) window += fan_dist2_[(i + wedge - 1) % len] - fan_dist2_[i];
+    for (uint32_t j = 0; j + 1 < wedge; ++j) window += fan_dist2_[j];
+    for (uint32_t i = 0, enter = wedge - 1; i < len; ++i, enter = enter + 1 == len ? 0 : enter + 1) {
+      ranked_[i] = {window, fan_[cycle_[i]].next};
+      window += fan_dist2_[enter] - fan_dist2_[i];
     }
     return;
   }
@@ -293,15 +323,51 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
     last_ring_.push_back(fan_[at].third);
     fan_[at].face = UINT32_MAX;  // walked
   }
-  // The walked corners become vt's list, the others stay vs's: both lists
-  // are rebuilt from the fan, in its order.
-  head_[vs] = kNone;
-  face_count_[vs] = 0;
-  for (size_t i = fan_.size(); i-- > 0;) PushCorner(fan_[i].face == UINT32_MAX ? vt : vs, fan_[i].corner);
-  AddFace({vt, vs, vl});
-  AddFace({vs, vt, *vr});
+  if (!cycle_.empty()) {
+    LinkClosedSplit(vs, vt, vl, *vr, wedge);
+  } else {
+    // The walked corners become vt's list, the others stay vs's: both lists
+    // are rebuilt from the fan, in its order.
+    head_[vs] = kNone;
+    face_count_[vs] = 0;
+    for (size_t i = fan_.size(); i-- > 0;) PushCorner(fan_[i].face == UINT32_MAX ? vt : vs, fan_[i].corner);
+    AddFace({vt, vs, vl});
+    AddFace({vs, vt, *vr});
+  }
   prepared_neighbors_.clear();  // the fan is spent
   return true;
+}
+
+void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t vr, uint32_t wedge) {
+  // Keeps the four touched lists in cycle order (counterclockwise about
+  // their vertex; see the spec's section 12 for the faces). Around vs the
+  // cycle was the walk (from vl to vr) then the rest (from vr back to vl).
+  const uint32_t n = static_cast<uint32_t>(cycle_.size()), p = walk_start_;
+  const uint32_t fa = static_cast<uint32_t>(faces_.size()), fb = fa + 1;
+  faces_.push_back({vt, vs, vl});
+  faces_.push_back({vs, vt, vr});
+  if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
+  auto fan_corner = [&](uint32_t i) {  // i < n, and p < n
+    const uint32_t at = p + i;
+    return fan_[cycle_[at >= n ? at - n : at]].corner;
+  };
+  // vt: the walk, then (vt, vr, vs) and (vt, vs, vl).
+  LinkCorners(vt, wedge + 2, [&](uint32_t i) { return i < wedge ? fan_corner(i) : i == wedge ? 3 * fb + 1 : 3 * fa; });
+  // vs: the rest, then (vs, vl, vt) and (vs, vt, vr).
+  const uint32_t rest = n - wedge;
+  LinkCorners(vs, rest + 2, [&](uint32_t i) { return i < rest ? fan_corner(wedge + i) : i == rest ? 3 * fa + 1 : 3 * fb; });
+  // vl: (vl, vt, vs) right after the walk's first face; vr: (vr, vs, vt)
+  // right after the rest's first face. In both faces that vertex follows
+  // vs's (or now vt's) corner.
+  auto after_corner = [](uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; };
+  InsertCornerAfter(vl, after_corner(fan_corner(0)), 3 * fa + 2);
+  InsertCornerAfter(vr, after_corner(fan_corner(wedge)), 3 * fb + 2);
+}
+
+void LeafMesh::InsertCornerAfter(uint32_t v, uint32_t at, uint32_t corner) {
+  corner_next_[corner] = corner_next_[at];
+  corner_next_[at] = corner;
+  ++face_count_[v];
 }
 
 GridPos LeafMesh::PredictLastSplit(const SplitPredictor& predictor) const {
@@ -359,13 +425,17 @@ void LeafMesh::UndoLastSplit() {
   for (uint32_t f = fl + 2; f-- > fl;)
     for (int k = 0; k < 3; ++k) RemoveCorner(faces_[f][k], 3 * f + k);
   faces_.resize(fl);
-  corner_next_.resize(3 * fl);
-  // What is left of vt is its wedge: it goes back to vs.
-  for (uint32_t c = head_[vt]; c != kNone;) {
-    const uint32_t next = corner_next_[c];
+  // What is left of vt is its wedge: it goes back to vs, in front of vs's
+  // list, which keeps a list that was in cycle order in cycle order.
+  uint32_t tail = kNone;
+  for (uint32_t c = head_[vt]; c != kNone; c = corner_next_[c]) {
     faces_[c / 3][c % 3] = vs;
-    PushCorner(vs, c);
-    c = next;
+    tail = c;
+  }
+  if (tail != kNone) {
+    corner_next_[tail] = head_[vs];
+    head_[vs] = head_[vt];
+    face_count_[vs] += face_count_[vt];
   }
   prepared_neighbors_.clear();
   positions_.pop_back();

@@ -109,6 +109,23 @@ class LeafMesh {
     uint32_t next, third, face, corner;
   };
   void PushCorner(uint32_t v, uint32_t corner);
+  // Makes v's list the corners corner_at(0 .. count - 1), in that order.
+  template <class CornerAt>
+  void LinkCorners(uint32_t v, uint32_t count, CornerAt&& corner_at) {
+    uint32_t prev = corner_at(0);
+    head_[v] = prev;
+    for (uint32_t i = 1; i < count; ++i) {
+      const uint32_t c = corner_at(i);
+      corner_next_[prev] = c;
+      prev = c;
+    }
+    corner_next_[prev] = kNone;
+    face_count_[v] = count;
+  }
+  void InsertCornerAfter(uint32_t v, uint32_t at, uint32_t corner);
+  // ApplyPreparedSplit's end for a closed fan: adds the two faces and
+  // relinks the lists of vs, vt, vl and vr, each in cycle order.
+  void LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t vr, uint32_t wedge);
   void RemoveCorner(uint32_t v, uint32_t corner);
   void AddFace(const Triangle& t);
   void GatherFan(uint32_t vs) const;
@@ -127,6 +144,8 @@ class LeafMesh {
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
   mutable std::vector<uint32_t> walk_;   // fan indices of the last walk
   std::vector<uint32_t> cycle_;          // fan indices in cycle order (closed fans only)
+  mutable uint32_t walk_start_ = 0;      // the last closed walk's first position in cycle_
+  bool unique_directed_edges_ = false;   // Init's faces had no directed edge twice
   uint32_t prepared_vs_ = 0;
   std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
   struct RankedNeighbor {

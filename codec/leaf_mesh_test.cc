@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
+#include "codec/shapes.h"
+
 namespace vdpm {
 namespace {
 
@@ -82,6 +87,60 @@ TEST(LeafMesh, NeighboursRankByTheDistanceOfTheirWedgeFromVs) {
   EXPECT_EQ(vr, 6u);
   // The fan is spent after a split.
   EXPECT_FALSE(m.ApplyPreparedSplit(4, 2, {0, 0, 0}, &vr));
+}
+
+// Every vertex's corner list names exactly the faces that contain it.
+void ExpectListsMatchFaces(const LeafMesh& m) {
+  std::vector<std::vector<uint32_t>> want(m.vertex_count());
+  for (uint32_t f = 0; f < m.faces().size(); ++f)
+    for (uint32_t v : m.faces()[f]) want[v].push_back(f);
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) {
+    std::vector<uint32_t> got;
+    m.ForEachFace(v, [&](uint32_t f) { got.push_back(f); });
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want[v]) << "vertex " << v;
+    ASSERT_EQ(m.FaceCount(v), want[v].size()) << "vertex " << v;
+  }
+}
+
+TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
+  // Random splits of interior vertices (closed fans, the path that keeps
+  // lists in cycle order) and of open-fan vertices of a grid, interleaved
+  // with undos; after each, the lists match the faces, and redoing an
+  // undone split reproduces the faces exactly.
+  for (const Mesh& shape : {shapes::UvSphere(12, 8), shapes::WavyGrid(6)}) {
+    LeafMesh m;
+    std::vector<GridPos> p;
+    for (const Vec3& v : shape.positions) p.push_back({int32_t(v[0] * 100), int32_t(v[1] * 100), int32_t(v[2] * 100)});
+    m.Init(p, shape.triangles);
+    std::mt19937 rng(7);
+    int applied = 0;
+    for (int step = 0; step < 400; ++step) {
+      const uint32_t vs = rng() % m.vertex_count();
+      const uint32_t faces = m.FaceCount(vs);
+      if (faces < 2) continue;
+      const uint32_t wedge = 1 + rng() % (faces - 1);
+      const uint32_t neighbors = m.PrepareSplit(vs);
+      const uint32_t vl = m.PreparedNeighborByRank(rng() % neighbors, wedge);
+      const auto before = m.faces();
+      uint32_t vr;
+      if (!m.ApplyPreparedSplit(vl, wedge, p[vs], &vr)) continue;
+      ++applied;
+      ExpectListsMatchFaces(m);
+      const auto after = m.faces();
+      if (rng() % 3 == 0) {
+        m.UndoLastSplit();
+        ASSERT_EQ(m.faces(), before);
+        ExpectListsMatchFaces(m);
+        ASSERT_TRUE(m.ApplySplit(vs, vl, wedge, p[vs], &vr));
+        ASSERT_EQ(m.faces(), after);
+      }
+    }
+    EXPECT_GT(applied, 100);
+    while (m.applied_splits() > 0) m.UndoLastSplit();
+    EXPECT_EQ(m.vertex_count(), p.size());
+    ExpectListsMatchFaces(m);
+  }
 }
 
 }  // namespace
