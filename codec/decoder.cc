@@ -170,6 +170,18 @@ struct Decoder::Impl {
       *undone += s.applied_splits.back();
       s.applied_splits.pop_back();
     }
+    if (s.applied() < target) {
+      // Room for the target once, not layer by layer (each reservation would
+      // copy the mesh), within what the chunks at hand can hold: the counts
+      // are the hierarchy's, which a hostile file may inflate.
+      uint64_t vertices = s.mesh.vertex_count();
+      for (uint32_t layer = s.applied() + 1; layer <= std::min(target, s.decoded); ++layer)
+        vertices += s.undone[layer - 1].size();
+      for (const std::vector<uint8_t>& bytes : chunks) vertices += MaxSplitsInLayerChunk(bytes.size());
+      vertices = std::min<uint64_t>(vertices, hierarchy.leaf_layers[leaf][target].vertex_count);
+      if (vertices > s.mesh.vertex_count())
+        s.mesh.Reserve(vertices, s.mesh.faces().size() + 2 * (vertices - s.mesh.vertex_count()));
+    }
     size_t next_chunk = 0;
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;

@@ -11,7 +11,6 @@ namespace vdpm {
 
 namespace {
 constexpr uint64_t kMaxRounds = 255;
-constexpr uint64_t kMaxSplitsPerByte = 160;
 
 // The position predictors a layer chunk chooses from (spec section 11,
 // step 7). The encoder tries each and keeps the shortest chunk.
@@ -156,7 +155,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   // A split codes at least five adaptive bits, each of which costs at least
   // log2(2048/2033) bits (spec 5.2): no chunk holds more than 151 splits a
   // byte. This bounds what a hostile hierarchy count makes us allocate.
-  if (in.ok() && split_count > kMaxSplitsPerByte * size) in.Fail("layer chunk too short for its round sizes");
+  if (in.ok() && split_count > MaxSplitsInLayerChunk(size)) in.Fail("layer chunk too short for its round sizes");
   if (!in.ok()) return Status::Error(in.error());
   const size_t framing_end = in.position();
   mesh->Reserve(n, mesh->faces().size() + 2 * split_count);

@@ -34,6 +34,11 @@ struct PlannedSplit {
 // Fails if a split is not possible on `mesh` or breaks that rule.
 StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh);
 
+// The most vertex splits a layer chunk of `size` bytes may hold (spec
+// section 13, Limits); DecodeLayer rejects a chunk whose rounds claim more.
+constexpr uint64_t kMaxSplitsPerLayerByte = 160;
+inline uint64_t MaxSplitsInLayerChunk(size_t size) { return kMaxSplitsPerLayerByte * size; }
+
 // Decodes one layer against `mesh` and applies it (mesh->UndoLastSplit()
 // undoes its splits one by one, mesh->LastSplit() describes each). The layer
 // must bring the leaf to `expected_vertex_count` vertices (the hierarchy's
