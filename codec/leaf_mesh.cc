@@ -123,7 +123,7 @@ bool RanksBefore(const R& a, const R& b) {
 uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
   prepared_neighbors_.clear();
-  ranked_wedge_ = 0;
+  ranked_wedge_ = kNone;
   if (vs >= positions_.size()) return 0;
   GatherFan(vs);
   if (OrderClosedFan()) {
@@ -210,9 +210,8 @@ uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
 }
 
 void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
-  if (ranked_wedge_ == wedge && ranked_.size() == prepared_neighbors_.size()) return;
+  if (ranked_wedge_ == wedge) return;
   ranked_wedge_ = wedge;
-  ranked_.clear();
   const GridPos& s = positions_[prepared_vs_];
   auto dist2 = [&](uint32_t v) {
     const GridPos& b = positions_[v];
@@ -257,6 +256,7 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     fan_dist2_[i] = dist2(fan_[i].third);
   }
   const bool possible = wedge > 0 && wedge <= n;
+  ranked_.clear();
   for (uint32_t u : prepared_neighbors_) {
     int64_t score = -1;
     uint32_t at = possible ? first_with_next(u) : kNone;

@@ -155,7 +155,7 @@ class LeafMesh {
   std::vector<RankedNeighbor> ranked_;
   std::vector<uint32_t> fan_succ_, fan_seen_;  // ranking scratch, per fan corner
   std::vector<int64_t> fan_dist2_;
-  uint32_t ranked_wedge_ = 0;            // the wedge ranked_ was made for (0: none)
+  uint32_t ranked_wedge_ = kNone;        // the wedge ranked_ was made for (kNone: none)
   std::vector<uint32_t> last_ring_;      // see LastRing()
 
   std::vector<GridPos> positions_;
