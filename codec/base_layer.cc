@@ -193,6 +193,25 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
   return out.Take();
 }
 
+bool HasDirectedEdgeTwice(const std::vector<Triangle>& faces, uint32_t vertex_count) {
+  // Linear: bucket the edges by their first vertex (a counting sort), then
+  // stamp each bucket's second vertices.
+  std::vector<uint32_t> start(vertex_count + 1, 0);
+  for (const Triangle& t : faces)
+    for (uint32_t a : t) ++start[a + 1];
+  for (uint32_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1), second(3 * faces.size());
+  for (const Triangle& t : faces)
+    for (int k = 0; k < 3; ++k) second[fill[t[k]]++] = t[k == 2 ? 0 : k + 1];
+  std::vector<uint32_t> stamp(vertex_count, UINT32_MAX);
+  for (uint32_t a = 0; a < vertex_count; ++a)
+    for (uint32_t i = start[a]; i < start[a + 1]; ++i) {
+      if (stamp[second[i]] == a) return true;
+      stamp[second[i]] = a;
+    }
+  return false;
+}
+
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
                                    ByteCosts* costs) {
   ByteReader in(data, size);
@@ -249,14 +268,7 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return Status::Error("base face repeats a vertex");
     base.faces.push_back(t);
   }
-  // Spec section 10: no directed edge in two faces (it makes the vertex
-  // split's walk unique).
-  std::vector<uint64_t> directed;
-  directed.reserve(3 * base.faces.size());
-  for (const Triangle& t : base.faces)
-    for (int k = 0; k < 3; ++k) directed.push_back(uint64_t(t[k]) << 32 | t[(k + 1) % 3]);
-  std::sort(directed.begin(), directed.end());
-  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end())
+  if (HasDirectedEdgeTwice(base.faces, static_cast<uint32_t>(base.vertices.size())))
     return Status::Error("base mesh has a directed edge in two faces");
   size_t leaf_start = in.position();
   if (leaf_count > 1) {

@@ -42,6 +42,11 @@ struct LeafBase {
   std::vector<Triangle> faces;
 };
 
+// Whether some directed edge (a then b, in a face's corner order) lies in
+// two of `faces` (spec section 10 makes such a base invalid). Faces must
+// index below vertex_count. Linear time.
+bool HasDirectedEdgeTwice(const std::vector<Triangle>& faces, uint32_t vertex_count);
+
 // Splits a node's base into its `leaf_count` leaves' bases.
 std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count);
 

@@ -87,7 +87,9 @@ struct Decoder::Impl {
     std::vector<GridPos> positions;
     positions.reserve(base.vertices.size());
     for (const VertexKey& k : base.vertices) positions.push_back(k.q);
-    s.mesh.Init(std::move(positions), std::move(base.faces));
+    // DecodeBaseChunk has checked the chunk's directed edges; a leaf's are a subset.
+    if (!s.mesh.Init(std::move(positions), std::move(base.faces)))
+      return Status::Error("base of leaf " + std::to_string(leaf) + " has a directed edge in two faces");
     s.base_keys = std::move(base.vertices);
     s.has_base = true;
     return Status();

@@ -190,7 +190,8 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     std::vector<GridPos> positions;
     for (const VertexKey& k : base.vertices) positions.push_back(k.q);
     LeafMesh state;
-    state.Init(std::move(positions), base.faces);
+    if (!state.Init(std::move(positions), base.faces))
+      return Status::Error("internal: a leaf's base has a directed edge in two faces");
 
     // Rounds in decoding order (the passes reversed), grouped into layers.
     const auto& passes = plan.simplified.passes;

@@ -57,7 +57,8 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
         LeafBase lb = std::move(SplitBaseByLeaf(base.value(), 1)[0]);
         std::vector<GridPos> positions;
         for (const VertexKey& k : lb.vertices) positions.push_back(k.q);
-        leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces));
+        if (!leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces)))
+          return Status::Error(where + ": base mesh has a directed edge in two faces");
       }
     } else {
       if (!tree.IsLeafNode(e.node)) return Status::Error(where + ": layer chunk of an inner node");

@@ -34,41 +34,40 @@ void LeafMesh::AddFace(const Triangle& t) {
   for (int k = 0; k < 3; ++k) PushCorner(t[k], 3 * f + k);
 }
 
-void LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces) {
+bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces) {
   positions_ = std::move(positions);
   faces_ = std::move(faces);
   split_vs_.clear();
   prepared_neighbors_.clear();
-  head_.assign(positions_.size(), kNone);
-  face_count_.assign(positions_.size(), 0);
+  const uint32_t n = static_cast<uint32_t>(positions_.size());
+  head_.assign(n, kNone);
+  face_count_.assign(n, 0);
   corner_next_.assign(3 * faces_.size(), kNone);
   for (uint32_t f = 0; f < faces_.size(); ++f)
     for (int k = 0; k < 3; ++k) PushCorner(faces_[f][k], 3 * f + k);
-  // A base border vertex has an edge in one face: with every edge listed as
-  // (low, high), border edges are the values that occur once.
-  std::vector<uint64_t> edges;
-  edges.reserve(3 * faces_.size());
-  for (const Triangle& t : faces_)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+  // One pass over each vertex a's fan, in linear time whatever the degrees:
+  // stamp every vertex that follows a in a face (b, of a -> b) and every
+  // vertex that precedes it (of b -> a). A b stamped twice as following is
+  // a directed edge in two faces; a -> b with no b -> a is an edge in one
+  // face, whose ends are border vertices.
+  std::vector<uint32_t> follows(n, kNone), precedes(n, kNone);
+  base_border_.assign(n, false);
+  unique_directed_edges_ = true;
+  for (uint32_t a = 0; a < n; ++a) {
+    for (uint32_t c = head_[a]; c != kNone; c = corner_next_[c]) {
+      const uint32_t f = c / 3, k = c - 3 * f;
+      const uint32_t b = faces_[f][k == 2 ? 0 : k + 1], before = faces_[f][k == 0 ? 2 : k - 1];
+      if (follows[b] == a) unique_directed_edges_ = false;
+      follows[b] = a;
+      precedes[before] = a;
     }
-  // The fast paths below rely on no directed edge lying in two faces (spec
-  // section 10 makes decoders reject such bases; splits keep it so).
-  std::vector<uint64_t> directed;
-  directed.reserve(edges.size());
-  for (const Triangle& t : faces_)
-    for (int k = 0; k < 3; ++k) directed.push_back(uint64_t(t[k]) << 32 | t[(k + 1) % 3]);
-  std::sort(directed.begin(), directed.end());
-  unique_directed_edges_ = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
-  std::sort(edges.begin(), edges.end());
-  base_border_.assign(positions_.size(), false);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) base_border_[edges[i] >> 32] = base_border_[edges[i] & 0xFFFFFFFFu] = true;
-    i = j;
+    for (uint32_t c = head_[a]; c != kNone; c = corner_next_[c]) {
+      const uint32_t f = c / 3, k = c - 3 * f;
+      const uint32_t b = faces_[f][k == 2 ? 0 : k + 1];
+      if (precedes[b] != a) base_border_[a] = base_border_[b] = true;
+    }
   }
+  return unique_directed_edges_;
 }
 
 void LeafMesh::Reserve(size_t vertices, size_t faces) {

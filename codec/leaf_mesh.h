@@ -42,14 +42,19 @@ struct SplitPredictor {
 class LeafMesh {
  public:
   // Faces must index positions. Face order is irrelevant to every operation.
-  void Init(std::vector<GridPos> positions, std::vector<Triangle> faces);
+  // Returns false when a directed edge (a then b in a face's order) is in
+  // two faces, which spec section 10 makes decoders reject: such a mesh
+  // makes the split's walk ambiguous and must not be decoded against.
+  // Linear in the faces, whatever the vertex degrees.
+  [[nodiscard]] bool Init(std::vector<GridPos> positions, std::vector<Triangle> faces);
 
   uint32_t vertex_count() const { return static_cast<uint32_t>(positions_.size()); }
   const std::vector<GridPos>& positions() const { return positions_; }
   const std::vector<Triangle>& faces() const { return faces_; }
 
   // Whether v is a base vertex on an edge that lies in exactly one face of
-  // the base (the mesh Init was given). Vertices added by splits are not.
+  // the base (the mesh Init was given; one direction of it, if Init returned
+  // false). Vertices added by splits are not.
   bool OnBaseBorder(uint32_t v) const { return v < base_border_.size() && base_border_[v]; }
   // The number of faces that contain v.
   uint32_t FaceCount(uint32_t v) const { return face_count_[v]; }

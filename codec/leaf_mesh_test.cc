@@ -16,7 +16,7 @@ LeafMesh Fan() {
   std::vector<GridPos> p = {{10, 10, 0}, {20, 10, 0}, {15, 20, 0}, {5, 20, 0}, {0, 10, 0}, {5, 0, 0}, {15, 0, 0}};
   std::vector<Triangle> f;
   for (uint32_t i = 1; i <= 6; ++i) f.push_back({0, i, i % 6 + 1});
-  m.Init(p, f);
+  EXPECT_TRUE(m.Init(p, f));
   return m;
 }
 
@@ -38,6 +38,24 @@ TEST(LeafMesh, SplitMovesTheWedgeAndUndoRestores) {
   m.UndoLastSplit();
   EXPECT_EQ(m.faces(), before);
   EXPECT_EQ(m.vertex_count(), 7u);
+}
+
+TEST(LeafMesh, InitFindsBorderVerticesAndDirectedEdgesTwice) {
+  LeafMesh m = Fan();  // an open hexagon fan: the rim is the border
+  EXPECT_FALSE(m.OnBaseBorder(0));
+  for (uint32_t v = 1; v <= 6; ++v) EXPECT_TRUE(m.OnBaseBorder(v)) << v;
+  // Closing it over the rim with a second, reversed fan (an octahedron-like
+  // double cover) leaves no border.
+  std::vector<GridPos> p = m.positions();
+  p.push_back({10, 10, 10});
+  std::vector<Triangle> f = m.faces();
+  for (uint32_t i = 1; i <= 6; ++i) f.push_back({7, i % 6 + 1, i});
+  LeafMesh closed;
+  ASSERT_TRUE(closed.Init(p, f));
+  for (uint32_t v = 0; v < 8; ++v) EXPECT_FALSE(closed.OnBaseBorder(v)) << v;
+  // One face turned over: its edge 0 -> 2 now runs like its neighbour's.
+  std::swap(f[1][0], f[1][1]);
+  EXPECT_FALSE(closed.Init(p, f));
 }
 
 TEST(LeafMesh, RejectsImpossibleSplits) {
@@ -112,7 +130,7 @@ TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
     LeafMesh m;
     std::vector<GridPos> p;
     for (const Vec3& v : shape.positions) p.push_back({int32_t(v[0] * 100), int32_t(v[1] * 100), int32_t(v[2] * 100)});
-    m.Init(p, shape.triangles);
+    ASSERT_TRUE(m.Init(p, shape.triangles));
     std::mt19937 rng(7);
     int applied = 0;
     for (int step = 0; step < 400; ++step) {

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The first byte's top bit opens the mesh; the rest picks the vertex count
   // the layer must reach.
   if (data[0] & 0x80) f.pop_back();
-  mesh.Init(p, f);
+  if (!mesh.Init(p, f)) __builtin_trap();  // the octahedron is oriented
   const uint32_t expected = 6 + (data[0] & 0x7F) % 64;
   vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, nullptr);
   while (mesh.applied_splits() > 0) mesh.UndoLastSplit();

@@ -321,7 +321,7 @@ Bytes LongestLeaf(const Bytes& file) {
       vdpm::LeafBase lb = std::move(vdpm::SplitBaseByLeaf(base, 1)[0]);
       std::vector<vdpm::GridPos> q;
       for (const auto& k : lb.vertices) q.push_back(k.q);
-      full.Init(q, lb.faces);
+      if (!full.Init(q, lb.faces)) Die("leaf base with a directed edge twice");
     } else if (e.kind == vdpm::ChunkKind::kLayer) {
       layer_entries.push_back(i);
     }
@@ -563,7 +563,7 @@ int main(int argc, char** argv) {
     vdpm::LeafMesh m;
     std::vector<vdpm::GridPos> q;
     for (const auto& k : lb.vertices) q.push_back(k.q);
-    m.Init(q, lb.faces);
+    if (!m.Init(q, lb.faces)) Die("leaf base with a directed edge twice");
     // The smallest vertex that starts a directed base edge, so that a second
     // flag on the last vertex comes after it.
     uint32_t vs = UINT32_MAX, vl = 0;
