@@ -100,13 +100,14 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
   for (uint32_t f = 0; f < base.faces.size(); ++f) leaf_faces[base.face_leaf[f]].push_back(f);
 
   std::vector<LeafBase> leaves(leaf_count);
-  std::vector<uint32_t> local(n), ranks;
+  std::vector<uint32_t> local(n), ranks, seen(n, UINT32_MAX);
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
+    // Each vertex once (a vertex is in about six faces), then in key order.
     ranks.clear();
     for (uint32_t f : leaf_faces[leaf])
-      for (uint32_t v : base.faces[f]) ranks.push_back(rank[v]);
+      for (uint32_t v : base.faces[f])
+        if (seen[v] != leaf) seen[v] = leaf, ranks.push_back(rank[v]);
     std::sort(ranks.begin(), ranks.end());
-    ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
     LeafBase& out = leaves[leaf];
     for (uint32_t i = 0; i < ranks.size(); ++i) {
       local[by_rank[ranks[i]]] = i;
