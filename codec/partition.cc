@@ -92,6 +92,42 @@ std::vector<std::array<uint32_t, 3>> FaceNeighbors(const Mesh& mesh) {
   return nb;
 }
 
+// Shortens the joint boundaries the traversal leaves jagged: a face with at
+// most one edge-neighbour in its own child and at least two in another moves
+// there (a tooth of the boundary), in passes until none moves. A moved face
+// hung on its child by one edge and joins the other by two, so every child
+// stays as connected as it was; a child's last face never moves.
+template <class InNode>
+void SmoothBoundaries(const std::vector<std::array<uint32_t, 3>>& neighbors, const std::vector<uint32_t>& faces,
+                      InNode&& in_node, uint32_t k, std::unordered_map<uint32_t, uint32_t>* claim) {
+  std::vector<size_t> size(k, 0);
+  for (uint32_t f : faces) ++size[(*claim)[f]];
+  for (int pass = 0; pass < 16; ++pass) {
+    bool moved = false;
+    for (uint32_t f : faces) {
+      const uint32_t own = (*claim)[f];
+      uint32_t in_own = 0, other = kNone, in_other = 0;
+      for (uint32_t g : neighbors[f]) {
+        if (!in_node(g)) continue;
+        const uint32_t c = (*claim)[g];
+        if (c == own) {
+          ++in_own;
+        } else if (c == other) {
+          ++in_other;
+        } else if (in_other < 2) {
+          other = c, in_other = 1;
+        }
+      }
+      if (in_own <= 1 && in_other >= 2 && size[own] > 1) {
+        (*claim)[f] = other;
+        --size[own], ++size[other];
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+}
+
 Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
   Partition result;
   result.tree = tree;
@@ -178,6 +214,7 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
           ++claimed;
         }
       }
+      SmoothBoundaries(neighbors, faces, in_node, tree.k, &claim);
       for (uint32_t f : faces) child[claim[f]]->push_back(f);
     }
     node_faces.swap(next);

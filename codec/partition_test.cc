@@ -49,6 +49,29 @@ TEST(Partition, EveryFaceInOneLeafAndLeavesConnected) {
   EXPECT_LT(hi, 6 * lo);
 }
 
+TEST(Partition, JointBoundariesHaveNoTeeth) {
+  // After smoothing no face hangs on its leaf by one edge while two of its
+  // edges border one sibling leaf (such a face lengthens the joint boundary
+  // and adds a locked vertex to both bases).
+  RepairReport r;
+  Mesh cow = RepairMesh(test::Cow(), &r).value();
+  Tree tree{2, 3};
+  Partition p = PartitionMesh(cow, tree);
+  auto nb = FaceNeighbors(cow);
+  int teeth = 0;
+  for (uint32_t f = 0; f < cow.triangles.size(); ++f) {
+    const uint32_t own = p.face_leaf[f];
+    uint32_t in_own = 0, in_sibling = 0;
+    for (uint32_t g : nb[f]) {
+      if (g == UINT32_MAX) continue;
+      if (p.face_leaf[g] == own) ++in_own;
+      else if (p.face_leaf[g] / tree.k == own / tree.k) ++in_sibling;
+    }
+    teeth += in_own <= 1 && in_sibling >= 2;
+  }
+  EXPECT_EQ(teeth, 0);
+}
+
 TEST(Partition, InnerNodesAreUnionsOfTheirLeaves) {
   // Leaves under one level-1 node must be connected as a group too.
   RepairReport r;
