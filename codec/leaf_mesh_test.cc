@@ -138,11 +138,12 @@ TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
       const uint32_t faces = m.FaceCount(vs);
       if (faces < 2) continue;
       const uint32_t wedge = 1 + rng() % (faces - 1);
+      const GridPos at = m.positions()[vs];  // the new vertex starts on vs
       const uint32_t neighbors = m.PrepareSplit(vs);
       const uint32_t vl = m.PreparedNeighborByRank(rng() % neighbors, wedge);
       const auto before = m.faces();
       uint32_t vr;
-      if (!m.ApplyPreparedSplit(vl, wedge, p[vs], &vr)) continue;
+      if (!m.ApplyPreparedSplit(vl, wedge, at, &vr)) continue;
       ++applied;
       ExpectListsMatchFaces(m);
       const auto after = m.faces();
@@ -150,7 +151,7 @@ TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
         m.UndoLastSplit();
         ASSERT_EQ(m.faces(), before);
         ExpectListsMatchFaces(m);
-        ASSERT_TRUE(m.ApplySplit(vs, vl, wedge, p[vs], &vr));
+        ASSERT_TRUE(m.ApplySplit(vs, vl, wedge, at, &vr));
         ASSERT_EQ(m.faces(), after);
       }
     }
