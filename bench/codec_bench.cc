@@ -85,7 +85,7 @@ void BM_DecodeFull(benchmark::State& state, const std::string& name, unsigned th
 
 // The first static view: every leaf's base, visible leaves at R = Rmax cos
 // (view (0,0,1)), as a receiver of `vdpm stream --view 0,0,1` decodes it.
-void BM_DecodeFirstView(benchmark::State& state, const std::string& name) {
+void BM_DecodeFirstView(benchmark::State& state, const std::string& name, unsigned threads) {
   Fixture* f = Get(name);
   if (!f) return state.SkipWithError("mesh not available");
   auto server = vdpm::Server::Open(f->vdpm_file).value();
@@ -97,6 +97,7 @@ void BM_DecodeFirstView(benchmark::State& state, const std::string& name) {
   for (const vdpm::LeafDecision& d : t->decisions) sel.push_back(static_cast<int>(d.layers));
   for (auto _ : state) {
     auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
+    d.value()->set_threads(threads);
     d.value()->Select(sel);
     benchmark::DoNotOptimize(d.value()->Mesh());
   }
@@ -149,7 +150,12 @@ void Register() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeBase/" + name).c_str(), BM_DecodeBase, name)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("DecodeFirstView/" + name).c_str(), BM_DecodeFirstView, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DecodeFirstView/" + name).c_str(), BM_DecodeFirstView, name, 1u)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("DecodeFirstView_2threads/" + name).c_str(), BM_DecodeFirstView, name, 2u)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("MeshoptZstdDecode/" + name).c_str(), BM_MeshoptDecode, name)->Unit(benchmark::kMillisecond);
