@@ -33,6 +33,7 @@ if(VDPM_BUILD_TESTS)
     mesh_repair_test.cc
     partition_test.cc
     leaf_mesh_test.cc
+    layer_coding_test.cc
     residual_frame_test.cc
     simplify_test.cc
     codec_test.cc

@@ -125,9 +125,40 @@ TEST(Codec, LeavesHaveSeveralLayersAndSmallBases) {
     const auto& layers = d->hierarchy().leaf_layers[leaf];
     EXPECT_GE(d->layer_count(leaf), 3u) << "leaf " << leaf;
     EXPECT_LT(layers[0].vertex_count * 2, layers.back().vertex_count) << "leaf " << leaf;
-    for (size_t l = 1; l < layers.size(); ++l) EXPECT_LE(layers[l].geometric_error, layers[l - 1].geometric_error);
-    EXPECT_EQ(layers.back().geometric_error, 0.0f);
+    for (size_t l = 1; l < layers.size(); ++l) EXPECT_LE(layers[l].error_q, layers[l - 1].error_q);
+    EXPECT_EQ(layers.back().error_q, 0u);
+    EXPECT_GT(layers[0].error_q, 0u);
   }
+}
+
+TEST(Codec, NodeSpheresHoldTheirVerticesAndConesTheirNormals) {
+  std::vector<uint8_t> bytes = test::EncodeOrDie(test::Cow(), 2, 3);
+  auto d = OpenOrDie(bytes);
+  ASSERT_TRUE(d);
+  ASSERT_TRUE(d->Select(Full(*d)).ok());
+  DecodedMesh m = d->Mesh();
+  const Hierarchy& h = d->hierarchy();
+  double worst_cone = 1;  // smallest margin dot(n, axis) - cos over all faces
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    const NodeInfo& node = h.nodes[h.tree.LeafNode(m.face_leaf[f])];
+    const Vec3 c = SphereCenter(h.grid, node), axis = ConeAxis(node);
+    Vec3 p[3];
+    for (int k = 0; k < 3; ++k) {
+      const float* q = &m.positions[3 * m.indices[3 * f + k]];
+      p[k] = {q[0], q[1], q[2]};
+      const double dist = std::sqrt((p[k][0] - c[0]) * (p[k][0] - c[0]) + (p[k][1] - c[1]) * (p[k][1] - c[1]) +
+                                    (p[k][2] - c[2]) * (p[k][2] - c[2]));
+      EXPECT_LE(dist, SphereRadius(h.grid, node)) << "face " << f;
+    }
+    const Vec3 u{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const Vec3 w{p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const Vec3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len == 0) continue;
+    worst_cone = std::min(worst_cone, (n[0] * axis[0] + n[1] * axis[1] + n[2] * axis[2]) / len - ConeCos(node));
+  }
+  // The encoder bounds the normals of the mesh on the grid, as decoded.
+  EXPECT_GE(worst_cone, -1e-6);
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ struct LeafPlan {
   std::vector<LayerInfo> layers;                      // [0] base .. [R]
 };
 
-void FillNodeGeometry(const Mesh& mesh, const std::vector<uint32_t>& faces, NodeInfo* node) {
+void FillNodeGeometry(const Mesh& mesh, const Grid& grid, const std::vector<uint32_t>& faces, NodeInfo* node) {
   if (faces.empty()) return;
   Vec3 lo = mesh.positions[mesh.triangles[faces[0]][0]], hi = lo;
   Vec3 normal_sum{0, 0, 0};
@@ -44,7 +44,11 @@ void FillNodeGeometry(const Mesh& mesh, const std::vector<uint32_t>& faces, Node
     double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (len > 0) normals.push_back({n[0] / len, n[1] / len, n[2] / len});
   }
-  Vec3 centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  // The sphere on the grid (spec section 8): the box centre's grid point,
+  // and the radius rounded up, plus a step for rounding. `mesh` holds the
+  // grid positions, so sphere and cone bound what a decoder rebuilds.
+  const GridPos c = grid.Quantize({(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2});
+  const Vec3 centre = grid.Dequantize(c);
   double r2 = 0;
   for (uint32_t f : faces)
     for (uint32_t v : mesh.triangles[f]) {
@@ -52,17 +56,17 @@ void FillNodeGeometry(const Mesh& mesh, const std::vector<uint32_t>& faces, Node
       r2 = std::max(r2, (p[0] - centre[0]) * (p[0] - centre[0]) + (p[1] - centre[1]) * (p[1] - centre[1]) +
                             (p[2] - centre[2]) * (p[2] - centre[2]));
     }
-  for (int k = 0; k < 3; ++k) node->center[k] = static_cast<float>(centre[k]);
-  // Round the radius up so the sphere still contains every vertex in float.
-  node->radius = std::nextafter(static_cast<float>(std::sqrt(r2)), INFINITY);
+  for (int k = 0; k < 3; ++k) node->center_q[k] = static_cast<uint32_t>(c[k]);
+  node->radius_q = static_cast<uint32_t>(std::min<double>(kMaxRadius, std::ceil(std::sqrt(r2) / grid.step) + 1));
   double len = std::sqrt(normal_sum[0] * normal_sum[0] + normal_sum[1] * normal_sum[1] + normal_sum[2] * normal_sum[2]);
   if (len == 0 || normals.empty()) return;  // cone stays "every direction"
+  // The axis in 1/127ths; the cone's cosine measured against that coded
+  // axis and rounded down, so that the cone holds every face normal.
+  for (int k = 0; k < 3; ++k) node->cone_axis_q[k] = static_cast<int8_t>(std::lround(127 * normal_sum[k] / len));
+  const Vec3 axis = ConeAxis(*node);
   double min_cos = 1;
-  for (const Vec3& n : normals)
-    min_cos = std::min(min_cos, (n[0] * normal_sum[0] + n[1] * normal_sum[1] + n[2] * normal_sum[2]) / len);
-  for (int k = 0; k < 3; ++k) node->cone_axis[k] = static_cast<float>(normal_sum[k] / len);
-  // Widen slightly so float rounding never makes the cone too narrow.
-  node->cone_cos = static_cast<float>(std::max(-1.0, min_cos - 1e-6));
+  for (const Vec3& n : normals) min_cos = std::min(min_cos, n[0] * axis[0] + n[1] * axis[1] + n[2] * axis[2]);
+  node->cone_cos_q = static_cast<int8_t>(std::max(-127.0, std::floor(127 * (min_cos - 1e-9))));
 }
 
 }  // namespace
@@ -206,7 +210,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     auto error_after = [&](size_t rounds_applied) {
       double e = 0;
       for (size_t p = 0; p + rounds_applied < passes.size(); ++p) e = std::max(e, pass_error[p]);
-      return static_cast<float>(e * step);
+      return QuantizeError(h.grid, e * step);
     };
     plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(0)});
     size_t round = 0;
@@ -236,6 +240,8 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   for (const Status& st : leaf_status) VDPM_RETURN_IF_ERROR(st);
 
   // 4. Merged bases per node, node geometry, hierarchy.
+  Mesh on_grid{std::vector<Vec3>(q.size()), mesh.triangles};
+  for (size_t v = 0; v < q.size(); ++v) on_grid.positions[v] = h.grid.Dequantize(q[v]);
   const uint32_t node_count = h.tree.node_count();
   h.nodes.resize(node_count);
   h.leaf_layers.resize(leaf_count);
@@ -262,7 +268,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
         base.face_leaf.push_back(leaf - first);
       }
     }
-    FillNodeGeometry(mesh, faces, &h.nodes[node]);
+    FillNodeGeometry(on_grid, h.grid, faces, &h.nodes[node]);
     h.nodes[node].base_vertex_count = static_cast<uint32_t>(base.vertices.size());
     h.nodes[node].base_face_count = static_cast<uint32_t>(base.faces.size());
     if (base.faces.empty()) return Status();  // empty nodes have no base chunk

@@ -6,6 +6,17 @@
 
 namespace vdpm {
 
+Vec3 ConeAxis(const NodeInfo& n) {
+  const double x = n.cone_axis_q[0], y = n.cone_axis_q[1], z = n.cone_axis_q[2];
+  const double len = std::sqrt(x * x + y * y + z * z);  // > 0: ReadHierarchy rejects a zero axis
+  return {x / len, y / len, z / len};
+}
+
+uint32_t QuantizeError(const Grid& g, double error) {
+  const double q = std::floor(error / g.step * kErrorUnitsPerStep + 0.5);
+  return q <= 0 ? 0 : q >= double(UINT32_MAX) ? UINT32_MAX : static_cast<uint32_t>(q);
+}
+
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   ByteWriter w;
   w.Varint(h.tree.k);
@@ -16,19 +27,19 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   w.Varint(h.vertex_count);
   w.Varint(h.face_count);
   for (const NodeInfo& n : h.nodes) {
-    for (float c : n.center) w.F32(c);
-    w.F32(n.radius);
-    for (float c : n.cone_axis) w.F32(c);
-    w.F32(n.cone_cos);
+    for (uint32_t c : n.center_q) w.Varint(c);
+    w.Varint(n.radius_q);
+    for (int8_t c : n.cone_axis_q) w.U8(static_cast<uint8_t>(c));
+    w.U8(static_cast<uint8_t>(n.cone_cos_q));
     w.Varint(n.base_vertex_count);
-    w.Varint(n.base_face_count);
   }
   for (const auto& layers : h.leaf_layers) {
     w.Varint(layers.size() - 1);
-    for (const LayerInfo& l : layers) {
-      w.Varint(l.vertex_count);
-      w.Varint(l.face_count);
-      w.F32(l.geometric_error);
+    w.Varint(layers[0].face_count);
+    w.Varint(layers[0].error_q);
+    for (size_t l = 1; l < layers.size(); ++l) {
+      w.Varint(layers[l].vertex_count - layers[l - 1].vertex_count);
+      w.Varint(layers[l].error_q);
     }
   }
   return w.Take();
@@ -53,21 +64,22 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   h.vertex_count = r.VarintAtMost(UINT32_MAX, "vertex_count");
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
   const uint32_t node_count = h.tree.node_count();
-  // Every node record takes at least 34 bytes: bound before allocating.
+  // Every node record takes at least 9 bytes: bound before allocating.
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());
-  if (uint64_t(node_count) * 34 > r.remaining()) return Status::Error("hierarchy: truncated node records");
+  if (uint64_t(node_count) * kMinNodeRecordBytes > r.remaining()) return Status::Error("hierarchy: truncated node records");
   h.nodes.resize(node_count);
   for (NodeInfo& n : h.nodes) {
-    for (float& c : n.center) c = r.F32();
-    n.radius = r.F32();
-    for (float& c : n.cone_axis) c = r.F32();
-    n.cone_cos = r.F32();
+    for (uint32_t& c : n.center_q) c = static_cast<uint32_t>(r.VarintAtMost(uint32_t(h.grid.max_value()), "sphere center"));
+    n.radius_q = static_cast<uint32_t>(r.VarintAtMost(kMaxRadius, "sphere radius"));
+    bool in_range = true, zero = true;
+    for (int8_t& c : n.cone_axis_q) {
+      c = static_cast<int8_t>(r.U8());
+      in_range = in_range && c != -128;
+      zero = zero && c == 0;
+    }
+    n.cone_cos_q = static_cast<int8_t>(r.U8());
     n.base_vertex_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base_vertex_count"));
-    n.base_face_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base_face_count"));
-    bool finite = std::isfinite(n.radius) && n.radius >= 0 && std::isfinite(n.cone_cos) && n.cone_cos >= -1 &&
-                  n.cone_cos <= 1;
-    for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(n.center[k]) && std::isfinite(n.cone_axis[k]);
-    if (r.ok() && !finite) r.Fail("node bounding sphere or normal cone not finite or out of range");
+    if (r.ok() && (!in_range || zero || n.cone_cos_q == -128)) r.Fail("normal cone axis zero or a value -128");
   }
   const uint32_t leaves = h.tree.leaf_count();
   h.leaf_layers.resize(leaves);
@@ -75,45 +87,44 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   for (uint32_t leaf = 0; leaf < leaves && r.ok(); ++leaf) {
     uint64_t count = r.VarintAtMost(kMaxLayers, "layer_count");
     if (!r.ok()) break;
-    // Each layer record takes at least 6 bytes: bound before allocating.
-    if ((count + 1) * 6 > r.remaining()) {
+    // Each layer record takes at least 2 bytes: bound before allocating.
+    if (count * kMinLayerRecordBytes > r.remaining()) {
       r.Fail("truncated layer records");
       break;
     }
     auto& layers = h.leaf_layers[leaf];
     layers.resize(count + 1);
-    for (uint64_t l = 0; l <= count && r.ok(); ++l) {
-      LayerInfo& info = layers[l];
-      info.vertex_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "layer vertex_count"));
-      info.face_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "layer face_count"));
-      info.geometric_error = r.F32();
+    NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
+    layers[0].vertex_count = node.base_vertex_count;
+    layers[0].face_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base face_count"));
+    layers[0].error_q = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "geometric_error"));
+    node.base_face_count = layers[0].face_count;
+    for (uint64_t l = 1; l <= count && r.ok(); ++l) {
+      const LayerInfo& prev = layers[l - 1];
+      const uint64_t added = r.VarintAtMost(UINT32_MAX, "added_vertices");
+      layers[l].error_q = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "geometric_error"));
       if (!r.ok()) break;
-      if (!std::isfinite(info.geometric_error) || info.geometric_error < 0) r.Fail("geometric_error not finite and >= 0");
-      if (l > 0) {
-        const LayerInfo& prev = layers[l - 1];
-        if (info.vertex_count < prev.vertex_count ||
-            uint64_t(info.face_count) != uint64_t(prev.face_count) + 2ull * (info.vertex_count - prev.vertex_count))
-          r.Fail("leaf " + std::to_string(leaf) + " layer " + std::to_string(l) + " counts inconsistent with vertex splits");
-      }
+      // Each vertex split adds one vertex and two faces; a layer adds at
+      // least one (its rounds are nonempty).
+      const uint64_t vertices = prev.vertex_count + added, faces = prev.face_count + 2 * added;
+      if (added == 0 || vertices > UINT32_MAX || faces > UINT32_MAX)
+        r.Fail("leaf " + std::to_string(leaf) + " layer " + std::to_string(l) + " added_vertices out of range");
+      layers[l].vertex_count = static_cast<uint32_t>(vertices);
+      layers[l].face_count = static_cast<uint32_t>(faces);
     }
     if (!r.ok()) break;
-    const NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
-    if (layers[0].face_count != node.base_face_count || layers[0].vertex_count != node.base_vertex_count)
-      r.Fail("leaf " + std::to_string(leaf) + " base counts differ from its node's");
     full_faces += layers.back().face_count;
   }
   if (r.ok() && !r.at_end()) r.Fail("trailing bytes");
   if (r.ok() && full_faces != h.face_count) r.Fail("leaf face counts do not add up to face_count");
-  if (r.ok())
-    for (uint32_t n = 0; n < h.tree.first_leaf_node(); ++n) {
-      uint64_t sum = 0;
-      for (uint32_t c = 0; c < h.tree.k; ++c) sum += h.nodes[h.tree.Child(n, c)].base_face_count;
-      if (sum != h.nodes[n].base_face_count) {
-        r.Fail("node " + std::to_string(n) + " base face count is not its children's sum");
-        break;
-      }
-    }
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());
+  // Inner nodes' base face counts, bottom up.
+  for (uint32_t n = h.tree.first_leaf_node(); n-- > 0;) {
+    uint64_t sum = 0;
+    for (uint32_t c = 0; c < h.tree.k; ++c) sum += h.nodes[h.tree.Child(n, c)].base_face_count;
+    if (sum > UINT32_MAX) return Status::Error("hierarchy: node " + std::to_string(n) + " base face count too large");
+    h.nodes[n].base_face_count = static_cast<uint32_t>(sum);
+  }
   return h;
 }
 

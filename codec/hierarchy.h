@@ -13,20 +13,37 @@
 
 namespace vdpm {
 
+// Figures are stored as the hierarchy chunk codes them (spec section 8):
+// on the file's grid, the cone in 1/127ths. The functions below give them
+// in model units.
 struct NodeInfo {
-  float center[3] = {0, 0, 0};  // bounding sphere, model units
-  float radius = 0;
-  float cone_axis[3] = {0, 0, 1};  // normal cone: unit axis and cos(half angle)
-  float cone_cos = -1;             // -1: normals point every way (or no faces)
+  // Bounding sphere: centre origin + center_q * step, radius radius_q * step.
+  uint32_t center_q[3] = {0, 0, 0};
+  uint32_t radius_q = 0;
+  // Normal cone: axis cone_axis_q / |cone_axis_q|, cos(half angle)
+  // cone_cos_q / 127; -127 (cos -1): normals point every way, or no faces.
+  int8_t cone_axis_q[3] = {0, 0, 127};
+  int8_t cone_cos_q = -127;
   uint32_t base_vertex_count = 0;  // of the node's merged base
-  uint32_t base_face_count = 0;
+  uint32_t base_face_count = 0;    // derived: a leaf's layer 0, an inner node's children's sum
 };
 
 struct LayerInfo {
   uint32_t vertex_count = 0;  // of the leaf with this many layers applied
-  uint32_t face_count = 0;
-  float geometric_error = 0;  // model units; 0 at full resolution
+  uint32_t face_count = 0;    // derived: two per vertex split
+  uint32_t error_q = 0;       // geometric error in 1/16ths of a grid step; 0 at full resolution
 };
+
+constexpr double kErrorUnitsPerStep = 16;
+inline Vec3 SphereCenter(const Grid& g, const NodeInfo& n) {
+  return {g.origin[0] + n.center_q[0] * g.step, g.origin[1] + n.center_q[1] * g.step, g.origin[2] + n.center_q[2] * g.step};
+}
+inline double SphereRadius(const Grid& g, const NodeInfo& n) { return n.radius_q * g.step; }
+Vec3 ConeAxis(const NodeInfo& n);  // unit length
+inline double ConeCos(const NodeInfo& n) { return n.cone_cos_q / 127.0; }
+inline double GeometricError(const Grid& g, const LayerInfo& l) { return l.error_q * g.step / kErrorUnitsPerStep; }
+// The error_q that codes `error` model units (rounded to nearest).
+uint32_t QuantizeError(const Grid& g, double error);
 
 struct Hierarchy {
   Tree tree;
@@ -45,6 +62,8 @@ constexpr uint32_t kMaxLeaves = 1u << 16;
 constexpr uint32_t kMaxLayers = 255;
 constexpr int kMinQbits = 1;
 constexpr int kMaxQbits = 23;  // Draco cannot carry 24-bit grid values exactly (spec section 8)
+constexpr uint32_t kMaxRadius = 1u << 25;  // grid steps: beyond any sphere round a 2^23 grid
+constexpr uint64_t kMinNodeRecordBytes = 9, kMinLayerRecordBytes = 2;
 
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h);
 StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size);

@@ -19,7 +19,11 @@ Hierarchy Small() {
   h.nodes[0].base_vertex_count = 8;
   h.nodes[1].base_vertex_count = 4;
   h.nodes[2].base_vertex_count = 6;
-  h.leaf_layers = {{{4, 2, 0.5f}, {5, 4, 0}}, {{6, 4, 0}}};
+  h.leaf_layers = {{{4, 2, 8}, {5, 4, 0}}, {{6, 4, 0}}};
+  h.nodes[1].center_q[0] = 1000;
+  h.nodes[1].radius_q = 300;
+  h.nodes[1].cone_axis_q[0] = -90;
+  h.nodes[1].cone_cos_q = 64;
   h.face_count = 8;
   h.vertex_count = 9;
   return h;
@@ -32,19 +36,39 @@ TEST(Hierarchy, RoundTrips) {
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back->tree.k, 2u);
   EXPECT_EQ(back->layer_count(0), 1u);
-  EXPECT_EQ(back->leaf_layers[0][1].face_count, 4u);
+  EXPECT_EQ(back->leaf_layers[0][1].face_count, 4u);  // derived: base 2 + 2 per split
+  EXPECT_EQ(back->leaf_layers[0][0].vertex_count, 4u);  // the leaf node's base_vertex_count
+  EXPECT_EQ(back->nodes[0].base_face_count, 6u);      // derived: the children's sum
   EXPECT_EQ(back->grid.step, 0.5);
+  EXPECT_EQ(back->nodes[1].center_q[0], 1000u);
+  EXPECT_EQ(back->nodes[1].radius_q, 300u);
+  EXPECT_EQ(back->nodes[1].cone_axis_q[0], -90);
+  EXPECT_EQ(back->nodes[1].cone_cos_q, 64);
+  EXPECT_DOUBLE_EQ(SphereRadius(back->grid, back->nodes[1]), 150.0);
+  EXPECT_DOUBLE_EQ(GeometricError(back->grid, back->leaf_layers[0][0]), 8 * 0.5 / 16);
+  const Vec3 axis = ConeAxis(back->nodes[1]);
+  EXPECT_NEAR(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2], 1.0, 1e-12);
+  EXPECT_EQ(WriteHierarchy(back.value()), bytes);
 }
 
-TEST(Hierarchy, RejectsInconsistentCounts) {
+TEST(Hierarchy, RejectsBadFields) {
+  auto message = [](const Hierarchy& h) {
+    std::vector<uint8_t> bytes = WriteHierarchy(h);
+    auto back = ReadHierarchy(bytes.data(), bytes.size());
+    return back.ok() ? std::string("accepted") : back.status().message();
+  };
   Hierarchy h = Small();
-  h.leaf_layers[0][1].face_count = 5;  // one split must add exactly two faces
-  std::vector<uint8_t> bytes = WriteHierarchy(h);
-  EXPECT_NE(ReadHierarchy(bytes.data(), bytes.size()).status().message().find("inconsistent"), std::string::npos);
+  h.leaf_layers[0][1].vertex_count = 4;  // a layer that adds no vertex
+  EXPECT_NE(message(h).find("added_vertices out of range"), std::string::npos) << message(h);
   h = Small();
-  h.nodes[0].base_face_count = 7;  // not the children's sum
-  bytes = WriteHierarchy(h);
-  EXPECT_FALSE(ReadHierarchy(bytes.data(), bytes.size()).ok());
+  h.nodes[2].cone_axis_q[2] = 0;  // the axis (0, 0, 0)
+  EXPECT_NE(message(h).find("normal cone"), std::string::npos) << message(h);
+  h = Small();
+  h.nodes[1].center_q[1] = 1024;  // off the 10-bit grid
+  EXPECT_NE(message(h).find("sphere center"), std::string::npos) << message(h);
+  h = Small();
+  h.face_count = 9;
+  EXPECT_NE(message(h).find("do not add up"), std::string::npos) << message(h);
 }
 
 TEST(Hierarchy, RejectsHostileShapesQuickly) {

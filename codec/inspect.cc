@@ -103,7 +103,7 @@ std::string FormatInfoText(const FileInfo& info) {
     const auto& L = h.leaf_layers[leaf];
     char line[160];
     std::snprintf(line, sizeof line, "%4u  %6u  %6u/%-7u  %6u/%-7u  %s\n", leaf, h.layer_count(leaf), L[0].vertex_count,
-                  L[0].face_count, L.back().vertex_count, L.back().face_count, Fixed(L[0].geometric_error, 6).c_str());
+                  L[0].face_count, L.back().vertex_count, L.back().face_count, Fixed(GeometricError(h.grid, L[0]), 6).c_str());
     s << line;
   }
   return s.str();
@@ -137,7 +137,7 @@ std::string FormatInfoJson(const FileInfo& info) {
     s << "],\"faces\":[";
     for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << L[l].face_count;
     s << "],\"geometric_error\":[";
-    for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << L[l].geometric_error;
+    for (size_t l = 0; l < L.size(); ++l) s << (l ? "," : "") << GeometricError(h.grid, L[l]);
     s << "]}";
   }
   s << "]}\n";

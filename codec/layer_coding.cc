@@ -180,6 +180,8 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       if (!rc.Bit(m.flag[FlagContext(*mesh, vs)])) continue;
       if (++found > expected) return fail("round has more split flags than its split_count");
       BlockNeighbors(*mesh, vs, &blocked);
+      if (mesh->FaceCount(vs) > kMaxSplitFaces)
+        return fail("vsplit of vertex " + std::to_string(vs) + ", which lies in more than 32768 faces");
       const int32_t centre = WedgeCentre(*mesh, vs);
       const uint32_t neighbors = mesh->PrepareSplit(vs);
       const int64_t w = int64_t(centre) + rc.SInt(m.wedge);

@@ -39,6 +39,11 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<Planned
 constexpr uint64_t kMaxSplitsPerLayerByte = 160;
 inline uint64_t MaxSplitsInLayerChunk(size_t size) { return kMaxSplitsPerLayerByte * size; }
 
+// The most faces a split vertex may lie in (spec section 11, step 4): it
+// keeps every vl score (a sum of squared grid distances, each below 2^48)
+// below 2^63.
+constexpr uint32_t kMaxSplitFaces = 32768;
+
 // Decodes one layer against `mesh` and applies it (mesh->UndoLastSplit()
 // undoes its splits one by one, mesh->LastSplit() describes each). The layer
 // must bring the leaf to `expected_vertex_count` vertices (the hierarchy's

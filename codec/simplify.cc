@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "codec/layer_coding.h"
+
 namespace vdpm {
 namespace {
 
@@ -147,6 +149,8 @@ class Simplifier {
     c->vl = Third(faces_[fl], v0, v1);
     c->vr = Third(faces_[fr], v0, v1);
     if (c->vl == c->vr) return false;
+    // The split that undoes this collapse splits v1 in the faces it has now.
+    if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
     // Link condition: v0 and v1 share exactly the neighbours vl and vr.
     Neighbors(v0, &link0_);
     Neighbors(v1, &link1_);

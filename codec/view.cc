@@ -13,7 +13,6 @@ Vec3 Unit(const Vec3& a) {
   double n = Norm(a);
   return n > 0 ? Vec3{a[0] / n, a[1] / n, a[2] / n} : Vec3{0, 0, 0};
 }
-Vec3 ToVec(const float v[3]) { return {v[0], v[1], v[2]}; }
 
 // Unit vector from `p` toward the viewer.
 Vec3 ViewVector(const View& view, const Vec3& p) {
@@ -31,23 +30,24 @@ uint32_t LayersFromCos(double c, uint32_t rmax) {
 bool ScreenSpaceLayers(const Hierarchy& h, uint32_t leaf, const View& view, uint32_t* layers) {
   const NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
   const NodeInfo& root = h.nodes[0];
-  const Vec3 centre = ToVec(node.center);
-  const Vec3 target = view.target ? *view.target : ToVec(root.center);
+  const Vec3 centre = SphereCenter(h.grid, node);
+  const Vec3 target = view.target ? *view.target : SphereCenter(h.grid, root);
+  const double radius = SphereRadius(h.grid, node);
   const Vec3 to_node = Sub(centre, *view.eye), look = Unit(Sub(target, *view.eye));
   const double d = Norm(to_node);
   const double half_fov = *view.fov_degrees * M_PI / 360.0;
   // The frustum as a cone around the view axis that covers its corners.
   const double cone = std::atan(std::tan(half_fov) * std::sqrt(1 + view.viewport_aspect * view.viewport_aspect));
-  if (d > node.radius) {
+  if (d > radius) {
     const double angle = std::acos(std::clamp(Dot(Unit(to_node), look), -1.0, 1.0));
-    if (angle - std::asin(std::min(1.0, node.radius / d)) > cone) return false;
+    if (angle - std::asin(std::min(1.0, radius / d)) > cone) return false;
   }
-  const double distance = std::max(d - node.radius, 1e-9);
+  const double distance = std::max(d - radius, 1e-9);
   const double pixels_per_unit = view.viewport_height / (2 * std::tan(half_fov) * distance);
   const auto& L = h.leaf_layers[leaf];
   *layers = h.layer_count(leaf);
   for (uint32_t l = 0; l < L.size(); ++l)
-    if (L[l].geometric_error * pixels_per_unit <= view.pixel_error) {
+    if (GeometricError(h.grid, L[l]) * pixels_per_unit <= view.pixel_error) {
       *layers = l;
       break;
     }
@@ -134,15 +134,16 @@ std::vector<LeafDecision> DecideFromHierarchy(const Hierarchy& h, const View& vi
   for (uint32_t leaf = 0; leaf < out.size(); ++leaf) {
     const NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
     if (h.leaf_layers[leaf].back().face_count == 0) continue;
-    const Vec3 axis = ToVec(node.cone_axis), centre = ToVec(node.center);
+    const Vec3 axis = ConeAxis(node), centre = SphereCenter(h.grid, node);
+    const double radius = SphereRadius(h.grid, node);
     const Vec3 v = ViewVector(view, centre);
     // Perspective: the view vector varies over the sphere by up to this angle.
     double spread = 0;
     if (view.eye) {
       const double d = Norm(Sub(*view.eye, centre));
-      spread = d > node.radius ? std::asin(node.radius / d) : M_PI;
+      spread = d > radius ? std::asin(radius / d) : M_PI;
     }
-    const double half = node.cone_cos <= -1 ? M_PI : std::acos(std::clamp<double>(node.cone_cos, -1, 1));
+    const double half = node.cone_cos_q <= -127 ? M_PI : std::acos(ConeCos(node));
     const double axis_angle = std::acos(std::clamp(Dot(axis, v), -1.0, 1.0));
     // The smallest angle any normal in the cone makes with any view vector.
     const double nearest = std::max(0.0, axis_angle - half - spread);

@@ -359,43 +359,45 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
   const uint64_t nodes = h.shape.nodes();
-  if (nodes * 34 > r.left()) Reject("hierarchy: truncated node records");
+  // Node records: center, radius, cone_axis, cone_cos, base_vertex_count.
+  if (nodes * 9 > r.left()) Reject("hierarchy: truncated node records");
+  h.base_faces.assign(nodes, 0);
   for (uint64_t i = 0; i < nodes; ++i) {
-    float v[8];
-    for (float& x : v) x = r.f32();
-    for (float x : v)
-      if (!std::isfinite(x)) Reject("hierarchy: node figures not finite");
-    if (v[3] < 0 || v[7] < -1 || v[7] > 1) Reject("hierarchy: node figures out of range");
+    for (int c = 0; c < 3; ++c) r.varint(0, (uint64_t(1) << h.qbits) - 1, "sphere center");
+    r.varint(0, uint64_t(1) << 25, "sphere radius");
+    int axis[3];
+    for (int& a : axis) a = static_cast<int8_t>(r.u8());
+    const int cone_cos = static_cast<int8_t>(r.u8());
+    if (axis[0] == -128 || axis[1] == -128 || axis[2] == -128 || cone_cos == -128 || (axis[0] == 0 && axis[1] == 0 && axis[2] == 0))
+      Reject("hierarchy: normal cone out of range");
     h.base_vertices.push_back(r.varint(0, 0xFFFFFFFFu, "base_vertex_count"));
-    h.base_faces.push_back(r.varint(0, 0xFFFFFFFFu, "base_face_count"));
   }
+  // Leaf records: layer_count, base face_count and error, then per layer
+  // the vertices it adds (at least one; two faces each) and its error.
   uint64_t total = 0;
   for (uint64_t leaf = 0; leaf < h.shape.leaves(); ++leaf) {
     const uint64_t count = r.varint(0, 255, "layer_count");
-    if ((count + 1) * 6 > r.left()) Reject("hierarchy: truncated layer records");
-    std::vector<Layer> ls;
-    for (uint64_t l = 0; l <= count; ++l) {
-      Layer x;
-      x.vertices = r.varint(0, 0xFFFFFFFFu, "layer vertex_count");
-      x.faces = r.varint(0, 0xFFFFFFFFu, "layer face_count");
-      float e = r.f32();
-      if (!std::isfinite(e) || e < 0) Reject("hierarchy: bad geometric_error");
-      if (l > 0 && (x.vertices < ls.back().vertices || x.faces != ls.back().faces + 2 * (x.vertices - ls.back().vertices)))
-        Reject("hierarchy: layer counts inconsistent");
+    if (count * 2 > r.left()) Reject("hierarchy: truncated layer records");
+    std::vector<Layer> ls(1);
+    ls[0].vertices = h.base_vertices[h.shape.leaf_node(leaf)];
+    ls[0].faces = r.varint(0, 0xFFFFFFFFu, "base face_count");
+    r.varint(0, 0xFFFFFFFFu, "geometric_error");
+    for (uint64_t l = 1; l <= count; ++l) {
+      const uint64_t added = r.varint(1, 0xFFFFFFFFu, "added_vertices");
+      r.varint(0, 0xFFFFFFFFu, "geometric_error");
+      Layer x{ls.back().vertices + added, ls.back().faces + 2 * added};
+      if (x.vertices > 0xFFFFFFFFu || x.faces > 0xFFFFFFFFu) Reject("hierarchy: layer counts too large");
       ls.push_back(x);
     }
-    if (ls[0].faces != h.base_faces[h.shape.leaf_node(leaf)] || ls[0].vertices != h.base_vertices[h.shape.leaf_node(leaf)])
-      Reject("hierarchy: leaf base counts differ from its node's");
+    h.base_faces[h.shape.leaf_node(leaf)] = ls[0].faces;
     total += ls.back().faces;
     h.layers.push_back(ls);
   }
   if (!r.done()) Reject("hierarchy: trailing bytes");
   if (total != face_count) Reject("hierarchy: face counts do not add up");
-  for (uint64_t node = 0; node < h.shape.first_of_level(h.shape.levels); ++node) {
-    uint64_t sum = 0;
-    for (uint64_t c = 1; c <= h.shape.k; ++c) sum += h.base_faces[node * h.shape.k + c];
-    if (sum != h.base_faces[node]) Reject("hierarchy: base faces not the children's sum");
-  }
+  // An inner node's base faces are its children's (children come later).
+  for (uint64_t node = h.shape.first_of_level(h.shape.levels); node-- > 0;)
+    for (uint64_t c = 1; c <= h.shape.k; ++c) h.base_faces[node] += h.base_faces[node * h.shape.k + c];
   return h;
 }
 
@@ -633,6 +635,7 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
             if (w < present) blocked[w] = true;
       uint64_t faces = 0;                                           // step 4
       for (const Tri& t : m.faces) faces += (t[0] == vs || t[1] == vs || t[2] == vs);
+      if (faces > 32768) reject("layer chunk: split vertex in more than 32768 faces");
       const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge);
       if (w < 1 || w > int64_t(faces)) reject("layer chunk: wedge out of range");
       const std::vector<uint32_t> nb = RankedNeighbours(m, vs, static_cast<uint64_t>(w));  // step 5

@@ -361,11 +361,11 @@ Bytes LongestLeaf(const Bytes& file) {
 
   // The hierarchy: one vertex and two faces per split, errors falling to 0.
   const vdpm::LayerInfo old_full = L.back();
-  const float error0 = L[0].geometric_error;
+  const uint32_t error0 = L[0].error_q;
   L.resize(kLayers + 1);
   for (uint32_t l = 1; l <= kLayers; ++l) {
     const uint32_t added = l < kLayers ? l : used;
-    L[l] = {L[0].vertex_count + added, L[0].face_count + 2 * added, error0 * float(kLayers - l) / kLayers};
+    L[l] = {L[0].vertex_count + added, L[0].face_count + 2 * added, uint32_t(uint64_t(error0) * (kLayers - l) / kLayers)};
   }
   p.hierarchy.vertex_count -= old_full.vertex_count - L.back().vertex_count;
   p.hierarchy.face_count -= old_full.face_count - L.back().face_count;
@@ -504,9 +504,15 @@ int main(int argc, char** argv) {
   Invalid("qbits_24.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.bits = 24; }), "qbits out of range", "qbits = 24 (one above the largest)");
   Invalid("step_zero.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.step = 0; }), "grid origin or step", "grid step 0");
   Invalid("origin_nan.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.grid.origin[1] = NAN; }), "grid origin or step", "grid origin y is NaN");
-  Invalid("layer_counts_inconsistent.vdpm",
-          with_hierarchy([](vdpm::Hierarchy& h) { h.leaf_layers[0].back().face_count += 1; }),
-          "inconsistent with vertex splits", "a layer adds one face more than two per vertex split");
+  Invalid("layer_adds_no_vertices.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) { h.leaf_layers[0][1].vertex_count = h.leaf_layers[0][0].vertex_count; }),
+          "added_vertices out of range", "leaf 0's layer 1 record adds no vertex (a layer holds at least one split)");
+  Invalid("cone_axis_zero.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) { h.nodes[0].cone_axis_q[0] = h.nodes[0].cone_axis_q[1] = h.nodes[0].cone_axis_q[2] = 0; }),
+          "normal cone", "the root's normal cone axis is (0, 0, 0)");
+  Invalid("sphere_center_off_grid.vdpm",
+          with_hierarchy([](vdpm::Hierarchy& h) { h.nodes[1].center_q[2] = uint32_t(h.grid.max_value()) + 1; }),
+          "sphere center", "node 1's bounding sphere centre is one step past the grid");
   Invalid("face_count_sum.vdpm", with_hierarchy([](vdpm::Hierarchy& h) { h.face_count += 2; }), "do not add up",
           "face_count is not the leaves' sum");
   Invalid("base_count_mismatch.vdpm",
