@@ -123,36 +123,38 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
   prepared_neighbors_.clear();
   ranked_wedge_ = kNone;
-  if (vs >= positions_.size()) return 0;
+  // Splits need a mesh with no directed edge in two faces (Init): then
+  // every fan is a set of disjoint runs, which keeps all work below
+  // O(F log F) per split whatever the input.
+  if (vs >= positions_.size() || !unique_directed_edges_) return 0;
   GatherFan(vs);
   if (OrderClosedFan()) {
     for (uint32_t at : cycle_) prepared_neighbors_.push_back(fan_[at].next);
     return static_cast<uint32_t>(prepared_neighbors_.size());
   }
-  // Distinct neighbours from the fan: each appears as `next` or `third`.
+  // Distinct neighbours: every next vertex, and the third vertices that
+  // are no corner's next (where an open run ends). Both kinds are distinct
+  // among themselves, as no directed edge is in two faces.
+  for (const Corner& c : fan_) prepared_neighbors_.push_back(c.next);
   for (const Corner& c : fan_)
-    for (uint32_t w : {c.next, c.third}) {
-      const uint32_t* begin = prepared_neighbors_.data();
-      const uint32_t* end = begin + prepared_neighbors_.size();
-      const uint32_t* it = begin;
-      while (it != end && *it != w) ++it;
-      if (it == end) prepared_neighbors_.push_back(w);
-    }
+    if (CornerWithNext(c.third) == kNone) prepared_neighbors_.push_back(c.third);
   return static_cast<uint32_t>(prepared_neighbors_.size());
+}
+
+uint32_t LeafMesh::CornerWithNext(uint32_t v) const {
+  auto it = std::lower_bound(by_next_.begin(), by_next_.end(), std::make_pair(v, 0u));
+  return it != by_next_.end() && it->first == v ? it->second : kNone;
 }
 
 bool LeafMesh::OrderClosedFan() {
   // The fan of an interior vertex of a manifold mesh is one cycle: each
-  // face's third vertex is the next vertex of exactly one other face. Then
-  // every walk is a run of consecutive faces of the cycle, and the first
-  // face with a given next vertex (what WalkFan looks for) is the only one.
+  // face's third vertex is the next vertex of exactly one other face.
   const uint32_t n = static_cast<uint32_t>(fan_.size());
   cycle_.clear();
-  if (n < 3) return false;
-  if (unique_directed_edges_) {
+  runs_.clear();
+  if (n >= 3) {
     // Lists are kept in cycle order where possible (ApplyPreparedSplit,
-    // UndoLastSplit), so first try the list's own order. With no directed
-    // edge in two faces, next vertices are distinct and it is the cycle.
+    // UndoLastSplit), so first try the list's own order.
     uint32_t k = 0;
     while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
     if (k == n) {
@@ -160,25 +162,55 @@ bool LeafMesh::OrderClosedFan() {
       return true;
     }
   }
-  fan_seen_.assign(n, 0);
-  uint32_t at = 0;
-  for (uint32_t k = 0; k < n; ++k) {
-    cycle_.push_back(at);
-    fan_seen_[at] = 1;
-    const uint32_t third = fan_[at].third;
-    uint32_t j = 0;
-    while (j < n && fan_[j].next != third) ++j;
-    // Open (vs on a border), a shorter cycle, or a repeated next vertex.
-    if (j == n || (k + 1 < n && fan_seen_[j]) || (k + 1 == n && j != cycle_[0])) break;
-    if (k + 1 == n) {
-      // Relink vs's list in cycle order, so that the next visit is quick.
-      LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[cycle_[i]].corner; });
-      return true;
-    }
-    at = j;
+  // Otherwise split the fan into runs: the step from corner i goes to the
+  // corner whose next vertex is i's third (at most one, and at most one
+  // corner steps to each), so the corners form disjoint chains and cycles.
+  by_next_.resize(n);
+  for (uint32_t i = 0; i < n; ++i) by_next_[i] = {fan_[i].next, i};
+  std::sort(by_next_.begin(), by_next_.end());
+  fan_succ_.resize(n);
+  fan_seen_.assign(n, 0);  // 1: some corner steps to it; then 2: placed in a run
+  for (uint32_t i = 0; i < n; ++i) {
+    fan_succ_[i] = CornerWithNext(fan_[i].third);
+    if (fan_succ_[i] != kNone) fan_seen_[fan_succ_[i]] = 1;
   }
-  cycle_.clear();
+  run_order_.clear();
+  run_of_.resize(n);
+  run_position_.resize(n);
+  auto place = [&](uint32_t start, bool closed) {
+    const uint32_t run = static_cast<uint32_t>(runs_.size()), begin = static_cast<uint32_t>(run_order_.size());
+    for (uint32_t at = start; at != kNone && fan_seen_[at] != 2; at = fan_succ_[at]) {
+      fan_seen_[at] = 2;
+      run_of_[at] = run;
+      run_position_[at] = static_cast<uint32_t>(run_order_.size()) - begin;
+      run_order_.push_back(at);
+    }
+    runs_.push_back({begin, static_cast<uint32_t>(run_order_.size()) - begin, closed});
+  };
+  for (uint32_t i = 0; i < n; ++i)
+    if (fan_seen_[i] == 0) place(i, false);  // nothing steps to it: an open run starts here
+  for (uint32_t i = 0; i < n; ++i)
+    if (fan_seen_[i] != 2) place(i, true);  // what is left are cycles
+  if (runs_.size() == 1 && runs_[0].closed && n >= 3) {
+    // One cycle after all: relink vs's list in its order, so that the next
+    // visit takes the quick path.
+    cycle_ = run_order_;
+    runs_.clear();
+    LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[cycle_[i]].corner; });
+    return true;
+  }
   return false;
+}
+
+uint32_t LeafMesh::RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const {
+  // Spec section 12, steps 1 and 2, on the runs: the walk is `wedge`
+  // consecutive corners of start's run; it fails when an open run ends
+  // first, or when a cycle would come round to start (vr == vl) or past it.
+  const Run& r = runs_[run_of_[start]];
+  const uint32_t at = run_position_[start];
+  if (wedge == 0 || (r.closed ? wedge >= r.length : at + wedge > r.length)) return kNone;
+  *first = r.begin + at;
+  return r.begin;
 }
 
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
@@ -195,17 +227,13 @@ uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
     for (uint32_t i = 0, at = p; i < wedge; ++i, at = at + 1 == n ? 0 : at + 1) walk_.push_back(cycle_[at]);
     return fan_[walk_.back()].third;
   }
-  uint32_t next = vl;
-  for (uint32_t i = 0; i < wedge; ++i) {
-    // The first face of the fan in which vs is followed by `next`; walking
-    // it twice fails the walk.
-    uint32_t at = 0;
-    while (at < fan_.size() && fan_[at].next != next) ++at;
-    if (at == fan_.size() || std::find(walk_.begin(), walk_.end(), at) != walk_.end()) return UINT32_MAX;
-    walk_.push_back(at);
-    next = fan_[at].third;
-  }
-  return next == vl ? UINT32_MAX : next;
+  const uint32_t start = CornerWithNext(vl);
+  uint32_t first = 0;
+  if (start == kNone || RunWalk(start, wedge, &first) == kNone) return UINT32_MAX;
+  const Run& r = runs_[run_of_[start]];
+  for (uint32_t i = 0, at = first - r.begin; i < wedge; ++i, at = at + 1 == r.length ? 0 : at + 1)
+    walk_.push_back(run_order_[r.begin + at]);
+  return fan_[walk_.back()].third;
 }
 
 void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
@@ -217,7 +245,6 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
     return dx * dx + dy * dy + dz * dz;
   };
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
   if (!cycle_.empty()) {
     // The walk from cycle position i scores the thirds of positions
     // i .. i + wedge - 2: a sliding window round the cycle.
@@ -238,43 +265,24 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     }
     return;
   }
-  // WalkFan from every neighbour at once: the walk's step from fan corner i
-  // goes to the first corner whose `next` is i's `third`. Precompute that
-  // successor, each corner's squared distance from vs, and where each
-  // neighbour's walk starts.
-  auto first_with_next = [&](uint32_t x) {
-    uint32_t j = 0;
-    while (j < n && fan_[j].next != x) ++j;
-    return j == n ? kNone : j;
-  };
-  fan_succ_.resize(n);
-  fan_dist2_.resize(n);
-  fan_seen_.assign(n, 0);
-  for (uint32_t i = 0; i < n; ++i) {
-    fan_succ_[i] = first_with_next(fan_[i].third);
-    fan_dist2_[i] = dist2(fan_[i].third);
-  }
-  const bool possible = wedge > 0 && wedge <= n;
+  // Runs: prefix sums of the thirds' squared distances along run_order_,
+  // so each start's score (the first wedge - 1 corners of its walk) is a
+  // difference of two, or of four round a cycle's end.
+  const uint32_t n = static_cast<uint32_t>(run_order_.size());
+  fan_dist2_.assign(n + 1, 0);
+  for (uint32_t i = 0; i < n; ++i) fan_dist2_[i + 1] = fan_dist2_[i] + dist2(fan_[run_order_[i]].third);
   ranked_.clear();
   for (uint32_t u : prepared_neighbors_) {
     int64_t score = -1;
-    uint32_t at = possible ? first_with_next(u) : kNone;
-    if (at != kNone) {
-      // fan_seen_ holds the id of the last start that walked a corner.
-      const uint32_t walker = u + 1;
-      uint32_t last = u;
-      score = 0;
-      for (uint32_t step = 0; step < wedge; ++step) {
-        if (at == kNone || fan_seen_[at] == walker) {
-          score = -1;  // the walk fails (spec section 12, step 2)
-          break;
-        }
-        fan_seen_[at] = walker;
-        if (step + 1 < wedge) score += fan_dist2_[at];
-        last = fan_[at].third;
-        at = fan_succ_[at];
-      }
-      if (last == u) score = -1;  // vr == vl
+    const uint32_t start = CornerWithNext(u);
+    uint32_t first = 0;
+    if (start != kNone && RunWalk(start, wedge, &first) != kNone) {
+      const Run& r = runs_[run_of_[start]];
+      const uint32_t end = first + wedge - 1;  // one past the scored corners
+      const uint32_t run_end = r.begin + r.length;
+      score = end <= run_end ? fan_dist2_[end] - fan_dist2_[first]
+                             : fan_dist2_[run_end] - fan_dist2_[first] + fan_dist2_[r.begin + (end - run_end)] -
+                                   fan_dist2_[r.begin];
     }
     ranked_.push_back({score, u});
   }
@@ -283,6 +291,12 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
   if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
   ScorePreparedNeighbors(wedge);
+  auto before = [](const RankedNeighbor& a, const RankedNeighbor& b) { return RanksBefore(a, b); };
+  if (rank >= 8) {
+    // Linear on average whatever the rank (hostile input can name any).
+    std::nth_element(ranked_.begin(), ranked_.begin() + rank, ranked_.end(), before);
+    return ranked_[rank].vertex;
+  }
   // Selection up to `rank`: rank 0, the common case, is one scan.
   for (uint32_t k = 0; k <= rank; ++k) {
     uint32_t best = k;
@@ -372,18 +386,16 @@ void LeafMesh::InsertCornerAfter(uint32_t v, uint32_t at, uint32_t corner) {
 GridPos LeafMesh::PredictLastSplit(const SplitPredictor& predictor) const {
   // The new vertex's faces are the walked wedge and the two added ones, so
   // its neighbours are vs and the walk's vertices b_0 = vl, b_1 .. b_w = vr
-  // (last_ring_ holds vs then those); hostile input can repeat one, hence
-  // the de-duplication the spec asks for.
+  // (last_ring_ holds vs then those). The spec averages the distinct ones;
+  // these are distinct already: b_1 .. b_w are third vertices of distinct
+  // faces round vs (no directed edge is in two faces), and a split whose
+  // walk met vl again was refused.
   const uint32_t vs = last_ring_[0];
   const uint32_t across = last_ring_[1 + (last_ring_.size() - 2) / 2];  // b_(floor(w/2))
   int64_t sum[3] = {0, 0, 0};
-  int64_t n = 0;
-  for (size_t i = 1; i < last_ring_.size(); ++i) {
-    const uint32_t w = last_ring_[i];
-    if (w == vs || std::find(last_ring_.begin() + 1, last_ring_.begin() + i, w) != last_ring_.begin() + i) continue;
-    for (int k = 0; k < 3; ++k) sum[k] += positions_[w][k];
-    ++n;
-  }
+  const int64_t n = static_cast<int64_t>(last_ring_.size()) - 1;
+  for (size_t i = 1; i < last_ring_.size(); ++i)
+    for (int k = 0; k < 3; ++k) sum[k] += positions_[last_ring_[i]][k];
   GridPos p{0, 0, 0};
   const int64_t den = int64_t(SplitPredictor::kWeightSum) * n;
   for (int k = 0; k < 3; ++k) {

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "codec/grid.h"
@@ -74,8 +75,10 @@ class LeafMesh {
   // The same in steps, as layer chunks name vl (spec section 11): by its rank
   // among vs's distinct neighbours ordered by how far the wedge that starts
   // at each lies from vs. PrepareSplit gathers vs's fan and returns the
-  // number of distinct neighbours (0 if vs is not a vertex); nothing may
-  // change the mesh until ApplyPreparedSplit.
+  // number of distinct neighbours (0 if vs is not a vertex, or if Init
+  // returned false: splits need no directed edge in two faces); nothing may
+  // change the mesh until ApplyPreparedSplit. Whatever the input, each of
+  // these steps takes O(F log F) for a fan of F faces.
   uint32_t PrepareSplit(uint32_t vs);
   // The neighbour of rank `rank` for a wedge of `wedge` faces, or UINT32_MAX
   // when rank is not below the neighbour count.
@@ -89,8 +92,7 @@ class LeafMesh {
   // 11, step 7), from the ring the split walked (no rescan).
   GridPos PredictLastSplit(const SplitPredictor& predictor) const;
   // The last split's new vertex's neighbours in counterclockwise order: vs,
-  // then the walk's vertices b_0 = vl, b_1 .. b_w = vr (hostile input can
-  // repeat one).
+  // then the walk's vertices b_0 = vl, b_1 .. b_w = vr, all distinct.
   const std::vector<uint32_t>& LastRing() const { return last_ring_; }
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
@@ -145,6 +147,22 @@ class LeafMesh {
   // Fills ranked_, unordered, with each neighbour's score for a wedge of
   // `wedge` faces (spec section 11, "vl rank").
   void ScorePreparedNeighbors(uint32_t wedge);
+
+  // The fan's corner whose next vertex is v, or kNone (needs by_next_).
+  uint32_t CornerWithNext(uint32_t v) const;
+  // A fan that is not one cycle, as runs of corners: each corner's next
+  // vertex is the previous corner's third. A closed run is a cycle.
+  struct Run {
+    uint32_t begin, length;  // in run_order_
+    bool closed;
+  };
+  // Checks a walk of `wedge` corners from corner `start` along its run; on
+  // success sets *first to its first position in run_order_ (and returns
+  // its run's begin), else returns kNone.
+  uint32_t RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const;
+  std::vector<std::pair<uint32_t, uint32_t>> by_next_;  // (next vertex, fan index), sorted
+  std::vector<Run> runs_;
+  std::vector<uint32_t> run_order_, run_of_, run_position_;  // fan indices by run; per fan index its run and place
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
   mutable std::vector<uint32_t> walk_;   // fan indices of the last walk

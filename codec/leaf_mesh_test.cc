@@ -162,5 +162,114 @@ TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
   }
 }
 
+// The spec's walk (section 12) and rank (section 11, step 5) computed
+// naively from the face list, to check LeafMesh's fast paths against.
+struct NaiveSplit {
+  static int64_t Walk(const LeafMesh& m, uint32_t vs, uint32_t vl, uint32_t w, uint32_t* vr) {
+    std::vector<uint32_t> used;
+    uint32_t next = vl;
+    int64_t score = 0;
+    for (uint32_t i = 0; i < w; ++i) {
+      uint32_t face = UINT32_MAX, third = 0;
+      for (uint32_t f = 0; f < m.faces().size(); ++f)
+        for (int c = 0; c < 3; ++c)
+          if (m.faces()[f][c] == vs && m.faces()[f][(c + 1) % 3] == next) face = f, third = m.faces()[f][(c + 2) % 3];
+      if (face == UINT32_MAX || std::find(used.begin(), used.end(), face) != used.end()) return -1;
+      used.push_back(face);
+      if (i + 1 < w)
+        for (int k = 0; k < 3; ++k) {
+          const int64_t d = m.positions()[third][k] - m.positions()[vs][k];
+          score += d * d;
+        }
+      next = third;
+    }
+    *vr = next;
+    return next == vl ? -1 : score;
+  }
+  // Neighbours in rank order.
+  static std::vector<uint32_t> Ranked(const LeafMesh& m, uint32_t vs, uint32_t w) {
+    std::vector<uint32_t> nb;
+    m.SortedNeighbors(vs, &nb);
+    std::vector<std::pair<int64_t, uint32_t>> scored;
+    for (uint32_t u : nb) {
+      uint32_t vr;
+      scored.push_back({-Walk(m, vs, u, w, &vr), u});
+    }
+    std::sort(scored.begin(), scored.end());
+    std::vector<uint32_t> out;
+    for (const auto& s : scored) out.push_back(s.second);
+    return out;
+  }
+};
+
+// Two cones sharing their apex 0 (a pinched vertex with two closed fans)
+// beside an open strip: fans of every kind.
+Mesh PinchedAndOpen() {
+  Mesh m;
+  m.positions.push_back({0, 0, 0});
+  for (int cone = 0; cone < 2; ++cone) {
+    const uint32_t first = static_cast<uint32_t>(m.positions.size());
+    for (int i = 0; i < 6; ++i) {
+      const double a = 2 * M_PI * i / 6, z = cone ? -1 : 1;
+      m.positions.push_back({std::cos(a), std::sin(a), z});
+    }
+    m.positions.push_back({0, 0, cone ? -2.0 : 2.0});
+    const uint32_t tip = first + 6;
+    for (uint32_t i = 0; i < 6; ++i) {
+      const uint32_t a = first + i, b = first + (i + 1) % 6;
+      if (cone) {
+        m.triangles.push_back({0, b, a});
+        m.triangles.push_back({tip, a, b});
+      } else {
+        m.triangles.push_back({0, a, b});
+        m.triangles.push_back({tip, b, a});
+      }
+    }
+  }
+  Mesh grid = shapes::WavyGrid(5);
+  const uint32_t offset = static_cast<uint32_t>(m.positions.size());
+  for (const Vec3& p : grid.positions) m.positions.push_back({p[0] + 5, p[1], p[2]});
+  for (const Triangle& t : grid.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return m;
+}
+
+TEST(LeafMesh, WalksAndRanksMatchTheSpecOnEveryKindOfFan) {
+  // Random splits of any vertex (border, pinched and interior alike, as
+  // hostile input may ask), compared with the naive reading of the spec.
+  const Mesh shape = PinchedAndOpen();
+  LeafMesh m;
+  std::vector<GridPos> p;
+  for (const Vec3& v : shape.positions) p.push_back({int32_t(v[0] * 97 + 600), int32_t(v[1] * 89 + 600), int32_t(v[2] * 83 + 600)});
+  ASSERT_TRUE(m.Init(p, shape.triangles));
+  std::mt19937 rng(11);
+  int applied = 0, failed = 0;
+  for (int step = 0; step < 600; ++step) {
+    const uint32_t vs = step % 3 == 0 ? 0 : rng() % m.vertex_count();  // often the pinched apex
+    const uint32_t faces = m.FaceCount(vs);
+    if (faces == 0) continue;
+    const uint32_t wedge = 1 + rng() % faces;
+    const std::vector<uint32_t> want = NaiveSplit::Ranked(m, vs, wedge);
+    ASSERT_EQ(m.PrepareSplit(vs), want.size()) << "vs " << vs;
+    for (uint32_t r = 0; r < want.size(); ++r) {
+      ASSERT_EQ(m.PreparedRankOf(want[r], wedge), r) << "vs " << vs << " wedge " << wedge;
+      ASSERT_EQ(m.PreparedNeighborByRank(r, wedge), want[r]) << "vs " << vs << " wedge " << wedge << " rank " << r;
+    }
+    const uint32_t vl = want[rng() % want.size()];
+    uint32_t want_vr = 0, vr = 0;
+    const bool possible = NaiveSplit::Walk(m, vs, vl, wedge, &want_vr) >= 0;
+    const GridPos at = m.positions()[vs];
+    ASSERT_EQ(m.ApplyPreparedSplit(vl, wedge, at, &vr), possible) << "vs " << vs << " vl " << vl << " wedge " << wedge;
+    if (possible) {
+      EXPECT_EQ(vr, want_vr);
+      ++applied;
+      ExpectListsMatchFaces(m);
+    } else {
+      ++failed;
+    }
+  }
+  EXPECT_GT(applied, 100);
+  EXPECT_GT(failed, 20);
+}
+
 }  // namespace
 }  // namespace vdpm
