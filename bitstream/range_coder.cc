@@ -24,13 +24,14 @@ void RangeEncoder::ShiftLow() {
 
 void RangeEncoder::Bit(BitModel& m, uint32_t bit) {
   const uint32_t bound = (range_ >> kRangeProbabilityBits) * m.p0;
+  const int shift = AdaptShift(m);
   if (bit == 0) {
     range_ = bound;
-    m.p0 = static_cast<uint16_t>(m.p0 + ((kRangeProbabilityOne - m.p0) >> kRangeAdaptShift));
+    m.p0 = static_cast<uint16_t>(m.p0 + ((kRangeProbabilityOne - m.p0) >> shift));
   } else {
     low_ += bound;
     range_ -= bound;
-    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> kRangeAdaptShift));
+    m.p0 = static_cast<uint16_t>(m.p0 - (m.p0 >> shift));
   }
   while (range_ < kRangeTop) {
     range_ <<= 8;

@@ -1,6 +1,6 @@
 // Adaptive binary range coding (spec/vdpm-format.md section 5, "Range-coded
 // data"): the carry-propagating range coder of LZMA with 11-bit adaptive bit
-// probabilities, plus the three integer codes built on it that the format
+// probabilities (adapting on a schedule), plus the three integer codes built on it that the format
 // uses. Every model starts at probability one half when a coder starts, so
 // each range-coded piece of a file decodes on its own.
 //
@@ -17,17 +17,41 @@
 
 namespace vdpm {
 
-// Section 5.2's constants: 11-bit probabilities adapting by a shift of 4,
-// renormalising below 2^24.
+// Section 5.2's constants: 11-bit probabilities, renormalising below 2^24.
 constexpr int kRangeProbabilityBits = 11;
 constexpr uint32_t kRangeProbabilityOne = 1u << kRangeProbabilityBits;
-constexpr int kRangeAdaptShift = 4;
 constexpr uint32_t kRangeTop = 1u << 24;
 
-// The probability, in 1/2048ths, that the next bit is 0.
+// The probability, in 1/2048ths, that the next bit is 0, and how often the
+// model has adapted (counted up to kSettledUses).
 struct BitModel {
   uint16_t p0 = 1024;
+  uint8_t uses = 0;
 };
+
+// Section 5.2's adaptation schedule: a model adapts fast while it knows
+// little and ever more finely as it learns (shift 2 for its first 2
+// updates, 3 for the next 4, 4 for the next 24, 5 for the next 96, then 6).
+// Measured against a fixed shift of 4 (12-bit, K=2, L=3): full
+// transmission cow -2.3%, bunny -1.4%, dragon -2.0%.
+constexpr uint8_t kSettledUses = 126;
+struct AdaptSchedule {
+  uint8_t shift[kSettledUses + 1];
+  uint8_t next[kSettledUses + 1];  // uses + 1, saturating
+  constexpr AdaptSchedule() : shift(), next() {
+    for (int n = 0; n <= kSettledUses; ++n) {
+      shift[n] = n < 2 ? 2 : n < 6 ? 3 : n < 30 ? 4 : n < kSettledUses ? 5 : 6;
+      next[n] = static_cast<uint8_t>(n < kSettledUses ? n + 1 : n);
+    }
+  }
+};
+inline constexpr AdaptSchedule kAdaptSchedule{};
+// The shift of m's next update; counts the update.
+inline int AdaptShift(BitModel& m) {
+  const uint8_t n = m.uses;
+  m.uses = kAdaptSchedule.next[n];
+  return kAdaptSchedule.shift[n];
+}
 
 // Models for an unsigned adaptive Exp-Golomb code (spec 5.3): u + 1 written
 // as k leading bits in unary, an adaptive first bit below the leading one,
@@ -136,8 +160,9 @@ inline uint32_t RangeDecoder::Bit(BitModel& m) {
   const uint32_t mask = 0u - bit;
   code_ -= bound & mask;
   range_ = bit ? range_ - bound : bound;
-  const uint32_t up = p0 + ((kRangeProbabilityOne - p0) >> kRangeAdaptShift);
-  const uint32_t down = p0 - (p0 >> kRangeAdaptShift);
+  const int shift = AdaptShift(m);
+  const uint32_t up = p0 + ((kRangeProbabilityOne - p0) >> shift);
+  const uint32_t down = p0 - (p0 >> shift);
   m.p0 = static_cast<uint16_t>(bit ? down : up);
   if (sink_) AddInformation(bit, p0);
   Normalize();

@@ -87,6 +87,36 @@ TEST(RangeCoder, SkewedBitsCostFarLessThanABit) {
   EXPECT_LT(e.Finish().size() * 8, 10000u * 0.2);
 }
 
+TEST(RangeCoder, ModelsAdaptOnTheSpecsScheduleAndStayInBounds) {
+  // Spec 5.2: shift 2 for the first 2 updates, 3 for the next 4, 4 for the
+  // next 24, 5 for the next 96, then 6. Zeros from 1024: 1280, 1472, then
+  // +72 (shift 3).
+  RangeEncoder enc;
+  BitModel m;
+  enc.Bit(m, 0);
+  EXPECT_EQ(m.p0, 1280);
+  enc.Bit(m, 0);
+  EXPECT_EQ(m.p0, 1472);
+  enc.Bit(m, 0);
+  EXPECT_EQ(m.p0, 1544);
+  for (int i = 3; i < 30; ++i) enc.Bit(m, 1);
+  const uint16_t before = m.p0;
+  enc.Bit(m, 1);  // the 31st update: shift 5
+  EXPECT_EQ(m.p0, before - (before >> 5));
+  // Any sequence keeps p0 within 15 .. 2033 (what section 11's bound on
+  // splits per byte relies on).
+  std::mt19937 rng(3);
+  for (int run = 0; run < 50; ++run) {
+    BitModel x;
+    const uint32_t bias = rng() % 1001;
+    for (int i = 0; i < 3000; ++i) {
+      enc.Bit(x, rng() % 1000 < bias);
+      ASSERT_GE(x.p0, 15);
+      ASSERT_LE(x.p0, 2033);
+    }
+  }
+}
+
 TEST(RangeCoder, EmptyInputCodesToFourBytes) {
   RangeEncoder e;
   EXPECT_EQ(e.Finish().size(), 4u);

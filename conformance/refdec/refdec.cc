@@ -140,6 +140,9 @@ std::vector<uint32_t> SymbolStream(Reader& r, uint64_t count) {
 
 struct Prob {
   uint32_t p0 = 1024;
+  uint32_t updates = 0;  // how often it has adapted
+  // The shift of the next update: 2, 2, 3 x 4, 4 x 24, 5 x 96, then 6.
+  int shift() const { return updates < 2 ? 2 : updates < 6 ? 3 : updates < 30 ? 4 : updates < 126 ? 5 : 6; }
 };
 
 class RangeData {
@@ -150,15 +153,17 @@ class RangeData {
   }
   uint32_t bit(Prob& m) {
     const uint32_t bound = (range_ >> 11) * m.p0;
+    const int s = m.shift();
+    ++m.updates;
     uint32_t b;
     if (code_ < bound) {
       range_ = bound;
-      m.p0 += (2048 - m.p0) >> 4;
+      m.p0 += (2048 - m.p0) >> s;
       b = 0;
     } else {
       code_ -= bound;
       range_ -= bound;
-      m.p0 -= m.p0 >> 4;
+      m.p0 -= m.p0 >> s;
       b = 1;
     }
     normalize();
