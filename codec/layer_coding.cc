@@ -23,12 +23,14 @@ struct LayerModels {
   // Split flags by a context both sides know before the flag: base border
   // vertices (locked in the encoder, they rarely split), then interior
   // vertices by face count.
-  static constexpr int kFlagContexts = 4;
+  static constexpr int kFlagContexts = 7;
   BitModel flag[kFlagContexts];
   // vl_rank by the bit length of the neighbour count, as a tree up to
   // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
   TreeModel vl[TreeModel::kMaxTreeBits + 1];
-  SIntModel wedge;
+  // The wedge by the split vertex's face count (spec: wedge class).
+  static constexpr int kWedgeClasses = 4;
+  SIntModel wedge[kWedgeClasses];
   // The residual in the ring's frame: two components along the surface
   // (alike, so one model), one across it.
   SIntModel tangent, normal;
@@ -37,7 +39,17 @@ struct LayerModels {
 int FlagContext(const LeafMesh& mesh, uint32_t v) {
   if (mesh.OnBaseBorder(v)) return 0;
   const uint32_t faces = mesh.FaceCount(v);
-  return faces <= 5 ? 1 : faces <= 7 ? 2 : 3;
+  return faces <= 4 ? 1 : faces >= 9 ? 6 : static_cast<int>(faces) - 3;  // 5 .. 8 faces: 2 .. 5
+}
+
+int WedgeClass(uint32_t faces) { return faces <= 5 ? 0 : faces >= 8 ? 3 : static_cast<int>(faces) - 5; }
+
+// The tangential residual components are negated where vs lies below the
+// prediction on their axis (spec section 11, step 7): the new vertex tends
+// to lie on the far side of the prediction from vs, which skews the sign.
+void OrientTangents(const GridPos& vs, const GridPos& prediction, const ResidualFrame& frame, std::array<int64_t, 3>* c) {
+  if (vs[frame.a] < prediction[frame.a]) (*c)[0] = -(*c)[0];
+  if (vs[frame.b] < prediction[frame.b]) (*c)[1] = -(*c)[1];
 }
 
 // Bits needed for an index below `count`.
@@ -85,13 +97,14 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
       next_flag = s.vs + 1;
       BlockNeighbors(*mesh, s.vs, &blocked);
       const int32_t centre = WedgeCentre(*mesh, s.vs);
+      const int wedge_class = WedgeClass(mesh->FaceCount(s.vs));
       const uint32_t neighbors = mesh->PrepareSplit(s.vs);
       const uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
       const uint32_t vl_rank = w == 0 ? UINT32_MAX : mesh->PreparedRankOf(s.vl, w);
       uint32_t vr = 0;
       if (vl_rank == UINT32_MAX || !mesh->ApplyPreparedSplit(s.vl, w, s.position, &vr) || vr != s.vr)
         return Status::Error("internal: planned vertex split does not fit the mesh");
-      rc.SInt(m.wedge, static_cast<int32_t>(w) - centre);
+      rc.SInt(m.wedge[wedge_class], static_cast<int32_t>(w) - centre);
       const int bits = IndexBits(neighbors);
       if (bits <= TreeModel::kMaxTreeBits)
         rc.Tree(m.vl[bits], bits, vl_rank);
@@ -99,8 +112,9 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
         rc.Direct(vl_rank, bits);
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
-      const std::array<int64_t, 3> coded = frame.ToCoded(
+      std::array<int64_t, 3> coded = frame.ToCoded(
           {int64_t(s.position[0]) - pred[0], int64_t(s.position[1]) - pred[1], int64_t(s.position[2]) - pred[2]});
+      OrientTangents(mesh->positions()[s.vs], pred, frame, &coded);
       for (int k = 0; k < 3; ++k) rc.SInt(k < 2 ? m.tangent : m.normal, static_cast<int32_t>(coded[k]));
     }
     for (; next_flag < round_vertices; ++next_flag)
@@ -183,8 +197,9 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       if (mesh->FaceCount(vs) > kMaxSplitFaces)
         return fail("vsplit of vertex " + std::to_string(vs) + ", which lies in more than 32768 faces");
       const int32_t centre = WedgeCentre(*mesh, vs);
+      const int wedge_class = WedgeClass(mesh->FaceCount(vs));
       const uint32_t neighbors = mesh->PrepareSplit(vs);
-      const int64_t w = int64_t(centre) + rc.SInt(m.wedge);
+      const int64_t w = int64_t(centre) + rc.SInt(m.wedge[wedge_class]);
       if (w < 1 || w > int64_t(mesh->FaceCount(vs)))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
       const int bits = IndexBits(neighbors);
@@ -198,8 +213,9 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       if (costs) rc.set_information_sink(&geometry_bits);
       std::array<int64_t, 3> coded;
       for (int k = 0; k < 3; ++k) coded[k] = rc.SInt(k < 2 ? m.tangent : m.normal);
-      const std::array<int64_t, 3> residual =
-          ResidualFrame::FromRing(mesh->positions(), mesh->LastRing()).FromCoded(coded);
+      const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
+      OrientTangents(mesh->positions()[vs], pred, frame, &coded);  // its own inverse
+      const std::array<int64_t, 3> residual = frame.FromCoded(coded);
       GridPos position;
       for (int k = 0; k < 3; ++k) {
         const int64_t v = int64_t(pred[k]) + residual[k];

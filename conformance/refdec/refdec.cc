@@ -596,7 +596,7 @@ int FlagContext(const Leaf& m, uint32_t v) {
   }
   size_t faces = 0;
   for (const Tri& t : m.faces) faces += (t[0] == v || t[1] == v || t[2] == v);
-  return faces <= 5 ? 1 : faces <= 7 ? 2 : 3;
+  return faces <= 4 ? 1 : faces == 5 ? 2 : faces == 6 ? 3 : faces == 7 ? 4 : faces == 8 ? 5 : 6;
 }
 
 void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
@@ -620,9 +620,9 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   if (predictor > 3) Reject("layer chunk: unknown position predictor " + std::to_string(predictor));
   const int64_t* weight = kWeights[predictor];
   RangeData d(p + r.pos(), r.left());
-  Prob flag[4];
+  Prob flag[7];
   TreeProbs vl[5];
-  SIntProbs wedge, tangent, normal;
+  SIntProbs wedge[4], tangent, normal;
   const int64_t max_q = (int64_t(1) << h.qbits) - 1;
   // On an overrun the values are meaningless: report it rather than them.
   auto reject = [&](const std::string& why) { Reject(d.overrun() ? "range-coded data: read beyond its end" : why); };
@@ -641,7 +641,8 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       uint64_t faces = 0;                                           // step 4
       for (const Tri& t : m.faces) faces += (t[0] == vs || t[1] == vs || t[2] == vs);
       if (faces > 32768) reject("layer chunk: split vertex in more than 32768 faces");
-      const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge);
+      const int wedge_class = faces <= 5 ? 0 : faces == 6 ? 1 : faces == 7 ? 2 : 3;
+      const int64_t w = int64_t(faces / 2) + DecodeSInt(d, wedge[wedge_class]);
       if (w < 1 || w > int64_t(faces)) reject("layer chunk: wedge out of range");
       const std::vector<uint32_t> nb = RankedNeighbours(m, vs, static_cast<uint64_t>(w));  // step 5
       int b = 0;
@@ -692,6 +693,8 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       int64_t nd = floor_div(N[dom], t);
       int64_t coded[3];
       for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, c < 2 ? tangent : normal);  // c_0, c_1, c_2
+      if (m.q[vs][ax] < pred[ax]) coded[0] = -coded[0];  // oriented by where vs lies
+      if (m.q[vs][bx] < pred[bx]) coded[1] = -coded[1];
       int64_t h = 0;
       if (nd != 0) {
         int64_t P = n_a * coded[0] + n_b * coded[1];

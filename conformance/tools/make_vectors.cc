@@ -223,13 +223,13 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
   for (uint64_t c : split_counts) w.Varint(c);
   w.U8(predictor);
   vdpm::RangeEncoder rc;
-  vdpm::BitModel flag[4];
+  vdpm::BitModel flag[7];
   vdpm::TreeModel vl[5];
-  vdpm::SIntModel wedge, tangent, normal;
+  vdpm::SIntModel wedge[4], tangent, normal;
   auto context = [&](uint32_t v) {  // "Flag context"
     if (mesh.OnBaseBorder(v)) return 0;
     const size_t f = mesh.FaceCount(v);
-    return f <= 5 ? 1 : f <= 7 ? 2 : 3;
+    return f <= 4 ? 1 : f >= 9 ? 6 : int(f) - 3;
   };
   bool stopped = false;
   for (const std::vector<HandSplit>& splits : rounds) {
@@ -254,7 +254,8 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
       int b = 0;
       while ((uint32_t(1) << b) < d) ++b;
       if (s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
-      rc.SInt(wedge, static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
+      const int wedge_class = faces <= 5 ? 0 : faces >= 8 ? 3 : int(faces) - 5;  // "Wedge class"
+      rc.SInt(wedge[wedge_class], static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
       if (b <= 4)
         rc.Tree(vl[b], b, s.vl_rank);
       else
@@ -267,8 +268,11 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
                 predictor >= 4;  // a decoder rejects an unknown predictor before the splits
       if (stopped) break;
       const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
-      const std::array<int64_t, 3> coded = vdpm::ResidualFrame::FromRing(mesh.positions(), mesh.LastRing())
-                                               .ToCoded({s.residual[0], s.residual[1], s.residual[2]});
+      const vdpm::ResidualFrame frame = vdpm::ResidualFrame::FromRing(mesh.positions(), mesh.LastRing());
+      std::array<int64_t, 3> coded = frame.ToCoded({s.residual[0], s.residual[1], s.residual[2]});
+      // Tangential signs oriented by where vs lies from the prediction.
+      if (mesh.positions()[v][frame.a] < pred[frame.a]) coded[0] = -coded[0];
+      if (mesh.positions()[v][frame.b] < pred[frame.b]) coded[1] = -coded[1];
       vdpm::GridPos q;
       for (int k = 0; k < 3; ++k) {
         rc.SInt(k < 2 ? tangent : normal, static_cast<int32_t>(coded[k]));
