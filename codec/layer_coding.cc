@@ -59,12 +59,11 @@ int IndexBits(uint32_t count) {
   return bits;
 }
 
-// Marks the neighbours of v, among the vertices that have flags this round.
-void BlockNeighbors(const LeafMesh& mesh, uint32_t v, std::vector<uint8_t>* blocked) {
-  mesh.ForEachFace(v, [&](uint32_t f) {
-    for (uint32_t w : mesh.faces()[f])
-      if (w < blocked->size()) (*blocked)[w] = 1;
-  });
+// Marks the neighbours of the prepared split vertex (spec section 11, step
+// 3), among the vertices that have flags this round.
+void BlockNeighbors(const LeafMesh& mesh, std::vector<uint8_t>* blocked) {
+  for (uint32_t w : mesh.PreparedNeighbors())
+    if (w < blocked->size()) (*blocked)[w] = 1;
 }
 
 // The wedge is coded as its offset from half the split vertex's face count:
@@ -95,10 +94,10 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
         if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
       rc.Bit(m.flag[FlagContext(*mesh, s.vs)], 1);
       next_flag = s.vs + 1;
-      BlockNeighbors(*mesh, s.vs, &blocked);
       const int32_t centre = WedgeCentre(*mesh, s.vs);
       const int wedge_class = WedgeClass(mesh->FaceCount(s.vs));
       const uint32_t neighbors = mesh->PrepareSplit(s.vs);
+      BlockNeighbors(*mesh, &blocked);
       const uint32_t w = mesh->WedgeSize(s.vs, s.vl, s.vr);
       const uint32_t vl_rank = w == 0 ? UINT32_MAX : mesh->PreparedRankOf(s.vl, w);
       uint32_t vr = 0;
@@ -193,12 +192,12 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       if (blocked[vs]) continue;  // a neighbour of an earlier split: no flag
       if (!rc.Bit(m.flag[FlagContext(*mesh, vs)])) continue;
       if (++found > expected) return fail("round has more split flags than its split_count");
-      BlockNeighbors(*mesh, vs, &blocked);
       if (mesh->FaceCount(vs) > kMaxSplitFaces)
         return fail("vsplit of vertex " + std::to_string(vs) + ", which lies in more than 32768 faces");
       const int32_t centre = WedgeCentre(*mesh, vs);
       const int wedge_class = WedgeClass(mesh->FaceCount(vs));
       const uint32_t neighbors = mesh->PrepareSplit(vs);
+      BlockNeighbors(*mesh, &blocked);
       const int64_t w = int64_t(centre) + rc.SInt(m.wedge[wedge_class]);
       if (w < 1 || w > int64_t(mesh->FaceCount(vs)))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));

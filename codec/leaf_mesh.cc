@@ -51,7 +51,7 @@ bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
   // a directed edge in two faces; a -> b with no b -> a is an edge in one
   // face, whose ends are border vertices.
   std::vector<uint32_t> follows(n, kNone), precedes(n, kNone);
-  base_border_.assign(n, false);
+  base_border_.assign(n, 0);
   unique_directed_edges_ = true;
   for (uint32_t a = 0; a < n; ++a) {
     for (uint32_t c = head_[a]; c != kNone; c = corner_next_[c]) {
@@ -64,7 +64,7 @@ bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
     for (uint32_t c = head_[a]; c != kNone; c = corner_next_[c]) {
       const uint32_t f = c / 3, k = c - 3 * f;
       const uint32_t b = faces_[f][k == 2 ? 0 : k + 1];
-      if (precedes[b] != a) base_border_[a] = base_border_[b] = true;
+      if (precedes[b] != a) base_border_[a] = base_border_[b] = 1;
     }
   }
   return unique_directed_edges_;

@@ -80,6 +80,8 @@ class LeafMesh {
   // change the mesh until ApplyPreparedSplit. Whatever the input, each of
   // these steps takes O(F log F) for a fan of F faces.
   uint32_t PrepareSplit(uint32_t vs);
+  // The prepared vertex's distinct neighbours, in no particular order.
+  const std::vector<uint32_t>& PreparedNeighbors() const { return prepared_neighbors_; }
   // The neighbour of rank `rank` for a wedge of `wedge` faces, or UINT32_MAX
   // when rank is not below the neighbour count.
   uint32_t PreparedNeighborByRank(uint32_t rank, uint32_t wedge);
@@ -183,7 +185,7 @@ class LeafMesh {
 
   std::vector<GridPos> positions_;
   std::vector<Triangle> faces_;
-  std::vector<bool> base_border_;
+  std::vector<uint8_t> base_border_;  // bytes, not bits: read for every flag
   std::vector<uint32_t> head_;         // per vertex: its first corner, or kNone
   std::vector<uint32_t> face_count_;   // per vertex: its corners
   std::vector<uint32_t> corner_next_;  // per corner: the next of its vertex's, or kNone
