@@ -1,9 +1,10 @@
 // Hierarchical partitioning (thesis 3.1, spec "Partitioning" is informative):
 // at each node, K start vertices from K-means over the node's vertex
-// positions, then a multi-seed breadth-first traversal over faces in lockstep,
-// one face per seed per turn, until every face of the node is claimed; then
-// the joint boundaries are smoothed (faces that hang on their child by one
-// edge and touch another child by two move to it).
+// positions, then a multi-seed traversal over faces, nearest first by path
+// length between face centroids (geodesic regions), no child running ahead
+// of twice the smallest growing one, until every face of the node is
+// claimed; then the joint boundaries are smoothed (faces that hang on their
+// child by one edge and touch another child by two move to it).
 //
 // Guarantees: every face belongs to exactly one leaf; a child is connected
 // whenever its parent is; a node with fewer than K faces gives its faces to

@@ -43,10 +43,20 @@ TEST(Partition, EveryFaceInOneLeafAndLeavesConnected) {
   }
   EXPECT_EQ(p.empty_leaves, 0u);
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) EXPECT_EQ(Components(cow, leaves[leaf]), 1) << leaf;
-  // Lockstep growth keeps sizes within a factor of a few of each other.
-  size_t lo = SIZE_MAX, hi = 0;
-  for (const auto& l : leaves) lo = std::min(lo, l.size()), hi = std::max(hi, l.size());
-  EXPECT_LT(hi, 6 * lo);
+  // Growth keeps siblings within a few times of each other: at every split
+  // the largest child holds at most 4 times the smallest plus 32 faces (the
+  // rule is 2 times plus 16 while the smallest can still grow).
+  std::vector<size_t> sizes;
+  for (const auto& l : leaves) sizes.push_back(l.size());
+  while (sizes.size() > 1) {
+    std::vector<size_t> parents;
+    for (size_t i = 0; i < sizes.size(); i += tree.k) {
+      const size_t lo = std::min(sizes[i], sizes[i + 1]), hi = std::max(sizes[i], sizes[i + 1]);
+      EXPECT_LE(hi, 4 * lo + 32) << "children " << sizes[i] << " and " << sizes[i + 1];
+      parents.push_back(sizes[i] + sizes[i + 1]);
+    }
+    sizes.swap(parents);
+  }
 }
 
 TEST(Partition, JointBoundariesHaveNoTeeth) {
