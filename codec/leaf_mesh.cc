@@ -128,16 +128,13 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   // O(F log F) per split whatever the input.
   if (vs >= positions_.size() || !unique_directed_edges_) return 0;
   GatherFan(vs);
-  if (OrderClosedFan()) {
-    for (uint32_t at : cycle_) prepared_neighbors_.push_back(fan_[at].next);
-    return static_cast<uint32_t>(prepared_neighbors_.size());
-  }
-  // Distinct neighbours: every next vertex, and the third vertices that
-  // are no corner's next (where an open run ends). Both kinds are distinct
-  // among themselves, as no directed edge is in two faces.
-  for (const Corner& c : fan_) prepared_neighbors_.push_back(c.next);
-  for (const Corner& c : fan_)
-    if (CornerWithNext(c.third) == kNone) prepared_neighbors_.push_back(c.third);
+  FindRuns();
+  // Distinct neighbours: every next vertex, and the third vertex where an
+  // open run ends (no corner's next). Both kinds are distinct among
+  // themselves, as no directed edge is in two faces.
+  for (uint32_t at : run_order_) prepared_neighbors_.push_back(fan_[at].next);
+  for (const Run& r : runs_)
+    if (!r.closed) prepared_neighbors_.push_back(fan_[run_order_[r.begin + r.length - 1]].third);
   return static_cast<uint32_t>(prepared_neighbors_.size());
 }
 
@@ -146,25 +143,29 @@ uint32_t LeafMesh::CornerWithNext(uint32_t v) const {
   return it != by_next_.end() && it->first == v ? it->second : kNone;
 }
 
-bool LeafMesh::OrderClosedFan() {
-  // The fan of an interior vertex of a manifold mesh is one cycle: each
-  // face's third vertex is the next vertex of exactly one other face.
+void LeafMesh::FindRuns() {
+  // The step from corner i goes to the corner whose next vertex is i's
+  // third (at most one, and at most one corner steps to each), so the
+  // corners form disjoint chains and cycles: the runs.
   const uint32_t n = static_cast<uint32_t>(fan_.size());
-  cycle_.clear();
   runs_.clear();
-  if (n >= 3) {
-    // Lists are kept in cycle order where possible (ApplyPreparedSplit,
-    // UndoLastSplit), so first try the list's own order.
-    uint32_t k = 0;
-    while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
-    if (k == n) {
-      for (uint32_t i = 0; i < n; ++i) cycle_.push_back(i);
-      return true;
-    }
+  run_order_.clear();
+  // The fan of an interior vertex of a manifold mesh is one cycle, and
+  // lists are kept in cycle order where possible (LinkClosedSplit,
+  // UndoLastSplit): first try the list's own order.
+  uint32_t k = 0;
+  while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
+  if (k == n && n >= 3) {
+    // run_order_ is the fan's own order: run_of_ and run_position_ are
+    // implied (RunWalk).
+    for (uint32_t i = 0; i < n; ++i) run_order_.push_back(i);
+    runs_.push_back({0, n, true});
+    in_fan_order_ = true;
+    return;
   }
-  // Otherwise split the fan into runs: the step from corner i goes to the
-  // corner whose next vertex is i's third (at most one, and at most one
-  // corner steps to each), so the corners form disjoint chains and cycles.
+  in_fan_order_ = false;
+  run_of_.resize(n);
+  run_position_.resize(n);
   by_next_.resize(n);
   for (uint32_t i = 0; i < n; ++i) by_next_[i] = {fan_[i].next, i};
   std::sort(by_next_.begin(), by_next_.end());
@@ -174,9 +175,6 @@ bool LeafMesh::OrderClosedFan() {
     fan_succ_[i] = CornerWithNext(fan_[i].third);
     if (fan_succ_[i] != kNone) fan_seen_[fan_succ_[i]] = 1;
   }
-  run_order_.clear();
-  run_of_.resize(n);
-  run_position_.resize(n);
   auto place = [&](uint32_t start, bool closed) {
     const uint32_t run = static_cast<uint32_t>(runs_.size()), begin = static_cast<uint32_t>(run_order_.size());
     for (uint32_t at = start; at != kNone && fan_seen_[at] != 2; at = fan_succ_[at]) {
@@ -191,46 +189,31 @@ bool LeafMesh::OrderClosedFan() {
     if (fan_seen_[i] == 0) place(i, false);  // nothing steps to it: an open run starts here
   for (uint32_t i = 0; i < n; ++i)
     if (fan_seen_[i] != 2) place(i, true);  // what is left are cycles
-  if (runs_.size() == 1 && runs_[0].closed && n >= 3) {
-    // One cycle after all: relink vs's list in its order, so that the next
-    // visit takes the quick path.
-    cycle_ = run_order_;
-    runs_.clear();
-    LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[cycle_[i]].corner; });
-    return true;
-  }
-  return false;
+  // One cycle after all: relink vs's list in its order, so that the next
+  // visit takes the quick path.
+  if (OneCycle()) LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[run_order_[i]].corner; });
 }
 
-uint32_t LeafMesh::RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const {
+bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const {
   // Spec section 12, steps 1 and 2, on the runs: the walk is `wedge`
   // consecutive corners of start's run; it fails when an open run ends
   // first, or when a cycle would come round to start (vr == vl) or past it.
-  const Run& r = runs_[run_of_[start]];
-  const uint32_t at = run_position_[start];
-  if (wedge == 0 || (r.closed ? wedge >= r.length : at + wedge > r.length)) return kNone;
+  const Run& r = runs_[in_fan_order_ ? 0 : run_of_[start]];
+  const uint32_t at = in_fan_order_ ? start : run_position_[start];
+  if (wedge == 0 || (r.closed ? wedge >= r.length : at + wedge > r.length)) return false;
   *first = r.begin + at;
-  return r.begin;
+  return true;
 }
 
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
   walk_.clear();
-  if (wedge == 0 || wedge > fan_.size()) return UINT32_MAX;
-  if (!cycle_.empty()) {
-    // A closed fan: the walk leaves from vl's position in the cycle, and
-    // fails exactly when it would come round to vl again.
-    const uint32_t n = static_cast<uint32_t>(cycle_.size());
-    uint32_t p = 0;
-    while (p < n && fan_[cycle_[p]].next != vl) ++p;
-    if (p == n || wedge >= n) return UINT32_MAX;
-    walk_start_ = p;
-    for (uint32_t i = 0, at = p; i < wedge; ++i, at = at + 1 == n ? 0 : at + 1) walk_.push_back(cycle_[at]);
-    return fan_[walk_.back()].third;
-  }
-  const uint32_t start = CornerWithNext(vl);
+  // The corner in which vs is followed by vl (at most one).
+  uint32_t start = 0;
+  while (start < fan_.size() && fan_[start].next != vl) ++start;
   uint32_t first = 0;
-  if (start == kNone || RunWalk(start, wedge, &first) == kNone) return UINT32_MAX;
-  const Run& r = runs_[run_of_[start]];
+  if (start == fan_.size() || !RunWalk(start, wedge, &first)) return UINT32_MAX;
+  const Run& r = runs_[in_fan_order_ ? 0 : run_of_[start]];
+  walk_start_ = first;
   for (uint32_t i = 0, at = first - r.begin; i < wedge; ++i, at = at + 1 == r.length ? 0 : at + 1)
     walk_.push_back(run_order_[r.begin + at]);
   return fan_[walk_.back()].third;
@@ -240,70 +223,44 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   if (ranked_wedge_ == wedge) return;
   ranked_wedge_ = wedge;
   const GridPos& s = positions_[prepared_vs_];
-  auto dist2 = [&](uint32_t v) {
-    const GridPos& b = positions_[v];
-    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
-    return dx * dx + dy * dy + dz * dz;
-  };
-  if (!cycle_.empty()) {
-    // The walk from cycle position i scores the thirds of positions
-    // i .. i + wedge - 2: a sliding window round the cycle.
-    // Every start fails when the wedge is empty or comes round to vl.
-    const uint32_t len = static_cast<uint32_t>(cycle_.size());
-    ranked_.resize(len);
-    if (wedge == 0 || wedge >= len) {
-      for (uint32_t i = 0; i < len; ++i) ranked_[i] = {-1, fan_[cycle_[i]].next};
-      return;
-    }
-    fan_dist2_.resize(len);
-    for (uint32_t i = 0; i < len; ++i) fan_dist2_[i] = dist2(fan_[cycle_[i]].third);
-    int64_t window = 0;
-    for (uint32_t j = 0; j + 1 < wedge; ++j) window += fan_dist2_[j];
-    for (uint32_t i = 0, enter = wedge - 1; i < len; ++i, enter = enter + 1 == len ? 0 : enter + 1) {
-      ranked_[i] = {window, fan_[cycle_[i]].next};
-      window += fan_dist2_[enter] - fan_dist2_[i];
-    }
-    return;
-  }
-  // Runs: prefix sums of the thirds' squared distances along run_order_,
-  // so each start's score (the first wedge - 1 corners of its walk) is a
-  // difference of two, or of four round a cycle's end.
+  // Prefix sums of the thirds' squared distances from vs along run_order_:
+  // the walk from each corner scores the thirds of its first wedge - 1
+  // corners, a difference of two sums, or of four round a cycle's end.
   const uint32_t n = static_cast<uint32_t>(run_order_.size());
-  fan_dist2_.assign(n + 1, 0);
-  for (uint32_t i = 0; i < n; ++i) fan_dist2_[i + 1] = fan_dist2_[i] + dist2(fan_[run_order_[i]].third);
-  ranked_.clear();
-  for (uint32_t u : prepared_neighbors_) {
-    int64_t score = -1;
-    const uint32_t start = CornerWithNext(u);
-    uint32_t first = 0;
-    if (start != kNone && RunWalk(start, wedge, &first) != kNone) {
-      const Run& r = runs_[run_of_[start]];
-      const uint32_t end = first + wedge - 1;  // one past the scored corners
-      const uint32_t run_end = r.begin + r.length;
-      score = end <= run_end ? fan_dist2_[end] - fan_dist2_[first]
-                             : fan_dist2_[run_end] - fan_dist2_[first] + fan_dist2_[r.begin + (end - run_end)] -
-                                   fan_dist2_[r.begin];
-    }
-    ranked_.push_back({score, u});
+  fan_dist2_.resize(n + 1);
+  fan_dist2_[0] = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const GridPos& b = positions_[fan_[run_order_[i]].third];
+    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
+    fan_dist2_[i + 1] = fan_dist2_[i] + dx * dx + dy * dy + dz * dz;
   }
+  ranked_.resize(prepared_neighbors_.size());
+  for (const Run& r : runs_) {
+    // The walk from the corner at position `at` of the run: possible when it
+    // neither leaves an open run nor comes round a cycle (RunWalk).
+    const uint32_t run_end = r.begin + r.length;
+    for (uint32_t first = r.begin; first < run_end; ++first) {
+      const uint32_t end = first + wedge - 1;  // one past the scored corners
+      int64_t score = -1;
+      if (wedge > 0 && (r.closed ? wedge < r.length : end < run_end))
+        score = end <= run_end ? fan_dist2_[end] - fan_dist2_[first]
+                               : fan_dist2_[run_end] - fan_dist2_[first] + fan_dist2_[r.begin + (end - run_end)] -
+                                     fan_dist2_[r.begin];
+      ranked_[first] = {score, prepared_neighbors_[first]};  // PrepareSplit listed nexts in run order
+    }
+  }
+  // Where open runs end: no face follows vs with that vertex, so no walk.
+  for (size_t i = n; i < prepared_neighbors_.size(); ++i) ranked_[i] = {-1, prepared_neighbors_[i]};
 }
 
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
   if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
   ScorePreparedNeighbors(wedge);
   auto before = [](const RankedNeighbor& a, const RankedNeighbor& b) { return RanksBefore(a, b); };
-  if (rank >= 8) {
-    // Linear on average whatever the rank (hostile input can name any).
-    std::nth_element(ranked_.begin(), ranked_.begin() + rank, ranked_.end(), before);
-    return ranked_[rank].vertex;
-  }
-  // Selection up to `rank`: rank 0, the common case, is one scan.
-  for (uint32_t k = 0; k <= rank; ++k) {
-    uint32_t best = k;
-    for (uint32_t i = k + 1; i < ranked_.size(); ++i)
-      if (RanksBefore(ranked_[i], ranked_[best])) best = i;
-    std::swap(ranked_[k], ranked_[best]);
-  }
+  // Rank 0, the common case, is one scan; any other is linear on average
+  // (hostile input can name any).
+  if (rank == 0) return std::min_element(ranked_.begin(), ranked_.end(), before)->vertex;
+  std::nth_element(ranked_.begin(), ranked_.begin() + rank, ranked_.end(), before);
   return ranked_[rank].vertex;
 }
 
@@ -336,7 +293,7 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
     last_ring_.push_back(fan_[at].third);
     fan_[at].face = UINT32_MAX;  // walked
   }
-  if (!cycle_.empty()) {
+  if (OneCycle()) {
     LinkClosedSplit(vs, vt, vl, *vr, wedge);
   } else {
     // The walked corners become vt's list, the others stay vs's: both lists
@@ -355,14 +312,14 @@ void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t v
   // Keeps the four touched lists in cycle order (counterclockwise about
   // their vertex; see the spec's section 12 for the faces). Around vs the
   // cycle was the walk (from vl to vr) then the rest (from vr back to vl).
-  const uint32_t n = static_cast<uint32_t>(cycle_.size()), p = walk_start_;
+  const uint32_t n = static_cast<uint32_t>(run_order_.size()), p = walk_start_;
   const uint32_t fa = static_cast<uint32_t>(faces_.size()), fb = fa + 1;
   faces_.push_back({vt, vs, vl});
   faces_.push_back({vs, vt, vr});
   if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
   auto fan_corner = [&](uint32_t i) {  // i < n, and p < n
     const uint32_t at = p + i;
-    return fan_[cycle_[at >= n ? at - n : at]].corner;
+    return fan_[run_order_[at >= n ? at - n : at]].corner;
   };
   // vt: the walk, then (vt, vr, vs) and (vt, vs, vl).
   LinkCorners(vt, wedge + 2, [&](uint32_t i) { return i < wedge ? fan_corner(i) : i == wedge ? 3 * fb + 1 : 3 * fa; });

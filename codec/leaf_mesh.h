@@ -142,34 +142,35 @@ class LeafMesh {
   // vl, leaving their fan indices in walk_; returns vr, or UINT32_MAX when a
   // face is missing or repeats, or vr == vl.
   uint32_t WalkFan(uint32_t vl, uint32_t wedge) const;
-  // Orders the gathered fan as a cycle in cycle_ when vs is an interior
-  // vertex of a manifold fan; otherwise leaves cycle_ empty (the general,
-  // slower walks then apply).
-  bool OrderClosedFan();
+  // Splits the gathered fan into runs (below), quickly when vs's list is
+  // already in cycle order; relinks the list when the runs are one cycle.
+  void FindRuns();
+  // Whether the gathered fan is one cycle (vs is an interior vertex of a
+  // manifold fan), the case splits keep the touched lists in order for.
+  bool OneCycle() const { return runs_.size() == 1 && runs_[0].closed; }
   // Fills ranked_, unordered, with each neighbour's score for a wedge of
   // `wedge` faces (spec section 11, "vl rank").
   void ScorePreparedNeighbors(uint32_t wedge);
 
   // The fan's corner whose next vertex is v, or kNone (needs by_next_).
   uint32_t CornerWithNext(uint32_t v) const;
-  // A fan that is not one cycle, as runs of corners: each corner's next
-  // vertex is the previous corner's third. A closed run is a cycle.
+  // The gathered fan as runs of corners: each corner's next vertex is the
+  // previous corner's third. A closed run is a cycle.
   struct Run {
     uint32_t begin, length;  // in run_order_
     bool closed;
   };
-  // Checks a walk of `wedge` corners from corner `start` along its run; on
-  // success sets *first to its first position in run_order_ (and returns
-  // its run's begin), else returns kNone.
-  uint32_t RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const;
+  // Whether a walk of `wedge` corners from corner `start` along its run is
+  // possible; if so sets *first to its first position in run_order_.
+  bool RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const;
   std::vector<std::pair<uint32_t, uint32_t>> by_next_;  // (next vertex, fan index), sorted
   std::vector<Run> runs_;
   std::vector<uint32_t> run_order_, run_of_, run_position_;  // fan indices by run; per fan index its run and place
+  bool in_fan_order_ = false;  // one cycle in the list's own order: run_of_, run_position_ unset
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
   mutable std::vector<uint32_t> walk_;   // fan indices of the last walk
-  std::vector<uint32_t> cycle_;          // fan indices in cycle order (closed fans only)
-  mutable uint32_t walk_start_ = 0;      // the last closed walk's first position in cycle_
+  mutable uint32_t walk_start_ = 0;      // the last walk's first position in run_order_
   bool unique_directed_edges_ = false;   // Init's faces had no directed edge twice
   uint32_t prepared_vs_ = 0;
   std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
