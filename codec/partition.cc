@@ -138,6 +138,11 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
   result.tree = tree;
   const auto neighbors = FaceNeighbors(mesh);
   const uint32_t nf = static_cast<uint32_t>(mesh.triangles.size());
+  // Face centroids, for the traversal's path lengths.
+  std::vector<Vec3> centroids(nf, Vec3{0, 0, 0});
+  for (uint32_t f = 0; f < nf; ++f)
+    for (uint32_t v : mesh.triangles[f])
+      for (int k = 0; k < 3; ++k) centroids[f][k] += mesh.positions[v][k] / 3;
   // node_of[f]: the node face f belongs to at the level being split.
   std::vector<uint32_t> node_of(nf, 0);
   std::vector<std::vector<uint32_t>> node_faces(1);
@@ -180,23 +185,16 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
       std::unordered_map<uint32_t, uint32_t> claim;
       claim.reserve(faces.size() * 2);
       auto in_node = [&](uint32_t f) { return f != kNone && node_of[f] == node; };
-      auto centroid = [&](uint32_t f) {
-        const Triangle& t = mesh.triangles[f];
-        Vec3 c{0, 0, 0};
-        for (uint32_t v : t)
-          for (int k = 0; k < 3; ++k) c[k] += mesh.positions[v][k] / 3;
-        return c;
-      };
       using Reach = std::pair<double, uint32_t>;  // path length, face
       std::vector<std::priority_queue<Reach, std::vector<Reach>, std::greater<Reach>>> frontier(tree.k);
       std::vector<size_t> sizes(tree.k, 0);
       auto take = [&](uint32_t f, uint32_t c, double length) {
         claim.emplace(f, c);
         ++sizes[c];
-        const Vec3 from = centroid(f);
+        const Vec3& from = centroids[f];
         for (uint32_t g : neighbors[f]) {
           if (!in_node(g) || claim.count(g)) continue;
-          const Vec3 to = centroid(g);
+          const Vec3& to = centroids[g];
           const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
           frontier[c].push({length + std::sqrt(dx * dx + dy * dy + dz * dz), g});
         }
