@@ -79,7 +79,21 @@ void RangeEncoder::Tree(TreeModel& m, int bits, uint32_t value) {
 }
 
 std::vector<uint8_t> RangeEncoder::Finish() {
+  // Any value in [low, low + range) decodes the same, and a decoder reads
+  // up to kRangeTailBytes zero bytes past the end (spec 5.2): flush the one
+  // with the most trailing zero bytes and leave those out. range >= 2^24,
+  // so a multiple of 2^24 is always in reach; the flush costs 1 or 2 bytes
+  // instead of LZMA's 4.
+  for (int zero_bits : {32, 24}) {
+    const uint64_t mask = (uint64_t(1) << zero_bits) - 1;
+    const uint64_t x = (low_ + mask) & ~mask;
+    if (x - low_ < range_) {
+      low_ = x;
+      break;
+    }
+  }
   for (int i = 0; i < 5; ++i) ShiftLow();
+  for (size_t i = 0; i < kRangeTailBytes && !out_.empty() && out_.back() == 0; ++i) out_.pop_back();
   return std::move(out_);
 }
 

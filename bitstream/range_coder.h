@@ -5,8 +5,9 @@
 // each range-coded piece of a file decodes on its own.
 //
 // RangeDecoder never reads outside its buffer: past the end it reads zero
-// bytes and sets a sticky overrun flag, which callers check once after a
-// structure (as with ByteReader). Every decode call terminates in a bounded
+// bytes (the encoder leaves trailing zeros out), and beyond the first
+// kRangeTailBytes of them sets a sticky overrun flag, which callers check
+// once after a structure (as with ByteReader). Every decode call terminates in a bounded
 // number of steps whatever the bytes.
 #pragma once
 
@@ -21,6 +22,9 @@ namespace vdpm {
 constexpr int kRangeProbabilityBits = 11;
 constexpr uint32_t kRangeProbabilityOne = 1u << kRangeProbabilityBits;
 constexpr uint32_t kRangeTop = 1u << 24;
+// A decoder reads up to this many zero bytes past the end of the data: the
+// encoder leaves the zeros its flush ends with out.
+constexpr size_t kRangeTailBytes = 4;
 
 // The probability, in 1/2048ths, that the next bit is 0, and how often the
 // model has adapted (counted up to kSettledUses).
@@ -115,13 +119,14 @@ class RangeDecoder {
   // -log2(its probability), to *sink (nullptr: stop). For cost reports.
   void set_information_sink(double* sink) { sink_ = sink; }
 
-  // True once a read went past the end of the data.
+  // True once a read went more than kRangeTailBytes past the end of the data.
   bool overrun() const { return overrun_; }
   // True once an integer code was longer than any encoder writes.
   bool invalid() const { return invalid_; }
-  // Whether every byte was consumed, and no more: a well-formed piece of
-  // range-coded data is read exactly to its end.
-  bool at_end() const { return !overrun_ && pos_ == size_; }
+  // Whether every byte was consumed, with at most kRangeTailBytes zeros
+  // read past the end: a well-formed piece of range-coded data is read to
+  // its end.
+  bool at_end() const { return !overrun_ && pos_ >= size_; }
 
  private:
   uint8_t NextByte();
@@ -138,7 +143,7 @@ class RangeDecoder {
 // The decoder's per-bit steps, inline: they run for every coded bit.
 inline uint8_t RangeDecoder::NextByte() {
   if (pos_ < size_) return data_[pos_++];
-  overrun_ = true;
+  if (++pos_ - size_ > kRangeTailBytes) overrun_ = true;
   return 0;
 }
 

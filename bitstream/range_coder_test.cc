@@ -117,9 +117,39 @@ TEST(RangeCoder, ModelsAdaptOnTheSpecsScheduleAndStayInBounds) {
   }
 }
 
-TEST(RangeCoder, EmptyInputCodesToFourBytes) {
+TEST(RangeCoder, EmptyInputCodesToNoBytes) {
   RangeEncoder e;
-  EXPECT_EQ(e.Finish().size(), 4u);
+  EXPECT_TRUE(e.Finish().empty());
+  RangeDecoder d(nullptr, 0);
+  EXPECT_TRUE(d.at_end());
+}
+
+TEST(RangeCoder, TheFlushIsShortAndItsTrailingZerosAreImplied) {
+  for (uint32_t seed = 1; seed <= 20; ++seed) {
+    const Script s = RandomScript(100 + seed, 50 * seed);
+    const std::vector<uint8_t> bytes = Encode(s);
+    ASSERT_FALSE(bytes.empty());
+    // The encoder leaves out the zeros a decoder reads past the end, so
+    // the data never ends in one unless more than four were flushed.
+    EXPECT_NE(bytes.back(), 0) << seed;
+    // The flush ends on a multiple of 2^24, so at least three zeros were
+    // left out: writing them out changes nothing. More than four zeros
+    // after the data are bytes left over.
+    for (size_t extra = 0; extra <= kRangeTailBytes + 1; ++extra) {
+      std::vector<uint8_t> padded = bytes;
+      padded.insert(padded.end(), extra, 0);
+      RangeDecoder d(padded.data(), padded.size());
+      Models m;
+      bool same = true;
+      for (size_t i = 0; i < s.kind.size(); ++i) same = same && DecodeOne(d, m, s.kind[i]) == s.value[i];
+      EXPECT_TRUE(same) << seed << " " << extra;
+      if (extra <= 3) {
+        EXPECT_TRUE(d.at_end()) << seed << " " << extra;
+      } else if (extra > kRangeTailBytes) {
+        EXPECT_FALSE(d.at_end()) << seed << " " << extra;
+      }
+    }
+  }
 }
 
 TEST(RangeCoder, TruncationIsAnOverrunNotARead) {

@@ -3,19 +3,19 @@
 #include <algorithm>
 #include <array>
 
-#include "bitstream/byte_io.h"
 #include "bitstream/range_coder.h"
 #include "codec/residual_frame.h"
 
 namespace vdpm {
 
 namespace {
-constexpr uint64_t kMaxRounds = 255;
 
 // The position predictors a layer chunk chooses from (spec section 11,
 // step 7). The encoder tries each and keeps the shortest chunk.
 constexpr SplitPredictor kPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
 constexpr uint64_t kPredictorCount = sizeof kPredictors / sizeof kPredictors[0];
+constexpr int kPredictorBits = 2;  // the row is the coded data's first two direct bits
+static_assert(kPredictorCount == 1u << kPredictorBits, "every predictor value names a row");
 
 // The adaptive models of one layer chunk (spec section 11), all starting at
 // one half, so each chunk decodes on its own.
@@ -75,14 +75,13 @@ int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
 
 StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSplit>> rounds, uint8_t predictor,
                                                LeafMesh* mesh) {
-  ByteWriter out;
-  out.Varint(rounds.size());
-  for (const std::vector<PlannedSplit>& splits : rounds) out.Varint(splits.size());
-  out.U8(predictor);
   RangeEncoder rc;
+  rc.Direct(predictor, kPredictorBits);
   LayerModels m;
   std::vector<uint8_t> blocked;
-  for (std::vector<PlannedSplit>& splits : rounds) {
+  for (size_t r = 0; r < rounds.size(); ++r) {
+    std::vector<PlannedSplit>& splits = rounds[r];
+    if (splits.empty()) return Status::Error("internal: empty round of vertex splits");
     std::sort(splits.begin(), splits.end(), [](const PlannedSplit& a, const PlannedSplit& b) { return a.vs < b.vs; });
     const uint32_t round_vertices = mesh->vertex_count();
     blocked.assign(round_vertices, 0);
@@ -116,11 +115,13 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
       OrientTangents(mesh->positions()[s.vs], pred, frame, &coded);
       for (int k = 0; k < 3; ++k) rc.SInt(k < 2 ? m.tangent : m.normal, static_cast<int32_t>(coded[k]));
     }
+    // The layer ends with its last split: the decoder knows the count it
+    // must reach, so the last round's remaining flags are not coded.
+    if (r + 1 == rounds.size()) break;
     for (; next_flag < round_vertices; ++next_flag)
       if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
   }
-  out.Bytes(rc.Finish());
-  return out.Take();
+  return rc.Finish();
 }
 }  // namespace
 
@@ -145,35 +146,18 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<Planned
 
 Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
                    ByteCosts* costs) {
-  ByteReader in(data, size);
-  // Round sizes first. Each round's splits add vertices, so round r's flags
-  // cover more vertices than r-1's.
-  const uint64_t round_count = in.VarintAtMost(kMaxRounds, "round_count");
-  if (in.ok() && round_count == 0) in.Fail("layer with no rounds");
-  std::vector<uint32_t> round_splits;
-  uint64_t n = mesh->vertex_count(), split_count = 0;
-  for (uint64_t r = 0; r < round_count && in.ok(); ++r) {
-    uint64_t s = in.VarintAtMost(std::min<uint64_t>(n, expected_vertex_count - std::min<uint64_t>(n, expected_vertex_count)),
-                                 "round split_count");
-    if (in.ok() && s == 0) in.Fail("round with no splits");
-    round_splits.push_back(static_cast<uint32_t>(s));
-    split_count += s;
-    n += s;
-  }
-  // The rounds must end at the hierarchy's vertex count: that bounds the
-  // work (at most 255 flags per vertex) and what is allocated.
-  if (in.ok() && n != expected_vertex_count) in.Fail("round sizes do not reach the hierarchy's vertex count");
-  const uint8_t predictor = in.U8();
-  if (in.ok() && predictor >= kPredictorCount) in.Fail("unknown position predictor " + std::to_string(predictor));
-  // A split codes at least five adaptive bits, each of which costs at least
-  // log2(2048/2033) bits (spec 5.2): no chunk holds more than 151 splits a
-  // byte. This bounds what a hostile hierarchy count makes us allocate.
-  if (in.ok() && split_count > MaxSplitsInLayerChunk(size)) in.Fail("layer chunk too short for its round sizes");
-  if (!in.ok()) return Status::Error(in.error());
-  const size_t framing_end = in.position();
-  mesh->Reserve(n, mesh->faces().size() + 2 * split_count);
+  // The hierarchy fixes how many splits the layer holds. A split decodes at
+  // least five adaptive bits, each of which costs at least log2(2048/2033)
+  // bits (spec 5.2): no chunk holds more than 151 splits a byte of the data
+  // it reads. This bounds what a hostile hierarchy count makes us allocate.
+  const uint32_t start_vertices = mesh->vertex_count();
+  if (expected_vertex_count <= start_vertices) return Status::Error("layer adds no vertices");
+  const uint64_t split_count = expected_vertex_count - start_vertices;
+  if (split_count > MaxSplitsInLayerChunk(size)) return Status::Error("layer chunk too short for its split count");
+  mesh->Reserve(expected_vertex_count, mesh->faces().size() + 2 * split_count);
 
-  RangeDecoder rc(data + framing_end, size - framing_end);
+  RangeDecoder rc(data, size);
+  const uint32_t predictor = rc.Direct(kPredictorBits);
   LayerModels m;
   double connectivity_bits = 0, geometry_bits = 0;
   if (costs) rc.set_information_sink(&connectivity_bits);
@@ -184,14 +168,15 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   auto fail = [&](const std::string& what) {
     return Status::Error(rc.overrun() ? "layer chunk truncated: range-coded data ends early" : what);
   };
-  for (uint32_t expected : round_splits) {
+  // Rounds until the leaf holds the hierarchy's vertex count; each round
+  // reads at least one flag, so an overrun check per round bounds the work
+  // by the chunk's size.
+  while (mesh->vertex_count() < expected_vertex_count) {
     const uint32_t round_vertices = mesh->vertex_count();
     blocked.assign(round_vertices, 0);
-    uint32_t found = 0;
-    for (uint32_t vs = 0; vs < round_vertices; ++vs) {
+    for (uint32_t vs = 0; vs < round_vertices && mesh->vertex_count() < expected_vertex_count; ++vs) {
       if (blocked[vs]) continue;  // a neighbour of an earlier split: no flag
       if (!rc.Bit(m.flag[FlagContext(*mesh, vs)])) continue;
-      if (++found > expected) return fail("round has more split flags than its split_count");
       if (mesh->FaceCount(vs) > kMaxSplitFaces)
         return fail("vsplit of vertex " + std::to_string(vs) + ", which lies in more than 32768 faces");
       const int32_t centre = WedgeCentre(*mesh, vs);
@@ -225,7 +210,8 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       if (rc.invalid()) return fail("layer chunk holds an integer code longer than any encoder writes");
       mesh->SetPosition(mesh->vertex_count() - 1, position);
     }
-    if (found != expected) return fail("round has fewer split flags than its split_count");
+    if (mesh->vertex_count() == round_vertices) return fail("round with no vertex splits");
+    if (rc.overrun()) return fail("");
   }
   if (!rc.at_end())
     return fail("trailing bytes after the layer's range-coded data");
@@ -233,10 +219,8 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
     // Connectivity and geometry are interleaved in one range-coded piece:
     // its bytes are shared out by the information each part carried.
     const double total = connectivity_bits + geometry_bits;
-    const size_t coded = size - framing_end;
-    const size_t geometry = total > 0 ? static_cast<size_t>(coded * geometry_bits / total + 0.5) : 0;
-    costs->Add(cost::kFraming, framing_end);
-    costs->Add(cost::kEnhancementConnectivity, coded - geometry);
+    const size_t geometry = total > 0 ? static_cast<size_t>(size * geometry_bits / total + 0.5) : 0;
+    costs->Add(cost::kEnhancementConnectivity, size - geometry);
     costs->Add(cost::kEnhancementGeometry, geometry);
   }
   return Status();

@@ -1,10 +1,10 @@
 // Enhancement layers (spec/vdpm-format.md section 11): one layer of a leaf
 // is a sequence of rounds; a round is a set of independent vertex splits
 // applied in ascending order of the split vertex's local id, no two of whose
-// split vertices are neighbours. Coded as the rounds' split counts, the
-// chunk's position predictor, then one range-coded piece: per vertex a split
-// flag (none for the neighbours of a vertex that split earlier in the
-// round), and per split the wedge size (as an offset from half of vs's face
+// split vertices are neighbours. Coded as one range-coded piece: the chunk's
+// position predictor, then per vertex a split flag (none for the neighbours
+// of a vertex that split earlier in the round; rounds and the layer end
+// where the hierarchy's vertex count says), and per split the wedge size (as an offset from half of vs's face
 // count), vl by its geometric rank among vs's neighbours, and the new
 // vertex's position as a residual from the predictor's weighting of vs, the
 // vertex across the new ring and the rest of the ring, coded in the ring's
@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bitstream/range_coder.h"
 #include "bitstream/status.h"
 #include "codec/costs.h"
 #include "codec/leaf_mesh.h"
@@ -35,9 +36,10 @@ struct PlannedSplit {
 StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh);
 
 // The most vertex splits a layer chunk of `size` bytes may hold (spec
-// section 13, Limits); DecodeLayer rejects a chunk whose rounds claim more.
+// section 13, Limits); DecodeLayer rejects a layer that the hierarchy says
+// adds more vertices.
 constexpr uint64_t kMaxSplitsPerLayerByte = 160;
-inline uint64_t MaxSplitsInLayerChunk(size_t size) { return kMaxSplitsPerLayerByte * size; }
+inline uint64_t MaxSplitsInLayerChunk(size_t size) { return kMaxSplitsPerLayerByte * (uint64_t(size) + kRangeTailBytes); }
 
 // The most faces a split vertex may lie in (spec section 11, step 4): it
 // keeps every vl score (a sum of squared grid distances, each below 2^48)

@@ -183,17 +183,17 @@ class RangeData {
     }
     return v;
   }
-  // End rule: every byte read, none beyond.
+  // End rule: every byte read, at most 4 zeros beyond.
   void end() const {
     if (overrun_) Reject("range-coded data: read beyond its end");
-    if (pos_ != n_) Reject("range-coded data: bytes left over");
+    if (pos_ < n_) Reject("range-coded data: bytes left over");
   }
   bool overrun() const { return overrun_; }
 
  private:
-  uint8_t next_byte() {
+  uint8_t next_byte() {  // zero past the end; more than 4 past it is an overrun
     if (pos_ < n_) return p_[pos_++];
-    overrun_ = true;
+    if (++pos_ > n_ + 4) overrun_ = true;
     return 0;
   }
   void normalize() {
@@ -600,40 +600,28 @@ int FlagContext(const Leaf& m, uint32_t v) {
 }
 
 void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
-  Reader r(p, n, "layer chunk");
-  const uint64_t rounds = r.varint(1, 255, "round_count");
-  std::vector<uint64_t> split_count;
-  uint64_t vertices = m.q.size(), splits = 0;
-  for (uint64_t i = 0; i < rounds; ++i) {
-    uint64_t s = r.varint(1, vertices, "split_count");
-    split_count.push_back(s);
-    splits += s;
-    vertices += s;
-    if (vertices > want.vertices) Reject("layer chunk: rounds overshoot the hierarchy's vertex count");
-  }
-  if (vertices != want.vertices) Reject("layer chunk: rounds do not reach the hierarchy's vertex count");
-  if (splits > 160 * n) Reject("layer chunk: more than 160 splits per byte");
+  // Section 11: the hierarchy fixes the split count; at most 160 a byte.
+  const uint64_t splits = want.vertices - m.q.size();
+  if (want.vertices <= m.q.size()) Reject("layer chunk: the hierarchy's layer adds no vertices");
+  if (splits > 160 * (n + 4)) Reject("layer chunk: more than 160 splits per byte (plus 4)");
   // Section 11, step 7: the predictor table, weights of vs, of the vertex
-  // across, and of the mean of the others.
+  // across, and of the mean of the others. The row is the data's first two
+  // direct bits.
   static const int64_t kWeights[4][3] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
-  const uint8_t predictor = r.u8();
-  if (predictor > 3) Reject("layer chunk: unknown position predictor " + std::to_string(predictor));
-  const int64_t* weight = kWeights[predictor];
-  RangeData d(p + r.pos(), r.left());
+  RangeData d(p, n);
+  const int64_t* weight = kWeights[d.direct(2)];
   Prob flag[7];
   TreeProbs vl[5];
   SIntProbs wedge[4], tangent, normal;
   const int64_t max_q = (int64_t(1) << h.qbits) - 1;
   // On an overrun the values are meaningless: report it rather than them.
   auto reject = [&](const std::string& why) { Reject(d.overrun() ? "range-coded data: read beyond its end" : why); };
-  for (uint64_t round = 0; round < rounds; ++round) {
+  while (m.q.size() < want.vertices) {                              // a round
     const uint32_t present = static_cast<uint32_t>(m.q.size());
     std::vector<bool> blocked(present, false);
-    uint64_t ones = 0;
-    for (uint32_t vs = 0; vs < present; ++vs) {
+    for (uint32_t vs = 0; vs < present && m.q.size() < want.vertices; ++vs) {
       if (blocked[vs]) continue;                                    // step 1
       if (!d.bit(flag[FlagContext(m, vs)])) continue;               // step 2
-      if (++ones > split_count[round]) reject("layer chunk: more flags than split_count");
       for (const Tri& t : m.faces)                                  // step 3
         if (t[0] == vs || t[1] == vs || t[2] == vs)
           for (uint32_t w : t)
@@ -711,7 +699,8 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
         m.q[vt][c] = v;
       }
     }
-    if (ones != split_count[round]) reject("layer chunk: flags disagree with split_count");
+    if (m.q.size() == present) reject("layer chunk: a round with no splits");
+    if (d.overrun()) reject("");
   }
   d.end();
   if (m.faces.size() != want.faces) Reject("layer chunk: face count differs from the hierarchy");

@@ -212,17 +212,15 @@ struct HandSplit {
 constexpr vdpm::SplitPredictor kSpecPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
 
 // A layer chunk written field by field from spec section 11 against `mesh`
-// (the leaf before the layer): round r declares split_counts[r] and holds
-// rounds[r], in ascending vs. Writing stops after the first split the mesh
+// (the leaf before the layer): the predictor row, then rounds[r] in
+// ascending vs, the last round's flags ending with its last split (where a
+// decoder that reaches the hierarchy's count stops; an empty last round
+// codes all its flags as 0). Writing stops after the first split the mesh
 // cannot take: a decoder must reject the chunk there, so nothing after it
 // matters.
-Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
-                 const std::vector<std::vector<HandSplit>>& rounds, uint8_t predictor = 0) {
-  vdpm::ByteWriter w;
-  w.Varint(split_counts.size());
-  for (uint64_t c : split_counts) w.Varint(c);
-  w.U8(predictor);
+Bytes LayerBytes(vdpm::LeafMesh mesh, const std::vector<std::vector<HandSplit>>& rounds, uint8_t predictor = 0) {
   vdpm::RangeEncoder rc;
+  rc.Direct(predictor, 2);
   vdpm::BitModel flag[7];
   vdpm::TreeModel vl[5];
   vdpm::SIntModel wedge[4], tangent, normal;
@@ -232,11 +230,13 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
     return f <= 4 ? 1 : f >= 9 ? 6 : int(f) - 3;
   };
   bool stopped = false;
-  for (const std::vector<HandSplit>& splits : rounds) {
+  for (size_t r = 0; r < rounds.size(); ++r) {
+    const std::vector<HandSplit>& splits = rounds[r];
+    const bool last_round = r + 1 == rounds.size();
     const uint32_t n = mesh.vertex_count();
     std::vector<bool> blocked(n, false);
     size_t next = 0;
-    for (uint32_t v = 0; v < n && !stopped; ++v) {
+    for (uint32_t v = 0; v < n && !stopped && !(last_round && !splits.empty() && next == splits.size()); ++v) {
       const bool splits_here = next < splits.size() && splits[next].vs == v;
       if (blocked[v]) {
         if (splits_here) Die("hand-written split of a blocked vertex");
@@ -264,8 +264,7 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
       stopped = s.wedge < 1 || s.wedge > int64_t(faces);
       if (stopped) break;
       const uint32_t vl_id = mesh.PreparedNeighborByRank(s.vl_rank, static_cast<uint32_t>(s.wedge));
-      stopped = vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr) ||
-                predictor >= 4;  // a decoder rejects an unknown predictor before the splits
+      stopped = vl_id == UINT32_MAX || !mesh.ApplyPreparedSplit(vl_id, static_cast<uint32_t>(s.wedge), {0, 0, 0}, &vr);
       if (stopped) break;
       const vdpm::GridPos pred = mesh.PredictLastSplit(kSpecPredictors[predictor]);
       const vdpm::ResidualFrame frame = vdpm::ResidualFrame::FromRing(mesh.positions(), mesh.LastRing());
@@ -282,13 +281,11 @@ Bytes LayerBytes(const std::vector<uint64_t>& split_counts, vdpm::LeafMesh mesh,
     }
     if (stopped) break;
   }
-  w.Bytes(rc.Finish());
-  return w.Take();
+  return rc.Finish();
 }
 
-Bytes LayerBytes(uint64_t split_count, const vdpm::LeafMesh& mesh, const std::vector<HandSplit>& splits,
-                 uint8_t predictor = 0) {
-  return LayerBytes(std::vector<uint64_t>{split_count}, mesh, {splits}, predictor);
+Bytes LayerBytes(const vdpm::LeafMesh& mesh, const std::vector<HandSplit>& splits, uint8_t predictor = 0) {
+  return LayerBytes(mesh, std::vector<std::vector<HandSplit>>{splits}, predictor);
 }
 
 // The hand-written form (predictor 0) of a split the mesh can take.
@@ -356,12 +353,12 @@ Bytes LongestLeaf(const Bytes& file) {
   };
   for (uint32_t l = 1; l < kLayers; ++l) {
     const vdpm::LeafMesh before = mesh;
-    layers.push_back(LayerBytes(1, before, {take()}));
+    layers.push_back(LayerBytes(before, {take()}));
   }
   const vdpm::LeafMesh before = mesh;
   std::vector<std::vector<HandSplit>> rounds;
   for (uint32_t r = 0; r < kRounds; ++r) rounds.push_back({take()});
-  layers.push_back(LayerBytes(std::vector<uint64_t>(kRounds, 1), before, rounds));
+  layers.push_back(LayerBytes(before, rounds));
 
   // The hierarchy: one vertex and two faces per split, errors falling to 0.
   const vdpm::LayerInfo old_full = L.back();
@@ -596,18 +593,16 @@ int main(int argc, char** argv) {
       return h;
     };
     Invalid("vsplit_vl_out_of_range.vdpm",
-            with_layer(LayerBytes(1, m, {one(static_cast<uint32_t>(nb_before.size()), 1, {0, 0, 0})}), 1),
+            with_layer(LayerBytes(m, {one(static_cast<uint32_t>(nb_before.size()), 1, {0, 0, 0})}), 1),
             "neighbour that does not exist", "a vertex split whose vl_rank equals its vertex's neighbour count");
-    Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 200, {0, 0, 0})}), 1),
+    Invalid("vsplit_wedge_too_big.vdpm", with_layer(LayerBytes(m, {one(vl_index, 200, {0, 0, 0})}), 1),
             "wedge does not fit", "a vertex split whose wedge is larger than the fan");
-    Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {-100000, 0, 0})}), 1),
+    Invalid("vsplit_off_grid.vdpm", with_layer(LayerBytes(m, {one(vl_index, 1, {-100000, 0, 0})}), 1),
             "outside the grid", "a new vertex's position leaves the 12-bit grid");
-    Invalid("layer_predictor_4.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0})}, 4), 1),
-            "unknown position predictor 4", "a layer chunk naming position predictor 4 (the table has 0 to 3)");
-    HandSplit last = one(vl_index, 1, {0, 0, 0});
-    last.vs = base_vertices - 1;  // far from vs in id order; must not be its neighbour
-    Invalid("round_flag_count.vdpm", with_layer(LayerBytes(1, m, {one(vl_index, 1, {0, 0, 0}), last}), 1),
-            "more split flags than its split_count", "a round with two split flags and split_count 1");
+    Invalid("round_no_splits.vdpm", with_layer(LayerBytes(m, std::vector<std::vector<HandSplit>>{{}}), 1),
+            "round with no vertex splits", "a layer whose round has no split flag set (the layer must still add a vertex)");
+    Invalid("layer_fewer_splits.vdpm", with_layer(LayerBytes(m, {one(vl_index, 1, {0, 0, 0})}), 2), "",
+            "the hierarchy says layer 1 adds 2 vertices, its chunk ends after 1 split");
     // Valid, written by hand: leaf 0 keeps one layer holding one split the
     // encoder never makes, of an interior vertex with its wedge one face
     // short of the whole fan (far from the coded centre) and a residual
@@ -638,7 +633,7 @@ int main(int argc, char** argv) {
         const auto& e = p.index.chunks[i];
         if (e.kind != vdpm::ChunkKind::kLayer || e.node != leaf_node) continue;
         if (e.layer == 1) {
-          p.payloads[i] = LayerBytes(1, m, {h}, 3);
+          p.payloads[i] = LayerBytes(m, {h}, 3);
         } else {
           p.index.chunks.erase(p.index.chunks.begin() + i);
           p.payloads.erase(p.payloads.begin() + i);
@@ -648,9 +643,6 @@ int main(int argc, char** argv) {
       Valid("hand_split_k2_l1.vdpm", Rebuild(p),
             "written from the spec's syntax: one hand-made split in leaf 0 (wedge F - 1, residual of about 2000 grid steps, predictor 3), leaf 0 with 1 layer, leaf 1 with 3");
     }
-    Invalid("round_exceeds_vertices.vdpm",
-            with_layer(LayerBytes(base_vertices + 1, m, {one(vl_index, 1, {0, 0, 0})}), base_vertices + 1),
-            "round split_count out of range", "a round claims more splits than there are vertices");
   }
   // A base whose faces hold one directed edge twice (spec section 10): the
   // one-leaf sphere with one face turned over, so that it runs along its
