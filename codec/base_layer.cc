@@ -17,46 +17,54 @@
 namespace vdpm {
 namespace {
 
-// Draco codes positions that are grid integers: explicit quantization with
-// origin 0 and range 2^bits - 1 makes Draco's step exactly 1, so grid values
-// pass through exactly.
+// Draco codes positions as what they are, grid integers: a 32-bit integer
+// attribute passes through exactly and, unlike explicit quantization of
+// floats, needs no quantization header (17 bytes a chunk: the cow's file
+// -1.5%).
 //
 // With `id_positions`, each vertex's position instead spells its index
-// (16 bits per coordinate: well inside what Draco's float quantizer keeps
-// exact, which ends below 2^23). Draco's Edgebreaker traversal, and so its output
-// order, depends on connectivity only; encoding the same connectivity with
-// id positions shows where each vertex went. The encoder checks that
-// assumption on every chunk.
+// (16 bits per coordinate, exact as Draco floats too). Draco's Edgebreaker traversal, and so its output order, depends on
+// connectivity only; encoding the same connectivity with id positions shows
+// where each vertex went. The encoder checks that assumption on every chunk.
 constexpr int kIdBits = 16;
 
-std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions) {
+std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions, DracoPositions type) {
   auto mesh = std::make_unique<draco::Mesh>();
   const uint32_t n = static_cast<uint32_t>(base.vertices.size());
   mesh->set_num_points(n);
+  const bool as_float = type == DracoPositions::kQuantizedFloat;
   draco::GeometryAttribute pos;
-  pos.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, 12, 0);
+  pos.Init(draco::GeometryAttribute::POSITION, nullptr, 3, as_float ? draco::DT_FLOAT32 : draco::DT_INT32, false, 12, 0);
   int pos_id = mesh->AddAttribute(pos, true, n);
   for (uint32_t i = 0; i < n; ++i) {
     const GridPos& q = base.vertices[i].q;
-    float p[3] = {float(q[0]), float(q[1]), float(q[2])};
-    if (id_positions) p[0] = float(i & ((1u << kIdBits) - 1)), p[1] = float(i >> kIdBits), p[2] = 0;
-    mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), p);
+    int32_t p[3] = {q[0], q[1], q[2]};
+    if (id_positions) p[0] = static_cast<int32_t>(i & 0xFFFF), p[1] = static_cast<int32_t>(i >> kIdBits), p[2] = 0;
+    const float f[3] = {float(p[0]), float(p[1]), float(p[2])};  // exact: below 2^24
+    if (as_float)
+      mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), f);
+    else
+      mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), p);
   }
   for (const Triangle& t : base.faces)
     mesh->AddFace({draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
   return mesh;
 }
 
-StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int qbits,
+// `float_bits`: quantize a float position attribute at that many bits,
+// origin 0 and range 2^bits - 1, making Draco's step exactly 1.
+StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int float_bits,
                                            int prediction = draco::PREDICTION_UNDEFINED) {
   draco::Encoder encoder;
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   encoder.SetSpeedOptions(0, 0);
   if (prediction != draco::PREDICTION_UNDEFINED)
     encoder.SetAttributePredictionScheme(draco::GeometryAttribute::POSITION, prediction);
-  const float origin[3] = {0, 0, 0};
-  encoder.SetAttributeExplicitQuantization(draco::GeometryAttribute::POSITION, qbits, 3, origin,
-                                           float((1 << qbits) - 1));
+  if (float_bits > 0) {
+    const float origin[3] = {0, 0, 0};
+    encoder.SetAttributeExplicitQuantization(draco::GeometryAttribute::POSITION, float_bits, 3, origin,
+                                             float((1 << float_bits) - 1));
+  }
   draco::EncoderBuffer buffer;
   draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
   if (!status.ok()) return Status::Error(std::string("Draco encoder: ") + status.error_msg());
@@ -119,20 +127,26 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
   return leaves;
 }
 
-StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits) {
+StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
+                                               DracoPositions positions) {
   // Learn Draco's point and face order from an encoding whose positions
   // spell vertex ids, then store the real one after checking that both
   // decode to the same order.
-  auto with_ids = DracoEncode(*BuildDracoMesh(base, true), kIdBits);
+  const int32_t max_q = (int32_t(1) << qbits) - 1;
+  for (const VertexKey& k : base.vertices)
+    for (int32_t c : k.q)
+      if (c < 0 || c > max_q) return Status::Error("internal: base vertex off the grid");
+  const bool as_float = positions == DracoPositions::kQuantizedFloat;
+  auto with_ids = DracoEncode(*BuildDracoMesh(base, true, positions), as_float ? kIdBits : 0);
   if (!with_ids.ok()) return with_ids.status();
   // Draco's default position prediction (parallelograms) suits filled
   // meshes; the plain difference from the previous vertex suits the thin
   // strips along joint boundaries that most leaf bases are (cow: 2% off the
   // file). Any Draco decoder reads either: keep the shorter.
-  const auto draco_mesh = BuildDracoMesh(base, false);
-  auto plain = DracoEncode(*draco_mesh, qbits);
+  const auto draco_mesh = BuildDracoMesh(base, false, positions);
+  auto plain = DracoEncode(*draco_mesh, as_float ? qbits : 0);
   if (!plain.ok()) return plain.status();
-  auto difference = DracoEncode(*draco_mesh, qbits, draco::PREDICTION_DIFFERENCE);
+  auto difference = DracoEncode(*draco_mesh, as_float ? qbits : 0, draco::PREDICTION_DIFFERENCE);
   if (difference.ok() && difference->size() < plain->size()) plain = std::move(difference);
   auto decoded_ids = DracoDecode(with_ids->data(), with_ids->size());
   auto decoded = DracoDecode(plain->data(), plain->size());
@@ -145,13 +159,14 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
   const draco::PointAttribute* pos_b = b.GetNamedAttribute(draco::GeometryAttribute::POSITION);
   std::vector<uint32_t> point_vertex(a.num_points());
   for (uint32_t p = 0; p < a.num_points(); ++p) {
-    float pa[3], pb[3];
-    pos_a->GetMappedValue(draco::PointIndex(p), pa);
-    pos_b->GetMappedValue(draco::PointIndex(p), pb);
-    uint64_t id = uint64_t(pa[0]) | (uint64_t(pa[1]) << kIdBits);
-    if (id >= base.vertices.size()) return Status::Error("Draco changed the base mesh's vertices");
+    int32_t pa[3], pb[3];
+    if (!pos_a->ConvertValue<int32_t, 3>(pos_a->mapped_index(draco::PointIndex(p)), pa) ||
+        !pos_b->ConvertValue<int32_t, 3>(pos_b->mapped_index(draco::PointIndex(p)), pb) || pa[0] < 0 || pa[1] < 0 ||
+        (uint64_t(pa[0]) | uint64_t(pa[1]) << kIdBits) >= base.vertices.size())
+      return Status::Error("Draco changed the base mesh's vertices");
+    const uint64_t id = uint64_t(pa[0]) | uint64_t(pa[1]) << kIdBits;
     const GridPos& q = base.vertices[id].q;
-    if (pb[0] != float(q[0]) || pb[1] != float(q[1]) || pb[2] != float(q[2]))
+    if (pb[0] != q[0] || pb[1] != q[1] || pb[2] != q[2])
       return Status::Error("Draco's vertex order depends on positions; cannot map base vertices");
     point_vertex[p] = static_cast<uint32_t>(id);
   }

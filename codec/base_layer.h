@@ -50,9 +50,15 @@ bool HasDirectedEdgeTwice(const std::vector<Triangle>& faces, uint32_t vertex_co
 // Splits a node's base into its `leaf_count` leaves' bases.
 std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count);
 
+// How a base chunk's Draco mesh holds grid positions (spec section 10):
+// decoders read both; the encoder writes integers, 17 bytes a chunk shorter.
+enum class DracoPositions { kInteger, kQuantizedFloat };
+
 // Encodes a base chunk payload. `leaf_count` is the number of leaves under the
-// node (1 for a leaf node: no face_leaf stream is written).
-StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits);
+// node (1 for a leaf node: no face_leaf stream is written). Fails on a vertex
+// off the qbits grid.
+StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
+                                               DracoPositions positions = DracoPositions::kInteger);
 
 // Decodes and validates a base chunk payload. `costs`, if given, receives the
 // chunk's bytes by category.

@@ -400,6 +400,25 @@ Bytes LongestLeaf(const Bytes& file) {
   return Rebuild(sorted);
 }
 
+// `file` with every base chunk's Draco positions as quantized floats (the
+// form earlier encoders wrote; spec section 10: decoders read either).
+Bytes WithFloatBases(const Bytes& file) {
+  Parts p = Split(file);
+  const vdpm::Tree& tree = p.hierarchy.tree;
+  const int qbits = p.hierarchy.grid.bits;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+    const auto& e = p.index.chunks[i];
+    if (e.kind != vdpm::ChunkKind::kBase) continue;
+    const uint32_t leaves = tree.LeavesUnder(e.node);
+    auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), leaves, qbits, nullptr);
+    if (!base.ok()) Die(base.status().message());
+    auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, vdpm::DracoPositions::kQuantizedFloat);
+    if (!bytes.ok()) Die(bytes.status().message());
+    p.payloads[i] = bytes.value();
+  }
+  return Rebuild(p);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -426,6 +445,8 @@ int main(int argc, char** argv) {
   Valid("cow_q1.vdpm", Encode(cow.value(), 2, 1, 1, 8), "cow on the smallest grid, qbits = 1: every vertex on a corner of the unit cube (tie ranks throughout)");
   Valid("sphere_k64_l1.vdpm", Encode(vdpm::shapes::UvSphere(40, 24), 64, 1, 12, 8), "the largest K: 64 children of the root");
   Valid("cow_q4_ties.vdpm", Encode(cow.value(), 2, 2, 4, 8), "4-bit grid: many base vertices share a grid position (tie ranks, Draco point copies)");
+  Valid("cow_k2_l2_float_bases.vdpm", WithFloatBases(Encode(cow.value(), 2, 2, 12, 8)),
+        "cow, K=2, L=2, base positions as Draco floats with explicit quantization (as encoders before 2026-12-16 wrote them)");
   ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
   Valid("layers_255_rounds_255.vdpm", LongestLeaf(Encode(vdpm::shapes::UvSphere(48, 30), 2, 1, 12, 8)),
         "written from the spec's syntax: leaf 0 with the most layers a leaf may have (255), layers 1-254 of one split each, "
