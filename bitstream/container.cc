@@ -10,10 +10,9 @@
 namespace vdpm {
 namespace {
 
-// Smallest possible directory entry: kind, node, layer, length (1 byte each)
-// and the 4-byte checksum. Bounds chunk_count before anything is allocated.
-constexpr uint64_t kMinEntrySize = 8;
-constexpr uint64_t kMaxNodeId = (1u << 24);
+// Smallest possible directory entry: a 1-byte length and the 4-byte
+// checksum. Bounds chunk_count before anything is allocated.
+constexpr uint64_t kMinEntrySize = 5;
 
 auto OrderKey(const ChunkEntry& e) { return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node); }
 
@@ -24,6 +23,7 @@ const char* ChunkKindName(ChunkKind kind) {
     case ChunkKind::kHierarchy: return "hierarchy";
     case ChunkKind::kBase: return "base";
     case ChunkKind::kLayer: return "layer";
+    case ChunkKind::kUnnamed: return "unnamed";
   }
   return "unknown";
 }
@@ -36,6 +36,12 @@ uint64_t ContainerIndex::file_size() const {
 
 void ContainerWriter::AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, std::vector<uint8_t> payload) {
   Pending p;
+  // The order is what names the chunks (spec section 4).
+  if (chunks_.empty() != (kind == ChunkKind::kHierarchy) ||
+      (!chunks_.empty() && !(OrderKey(chunks_.back().entry) < std::make_tuple(static_cast<int>(kind), layer, node))))
+    if (order_error_.empty())
+      order_error_ = std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) + " layer " +
+                     std::to_string(layer) + " added out of the spec's order";
   p.entry.kind = kind;
   p.entry.node = node;
   p.entry.layer = layer;
@@ -45,13 +51,11 @@ void ContainerWriter::AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, st
   chunks_.push_back(std::move(p));
 }
 
-std::vector<uint8_t> ContainerWriter::Finish() const {
+StatusOr<std::vector<uint8_t>> ContainerWriter::Finish() const {
+  if (!order_error_.empty()) return Status::Error("internal: " + order_error_);
   ByteWriter dir;
   dir.Varint(chunks_.size());
   for (const Pending& p : chunks_) {
-    dir.U8(static_cast<uint8_t>(p.entry.kind));
-    dir.Varint(p.entry.node);
-    dir.Varint(p.entry.layer);
     dir.Varint(p.entry.length);
     dir.U32(p.entry.checksum);
   }
@@ -99,25 +103,12 @@ StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, u
   uint64_t offset = kFileHeaderSize + index.directory_size;
   for (uint64_t i = 0; i < count && r.ok(); ++i) {
     ChunkEntry e;
-    uint8_t kind = r.U8();
-    if (kind < 1 || kind > 3) {
-      r.Fail("unknown chunk kind " + std::to_string(kind));
-      break;
-    }
-    e.kind = static_cast<ChunkKind>(kind);
-    e.node = static_cast<uint32_t>(r.VarintAtMost(kMaxNodeId, "chunk node"));
-    e.layer = static_cast<uint32_t>(r.VarintAtMost(kMaxChunkLayer, "chunk layer"));
+    e.kind = i == 0 ? ChunkKind::kHierarchy : ChunkKind::kUnnamed;
     e.length = r.VarintAtMost(uint64_t(1) << 48, "chunk length");
     e.checksum = r.U32();
     e.offset = offset;
     offset += e.length;
     if (!r.ok()) break;
-    if (i == 0 && e.kind != ChunkKind::kHierarchy) r.Fail("first chunk is not the hierarchy chunk");
-    if (i > 0 && !(OrderKey(index.chunks.back()) < OrderKey(e)))
-      r.Fail("directory entries out of order or repeated at entry " + std::to_string(i));
-    if (e.kind != ChunkKind::kLayer && e.layer != 0) r.Fail("non-layer chunk with nonzero layer");
-    if (e.kind == ChunkKind::kLayer && e.layer == 0) r.Fail("layer chunk with layer 0");
-    if (e.kind == ChunkKind::kHierarchy && e.node != 0) r.Fail("hierarchy chunk with nonzero node");
     if (file_size != 0 && offset > file_size) r.Fail("chunk " + std::to_string(i) + " reaches past the end of the file");
     index.chunks.push_back(e);
   }
@@ -127,6 +118,19 @@ StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, u
   if (file_size != 0 && index.file_size() != file_size)
     return Status::Error("file has " + std::to_string(file_size - index.file_size()) + " bytes after the last chunk");
   return index;
+}
+
+Status NameChunks(const std::vector<ChunkId>& implied, ContainerIndex* index) {
+  if (implied.size() + 1 != index->chunks.size())
+    return Status::Error("directory lists " + std::to_string(index->chunks.size()) + " chunks; the hierarchy declares " +
+                         std::to_string(implied.size() + 1));
+  for (size_t i = 0; i < implied.size(); ++i) {
+    ChunkEntry& e = index->chunks[i + 1];
+    e.kind = implied[i].kind;
+    e.node = implied[i].node;
+    e.layer = implied[i].layer;
+  }
+  return Status();
 }
 
 Status VerifyChunk(const ChunkEntry& entry, const uint8_t* data, size_t size) {

@@ -1,12 +1,15 @@
 // The .vdpm container (spec/vdpm-format.md, sections "File header",
 // "Directory" and "Chunks"): a fixed 16-byte header, a directory of chunk
-// entries, then the chunks' bytes back to back in directory order. The
-// container knows chunk kinds, node ids and layer numbers only as numbers;
-// what a chunk's payload means is the codec's business.
+// lengths and checksums, then the chunks' bytes back to back in directory
+// order. The first chunk is the hierarchy; which chunk each later entry is
+// follows from the hierarchy (the codec lists them, NameChunks applies the
+// list). The container knows chunk kinds, node ids and layer numbers only as
+// numbers; what a chunk's payload means is the codec's business.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "bitstream/status.h"
@@ -19,16 +22,24 @@ constexpr size_t kFileHeaderSize = 16;
 constexpr uint32_t kMaxChunkLayer = 255;
 
 enum class ChunkKind : uint8_t {
+  kUnnamed = 0,    // a parsed entry the hierarchy has not named yet
   kHierarchy = 1,  // node 0, layer 0; exactly one, first
   kBase = 2,       // node = the node whose merged base layer it holds, layer 0
   kLayer = 3,      // node = a leaf node, layer = 1..layer_count
 };
 const char* ChunkKindName(ChunkKind kind);
 
-struct ChunkEntry {
+// Which chunk an entry is. Stored for none: implied by the order.
+struct ChunkId {
   ChunkKind kind = ChunkKind::kHierarchy;
   uint32_t node = 0;
   uint32_t layer = 0;
+};
+
+struct ChunkEntry {
+  ChunkKind kind = ChunkKind::kHierarchy;  // derived, not stored
+  uint32_t node = 0;                       // derived, not stored
+  uint32_t layer = 0;                      // derived, not stored
   uint64_t offset = 0;  // from the start of the file; derived, not stored
   uint64_t length = 0;
   uint32_t checksum = 0;  // CRC-32C of the chunk's bytes
@@ -44,12 +55,13 @@ struct ContainerIndex {
   uint64_t checksum_bytes() const { return 4 * chunks.size(); }
 };
 
-// Builds a container. Chunks must be added in the spec's order: sorted by
-// (kind, layer, node), strictly increasing.
+// Builds a container. Chunks must be added in the spec's order, the order
+// the hierarchy implies: sorted by (kind, layer, node), strictly increasing.
 class ContainerWriter {
  public:
   void AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, std::vector<uint8_t> payload);
-  std::vector<uint8_t> Finish() const;
+  // The file; fails if a chunk was added out of order.
+  StatusOr<std::vector<uint8_t>> Finish() const;
 
  private:
   struct Pending {
@@ -57,6 +69,7 @@ class ContainerWriter {
     std::vector<uint8_t> payload;
   };
   std::vector<Pending> chunks_;
+  std::string order_error_;
 };
 
 // Reads the header's 16 bytes; on success sets the directory size the caller
@@ -67,9 +80,15 @@ Status ParseFileHeader(const uint8_t* data, size_t size, uint64_t* directory_siz
 // Parses header and directory from the start of a file (at least
 // kFileHeaderSize + directory size bytes). `file_size` is the whole file's size
 // when known (it must then equal the size the directory implies), or 0.
-// Validates: magic, version, flags, directory checksum, entry order and
-// ranges, and that no chunk reaches past `file_size`.
+// Validates: magic, version, flags, directory checksum, entry ranges, and that
+// no chunk reaches past `file_size`. The first entry is named the hierarchy
+// chunk, the others kUnnamed until NameChunks.
 StatusOr<ContainerIndex> ParseContainerIndex(const uint8_t* data, size_t size, uint64_t file_size);
+
+// Names the entries after the hierarchy chunk, in order, by `implied` (the
+// chunks the hierarchy declares, in the spec's order: section 4). Fails,
+// changing nothing, when the counts differ.
+Status NameChunks(const std::vector<ChunkId>& implied, ContainerIndex* index);
 
 // Checks a chunk's bytes against its directory entry's length and checksum.
 Status VerifyChunk(const ChunkEntry& entry, const uint8_t* data, size_t size);

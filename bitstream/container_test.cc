@@ -15,7 +15,13 @@ std::vector<uint8_t> SampleFile() {
   w.AddChunk(ChunkKind::kLayer, 1, 1, {7, 8, 9, 10});
   w.AddChunk(ChunkKind::kLayer, 2, 1, {});
   w.AddChunk(ChunkKind::kLayer, 1, 2, {11});
-  return w.Finish();
+  return w.Finish().value();
+}
+
+// What a hierarchy would declare for SampleFile.
+std::vector<ChunkId> SampleIds() {
+  return {{ChunkKind::kBase, 0, 0}, {ChunkKind::kBase, 2, 0}, {ChunkKind::kLayer, 1, 1}, {ChunkKind::kLayer, 2, 1},
+          {ChunkKind::kLayer, 1, 2}};
 }
 
 TEST(Container, RoundTripsDirectoryAndOffsets) {
@@ -24,6 +30,12 @@ TEST(Container, RoundTripsDirectoryAndOffsets) {
   ASSERT_TRUE(index.ok()) << index.status().message();
   ASSERT_EQ(index->chunks.size(), 6u);
   EXPECT_EQ(index->file_size(), file.size());
+  // The directory stores lengths and checksums only: 5 bytes an entry
+  // here, after the 1-byte count.
+  EXPECT_EQ(index->directory_size, 1u + 6 * 5);
+  EXPECT_EQ(index->chunks[0].kind, ChunkKind::kHierarchy);
+  EXPECT_EQ(index->chunks[3].kind, ChunkKind::kUnnamed);
+  ASSERT_TRUE(NameChunks(SampleIds(), &index.value()).ok());
   const ChunkEntry& layer = index->chunks[3];
   EXPECT_EQ(layer.kind, ChunkKind::kLayer);
   EXPECT_EQ(layer.node, 1u);
@@ -54,6 +66,24 @@ TEST(Container, RejectsEveryTruncation) {
   auto longer = file;
   longer.push_back(0);
   EXPECT_FALSE(ParseContainerIndex(longer.data(), longer.size(), longer.size()).ok());
+}
+
+TEST(Container, NamingNeedsTheHierarchysChunkCount) {
+  std::vector<uint8_t> file = SampleFile();
+  auto index = ParseContainerIndex(file.data(), file.size(), file.size());
+  ASSERT_TRUE(index.ok());
+  std::vector<ChunkId> fewer = SampleIds();
+  fewer.pop_back();
+  EXPECT_EQ(NameChunks(fewer, &index.value()).message(), "directory lists 6 chunks; the hierarchy declares 5");
+  EXPECT_EQ(index->chunks[1].kind, ChunkKind::kUnnamed);  // unchanged
+}
+
+TEST(Container, WriterRefusesChunksOutOfOrder) {
+  ContainerWriter w;
+  w.AddChunk(ChunkKind::kHierarchy, 0, 0, {1});
+  w.AddChunk(ChunkKind::kLayer, 1, 1, {2});
+  w.AddChunk(ChunkKind::kBase, 0, 0, {3});
+  EXPECT_FALSE(w.Finish().ok());
 }
 
 TEST(Container, DetectsDamagedChunk) {

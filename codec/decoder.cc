@@ -244,10 +244,6 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, co
                                                         std::unique_ptr<ChunkFetcher> fetcher) {
   auto impl = std::make_unique<Impl>();
   impl->index = std::move(index);
-  for (size_t i = 0; i < impl->index.chunks.size(); ++i) {
-    const ChunkEntry& e = impl->index.chunks[i];
-    impl->chunk_of[{static_cast<int>(e.kind), e.node, e.layer}] = i;
-  }
   impl->fetcher = std::move(fetcher);
   VDPM_RETURN_IF_ERROR(VerifyChunk(impl->index.chunks[0], hierarchy_chunk.data(), hierarchy_chunk.size())
                            .Context("hierarchy chunk"));
@@ -257,20 +253,12 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, co
   impl->stats.chunks_fetched = 1;
   impl->stats.bytes_fetched = hierarchy_chunk.size();
   const Hierarchy& h = impl->hierarchy;
-  // Every chunk the hierarchy implies must be listed, and no other.
-  size_t expected = 1;
-  for (uint32_t n = 0; n < h.tree.node_count(); ++n) {
-    if (h.nodes[n].base_face_count == 0) continue;
-    ++expected;
-    if (!impl->Entry(ChunkKind::kBase, n, 0)) return Status::Error("missing base chunk for node " + std::to_string(n));
+  // The hierarchy names the directory's entries (spec section 4).
+  VDPM_RETURN_IF_ERROR(NameChunks(ImpliedChunks(h), &impl->index));
+  for (size_t i = 0; i < impl->index.chunks.size(); ++i) {
+    const ChunkEntry& e = impl->index.chunks[i];
+    impl->chunk_of[{static_cast<int>(e.kind), e.node, e.layer}] = i;
   }
-  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
-    for (uint32_t l = 1; l <= h.layer_count(leaf); ++l) {
-      ++expected;
-      if (!impl->Entry(ChunkKind::kLayer, h.tree.LeafNode(leaf), l))
-        return Status::Error("missing layer chunk for leaf " + std::to_string(leaf) + " layer " + std::to_string(l));
-    }
-  if (expected != impl->index.chunks.size()) return Status::Error("directory lists chunks the hierarchy does not declare");
   impl->leaves.resize(h.tree.leaf_count());
   return std::unique_ptr<Decoder>(new Decoder(std::move(impl)));
 }

@@ -279,14 +279,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   }(); });
   for (const Status& st : node_status) VDPM_RETURN_IF_ERROR(st);
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
-  for (uint32_t node = 0; node < node_count; ++node)
-    if (h.nodes[node].base_face_count) container.AddChunk(ChunkKind::kBase, node, 0, std::move(base_payloads[node]));
-  uint32_t max_layers = 0;
-  for (const LeafPlan& plan : plans) max_layers = std::max<uint32_t>(max_layers, plan.layer_payloads.size());
-  for (uint32_t l = 1; l <= max_layers; ++l)
-    for (uint32_t leaf = 0; leaf < leaf_count; ++leaf)
-      if (l <= plans[leaf].layer_payloads.size())
-        container.AddChunk(ChunkKind::kLayer, h.tree.LeafNode(leaf), l, std::move(plans[leaf].layer_payloads[l - 1]));
+  for (const ChunkId& id : ImpliedChunks(h)) {
+    std::vector<uint8_t>& payload =
+        id.kind == ChunkKind::kBase ? base_payloads[id.node]
+                                    : plans[id.node - h.tree.first_leaf_node()].layer_payloads[id.layer - 1];
+    container.AddChunk(id.kind, id.node, id.layer, std::move(payload));
+  }
   return container.Finish();
 }
 

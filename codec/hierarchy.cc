@@ -1,5 +1,7 @@
 #include "codec/hierarchy.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "bitstream/byte_io.h"
@@ -126,6 +128,18 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
     h.nodes[n].base_face_count = static_cast<uint32_t>(sum);
   }
   return h;
+}
+
+std::vector<ChunkId> ImpliedChunks(const Hierarchy& h) {
+  std::vector<ChunkId> ids;
+  for (uint32_t n = 0; n < h.tree.node_count(); ++n)
+    if (h.nodes[n].base_face_count > 0) ids.push_back({ChunkKind::kBase, n, 0});
+  uint32_t most_layers = 0;
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) most_layers = std::max(most_layers, h.layer_count(leaf));
+  for (uint32_t l = 1; l <= most_layers; ++l)
+    for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+      if (l <= h.layer_count(leaf)) ids.push_back({ChunkKind::kLayer, h.tree.LeafNode(leaf), l});
+  return ids;
 }
 
 }  // namespace vdpm

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bitstream/container.h"
 #include "bitstream/status.h"
 #include "codec/grid.h"
 #include "codec/tree.h"
@@ -67,5 +68,10 @@ constexpr uint64_t kMinNodeRecordBytes = 9, kMinLayerRecordBytes = 2;
 
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h);
 StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size);
+
+// The chunks after the hierarchy chunk that `h` declares, in the directory's
+// order (spec section 4): base chunks of the nodes with base faces by node,
+// then layer chunks by layer and, within a layer, by leaf node.
+std::vector<ChunkId> ImpliedChunks(const Hierarchy& h);
 
 }  // namespace vdpm

@@ -30,6 +30,7 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
   if (!hierarchy.ok()) return hierarchy.status();
   info.hierarchy = std::move(hierarchy.value());
   const Hierarchy& h = info.hierarchy;
+  VDPM_RETURN_IF_ERROR(NameChunks(ImpliedChunks(h), &info.index));
   const Tree& tree = h.tree;
 
   info.categories.Add(cost::kHeader, kFileHeaderSize);

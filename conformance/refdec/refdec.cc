@@ -271,26 +271,17 @@ Index ReadIndex(const uint8_t* p, size_t n, bool whole_file) {
   const uint8_t* dir = h.take(directory_size);
   if (Crc32c(dir, directory_size) != directory_checksum) Reject("directory checksum mismatch");
   Reader d(dir, directory_size, "directory");
-  const uint64_t count = d.varint(1, directory_size / 8, "chunk_count");
+  const uint64_t count = d.varint(1, directory_size / 5, "chunk_count");
   Index index;
   uint64_t offset = 16 + directory_size;
   for (uint64_t i = 0; i < count; ++i) {
     Entry e;
-    e.kind = d.u8();
-    if (e.kind < 1 || e.kind > 3) Reject("directory: unknown kind");
-    e.node = d.varint(0, 1u << 24, "node");
-    e.layer = d.varint(0, e.kind == 3 ? 255 : 0, "layer");
-    if (e.kind == 3 && e.layer == 0) Reject("directory: layer chunk with layer 0");
+    e.kind = i == 0 ? 1 : 0;  // the first is the hierarchy; the hierarchy names the rest
+    e.node = e.layer = 0;
     e.length = d.varint(0, uint64_t(1) << 48, "length");
     e.checksum = d.u32();
     e.offset = offset;
     offset += e.length;
-    if (i == 0 && (e.kind != 1 || e.node != 0)) Reject("directory: first entry is not the hierarchy");
-    if (i > 0) {
-      const Entry& b = index.entries.back();
-      if (std::make_tuple(b.kind, b.layer, b.node) >= std::make_tuple(e.kind, e.layer, e.node))
-        Reject("directory: entries out of order");
-    }
     index.entries.push_back(e);
   }
   if (!d.done()) Reject("directory: trailing bytes");
@@ -761,21 +752,20 @@ Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
   Source s;
   s.index = index;
   s.h = ReadHierarchy(hierarchy, length);
-  // Section 4: the directory lists exactly the chunks the hierarchy implies.
-  size_t expected = 1;
-  std::map<std::tuple<int, uint64_t, uint64_t>, int> listed;
-  for (const Entry& e : index.entries) listed[{e.kind, e.node, e.layer}] = 1;
+  // Section 4: the entries after the first are, in order, the base chunks
+  // of the nodes with base faces by node, then the layer chunks by layer
+  // and, within a layer, by leaf node.
+  std::vector<std::tuple<int, uint64_t, uint64_t>> names;
+  uint64_t most_layers = 0;
   for (uint64_t node = 0; node < s.h.shape.nodes(); ++node)
-    if (s.h.base_faces[node] > 0) {
-      ++expected;
-      if (!listed.count({2, node, 0})) Reject("directory lacks a base chunk");
-    }
-  for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf)
-    for (uint64_t l = 1; l < s.h.layers[leaf].size(); ++l) {
-      ++expected;
-      if (!listed.count({3, s.h.shape.leaf_node(leaf), l})) Reject("directory lacks a layer chunk");
-    }
-  if (expected != index.entries.size()) Reject("directory lists chunks the hierarchy does not declare");
+    if (s.h.base_faces[node] > 0) names.push_back({2, node, 0});
+  for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf) most_layers = std::max<uint64_t>(most_layers, s.h.layers[leaf].size() - 1);
+  for (uint64_t l = 1; l <= most_layers; ++l)
+    for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf)
+      if (l < s.h.layers[leaf].size()) names.push_back({3, s.h.shape.leaf_node(leaf), l});
+  if (names.size() + 1 != s.index.entries.size()) Reject("directory: chunk_count differs from the chunks the hierarchy declares");
+  for (size_t i = 0; i < names.size(); ++i)
+    std::tie(s.index.entries[i + 1].kind, s.index.entries[i + 1].node, s.index.entries[i + 1].layer) = names[i];
   return s;
 }
 
@@ -815,7 +805,7 @@ std::string DecodeFile(const std::string& path, const std::string& select) {
   const Entry& he = index.entries[0];
   if (Crc32c(file.data() + he.offset, he.length) != he.checksum) Reject("hierarchy checksum mismatch");
   Source s = Prepare(index, file.data() + he.offset, he.length);
-  for (const Entry& e : index.entries) {
+  for (const Entry& e : s.index.entries) {  // named by the hierarchy
     if (e.kind == 1) continue;
     if (Crc32c(file.data() + e.offset, e.length) != e.checksum) Reject("chunk checksum mismatch");
     s.chunks[{e.kind, e.node, e.layer}] = Bytes(file.begin() + e.offset, file.begin() + e.offset + e.length);

@@ -157,6 +157,7 @@ Parts Split(const Bytes& file) {
   p.index = vdpm::ParseContainerIndex(file.data(), file.size(), file.size()).value();
   for (const auto& e : p.index.chunks) p.payloads.emplace_back(file.begin() + e.offset, file.begin() + e.offset + e.length);
   p.hierarchy = vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).value();
+  if (!vdpm::NameChunks(vdpm::ImpliedChunks(p.hierarchy), &p.index).ok()) Die("directory and hierarchy disagree");
   return p;
 }
 
@@ -165,7 +166,9 @@ Bytes Rebuild(const Parts& p) {
   vdpm::ContainerWriter w;
   for (size_t i = 0; i < p.index.chunks.size(); ++i)
     w.AddChunk(p.index.chunks[i].kind, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]);
-  return w.Finish();
+  auto file = w.Finish();
+  if (!file.ok()) Die(file.status().message());
+  return file.value();
 }
 
 // Writes header + directory by hand so that entries can break the rules;
@@ -175,9 +178,6 @@ Bytes RawContainer(const std::vector<vdpm::ChunkEntry>& entries, const std::vect
   vdpm::ByteWriter dir;
   dir.Varint(claimed_count == UINT64_MAX ? entries.size() : claimed_count);
   for (size_t i = 0; i < entries.size(); ++i) {
-    dir.U8(static_cast<uint8_t>(entries[i].kind));
-    dir.Varint(entries[i].node);
-    dir.Varint(entries[i].layer);
     dir.Varint(entries[i].length);
     dir.U32(i < payloads.size() ? vdpm::Crc32c(payloads[i].data(), payloads[i].size()) : 0);
   }
@@ -481,18 +481,6 @@ int main(int argc, char** argv) {
   }
   {
     auto entries = parts.index.chunks;
-    entries[1].kind = static_cast<vdpm::ChunkKind>(4);
-    Invalid("unknown_chunk_kind.vdpm", RawContainer(entries, parts.payloads), "unknown chunk kind 4", "a directory entry of kind 4");
-  }
-  {
-    auto entries = parts.index.chunks;
-    auto payloads = parts.payloads;
-    std::swap(entries[1], entries[2]);
-    std::swap(payloads[1], payloads[2]);
-    Invalid("entries_out_of_order.vdpm", RawContainer(entries, payloads), "out of order", "two base entries swapped");
-  }
-  {
-    auto entries = parts.index.chunks;
     entries.back().length += 1000;
     Invalid("chunk_past_end.vdpm", RawContainer(entries, parts.payloads), "past the end", "last entry's length reaches 1000 bytes past the file");
   }
@@ -504,7 +492,8 @@ int main(int argc, char** argv) {
     size_t i = EntryIndex(parts, vdpm::ChunkKind::kLayer, UINT32_MAX);
     entries.erase(entries.begin() + i);
     payloads.erase(payloads.begin() + i);
-    Invalid("missing_layer_chunk.vdpm", RawContainer(entries, payloads), "missing layer chunk", "a layer chunk the hierarchy declares is absent");
+    Invalid("missing_layer_chunk.vdpm", RawContainer(entries, payloads), "the hierarchy declares",
+            "a layer chunk the hierarchy declares is absent (the directory lists one chunk fewer)");
   }
   auto with_hierarchy = [&](std::function<void(vdpm::Hierarchy&)> change) {
     Parts p = parts;
