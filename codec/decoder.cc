@@ -22,6 +22,9 @@ struct LeafState {
   // needs no decoding. Layers in place keep nothing (the mesh holds them).
   std::vector<std::vector<VertexSplit>> undone;
   std::vector<uint32_t> applied_splits;            // per applied layer: its split count
+  // The layer models as the last decoded layer left them, for the next
+  // (spec section 11); held only while layers remain to be decoded.
+  std::unique_ptr<LayerModels> models;
   int selected = Decoder::kAbsent;
   uint32_t applied() const { return static_cast<uint32_t>(applied_splits.size()); }
 };
@@ -198,10 +201,12 @@ struct Decoder::Impl {
       } else {
         if (next_chunk >= chunks.size()) return Status::Error("internal: layer " + std::to_string(layer) + " not fetched");
         const std::vector<uint8_t>& bytes = chunks[next_chunk++];
+        if (!s.models) s.models = std::make_unique<LayerModels>();
         Status st = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
-                                hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, nullptr);
+                                hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, s.models.get(), nullptr);
         if (!st.ok()) return st.Context("layer " + std::to_string(layer));
         ++s.decoded;
+        if (s.decoded == hierarchy.layer_count(leaf)) s.models.reset();
         s.undone.resize(s.decoded);
       }
       const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);

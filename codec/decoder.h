@@ -17,7 +17,9 @@
 // Untrusted input: every field is validated against the spec; a bad file or
 // chunk gives an error Status naming it, never a crash or an out-of-bounds
 // read. Memory grows with what the hierarchy declares, which is checked
-// against the chunk sizes before anything large is allocated.
+// against the chunk sizes before anything large is allocated, plus 1.9 KB
+// of layer models for each leaf with layers decoded and layers still to
+// decode (at most 65536 leaves: 123 MB at worst; 15 KB for 8 leaves).
 #pragma once
 
 #include <cstdint>

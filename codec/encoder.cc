@@ -214,6 +214,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     };
     plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(0)});
     size_t round = 0;
+    LayerModels models;  // carried from layer to layer of the leaf (spec section 11)
     for (size_t end : layer_end) {
       std::vector<std::vector<PlannedSplit>> rounds;
       uint32_t next_id = state.vertex_count();
@@ -228,7 +229,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
         for (size_t i : order) local[pass[i].v0] = next_id++;
         rounds.push_back(std::move(splits));
       }
-      auto payload = EncodeLayer(std::move(rounds), &state);
+      auto payload = EncodeLayer(std::move(rounds), &state, &models);
       if (!payload.ok()) return payload.status().Context("leaf " + std::to_string(leaf));
       plan.layer_payloads.push_back(std::move(payload.value()));
       plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(end)});

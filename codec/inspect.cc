@@ -40,6 +40,7 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
   info.base_bytes_by_level.assign(tree.levels + 1, 0);
 
   std::vector<LeafMesh> leaf_mesh(tree.leaf_count());
+  std::vector<LayerModels> leaf_models(tree.leaf_count());  // layers come in order: directory order is by layer
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
   info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
@@ -66,7 +67,7 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
       uint32_t leaf = e.node - tree.first_leaf_node();
       if (e.layer > h.layer_count(leaf)) return Status::Error(where + ": the leaf has fewer layers");
       Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                              &leaf_mesh[leaf], &info.categories);
+                              &leaf_mesh[leaf], &leaf_models[leaf], &info.categories);
       if (!st.ok()) return st.Context(where);
     }
   }

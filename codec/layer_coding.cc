@@ -17,25 +17,6 @@ constexpr uint64_t kPredictorCount = sizeof kPredictors / sizeof kPredictors[0];
 constexpr int kPredictorBits = 2;  // the row is the coded data's first two direct bits
 static_assert(kPredictorCount == 1u << kPredictorBits, "every predictor value names a row");
 
-// The adaptive models of one layer chunk (spec section 11), all starting at
-// one half, so each chunk decodes on its own.
-struct LayerModels {
-  // Split flags by a context both sides know before the flag: base border
-  // vertices (locked in the encoder, they rarely split), then interior
-  // vertices by face count.
-  static constexpr int kFlagContexts = 7;
-  BitModel flag[kFlagContexts];
-  // vl_rank by the bit length of the neighbour count, as a tree up to
-  // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
-  TreeModel vl[TreeModel::kMaxTreeBits + 1];
-  // The wedge by the split vertex's face count (spec: wedge class).
-  static constexpr int kWedgeClasses = 4;
-  SIntModel wedge[kWedgeClasses];
-  // The residual in the ring's frame: two components along the surface
-  // (alike, so one model), one across it.
-  SIntModel tangent, normal;
-};
-
 int FlagContext(const LeafMesh& mesh, uint32_t v) {
   if (mesh.OnBaseBorder(v)) return 0;
   const uint32_t faces = mesh.FaceCount(v);
@@ -74,10 +55,13 @@ int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
 }
 
 StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSplit>> rounds, uint8_t predictor,
-                                               LeafMesh* mesh) {
+                                               LeafMesh* mesh, LayerModels* models) {
   RangeEncoder rc;
   rc.Direct(predictor, kPredictorBits);
-  LayerModels m;
+  // A local copy, written back at the end: models behind a pointer could
+  // alias the mesh for the compiler (their counts are bytes), which costs
+  // reloads on every bit (bunny decode 19 -> 27 ms).
+  LayerModels m = *models;
   std::vector<uint8_t> blocked;
   for (size_t r = 0; r < rounds.size(); ++r) {
     std::vector<PlannedSplit>& splits = rounds[r];
@@ -121,31 +105,38 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
     for (; next_flag < round_vertices; ++next_flag)
       if (!blocked[next_flag]) rc.Bit(m.flag[FlagContext(*mesh, next_flag)], 0);
   }
+  *models = m;
   return rc.Finish();
 }
 }  // namespace
 
-StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh) {
+StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
+                                           LayerModels* models) {
   size_t split_count = 0;
   for (const auto& splits : rounds) split_count += splits.size();
   std::vector<uint8_t> best;
+  LayerModels best_models;
   uint8_t best_predictor = 0;
   for (uint8_t p = 0; p < kPredictorCount; ++p) {
-    auto bytes = EncodeLayerWith(rounds, p, mesh);
+    LayerModels trial = *models;  // every trial starts where the last layer left the models
+    auto bytes = EncodeLayerWith(rounds, p, mesh, &trial);
     if (!bytes.ok()) return bytes.status();
-    if (p == 0 || bytes->size() < best.size()) best = std::move(bytes.value()), best_predictor = p;
-    if (p + 1 == kPredictorCount && best_predictor == p) return best;  // the mesh holds the layer already
+    if (p == 0 || bytes->size() < best.size()) best = std::move(bytes.value()), best_predictor = p, best_models = trial;
+    if (p + 1 == kPredictorCount && best_predictor == p) {  // the mesh holds the layer already
+      *models = best_models;
+      return best;
+    }
     for (size_t i = 0; i < split_count; ++i) mesh->UndoLastSplit();
   }
   // Once more with the best, for its splits: the mesh must end holding them.
-  auto again = EncodeLayerWith(rounds, best_predictor, mesh);
+  auto again = EncodeLayerWith(rounds, best_predictor, mesh, models);
   if (!again.ok()) return again.status();
   if (again.value() != best) return Status::Error("internal: layer coding is not deterministic");
   return best;
 }
 
 Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
-                   ByteCosts* costs) {
+                   LayerModels* models, ByteCosts* costs) {
   // The hierarchy fixes how many splits the layer holds. A split decodes at
   // least five adaptive bits, each of which costs at least log2(2048/2033)
   // bits (spec 5.2): no chunk holds more than 151 splits a byte of the data
@@ -158,7 +149,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
 
   RangeDecoder rc(data, size);
   const uint32_t predictor = rc.Direct(kPredictorBits);
-  LayerModels m;
+  LayerModels m = *models;  // local, as in EncodeLayerWith
   double connectivity_bits = 0, geometry_bits = 0;
   if (costs) rc.set_information_sink(&connectivity_bits);
   const int32_t max_q = (int32_t(1) << qbits) - 1;
@@ -223,6 +214,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
     costs->Add(cost::kEnhancementConnectivity, size - geometry);
     costs->Add(cost::kEnhancementGeometry, geometry);
   }
+  *models = m;
   return Status();
 }
 

@@ -34,10 +34,11 @@ Status SplitTopAndDecode(uint32_t rim, LeafMesh* decoded) {
   s.vl = 1;
   s.vr = rim / 2 + 1;
   s.position = {2048, 2100, 2950};
-  auto bytes = EncodeLayer({{s}}, &encoding);
+  LayerModels encoder_models, decoder_models;
+  auto bytes = EncodeLayer({{s}}, &encoding, &encoder_models);
   if (!bytes.ok()) return bytes.status();
   *decoded = DoubleFan(rim);
-  return DecodeLayer(bytes->data(), bytes->size(), 12, rim + 3, decoded, nullptr);
+  return DecodeLayer(bytes->data(), bytes->size(), 12, rim + 3, decoded, &decoder_models, nullptr);
 }
 
 TEST(LayerCoding, DecodesWhatItEncodes) {

@@ -19,7 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (data[0] & 0x80) f.pop_back();
   if (!mesh.Init(p, f)) __builtin_trap();  // the octahedron is oriented
   const uint32_t expected = 6 + (data[0] & 0x7F) % 64;
-  vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, nullptr);
+  vdpm::LayerModels models;
+  vdpm::DecodeLayer(data + 1, size - 1, 5, expected, &mesh, &models, nullptr);
   while (mesh.applied_splits() > 0) mesh.UndoLastSplit();
   if (mesh.vertex_count() != 6 || mesh.faces() != f) __builtin_trap();  // undo must restore exactly
   return 0;

@@ -500,6 +500,12 @@ struct Leaf {
   std::vector<std::array<int64_t, 3>> q;   // every vertex's grid position
   std::vector<Tri> faces;
   std::vector<Tri> base_faces;             // the leaf's base, for flag contexts
+  // Section 11, Models: fresh for layer 1, then as the previous layer left them.
+  struct Models {
+    Prob flag[7];
+    TreeProbs vl[5];
+    SIntProbs wedge[4], tangent, normal;
+  } models;
 };
 
 std::vector<uint32_t> Neighbours(const Leaf& m, uint32_t v) {
@@ -601,9 +607,11 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   static const int64_t kWeights[4][3] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
   RangeData d(p, n);
   const int64_t* weight = kWeights[d.direct(2)];
-  Prob flag[7];
-  TreeProbs vl[5];
-  SIntProbs wedge[4], tangent, normal;
+  Prob* flag = m.models.flag;
+  TreeProbs* vl = m.models.vl;
+  SIntProbs* wedge = m.models.wedge;
+  SIntProbs& tangent = m.models.tangent;
+  SIntProbs& normal = m.models.normal;
   const int64_t max_q = (int64_t(1) << h.qbits) - 1;
   // On an overrun the values are meaningless: report it rather than them.
   auto reject = [&](const std::string& why) { Reject(d.overrun() ? "range-coded data: read beyond its end" : why); };

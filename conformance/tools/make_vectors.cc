@@ -218,12 +218,24 @@ constexpr vdpm::SplitPredictor kSpecPredictors[] = {{4, 1, 5}, {5, 5, 0}, {5, 2,
 // codes all its flags as 0). Writing stops after the first split the mesh
 // cannot take: a decoder must reject the chunk there, so nothing after it
 // matters.
-Bytes LayerBytes(vdpm::LeafMesh mesh, const std::vector<std::vector<HandSplit>>& rounds, uint8_t predictor = 0) {
-  vdpm::RangeEncoder rc;
-  rc.Direct(predictor, 2);
+// The models of section 11, as a leaf's previous layer leaves them.
+struct SpecModels {
   vdpm::BitModel flag[7];
   vdpm::TreeModel vl[5];
   vdpm::SIntModel wedge[4], tangent, normal;
+};
+
+Bytes LayerBytes(vdpm::LeafMesh mesh, const std::vector<std::vector<HandSplit>>& rounds, uint8_t predictor = 0,
+                 SpecModels* carried = nullptr) {
+  vdpm::RangeEncoder rc;
+  rc.Direct(predictor, 2);
+  SpecModels fresh;
+  SpecModels& models = carried ? *carried : fresh;  // layer 1 starts fresh; later layers carry on
+  auto& flag = models.flag;
+  auto& vl = models.vl;
+  auto& wedge = models.wedge;
+  auto& tangent = models.tangent;
+  auto& normal = models.normal;
   auto context = [&](uint32_t v) {  // "Flag context"
     if (mesh.OnBaseBorder(v)) return 0;
     const size_t f = mesh.FaceCount(v);
@@ -314,6 +326,7 @@ Bytes LongestLeaf(const Bytes& file) {
   const int qbits = p.hierarchy.grid.bits;
   vdpm::LeafMesh full;
   std::vector<size_t> layer_entries;
+  vdpm::LayerModels decoding;  // leaf 0's layers decode in order, carrying the models
   for (size_t i = 0; i < p.index.chunks.size(); ++i) {
     const auto& e = p.index.chunks[i];
     if (e.node != leaf_node) continue;
@@ -330,7 +343,8 @@ Bytes LongestLeaf(const Bytes& file) {
   auto& L = p.hierarchy.leaf_layers[0];
   for (size_t i : layer_entries) {
     const uint32_t layer = p.index.chunks[i].layer;
-    if (!vdpm::DecodeLayer(p.payloads[i].data(), p.payloads[i].size(), qbits, L[layer].vertex_count, &full, nullptr).ok())
+    if (!vdpm::DecodeLayer(p.payloads[i].data(), p.payloads[i].size(), qbits, L[layer].vertex_count, &full, &decoding,
+                           nullptr).ok())
       Die("cannot decode the source leaf");
   }
   std::vector<vdpm::VertexSplit> splits;
@@ -351,14 +365,15 @@ Bytes LongestLeaf(const Bytes& file) {
     if (!mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr)) Die("split does not fit");
     return h;
   };
+  SpecModels models;
   for (uint32_t l = 1; l < kLayers; ++l) {
     const vdpm::LeafMesh before = mesh;
-    layers.push_back(LayerBytes(before, {take()}));
+    layers.push_back(LayerBytes(before, {{take()}}, 0, &models));
   }
   const vdpm::LeafMesh before = mesh;
   std::vector<std::vector<HandSplit>> rounds;
   for (uint32_t r = 0; r < kRounds; ++r) rounds.push_back({take()});
-  layers.push_back(LayerBytes(before, rounds));
+  layers.push_back(LayerBytes(before, rounds, 0, &models));
 
   // The hierarchy: one vertex and two faces per split, errors falling to 0.
   const vdpm::LayerInfo old_full = L.back();
