@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <unordered_map>
 
@@ -183,6 +184,9 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     decoded_face_leaf[f] = base.face_leaf[it->second];
   }
 
+  if (base.faces.size() > kMaxBaseFacesPerDracoByte * plain->size())
+    return Status::Error("a base of " + std::to_string(base.faces.size()) + " faces codes in " +
+                         std::to_string(plain->size()) + " Draco bytes, beyond the format's 256 faces a byte");
   ByteWriter out;
   out.Varint(plain->size());
   out.Bytes(*plain);
@@ -228,14 +232,39 @@ bool HasDirectedEdgeTwice(const std::vector<Triangle>& faces, uint32_t vertex_co
   return false;
 }
 
+// Spec section 10: the Draco header's fields up to the face count, read
+// before Draco sees the mesh, since Draco allocates for the counts it
+// declares before it reads the data that would contradict them.
+Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_faces) {
+  ByteReader in(data, size);
+  const uint8_t* magic = in.Bytes(5);
+  const uint8_t major = in.U8(), minor = in.U8(), geometry = in.U8(), method = in.U8();
+  const uint16_t flags = in.U16();
+  in.U8();  // traversal decoder type: Draco checks it
+  const uint64_t encoded_vertices = in.Varint(), faces = in.Varint();
+  if (!in.ok()) return Status::Error("Draco mesh truncated inside its header");
+  if (std::memcmp(magic, "DRACO", 5) != 0) return Status::Error("base chunk does not hold a Draco mesh");
+  if (major != 2 || minor != 2) return Status::Error("Draco bitstream version is not 2.2");
+  if (geometry != 1 || method != 1) return Status::Error("Draco data is not an Edgebreaker-coded mesh");
+  if (flags != 0) return Status::Error("Draco header flags are not 0 (metadata)");
+  if (faces != expected_faces)
+    return Status::Error("Draco mesh declares " + std::to_string(faces) + " faces; the hierarchy says " +
+                         std::to_string(expected_faces));
+  if (encoded_vertices > 3 * faces) return Status::Error("Draco mesh declares more vertices than its faces have corners");
+  if (faces > kMaxBaseFacesPerDracoByte * size)
+    return Status::Error("Draco mesh declares more than 256 faces per byte");
+  return Status();
+}
+
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
-                                   ByteCosts* costs) {
+                                   uint64_t expected_faces, ByteCosts* costs) {
   ByteReader in(data, size);
   size_t start = in.position();
   uint64_t draco_size = in.VarintAtMost(in.remaining(), "draco_size");
   const uint8_t* draco_bytes = in.Bytes(static_cast<size_t>(draco_size));
   if (!in.ok()) return Status::Error(in.error());
   size_t framing = in.position() - start - draco_size;
+  VDPM_RETURN_IF_ERROR(CheckDracoHeader(draco_bytes, static_cast<size_t>(draco_size), expected_faces));
   auto decoded = DracoDecode(draco_bytes, static_cast<size_t>(draco_size));
   if (!decoded.ok()) return decoded.status();
   const draco::Mesh& mesh = *decoded.value();

@@ -60,8 +60,17 @@ enum class DracoPositions { kInteger, kQuantizedFloat };
 StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
                                                DracoPositions positions = DracoPositions::kInteger);
 
-// Decodes and validates a base chunk payload. `costs`, if given, receives the
-// chunk's bytes by category.
-StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits, ByteCosts* costs);
+// The most base faces a Draco mesh may code per byte (spec section 10). The
+// most regular meshes Draco codes take about 16 (a flat 700 x 700 grid at
+// 12 bits); the bound keeps what Draco allocates for a hostile face count
+// within about 15 KB per byte of the chunk.
+constexpr uint64_t kMaxBaseFacesPerDracoByte = 256;
+
+// Decodes and validates a base chunk payload for a node whose hierarchy
+// record declares `expected_faces` base faces: checked against the Draco
+// header and the chunk's size before Draco allocates anything. `costs`, if
+// given, receives the chunk's bytes by category.
+StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
+                                   uint64_t expected_faces, ByteCosts* costs);
 
 }  // namespace vdpm

@@ -134,7 +134,8 @@ struct Decoder::Impl {
     if (hierarchy.nodes[node].base_face_count != 0) {
       auto bytes = Fetch(ChunkKind::kBase, node, 0);
       if (!bytes.ok()) return bytes.status();
-      auto base = DecodeBaseChunk(bytes->data(), bytes->size(), count, hierarchy.grid.bits, nullptr);
+      auto base = DecodeBaseChunk(bytes->data(), bytes->size(), count, hierarchy.grid.bits,
+                                  hierarchy.nodes[node].base_face_count, nullptr);
       if (!base.ok()) return base.status().Context("base chunk of node " + std::to_string(node));
       if (base->vertices.size() != hierarchy.nodes[node].base_vertex_count ||
           base->faces.size() != hierarchy.nodes[node].base_face_count)

@@ -52,7 +52,8 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.node >= tree.node_count()) return Status::Error(where + ": no such node");
     if (e.kind == ChunkKind::kBase) {
-      auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits, &info.categories);
+      auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits,
+                                  h.nodes[e.node].base_face_count, &info.categories);
       if (!base.ok()) return base.status().Context(where);
       info.base_bytes_by_level[tree.Level(e.node)] += e.length;
       if (tree.IsLeafNode(e.node)) {

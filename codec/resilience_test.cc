@@ -112,7 +112,7 @@ TEST(Resilience, EveryPrefixOfAStreamDecodesItsCompletePackets) {
 // Every prefix of every valid conformance vector: files are rejected cleanly,
 // streams decode without a fatal error (the complete packets apply).
 TEST(Resilience, TruncationSweepOverTheConformanceVectors) {
-  const std::string dir = std::string(VDPM_SOURCE_DIR) + "/conformance/vectors/valid/";
+  const std::string dir = std::string(VDPM_SOURCE_DIR) + "/conformance/vectors/v1/valid/";
   std::ifstream list(dir + "expected.txt");
   ASSERT_TRUE(list) << "no conformance vectors";
   std::set<std::string> files;

@@ -23,11 +23,11 @@ printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 0,0,1 -o "$seeds/stream/s1.vdps" >/dev/null
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 1,0,-1 --mode dynamic --have "$seeds/stream/s1.vdps" \
   -o "$seeds/stream/s2.vdps" >/dev/null
-# Layer seeds: the target byte, then round_count 1, split_count 1, a
-# predictor (0, 2) and a little range-coded data; one for the closed mesh
+# Layer seeds: the target byte (one split to reach), then a little
+# range-coded data (a layer chunk is nothing else); one for the closed mesh
 # (top bit clear), one for the open.
-printf '\001\001\001\000\000\000' > "$seeds/layer/one_round"
-printf '\201\001\001\002\000\000' > "$seeds/layer/one_round_open"
+printf '\001\060\200\000' > "$seeds/layer/one_split"
+printf '\201\060\200\000' > "$seeds/layer/one_split_open"
 
 for target in container stream layer; do
   corpus=".cache/fuzz/$target"

@@ -412,6 +412,18 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
   Reader r(p, n, "base chunk");
   const uint64_t draco_size = r.varint(1, r.left(), "draco_size");
   const uint8_t* draco_bytes = r.take(draco_size);
+  {  // Section 10: the Draco header, up to its face count, before Draco allocates for it.
+    Reader d(draco_bytes, draco_size, "Draco header");
+    if (std::memcmp(d.take(5), "DRACO", 5) != 0) Reject("base chunk: not a Draco mesh");
+    const uint8_t major = d.u8(), minor = d.u8(), geometry = d.u8(), method = d.u8();
+    if (major != 2 || minor != 2 || geometry != 1 || method != 1) Reject("base chunk: not a Draco 2.2 Edgebreaker mesh");
+    if (d.u16() != 0) Reject("base chunk: Draco header flags not 0");
+    d.u8();  // traversal type
+    const uint64_t vertices = d.varint(), faces = d.varint();
+    if (faces != h.base_faces[node]) Reject("base chunk: Draco face count differs from the hierarchy's");
+    if (vertices > 3 * faces) Reject("base chunk: Draco vertex count above 3 per face");
+    if (faces > 256 * draco_size) Reject("base chunk: more than 256 faces per Draco byte");
+  }
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(draco_bytes), draco_size);
   draco::Decoder decoder;

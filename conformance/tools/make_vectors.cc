@@ -331,7 +331,8 @@ Bytes LongestLeaf(const Bytes& file) {
     const auto& e = p.index.chunks[i];
     if (e.node != leaf_node) continue;
     if (e.kind == vdpm::ChunkKind::kBase) {
-      auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), 1, qbits, nullptr).value();
+      auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), 1, qbits,
+                                        p.hierarchy.nodes[e.node].base_face_count, nullptr).value();
       vdpm::LeafBase lb = std::move(vdpm::SplitBaseByLeaf(base, 1)[0]);
       std::vector<vdpm::GridPos> q;
       for (const auto& k : lb.vertices) q.push_back(k.q);
@@ -425,7 +426,8 @@ Bytes WithFloatBases(const Bytes& file) {
     const auto& e = p.index.chunks[i];
     if (e.kind != vdpm::ChunkKind::kBase) continue;
     const uint32_t leaves = tree.LeavesUnder(e.node);
-    auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), leaves, qbits, nullptr);
+    auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), leaves, qbits,
+                                      p.hierarchy.nodes[e.node].base_face_count, nullptr);
     if (!base.ok()) Die(base.status().message());
     auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, vdpm::DracoPositions::kQuantizedFloat);
     if (!bytes.ok()) Die(bytes.status().message());
@@ -590,7 +592,8 @@ int main(int argc, char** argv) {
       if (parts.index.chunks[i].kind == vdpm::ChunkKind::kBase && parts.index.chunks[i].node == leaf_node) base_at = i;
     if (base_at == parts.index.chunks.size()) Die("no leaf base");
     const auto& base_entry = parts.index.chunks[base_at];
-    auto leaf_base = vdpm::DecodeBaseChunk(good.data() + base_entry.offset, base_entry.length, 1, 12, nullptr).value();
+    auto leaf_base = vdpm::DecodeBaseChunk(good.data() + base_entry.offset, base_entry.length, 1, 12,
+                                           parts.hierarchy.nodes[leaf_node].base_face_count, nullptr).value();
     vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
     vdpm::LeafMesh m;
     std::vector<vdpm::GridPos> q;
@@ -675,7 +678,8 @@ int main(int argc, char** argv) {
   {
     Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
     const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
-    auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12, nullptr).value();
+    auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
+                                      p.hierarchy.nodes[0].base_face_count, nullptr).value();
     const vdpm::Triangle first = base.faces[0];
     bool flipped = false;
     for (size_t f = 1; f < base.faces.size() && !flipped; ++f) {
@@ -689,6 +693,35 @@ int main(int argc, char** argv) {
     p.payloads[at] = bytes.value();
     Invalid("base_directed_edge_twice.vdpm", Rebuild(p), "directed edge in two faces",
             "a base with two faces that both run from one vertex to another (one face turned over)");
+  }
+  // A base whose Draco header claims 2^30 faces (spec section 10): Draco
+  // would allocate gigabytes for them before finding the data short, so a
+  // decoder must compare the claim with the hierarchy first. The one-leaf
+  // sphere, so that no other base chunk can stand in.
+  {
+    Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
+    const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+    const Bytes& chunk = p.payloads[at];
+    vdpm::ByteReader r(chunk.data(), chunk.size());
+    const uint64_t draco_size = r.Varint();
+    const size_t draco_at = r.position();
+    vdpm::ByteReader header(chunk.data() + draco_at + 12, draco_size - 12);  // 11-byte header, traversal type
+    header.Varint();                                                          // num_encoded_vertices
+    const size_t faces_at = draco_at + 12 + header.position();
+    header.Varint();                                                          // num_faces
+    const size_t faces_end = draco_at + 12 + header.position();
+    vdpm::ByteWriter huge;
+    huge.Varint(uint64_t(1) << 30);
+    Bytes draco(chunk.begin() + draco_at, chunk.begin() + faces_at);
+    draco.insert(draco.end(), huge.bytes().begin(), huge.bytes().end());
+    draco.insert(draco.end(), chunk.begin() + faces_end, chunk.begin() + draco_at + draco_size);
+    vdpm::ByteWriter w;
+    w.Varint(draco.size());
+    w.Bytes(draco);
+    w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+    p.payloads[at] = w.Take();
+    Invalid("draco_faces_huge.vdpm", Rebuild(p), "the hierarchy says",
+            "a one-leaf file whose base Draco header claims 2^30 faces where the hierarchy says 4: rejected before Draco allocates for them");
   }
   // A stream that does not start with a header packet.
   {
