@@ -69,6 +69,7 @@ class Simplifier {
   }
 
   SimplifiedLeaf Run(const SimplifyOptions& options) {
+    rate_weight_ = options.rate_weight;
     SimplifiedLeaf out;
     std::vector<Collapse> candidates;
     std::vector<uint32_t> touched(pos_.size(), 0);
@@ -194,10 +195,33 @@ class Simplifier {
     Quadric q = quadric_[v0];
     q.Add(quadric_[v1]);
     double x[3] = {target[0], target[1], target[2]};
-    c->cost = q.Eval(x);
+    const double quadric_error = q.Eval(x);
+    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1);
     // RMS distance to the planes the kept vertex now stands for.
-    c->error = q.weight > 0 ? std::sqrt(c->cost / q.weight) : 0;
+    c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
     return true;
+  }
+
+  // Squared distance of v0 from the midpoint of v1 and the mean of v0's
+  // other neighbours (link0_ holds them): a cheap stand-in for the
+  // residual the split that restores v0 will code (spec section 11, step 7).
+  double PredictionError2(uint32_t v0, uint32_t v1) const {
+    V3 mean{0, 0, 0};
+    int n = 0;
+    for (uint32_t w : link0_) {
+      if (w == v1) continue;
+      const V3 p = ToV3(pos_[w]);
+      for (int k = 0; k < 3; ++k) mean[k] += p[k];
+      ++n;
+    }
+    if (n == 0) return 0;
+    const V3 p0 = ToV3(pos_[v0]), p1 = ToV3(pos_[v1]);
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = p0[k] - 0.5 * (p1[k] + mean[k] / n);
+      d2 += d * d;
+    }
+    return d2;
   }
 
   void Apply(const Collapse& c) {
@@ -223,6 +247,7 @@ class Simplifier {
   std::vector<bool> removed_, locked_;
   std::vector<Quadric> quadric_;
   std::vector<uint32_t> nb0_, link0_, link1_;
+  double rate_weight_ = 0;
 };
 
 }  // namespace

@@ -21,7 +21,7 @@ namespace vdpm {
 struct Collapse {
   uint32_t v0 = 0, v1 = 0;  // v0 is removed onto v1
   uint32_t vl = 0, vr = 0;  // third vertices of faces (v0, v1, vl) and (v1, v0, vr)
-  double cost = 0;          // area-weighted quadric error (orders the collapses)
+  double cost = 0;          // quadric error plus the rate term (orders the collapses)
   double error = 0;         // RMS distance to the merged quadric's planes, in grid steps
 };
 
@@ -31,6 +31,16 @@ struct SimplifyOptions {
   uint32_t max_passes = 255;
   // Each pass considers only the cheapest fraction of candidate collapses.
   double pass_fraction = 1.0;
+  // Weight of the rate term in a collapse's cost: the area-weighted squared
+  // distance of the removed vertex from a rough prediction of it (the
+  // midpoint of the kept vertex and the mean of the removed vertex's other
+  // neighbours), standing for the bits its vertex split will spend on the
+  // residual. Measured against 0 (12-bit, K=2, L=3): full transmission of
+  // the cow -1.2%, the bunny -1.2%, the dragon -5.2%, with rate-distortion
+  // curves as before on the cow and bunny (bench/rate_distortion.sh); 0.03
+  // gains the cow 1.6% but raises its RMS error by up to 40% in the last
+  // layers.
+  double rate_weight = 0.005;
 };
 
 struct SimplifiedLeaf {
