@@ -124,12 +124,7 @@ Status NameChunks(const std::vector<ChunkId>& implied, ContainerIndex* index) {
   if (implied.size() + 1 != index->chunks.size())
     return Status::Error("directory lists " + std::to_string(index->chunks.size()) + " chunks; the hierarchy declares " +
                          std::to_string(implied.size() + 1));
-  for (size_t i = 0; i < implied.size(); ++i) {
-    ChunkEntry& e = index->chunks[i + 1];
-    e.kind = implied[i].kind;
-    e.node = implied[i].node;
-    e.layer = implied[i].layer;
-  }
+  for (size_t i = 0; i < implied.size(); ++i) static_cast<ChunkId&>(index->chunks[i + 1]) = implied[i];
   return Status();
 }
 

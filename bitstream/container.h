@@ -19,7 +19,6 @@ namespace vdpm {
 constexpr uint8_t kMagic[4] = {'V', 'D', 'P', 'M'};
 constexpr uint16_t kFormatVersion = 1;
 constexpr size_t kFileHeaderSize = 16;
-constexpr uint32_t kMaxChunkLayer = 255;
 
 enum class ChunkKind : uint8_t {
   kUnnamed = 0,    // a parsed entry the hierarchy has not named yet
@@ -36,10 +35,9 @@ struct ChunkId {
   uint32_t layer = 0;
 };
 
-struct ChunkEntry {
-  ChunkKind kind = ChunkKind::kHierarchy;  // derived, not stored
-  uint32_t node = 0;                       // derived, not stored
-  uint32_t layer = 0;                      // derived, not stored
+// A directory entry: which chunk it is (derived from its place, not stored),
+// and where its bytes are.
+struct ChunkEntry : ChunkId {
   uint64_t offset = 0;  // from the start of the file; derived, not stored
   uint64_t length = 0;
   uint32_t checksum = 0;  // CRC-32C of the chunk's bytes

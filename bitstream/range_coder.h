@@ -1,14 +1,15 @@
 // Adaptive binary range coding (spec/vdpm-format.md section 5, "Range-coded
 // data"): the carry-propagating range coder of LZMA with 11-bit adaptive bit
-// probabilities (adapting on a schedule), plus the three integer codes built on it that the format
-// uses. Every model starts at probability one half when a coder starts, so
-// each range-coded piece of a file decodes on its own.
+// probabilities (adapting on a schedule), plus the three integer codes built
+// on it that the format uses. The models live with the caller, which says
+// where they start (a layer chunk's carry on from the leaf's previous layer,
+// codec/layer_coding.h).
 //
 // RangeDecoder never reads outside its buffer: past the end it reads zero
 // bytes (the encoder leaves trailing zeros out), and beyond the first
 // kRangeTailBytes of them sets a sticky overrun flag, which callers check
-// once after a structure (as with ByteReader). Every decode call terminates in a bounded
-// number of steps whatever the bytes.
+// once after a structure (as with ByteReader). Every decode call terminates
+// in a bounded number of steps whatever the bytes.
 #pragma once
 
 #include <cstddef>

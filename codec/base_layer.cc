@@ -23,10 +23,11 @@ namespace {
 // floats, needs no quantization header (17 bytes a chunk: the cow's file
 // -1.5%).
 //
-// With `id_positions`, each vertex's position instead spells its index
-// (16 bits per coordinate, exact as Draco floats too). Draco's Edgebreaker traversal, and so its output order, depends on
-// connectivity only; encoding the same connectivity with id positions shows
-// where each vertex went. The encoder checks that assumption on every chunk.
+// With `id_positions`, each vertex's position instead spells its index (16
+// bits per coordinate, exact as Draco floats too). Draco's Edgebreaker
+// traversal, and so its output order, depends on connectivity only;
+// encoding the same connectivity with id positions shows where each vertex
+// went. The encoder checks that assumption on every chunk.
 constexpr int kIdBits = 16;
 
 std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions, DracoPositions type) {
@@ -40,7 +41,11 @@ std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positi
   for (uint32_t i = 0; i < n; ++i) {
     const GridPos& q = base.vertices[i].q;
     int32_t p[3] = {q[0], q[1], q[2]};
-    if (id_positions) p[0] = static_cast<int32_t>(i & 0xFFFF), p[1] = static_cast<int32_t>(i >> kIdBits), p[2] = 0;
+    if (id_positions) {
+      p[0] = static_cast<int32_t>(i & ((1u << kIdBits) - 1));
+      p[1] = static_cast<int32_t>(i >> kIdBits);
+      p[2] = 0;
+    }
     const float f[3] = {float(p[0]), float(p[1]), float(p[2])};  // exact: below 2^24
     if (as_float)
       mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), f);
@@ -162,10 +167,10 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
   for (uint32_t p = 0; p < a.num_points(); ++p) {
     int32_t pa[3], pb[3];
     if (!pos_a->ConvertValue<int32_t, 3>(pos_a->mapped_index(draco::PointIndex(p)), pa) ||
-        !pos_b->ConvertValue<int32_t, 3>(pos_b->mapped_index(draco::PointIndex(p)), pb) || pa[0] < 0 || pa[1] < 0 ||
-        (uint64_t(pa[0]) | uint64_t(pa[1]) << kIdBits) >= base.vertices.size())
+        !pos_b->ConvertValue<int32_t, 3>(pos_b->mapped_index(draco::PointIndex(p)), pb) || pa[0] < 0 || pa[1] < 0)
       return Status::Error("Draco changed the base mesh's vertices");
     const uint64_t id = uint64_t(pa[0]) | uint64_t(pa[1]) << kIdBits;
+    if (id >= base.vertices.size()) return Status::Error("Draco changed the base mesh's vertices");
     const GridPos& q = base.vertices[id].q;
     if (pb[0] != q[0] || pb[1] != q[1] || pb[2] != q[2])
       return Status::Error("Draco's vertex order depends on positions; cannot map base vertices");
@@ -232,6 +237,8 @@ bool HasDirectedEdgeTwice(const std::vector<Triangle>& faces, uint32_t vertex_co
   return false;
 }
 
+namespace {
+
 // Spec section 10: the Draco header's fields up to the face count, read
 // before Draco sees the mesh, since Draco allocates for the counts it
 // declares before it reads the data that would contradict them.
@@ -255,6 +262,8 @@ Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_face
     return Status::Error("Draco mesh declares more than 256 faces per byte");
   return Status();
 }
+
+}  // namespace
 
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
                                    uint64_t expected_faces, ByteCosts* costs) {

@@ -1,7 +1,6 @@
 #include "codec/hierarchy.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 #include "bitstream/byte_io.h"

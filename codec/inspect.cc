@@ -50,7 +50,6 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
                               (e.kind == ChunkKind::kLayer ? " layer " + std::to_string(e.layer) : "");
     VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
-    if (e.node >= tree.node_count()) return Status::Error(where + ": no such node");
     if (e.kind == ChunkKind::kBase) {
       auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits,
                                   h.nodes[e.node].base_face_count, &info.categories);
@@ -64,9 +63,7 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
           return Status::Error(where + ": base mesh has a directed edge in two faces");
       }
     } else {
-      if (!tree.IsLeafNode(e.node)) return Status::Error(where + ": layer chunk of an inner node");
-      uint32_t leaf = e.node - tree.first_leaf_node();
-      if (e.layer > h.layer_count(leaf)) return Status::Error(where + ": the leaf has fewer layers");
+      const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
       Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
                               &leaf_mesh[leaf], &leaf_models[leaf], &info.categories);
       if (!st.ok()) return st.Context(where);

@@ -4,11 +4,11 @@
 // split vertices are neighbours. Coded as one range-coded piece: the chunk's
 // position predictor, then per vertex a split flag (none for the neighbours
 // of a vertex that split earlier in the round; rounds and the layer end
-// where the hierarchy's vertex count says), and per split the wedge size (as an offset from half of vs's face
-// count), vl by its geometric rank among vs's neighbours, and the new
-// vertex's position as a residual from the predictor's weighting of vs, the
-// vertex across the new ring and the rest of the ring, coded in the ring's
-// frame (codec/residual_frame.h).
+// where the hierarchy's vertex count says), and per split the wedge size
+// (as an offset from half of vs's face count), vl by its geometric rank
+// among vs's neighbours, and the new vertex's position as a residual from
+// the predictor's weighting of vs, the vertex across the new ring and the
+// rest of the ring, coded in the ring's frame (codec/residual_frame.h).
 #pragma once
 
 #include <cstdint>

@@ -610,8 +610,8 @@ int FlagContext(const Leaf& m, uint32_t v) {
 
 void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
   // Section 11: the hierarchy fixes the split count; at most 160 a byte.
-  const uint64_t splits = want.vertices - m.q.size();
   if (want.vertices <= m.q.size()) Reject("layer chunk: the hierarchy's layer adds no vertices");
+  const uint64_t splits = want.vertices - m.q.size();
   if (splits > 160 * (n + 4)) Reject("layer chunk: more than 160 splits per byte (plus 4)");
   // Section 11, step 7: the predictor table, weights of vs, of the vertex
   // across, and of the mean of the others. The row is the data's first two
