@@ -132,9 +132,11 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   // Distinct neighbours: every next vertex, and the third vertex where an
   // open run ends (no corner's next). Both kinds are distinct among
   // themselves, as no directed edge is in two faces.
-  for (uint32_t at : run_order_) prepared_neighbors_.push_back(fan_[at].next);
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  prepared_neighbors_.resize(n);
+  for (uint32_t i = 0; i < n; ++i) prepared_neighbors_[i] = fan_[i].next;
   for (const Run& r : runs_)
-    if (!r.closed) prepared_neighbors_.push_back(fan_[run_order_[r.begin + r.length - 1]].third);
+    if (!r.closed) prepared_neighbors_.push_back(fan_[r.begin + r.length - 1].third);
   return static_cast<uint32_t>(prepared_neighbors_.size());
 }
 
@@ -149,23 +151,16 @@ void LeafMesh::FindRuns() {
   // corners form disjoint chains and cycles: the runs.
   const uint32_t n = static_cast<uint32_t>(fan_.size());
   runs_.clear();
-  run_order_.clear();
   // The fan of an interior vertex of a manifold mesh is one cycle, and
   // lists are kept in cycle order where possible (LinkClosedSplit,
   // UndoLastSplit): first try the list's own order.
   uint32_t k = 0;
   while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
   if (k == n && n >= 3) {
-    // run_order_ is the fan's own order: run_of_ and run_position_ are
-    // implied (RunWalk).
-    for (uint32_t i = 0; i < n; ++i) run_order_.push_back(i);
-    runs_.push_back({0, n, true});
-    in_fan_order_ = true;
+    runs_.push_back({0, n, true});  // run_of_ is implied (RunWalk)
     return;
   }
-  in_fan_order_ = false;
-  run_of_.resize(n);
-  run_position_.resize(n);
+  run_order_.clear();
   by_next_.resize(n);
   for (uint32_t i = 0; i < n; ++i) by_next_[i] = {fan_[i].next, i};
   std::sort(by_next_.begin(), by_next_.end());
@@ -176,11 +171,9 @@ void LeafMesh::FindRuns() {
     if (fan_succ_[i] != kNone) fan_seen_[fan_succ_[i]] = 1;
   }
   auto place = [&](uint32_t start, bool closed) {
-    const uint32_t run = static_cast<uint32_t>(runs_.size()), begin = static_cast<uint32_t>(run_order_.size());
+    const uint32_t begin = static_cast<uint32_t>(run_order_.size());
     for (uint32_t at = start; at != kNone && fan_seen_[at] != 2; at = fan_succ_[at]) {
       fan_seen_[at] = 2;
-      run_of_[at] = run;
-      run_position_[at] = static_cast<uint32_t>(run_order_.size()) - begin;
       run_order_.push_back(at);
     }
     runs_.push_back({begin, static_cast<uint32_t>(run_order_.size()) - begin, closed});
@@ -189,48 +182,48 @@ void LeafMesh::FindRuns() {
     if (fan_seen_[i] == 0) place(i, false);  // nothing steps to it: an open run starts here
   for (uint32_t i = 0; i < n; ++i)
     if (fan_seen_[i] != 2) place(i, true);  // what is left are cycles
+  // The fan in run order, so that each run is a range of it.
+  fan_sorted_.resize(n);
+  for (uint32_t i = 0; i < n; ++i) fan_sorted_[i] = fan_[run_order_[i]];
+  fan_.swap(fan_sorted_);
+  run_of_.resize(n);
+  for (uint32_t r = 0; r < runs_.size(); ++r)
+    std::fill_n(run_of_.begin() + runs_[r].begin, runs_[r].length, r);
   // One cycle after all: relink vs's list in its order, so that the next
   // visit takes the quick path.
-  if (OneCycle()) LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[run_order_[i]].corner; });
+  if (OneCycle()) LinkCorners(prepared_vs_, n, [&](uint32_t i) { return fan_[i].corner; });
 }
 
-bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const {
+bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge) const {
   // Spec section 12, steps 1 and 2, on the runs: the walk is `wedge`
   // consecutive corners of start's run; it fails when an open run ends
   // first, or when a cycle would come round to start (vr == vl) or past it.
-  const Run& r = runs_[in_fan_order_ ? 0 : run_of_[start]];
-  const uint32_t at = in_fan_order_ ? start : run_position_[start];
-  if (wedge == 0 || (r.closed ? wedge >= r.length : at + wedge > r.length)) return false;
-  *first = r.begin + at;
-  return true;
+  const Run& r = runs_[runs_.size() == 1 ? 0 : run_of_[start]];
+  const uint32_t at = start - r.begin;
+  return wedge != 0 && (r.closed ? wedge < r.length : at + wedge <= r.length);
 }
 
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
-  walk_.clear();
   // The corner in which vs is followed by vl (at most one).
   uint32_t start = 0;
   while (start < fan_.size() && fan_[start].next != vl) ++start;
-  uint32_t first = 0;
-  if (start == fan_.size() || !RunWalk(start, wedge, &first)) return UINT32_MAX;
-  const Run& r = runs_[in_fan_order_ ? 0 : run_of_[start]];
-  walk_start_ = first;
-  for (uint32_t i = 0, at = first - r.begin; i < wedge; ++i, at = at + 1 == r.length ? 0 : at + 1)
-    walk_.push_back(run_order_[r.begin + at]);
-  return fan_[walk_.back()].third;
+  if (start == fan_.size() || !RunWalk(start, wedge)) return UINT32_MAX;
+  walk_start_ = start;
+  return fan_[WalkCorner(wedge - 1)].third;
 }
 
 void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   if (ranked_wedge_ == wedge) return;
   ranked_wedge_ = wedge;
   const GridPos& s = positions_[prepared_vs_];
-  // Prefix sums of the thirds' squared distances from vs along run_order_:
+  // Prefix sums of the thirds' squared distances from vs along the fan:
   // the walk from each corner scores the thirds of its first wedge - 1
   // corners, a difference of two sums, or of four round a cycle's end.
-  const uint32_t n = static_cast<uint32_t>(run_order_.size());
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
   fan_dist2_.resize(n + 1);
   fan_dist2_[0] = 0;
   for (uint32_t i = 0; i < n; ++i) {
-    const GridPos& b = positions_[fan_[run_order_[i]].third];
+    const GridPos& b = positions_[fan_[i].third];
     const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
     fan_dist2_[i + 1] = fan_dist2_[i] + dx * dx + dy * dy + dz * dz;
   }
@@ -246,15 +239,45 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
         score = end <= run_end ? fan_dist2_[end] - fan_dist2_[first]
                                : fan_dist2_[run_end] - fan_dist2_[first] + fan_dist2_[r.begin + (end - run_end)] -
                                      fan_dist2_[r.begin];
-      ranked_[first] = {score, prepared_neighbors_[first]};  // PrepareSplit listed nexts in run order
+      ranked_[first] = {score, prepared_neighbors_[first]};  // PrepareSplit listed nexts in fan order
     }
   }
   // Where open runs end: no face follows vs with that vertex, so no walk.
   for (size_t i = n; i < prepared_neighbors_.size(); ++i) ranked_[i] = {-1, prepared_neighbors_[i]};
 }
 
+uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
+  // The common case of ScorePreparedNeighbors and rank 0 in one pass: round
+  // a single cycle of n corners every neighbour starts a walk (the next
+  // vertex of its corner), each walk's score is a window of wedge - 1
+  // thirds, and the window slides by one corner per start.
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  uint32_t best = fan_[0].next;
+  if (wedge == 0 || wedge >= n) {  // no walk possible: every score is -1, ties by id
+    for (uint32_t i = 1; i < n; ++i) best = std::min(best, fan_[i].next);
+    return best;
+  }
+  const GridPos& s = positions_[prepared_vs_];
+  fan_dist2_.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const GridPos& b = positions_[fan_[i].third];
+    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
+    fan_dist2_[i] = dx * dx + dy * dy + dz * dz;
+  }
+  int64_t window = 0;
+  for (uint32_t i = 0; i + 1 < wedge; ++i) window += fan_dist2_[i];
+  int64_t best_score = window;
+  for (uint32_t first = 1, last = wedge - 1; first < n; ++first, last = last + 1 == n ? 0 : last + 1) {
+    window += fan_dist2_[last] - fan_dist2_[first - 1];  // enters: corner first + wedge - 2
+    const uint32_t v = fan_[first].next;
+    if (window > best_score || (window == best_score && v < best)) best_score = window, best = v;
+  }
+  return best;
+}
+
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
   if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
+  if (rank == 0 && OneCycle()) return BestOfCycle(wedge);
   ScorePreparedNeighbors(wedge);
   auto before = [](const RankedNeighbor& a, const RankedNeighbor& b) { return RanksBefore(a, b); };
   // Rank 0, the common case, is one scan; any other is linear on average
@@ -288,10 +311,11 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
   face_count_.push_back(0);
   last_ring_.assign(1, vs);
   last_ring_.push_back(vl);
-  for (uint32_t at : walk_) {
-    faces_[fan_[at].face][fan_[at].corner % 3] = vt;
-    last_ring_.push_back(fan_[at].third);
-    fan_[at].face = UINT32_MAX;  // walked
+  for (uint32_t i = 0; i < wedge; ++i) {
+    Corner& c = fan_[WalkCorner(i)];
+    faces_[c.face][c.corner % 3] = vt;
+    last_ring_.push_back(c.third);
+    c.face = UINT32_MAX;  // walked
   }
   if (OneCycle()) {
     LinkClosedSplit(vs, vt, vl, *vr, wedge);
@@ -312,14 +336,17 @@ void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t v
   // Keeps the four touched lists in cycle order (counterclockwise about
   // their vertex; see the spec's section 12 for the faces). Around vs the
   // cycle was the walk (from vl to vr) then the rest (from vr back to vl).
-  const uint32_t n = static_cast<uint32_t>(run_order_.size()), p = walk_start_;
   const uint32_t fa = static_cast<uint32_t>(faces_.size()), fb = fa + 1;
   faces_.push_back({vt, vs, vl});
   faces_.push_back({vs, vt, vr});
   if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
-  auto fan_corner = [&](uint32_t i) {  // i < n, and p < n
+  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  // By value: the lists' stores could alias members for the compiler.
+  const Corner* fan = fan_.data();
+  const uint32_t p = walk_start_;
+  auto fan_corner = [fan, p, n](uint32_t i) {  // i < n: one cycle
     const uint32_t at = p + i;
-    return fan_[run_order_[at >= n ? at - n : at]].corner;
+    return fan[at < n ? at : at - n].corner;
   };
   // vt: the walk, then (vt, vr, vs) and (vt, vs, vl).
   LinkCorners(vt, wedge + 2, [&](uint32_t i) { return i < wedge ? fan_corner(i) : i == wedge ? 3 * fb + 1 : 3 * fa; });

@@ -139,7 +139,7 @@ class LeafMesh {
   void AddFace(const Triangle& t);
   void GatherFan(uint32_t vs) const;
   // Spec section 12, step 1, on the gathered fan: walks `wedge` faces from
-  // vl, leaving their fan indices in walk_; returns vr, or UINT32_MAX when a
+  // vl, from fan index walk_start_ (WalkCorner); returns vr, or UINT32_MAX when a
   // face is missing or repeats, or vr == vl.
   uint32_t WalkFan(uint32_t vl, uint32_t wedge) const;
   // Splits the gathered fan into runs (below), quickly when vs's list is
@@ -151,6 +151,8 @@ class LeafMesh {
   // Fills ranked_, unordered, with each neighbour's score for a wedge of
   // `wedge` faces (spec section 11, "vl rank").
   void ScorePreparedNeighbors(uint32_t wedge);
+  // Rank 0 for a wedge of `wedge` faces when the fan is one cycle.
+  uint32_t BestOfCycle(uint32_t wedge);
 
   // The fan's corner whose next vertex is v, or kNone (needs by_next_).
   uint32_t CornerWithNext(uint32_t v) const;
@@ -161,16 +163,22 @@ class LeafMesh {
     bool closed;
   };
   // Whether a walk of `wedge` corners from corner `start` along its run is
-  // possible; if so sets *first to its first position in run_order_.
-  bool RunWalk(uint32_t start, uint32_t wedge, uint32_t* first) const;
+  // possible.
+  bool RunWalk(uint32_t start, uint32_t wedge) const;
+  // The fan index of the last walk's i-th corner (i below its run's length).
+  uint32_t WalkCorner(uint32_t i) const {
+    const Run& r = runs_[runs_.size() == 1 ? 0 : run_of_[walk_start_]];
+    const uint32_t at = walk_start_ + i;
+    return at < r.begin + r.length ? at : at - r.length;
+  }
   std::vector<std::pair<uint32_t, uint32_t>> by_next_;  // (next vertex, fan index), sorted
-  std::vector<Run> runs_;
-  std::vector<uint32_t> run_order_, run_of_, run_position_;  // fan indices by run; per fan index its run and place
-  bool in_fan_order_ = false;  // one cycle in the list's own order: run_of_, run_position_ unset
+  std::vector<Run> runs_;                   // ranges of the fan, which FindRuns puts in run order
+  std::vector<uint32_t> run_order_;         // FindRuns' scratch: fan indices in run order
+  std::vector<uint32_t> run_of_;            // per fan index its run; unset when there is one
 
   mutable std::vector<Corner> fan_;      // scratch for the split in progress
-  mutable std::vector<uint32_t> walk_;   // fan indices of the last walk
-  mutable uint32_t walk_start_ = 0;      // the last walk's first position in run_order_
+  std::vector<Corner> fan_sorted_;       // FindRuns' scratch
+  mutable uint32_t walk_start_ = 0;      // the fan index of the last walk's first corner
   bool unique_directed_edges_ = false;   // Init's faces had no directed edge twice
   uint32_t prepared_vs_ = 0;
   std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
