@@ -38,7 +38,7 @@ bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
   positions_ = std::move(positions);
   faces_ = std::move(faces);
   split_vs_.clear();
-  prepared_neighbors_.clear();
+  prepared_ = false;
   const uint32_t n = static_cast<uint32_t>(positions_.size());
   head_.assign(n, kNone);
   face_count_.assign(n, 0);
@@ -96,14 +96,29 @@ uint32_t LeafMesh::FaceWithDirectedEdge(uint32_t vs, uint32_t next) const {
   return UINT32_MAX;
 }
 
-void LeafMesh::GatherFan(uint32_t vs) const {
-  fan_.resize(face_count_[vs]);
+bool LeafMesh::GatherFan(uint32_t vs) {
+  const uint32_t n = face_count_[vs];
+  // Both only grow: value-initialising what a resize adds costs more than
+  // the gathering on fans of a few faces.
+  if (fan_.size() < n) fan_.resize(n);
+  if (prepared_neighbors_.size() < 2 * n) prepared_neighbors_.resize(2 * n);  // room for open runs' ends
+  fan_size_ = n;
   Corner* out = fan_.data();
+  uint32_t* next_out = prepared_neighbors_.data();
+  // The list is one cycle in its own order when each corner's next vertex
+  // is the previous corner's third, round to the first.
+  uint32_t previous_third = kNone;
+  bool chained = true;
   for (uint32_t c = head_[vs]; c != kNone; c = corner_next_[c]) {
     const uint32_t f = c / 3, k = c - 3 * f;
     const Triangle& t = faces_[f];
-    *out++ = {t[k == 2 ? 0 : k + 1], t[k == 0 ? 2 : k - 1], f, c};
+    const uint32_t next = t[k == 2 ? 0 : k + 1], third = t[k == 0 ? 2 : k - 1];
+    chained &= previous_third == kNone || previous_third == next;
+    previous_third = third;
+    *out++ = {next, third, f, c};
+    *next_out++ = next;
   }
+  return chained && n >= 3 && fan_[0].next == previous_third;
 }
 
 bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
@@ -121,23 +136,33 @@ bool RanksBefore(const R& a, const R& b) {
 
 uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
-  prepared_neighbors_.clear();
+  prepared_ = false;
+  neighbor_count_ = 0;
   ranked_wedge_ = kNone;
   // Splits need a mesh with no directed edge in two faces (Init): then
   // every fan is a set of disjoint runs, which keeps all work below
   // O(F log F) per split whatever the input.
   if (vs >= positions_.size() || !unique_directed_edges_) return 0;
-  GatherFan(vs);
-  FindRuns();
   // Distinct neighbours: every next vertex, and the third vertex where an
   // open run ends (no corner's next). Both kinds are distinct among
   // themselves, as no directed edge is in two faces.
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
-  prepared_neighbors_.resize(n);
-  for (uint32_t i = 0; i < n; ++i) prepared_neighbors_[i] = fan_[i].next;
-  for (const Run& r : runs_)
-    if (!r.closed) prepared_neighbors_.push_back(fan_[r.begin + r.length - 1].third);
-  return static_cast<uint32_t>(prepared_neighbors_.size());
+  runs_.clear();
+  const uint32_t n = face_count_[vs];
+  // The fan of an interior vertex of a manifold mesh is one cycle, and
+  // lists are kept in cycle order where possible (LinkClosedSplit,
+  // UndoLastSplit): the quick path.
+  if (GatherFan(vs)) {
+    runs_.push_back({0, n, true});  // run_of_ is implied (RunWalk)
+    neighbor_count_ = n;
+  } else {
+    FindRuns();
+    for (uint32_t i = 0; i < n; ++i) prepared_neighbors_[i] = fan_[i].next;  // in run order now
+    neighbor_count_ = n;
+    for (const Run& r : runs_)
+      if (!r.closed) prepared_neighbors_[neighbor_count_++] = fan_[r.begin + r.length - 1].third;
+  }
+  prepared_ = neighbor_count_ > 0;
+  return neighbor_count_;
 }
 
 uint32_t LeafMesh::CornerWithNext(uint32_t v) const {
@@ -149,17 +174,7 @@ void LeafMesh::FindRuns() {
   // The step from corner i goes to the corner whose next vertex is i's
   // third (at most one, and at most one corner steps to each), so the
   // corners form disjoint chains and cycles: the runs.
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
-  runs_.clear();
-  // The fan of an interior vertex of a manifold mesh is one cycle, and
-  // lists are kept in cycle order where possible (LinkClosedSplit,
-  // UndoLastSplit): first try the list's own order.
-  uint32_t k = 0;
-  while (k < n && fan_[k].third == fan_[k + 1 == n ? 0 : k + 1].next) ++k;
-  if (k == n && n >= 3) {
-    runs_.push_back({0, n, true});  // run_of_ is implied (RunWalk)
-    return;
-  }
+  const uint32_t n = static_cast<uint32_t>(fan_size_);
   run_order_.clear();
   by_next_.resize(n);
   for (uint32_t i = 0; i < n; ++i) by_next_[i] = {fan_[i].next, i};
@@ -206,8 +221,8 @@ bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge) const {
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
   // The corner in which vs is followed by vl (at most one).
   uint32_t start = 0;
-  while (start < fan_.size() && fan_[start].next != vl) ++start;
-  if (start == fan_.size() || !RunWalk(start, wedge)) return UINT32_MAX;
+  while (start < fan_size_ && fan_[start].next != vl) ++start;
+  if (start == fan_size_ || !RunWalk(start, wedge)) return UINT32_MAX;
   walk_start_ = start;
   return fan_[WalkCorner(wedge - 1)].third;
 }
@@ -219,7 +234,7 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   // Prefix sums of the thirds' squared distances from vs along the fan:
   // the walk from each corner scores the thirds of its first wedge - 1
   // corners, a difference of two sums, or of four round a cycle's end.
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  const uint32_t n = static_cast<uint32_t>(fan_size_);
   fan_dist2_.resize(n + 1);
   fan_dist2_[0] = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -227,7 +242,7 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
     fan_dist2_[i + 1] = fan_dist2_[i] + dx * dx + dy * dy + dz * dz;
   }
-  ranked_.resize(prepared_neighbors_.size());
+  ranked_.resize(neighbor_count_);
   for (const Run& r : runs_) {
     // The walk from the corner at position `at` of the run: possible when it
     // neither leaves an open run nor comes round a cycle (RunWalk).
@@ -243,7 +258,7 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
     }
   }
   // Where open runs end: no face follows vs with that vertex, so no walk.
-  for (size_t i = n; i < prepared_neighbors_.size(); ++i) ranked_[i] = {-1, prepared_neighbors_[i]};
+  for (uint32_t i = n; i < neighbor_count_; ++i) ranked_[i] = {-1, prepared_neighbors_[i]};
 }
 
 uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
@@ -251,7 +266,7 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
   // a single cycle of n corners every neighbour starts a walk (the next
   // vertex of its corner), each walk's score is a window of wedge - 1
   // thirds, and the window slides by one corner per start.
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  const uint32_t n = static_cast<uint32_t>(fan_size_);
   uint32_t best = fan_[0].next;
   if (wedge == 0 || wedge >= n) {  // no walk possible: every score is -1, ties by id
     for (uint32_t i = 1; i < n; ++i) best = std::min(best, fan_[i].next);
@@ -276,7 +291,7 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
 }
 
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
-  if (rank >= prepared_neighbors_.size()) return UINT32_MAX;
+  if (rank >= neighbor_count_) return UINT32_MAX;
   if (rank == 0 && OneCycle()) return BestOfCycle(wedge);
   ScorePreparedNeighbors(wedge);
   auto before = [](const RankedNeighbor& a, const RankedNeighbor& b) { return RanksBefore(a, b); };
@@ -299,7 +314,7 @@ uint32_t LeafMesh::PreparedRankOf(uint32_t vl, uint32_t wedge) {
 }
 
 bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& position, uint32_t* vr) {
-  if (prepared_neighbors_.empty()) return false;  // nothing prepared, or spent
+  if (!prepared_) return false;  // nothing prepared, or spent
   const uint32_t vs = prepared_vs_;
   const uint32_t end = WalkFan(vl, wedge);
   if (end == UINT32_MAX) return false;
@@ -324,11 +339,11 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
     // are rebuilt from the fan, in its order.
     head_[vs] = kNone;
     face_count_[vs] = 0;
-    for (size_t i = fan_.size(); i-- > 0;) PushCorner(fan_[i].face == UINT32_MAX ? vt : vs, fan_[i].corner);
+    for (size_t i = fan_size_; i-- > 0;) PushCorner(fan_[i].face == UINT32_MAX ? vt : vs, fan_[i].corner);
     AddFace({vt, vs, vl});
     AddFace({vs, vt, *vr});
   }
-  prepared_neighbors_.clear();  // the fan is spent
+  prepared_ = false;  // the fan is spent
   return true;
 }
 
@@ -340,7 +355,7 @@ void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t v
   faces_.push_back({vt, vs, vl});
   faces_.push_back({vs, vt, vr});
   if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
-  const uint32_t n = static_cast<uint32_t>(fan_.size());
+  const uint32_t n = static_cast<uint32_t>(fan_size_);
   // By value: the lists' stores could alias members for the compiler.
   const Corner* fan = fan_.data();
   const uint32_t p = walk_start_;
@@ -432,7 +447,7 @@ void LeafMesh::UndoLastSplit() {
     head_[vs] = head_[vt];
     face_count_[vs] += face_count_[vt];
   }
-  prepared_neighbors_.clear();
+  prepared_ = false;
   positions_.pop_back();
   head_.pop_back();
   face_count_.pop_back();

@@ -80,8 +80,16 @@ class LeafMesh {
   // change the mesh until ApplyPreparedSplit. Whatever the input, each of
   // these steps takes O(F log F) for a fan of F faces.
   uint32_t PrepareSplit(uint32_t vs);
-  // The prepared vertex's distinct neighbours, in no particular order.
-  const std::vector<uint32_t>& PreparedNeighbors() const { return prepared_neighbors_; }
+  // The prepared vertex's distinct neighbours, in no particular order
+  // (valid until the mesh changes).
+  struct Neighbors {
+    const uint32_t *first, *last;
+    const uint32_t* begin() const { return first; }
+    const uint32_t* end() const { return last; }
+  };
+  Neighbors PreparedNeighbors() const {
+    return {prepared_neighbors_.data(), prepared_neighbors_.data() + neighbor_count_};
+  }
   // The neighbour of rank `rank` for a wedge of `wedge` faces, or UINT32_MAX
   // when rank is not below the neighbour count.
   uint32_t PreparedNeighborByRank(uint32_t rank, uint32_t wedge);
@@ -137,13 +145,16 @@ class LeafMesh {
   void LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t vr, uint32_t wedge);
   void RemoveCorner(uint32_t v, uint32_t corner);
   void AddFace(const Triangle& t);
-  void GatherFan(uint32_t vs) const;
+  // Fills fan_ and prepared_neighbors_ (next vertices) in vs's list order;
+  // returns whether that order is one cycle (then it is the run order).
+  bool GatherFan(uint32_t vs);
   // Spec section 12, step 1, on the gathered fan: walks `wedge` faces from
   // vl, from fan index walk_start_ (WalkCorner); returns vr, or UINT32_MAX when a
   // face is missing or repeats, or vr == vl.
   uint32_t WalkFan(uint32_t vl, uint32_t wedge) const;
-  // Splits the gathered fan into runs (below), quickly when vs's list is
-  // already in cycle order; relinks the list when the runs are one cycle.
+  // Splits the gathered fan into runs (below) when vs's list is not one
+  // cycle in its own order, and puts fan_ in run order; relinks the list
+  // when the runs are one cycle after all.
   void FindRuns();
   // Whether the gathered fan is one cycle (vs is an interior vertex of a
   // manifold fan), the case splits keep the touched lists in order for.
@@ -176,12 +187,15 @@ class LeafMesh {
   std::vector<uint32_t> run_order_;         // FindRuns' scratch: fan indices in run order
   std::vector<uint32_t> run_of_;            // per fan index its run; unset when there is one
 
-  mutable std::vector<Corner> fan_;      // scratch for the split in progress
+  mutable std::vector<Corner> fan_;      // scratch for the split in progress; only grows
+  uint32_t fan_size_ = 0;                // corners of fan_ in use
   std::vector<Corner> fan_sorted_;       // FindRuns' scratch
   mutable uint32_t walk_start_ = 0;      // the fan index of the last walk's first corner
   bool unique_directed_edges_ = false;   // Init's faces had no directed edge twice
   uint32_t prepared_vs_ = 0;
-  std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered
+  std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered; only grows
+  uint32_t neighbor_count_ = 0;               // of prepared_neighbors_ in use
+  bool prepared_ = false;                     // a split is prepared and not yet applied
   struct RankedNeighbor {
     int64_t score;
     uint32_t vertex;
