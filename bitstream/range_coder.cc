@@ -111,11 +111,8 @@ uint32_t RangeDecoder::Direct(int count) {
   uint32_t value = 0;
   for (int i = 0; i < count; ++i) {
     range_ >>= 1;
-    uint32_t bit = 0;
-    if (code_ >= range_) {
-      code_ -= range_;
-      bit = 1;
-    }
+    const uint32_t bit = code_ >= range_;  // branch-free, as in Bit
+    code_ -= range_ & (0u - bit);
     value = (value << 1) | bit;
     if (sink_) *sink_ += 1;
     Normalize();

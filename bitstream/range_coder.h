@@ -165,11 +165,14 @@ inline uint32_t RangeDecoder::Bit(BitModel& m) {
   const uint32_t bit = code_ >= bound;
   const uint32_t mask = 0u - bit;
   code_ -= bound & mask;
-  range_ = bit ? range_ - bound : bound;
+  // range - bound for a 1, bound for a 0; masks, not `bit ?`, which the
+  // compiler turns into a branch (cachegrind: the decoder's most
+  // mispredicted line).
+  range_ = bound + ((range_ - 2 * bound) & mask);
   const int shift = AdaptShift(m);
   const uint32_t up = p0 + ((kRangeProbabilityOne - p0) >> shift);
   const uint32_t down = p0 - (p0 >> shift);
-  m.p0 = static_cast<uint16_t>(bit ? down : up);
+  m.p0 = static_cast<uint16_t>(up + ((down - up) & mask));
   if (sink_) AddInformation(bit, p0);
   Normalize();
   return bit;

@@ -5,6 +5,9 @@
 namespace vdpm {
 namespace {
 
+// The corner after corner k of a face: 1, 2, 0.
+constexpr uint8_t kNextCorner[3] = {1, 2, 0};
+
 // Position of v in t, or -1.
 int CornerOf(const Triangle& t, uint32_t v) {
   for (int k = 0; k < 3; ++k)
@@ -112,7 +115,7 @@ bool LeafMesh::GatherFan(uint32_t vs) {
   for (uint32_t c = head_[vs]; c != kNone; c = corner_next_[c]) {
     const uint32_t f = c / 3, k = c - 3 * f;
     const Triangle& t = faces_[f];
-    const uint32_t next = t[k == 2 ? 0 : k + 1], third = t[k == 0 ? 2 : k - 1];
+    const uint32_t next = t[kNextCorner[k]], third = t[kNextCorner[kNextCorner[k]]];  // tables: no branches
     chained &= previous_third == kNone || previous_third == next;
     previous_third = third;
     *out++ = {next, third, f, c};
@@ -364,10 +367,10 @@ void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t v
     return fan[at < n ? at : at - n].corner;
   };
   // vt: the walk, then (vt, vr, vs) and (vt, vs, vl).
-  LinkCorners(vt, wedge + 2, [&](uint32_t i) { return i < wedge ? fan_corner(i) : i == wedge ? 3 * fb + 1 : 3 * fa; });
+  LinkCorners(vt, wedge, fan_corner, 3 * fb + 1, 3 * fa);
   // vs: the rest, then (vs, vl, vt) and (vs, vt, vr).
   const uint32_t rest = n - wedge;
-  LinkCorners(vs, rest + 2, [&](uint32_t i) { return i < rest ? fan_corner(wedge + i) : i == rest ? 3 * fa + 1 : 3 * fb; });
+  LinkCorners(vs, rest, [&](uint32_t i) { return fan_corner(wedge + i); }, 3 * fa + 1, 3 * fb);
   // vl: (vl, vt, vs) right after the walk's first face; vr: (vr, vs, vt)
   // right after the rest's first face. In both faces that vertex follows
   // vs's (or now vt's) corner.

@@ -126,15 +126,23 @@ class LeafMesh {
     uint32_t next, third, face, corner;
   };
   void PushCorner(uint32_t v, uint32_t corner);
-  // Makes v's list the corners corner_at(0 .. count - 1), in that order.
+  // Makes v's list the corners corner_at(0 .. count - 1), in that order
+  // (count >= 1), then `tail` ones (in order; kNone ends the list early).
   template <class CornerAt>
-  void LinkCorners(uint32_t v, uint32_t count, CornerAt&& corner_at) {
+  void LinkCorners(uint32_t v, uint32_t count, CornerAt&& corner_at, uint32_t tail_a = kNone,
+                   uint32_t tail_b = kNone) {
     uint32_t prev = corner_at(0);
     head_[v] = prev;
     for (uint32_t i = 1; i < count; ++i) {
       const uint32_t c = corner_at(i);
       corner_next_[prev] = c;
       prev = c;
+    }
+    for (uint32_t c : {tail_a, tail_b}) {
+      if (c == kNone) break;
+      corner_next_[prev] = c;
+      prev = c;
+      ++count;
     }
     corner_next_[prev] = kNone;
     face_count_[v] = count;
