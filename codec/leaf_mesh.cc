@@ -131,9 +131,11 @@ bool LeafMesh::ApplySplit(uint32_t vs, uint32_t vl, uint32_t wedge, const GridPo
 
 namespace {
 // The rank order of spec section 11: decreasing score, then increasing id.
+// Bitwise, not short-circuit: scores are data, and a branch on them is a
+// coin toss for the predictor.
 template <class R>
 bool RanksBefore(const R& a, const R& b) {
-  return a.score != b.score ? a.score > b.score : a.vertex < b.vertex;
+  return (a.score > b.score) | ((a.score == b.score) & (a.vertex < b.vertex));
 }
 }  // namespace
 

@@ -1,11 +1,30 @@
 #include "codec/residual_frame.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace vdpm {
 namespace {
-// floor(p / q) for q > 0.
-int64_t FloorDiv(int64_t p, int64_t q) { return p >= 0 ? p / q : -((-p + q - 1) / q); }
+// floor(p / q) for q > 0, without a branch on the sign (the remainder is
+// negative exactly when p is and q does not divide it).
+int64_t FloorDiv(int64_t p, int64_t q) { return p / q - (p % q < 0); }
+
+// floor(p / 2^shift), shift < 63.
+int64_t FloorShift(int64_t p, int shift) {
+  static_assert((int64_t(-3) >> 1) == -2, "needs an arithmetic right shift");
+  return p >> shift;
+}
+
+// The number of bits of x >= 0 (0 for 0).
+int BitLength(uint64_t x) {
+#if defined(__GNUC__)
+  return x == 0 ? 0 : 64 - __builtin_clzll(x);
+#else
+  int bits = 0;
+  for (; x != 0; x >>= 1) ++bits;
+  return bits;
+#endif
+}
 }  // namespace
 
 ResidualFrame ResidualFrame::FromRing(const std::vector<GridPos>& positions, const std::vector<uint32_t>& ring) {
@@ -32,14 +51,14 @@ ResidualFrame ResidualFrame::FromRing(const std::vector<GridPos>& positions, con
     if (std::llabs(n[k]) > std::llabs(n[d])) d = k;
   // Scale below 2^24 (floor division by a power of two), so that the shear's
   // products stay far inside 64 bits.
-  int64_t scale = 1;
-  while (std::llabs(n[d]) / scale >= (int64_t(1) << 24)) scale *= 2;
+  // t = 2^shift is the smallest power of two with |n[d]| / t < 2^24.
+  const int shift = std::max(0, BitLength(static_cast<uint64_t>(std::llabs(n[d]))) - 24);
   f.d = d;
   f.a = d == 0 ? 1 : 0;
   f.b = d == 2 ? 1 : 2;
-  f.na = FloorDiv(n[f.a], scale);
-  f.nb = FloorDiv(n[f.b], scale);
-  f.nd = FloorDiv(n[d], scale);
+  f.na = FloorShift(n[f.a], shift);
+  f.nb = FloorShift(n[f.b], shift);
+  f.nd = FloorShift(n[d], shift);
   return f;
 }
 
