@@ -142,6 +142,7 @@ bool RanksBefore(const R& a, const R& b) {
 uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   prepared_vs_ = vs;
   prepared_ = false;
+  chosen_start_ = kNone;
   neighbor_count_ = 0;
   ranked_wedge_ = kNone;
   // Splits need a mesh with no directed edge in two faces (Init): then
@@ -224,9 +225,13 @@ bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge) const {
 }
 
 uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
-  // The corner in which vs is followed by vl (at most one).
+  // The corner in which vs is followed by vl (at most one): found by
+  // BestOfCycle already, or searched for.
   uint32_t start = 0;
-  while (start < fan_size_ && fan_[start].next != vl) ++start;
+  if (chosen_start_ < fan_size_ && fan_[chosen_start_].next == vl)
+    start = chosen_start_;
+  else
+    while (start < fan_size_ && fan_[start].next != vl) ++start;
   if (start == fan_size_ || !RunWalk(start, wedge)) return UINT32_MAX;
   walk_start_ = start;
   return fan_[WalkCorner(wedge - 1)].third;
@@ -287,22 +292,41 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
   int64_t window = 0;
   for (uint32_t i = 0; i + 1 < wedge; ++i) window += fan_dist2_[i];
   int64_t best_score = window;
+  uint32_t best_at = 0;
   for (uint32_t first = 1, last = wedge - 1; first < n; ++first, last = last + 1 == n ? 0 : last + 1) {
     window += fan_dist2_[last] - fan_dist2_[first - 1];  // enters: corner first + wedge - 2
     const uint32_t v = fan_[first].next;
-    if (window > best_score || (window == best_score && v < best)) best_score = window, best = v;
+    // Selected without a branch: which start wins is data.
+    const bool better = (window > best_score) | ((window == best_score) & (v < best));
+    best_score = better ? window : best_score;
+    best = better ? v : best;
+    best_at = better ? first : best_at;
   }
+  chosen_start_ = best_at;
   return best;
 }
 
+constexpr uint32_t kScannedRanks = 3;
+
 uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
   if (rank >= neighbor_count_) return UINT32_MAX;
+  chosen_start_ = kNone;
   if (rank == 0 && OneCycle()) return BestOfCycle(wedge);
   ScorePreparedNeighbors(wedge);
   auto before = [](const RankedNeighbor& a, const RankedNeighbor& b) { return RanksBefore(a, b); };
-  // Rank 0, the common case, is one scan; any other is linear on average
-  // (hostile input can name any).
-  if (rank == 0) return std::min_element(ranked_.begin(), ranked_.end(), before)->vertex;
+  // The common small ranks by selection, a scan each (without branches on
+  // the scores), the first rank + 1 of ranked_ put in order; larger ones by
+  // a selection that is linear on average (hostile input can name any).
+  if (rank < kScannedRanks) {
+    RankedNeighbor* r = ranked_.data();
+    const uint32_t d = neighbor_count_;
+    for (uint32_t k = 0; k <= rank; ++k) {
+      uint32_t first = k;
+      for (uint32_t i = k + 1; i < d; ++i) first = RanksBefore(r[i], r[first]) ? i : first;
+      std::swap(r[k], r[first]);
+    }
+    return r[rank].vertex;
+  }
   std::nth_element(ranked_.begin(), ranked_.begin() + rank, ranked_.end(), before);
   return ranked_[rank].vertex;
 }

@@ -199,6 +199,7 @@ class LeafMesh {
   uint32_t fan_size_ = 0;                // corners of fan_ in use
   std::vector<Corner> fan_sorted_;       // FindRuns' scratch
   mutable uint32_t walk_start_ = 0;      // the fan index of the last walk's first corner
+  uint32_t chosen_start_ = kNone;        // fan index whose next vertex BestOfCycle chose, or kNone
   bool unique_directed_edges_ = false;   // Init's faces had no directed edge twice
   uint32_t prepared_vs_ = 0;
   std::vector<uint32_t> prepared_neighbors_;  // vs's distinct neighbours, unordered; only grows
