@@ -348,37 +348,42 @@ DecodedMesh Decoder::Mesh() const {
       faces += s.mesh.faces().size();
       base_vertices += s.base_keys.size();
     }
-  out.positions.reserve(3 * vertices);
-  out.indices.reserve(3 * faces);
-  out.face_leaf.reserve(faces);
+  // Sized for the most vertices there can be (shared base vertices make
+  // fewer) and written in place: push_back's checks cost more than the copy.
+  out.positions.resize(3 * vertices);
+  out.indices.resize(3 * faces);
+  out.face_leaf.resize(faces);
+  float* position_out = out.positions.data();
+  uint32_t* index_out = out.indices.data();
+  uint32_t* leaf_out = out.face_leaf.data();
+  uint32_t emitted = 0;
   std::unordered_map<VertexKey, uint32_t, KeyHash> shared;
   shared.reserve(base_vertices);
   std::vector<uint32_t> remap;
   const Grid& grid = d.hierarchy.grid;
   auto emit = [&](const GridPos& q) {
-    Vec3 p = grid.Dequantize(q);
-    for (double c : p) out.positions.push_back(static_cast<float>(c));
-    return static_cast<uint32_t>(out.positions.size() / 3 - 1);
+    const Vec3 p = grid.Dequantize(q);
+    for (double c : p) *position_out++ = static_cast<float>(c);
+    return emitted++;
   };
   for (uint32_t leaf = 0; leaf < d.leaves.size(); ++leaf) {
     const LeafState& s = d.leaves[leaf];
     if (s.selected == kAbsent) continue;
     const auto& positions = s.mesh.positions();
     remap.resize(positions.size());
-    for (uint32_t v = 0; v < positions.size(); ++v) {
-      if (v < s.base_keys.size()) {
-        auto [it, inserted] = shared.emplace(s.base_keys[v], 0);
-        if (inserted) it->second = emit(positions[v]);
-        remap[v] = it->second;
-      } else {
-        remap[v] = emit(positions[v]);
-      }
+    const uint32_t base_count = static_cast<uint32_t>(std::min(s.base_keys.size(), positions.size()));
+    for (uint32_t v = 0; v < base_count; ++v) {
+      auto [it, inserted] = shared.emplace(s.base_keys[v], 0);
+      if (inserted) it->second = emit(positions[v]);
+      remap[v] = it->second;
     }
+    for (uint32_t v = base_count; v < positions.size(); ++v) remap[v] = emit(positions[v]);
     for (const Triangle& t : s.mesh.faces()) {
-      for (uint32_t v : t) out.indices.push_back(remap[v]);
-      out.face_leaf.push_back(leaf);
+      for (uint32_t v : t) *index_out++ = remap[v];
+      *leaf_out++ = leaf;
     }
   }
+  out.positions.resize(3 * size_t(emitted));
   return out;
 }
 
