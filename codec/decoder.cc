@@ -1,7 +1,9 @@
 #include "codec/decoder.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include "codec/base_layer.h"
@@ -303,7 +305,19 @@ Status Decoder::Select(const std::vector<int>& layers) {
     result[leaf] = d.FetchLayers(leaf, static_cast<uint32_t>(layers[leaf]), &chunks[leaf]);
   }
   std::vector<uint64_t> applied(n, 0), undone(n, 0);
-  ParallelFor(n, d.threads, [&](size_t leaf) {
+  // Longest first, so that the last leaf a thread takes is a short one (the
+  // work is the vertices to add or remove); the results do not depend on it.
+  std::vector<uint64_t> work(n, 0);
+  for (uint32_t leaf = 0; leaf < n; ++leaf)
+    if (layers[leaf] != kAbsent && result[leaf].ok()) {
+      const int64_t target = d.hierarchy.leaf_layers[leaf][layers[leaf]].vertex_count;
+      work[leaf] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
+    }
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return work[a] > work[b]; });
+  ParallelFor(n, d.threads, [&](size_t i) {
+    const uint32_t leaf = order[i];
     if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
     result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
                                &applied[leaf], &undone[leaf]);
