@@ -17,20 +17,28 @@ constexpr uint64_t kPredictorCount = sizeof kPredictors / sizeof kPredictors[0];
 constexpr int kPredictorBits = 2;  // the row is the coded data's first two direct bits
 static_assert(kPredictorCount == 1u << kPredictorBits, "every predictor value names a row");
 
+// Contexts and classes by table, not by comparisons: face counts are data,
+// and the comparisons become branches.
 int FlagContext(const LeafMesh& mesh, uint32_t v) {
-  if (mesh.OnBaseBorder(v)) return 0;
-  const uint32_t faces = mesh.FaceCount(v);
-  return faces <= 4 ? 1 : faces >= 9 ? 6 : static_cast<int>(faces) - 3;  // 5 .. 8 faces: 2 .. 5
+  // 1 up to 4 faces, 2 .. 5 for 5 .. 8, 6 from 9; 0 on the base border.
+  static constexpr uint8_t kByFaces[10] = {1, 1, 1, 1, 1, 2, 3, 4, 5, 6};
+  const int context = kByFaces[std::min<uint32_t>(mesh.FaceCount(v), 9)];
+  return mesh.OnBaseBorder(v) ? 0 : context;
 }
 
-int WedgeClass(uint32_t faces) { return faces <= 5 ? 0 : faces >= 8 ? 3 : static_cast<int>(faces) - 5; }
+int WedgeClass(uint32_t faces) {
+  static constexpr uint8_t kByFaces[9] = {0, 0, 0, 0, 0, 0, 1, 2, 3};  // 0 up to 5 faces, 1, 2, then 3 from 8
+  return kByFaces[std::min<uint32_t>(faces, 8)];
+}
 
 // The tangential residual components are negated where vs lies below the
 // prediction on their axis (spec section 11, step 7): the new vertex tends
 // to lie on the far side of the prediction from vs, which skews the sign.
 void OrientTangents(const GridPos& vs, const GridPos& prediction, const ResidualFrame& frame, std::array<int64_t, 3>* c) {
-  if (vs[frame.a] < prediction[frame.a]) (*c)[0] = -(*c)[0];
-  if (vs[frame.b] < prediction[frame.b]) (*c)[1] = -(*c)[1];
+  // (x ^ m) - m negates x where m is all ones: no branch on the data.
+  const int64_t ma = -int64_t(vs[frame.a] < prediction[frame.a]), mb = -int64_t(vs[frame.b] < prediction[frame.b]);
+  (*c)[0] = ((*c)[0] ^ ma) - ma;
+  (*c)[1] = ((*c)[1] ^ mb) - mb;
 }
 
 // Bits needed for an index below `count`.

@@ -296,11 +296,13 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
   for (uint32_t first = 1, last = wedge - 1; first < n; ++first, last = last + 1 == n ? 0 : last + 1) {
     window += fan_dist2_[last] - fan_dist2_[first - 1];  // enters: corner first + wedge - 2
     const uint32_t v = fan_[first].next;
-    // Selected without a branch: which start wins is data.
+    // Selected by masks (GCC makes `better ?` a branch): which start wins
+    // is data.
     const bool better = (window > best_score) | ((window == best_score) & (v < best));
-    best_score = better ? window : best_score;
-    best = better ? v : best;
-    best_at = better ? first : best_at;
+    const uint32_t mask = 0u - uint32_t(better);
+    best_score ^= (best_score ^ window) & -int64_t(better);
+    best ^= (best ^ v) & mask;
+    best_at ^= (best_at ^ first) & mask;
   }
   chosen_start_ = best_at;
   return best;
@@ -322,7 +324,7 @@ uint32_t LeafMesh::PreparedNeighborByRank(uint32_t rank, uint32_t wedge) {
     const uint32_t d = neighbor_count_;
     for (uint32_t k = 0; k <= rank; ++k) {
       uint32_t first = k;
-      for (uint32_t i = k + 1; i < d; ++i) first = RanksBefore(r[i], r[first]) ? i : first;
+      for (uint32_t i = k + 1; i < d; ++i) first ^= (first ^ i) & (0u - uint32_t(RanksBefore(r[i], r[first])));
       std::swap(r[k], r[first]);
     }
     return r[rank].vertex;
