@@ -250,11 +250,18 @@ TEST(LeafMesh, WalksAndRanksMatchTheSpecOnEveryKindOfFan) {
     const uint32_t wedge = 1 + rng() % faces;
     const std::vector<uint32_t> want = NaiveSplit::Ranked(m, vs, wedge);
     ASSERT_EQ(m.PrepareSplit(vs), want.size()) << "vs " << vs;
-    for (uint32_t r = 0; r < want.size(); ++r) {
-      ASSERT_EQ(m.PreparedRankOf(want[r], wedge), r) << "vs " << vs << " wedge " << wedge;
+    if (step % 2 == 0) {
+      for (uint32_t r = 0; r < want.size(); ++r) {
+        ASSERT_EQ(m.PreparedRankOf(want[r], wedge), r) << "vs " << vs << " wedge " << wedge;
+        ASSERT_EQ(m.PreparedNeighborByRank(r, wedge), want[r]) << "vs " << vs << " wedge " << wedge << " rank " << r;
+      }
+    } else {
+      // As the decoder asks: one rank, then the split (which may reuse the
+      // rank's walk start, and must not when vl is another neighbour).
+      const uint32_t r = rng() % 2 ? 0 : rng() % want.size();
       ASSERT_EQ(m.PreparedNeighborByRank(r, wedge), want[r]) << "vs " << vs << " wedge " << wedge << " rank " << r;
     }
-    const uint32_t vl = want[rng() % want.size()];
+    const uint32_t vl = want[rng() % 3 ? 0 : rng() % want.size()];
     uint32_t want_vr = 0, vr = 0;
     const bool possible = NaiveSplit::Walk(m, vs, vl, wedge, &want_vr) >= 0;
     const GridPos at = m.positions()[vs];
