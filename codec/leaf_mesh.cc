@@ -180,7 +180,7 @@ void LeafMesh::FindRuns() {
   // The step from corner i goes to the corner whose next vertex is i's
   // third (at most one, and at most one corner steps to each), so the
   // corners form disjoint chains and cycles: the runs.
-  const uint32_t n = static_cast<uint32_t>(fan_size_);
+  const uint32_t n = fan_size_;
   run_order_.clear();
   by_next_.resize(n);
   for (uint32_t i = 0; i < n; ++i) by_next_[i] = {fan_[i].next, i};
@@ -244,7 +244,7 @@ void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   // Prefix sums of the thirds' squared distances from vs along the fan:
   // the walk from each corner scores the thirds of its first wedge - 1
   // corners, a difference of two sums, or of four round a cycle's end.
-  const uint32_t n = static_cast<uint32_t>(fan_size_);
+  const uint32_t n = fan_size_;
   fan_dist2_.resize(n + 1);
   fan_dist2_[0] = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -276,7 +276,7 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
   // a single cycle of n corners every neighbour starts a walk (the next
   // vertex of its corner), each walk's score is a window of wedge - 1
   // thirds, and the window slides by one corner per start.
-  const uint32_t n = static_cast<uint32_t>(fan_size_);
+  const uint32_t n = fan_size_;
   uint32_t best = fan_[0].next;
   if (wedge == 0 || wedge >= n) {  // no walk possible: every score is -1, ties by id
     for (uint32_t i = 1; i < n; ++i) best = std::min(best, fan_[i].next);
@@ -386,7 +386,7 @@ void LeafMesh::LinkClosedSplit(uint32_t vs, uint32_t vt, uint32_t vl, uint32_t v
   faces_.push_back({vt, vs, vl});
   faces_.push_back({vs, vt, vr});
   if (corner_next_.size() < 3 * faces_.size()) corner_next_.resize(3 * faces_.size());
-  const uint32_t n = static_cast<uint32_t>(fan_size_);
+  const uint32_t n = fan_size_;
   // By value: the lists' stores could alias members for the compiler.
   const Corner* fan = fan_.data();
   const uint32_t p = walk_start_;

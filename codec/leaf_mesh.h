@@ -195,7 +195,7 @@ class LeafMesh {
   std::vector<uint32_t> run_order_;         // FindRuns' scratch: fan indices in run order
   std::vector<uint32_t> run_of_;            // per fan index its run; unset when there is one
 
-  mutable std::vector<Corner> fan_;      // scratch for the split in progress; only grows
+  std::vector<Corner> fan_;              // scratch for the split in progress; GatherFan never shrinks it
   uint32_t fan_size_ = 0;                // corners of fan_ in use
   std::vector<Corner> fan_sorted_;       // FindRuns' scratch
   mutable uint32_t walk_start_ = 0;      // the fan index of the last walk's first corner
