@@ -157,13 +157,12 @@ uint32_t LeafMesh::PrepareSplit(uint32_t vs) {
   // The fan of an interior vertex of a manifold mesh is one cycle, and
   // lists are kept in cycle order where possible (LinkClosedSplit,
   // UndoLastSplit): the quick path.
+  neighbor_count_ = n;
   if (GatherFan(vs)) {
-    runs_.push_back({0, n, true});  // run_of_ is implied (RunWalk)
-    neighbor_count_ = n;
+    runs_.push_back({0, n, true});  // run_of_ is implied (RunOf)
   } else {
     FindRuns();
     for (uint32_t i = 0; i < n; ++i) prepared_neighbors_[i] = fan_[i].next;  // in run order now
-    neighbor_count_ = n;
     for (const Run& r : runs_)
       if (!r.closed) prepared_neighbors_[neighbor_count_++] = fan_[r.begin + r.length - 1].third;
   }
@@ -219,7 +218,7 @@ bool LeafMesh::RunWalk(uint32_t start, uint32_t wedge) const {
   // Spec section 12, steps 1 and 2, on the runs: the walk is `wedge`
   // consecutive corners of start's run; it fails when an open run ends
   // first, or when a cycle would come round to start (vr == vl) or past it.
-  const Run& r = runs_[runs_.size() == 1 ? 0 : run_of_[start]];
+  const Run& r = RunOf(start);
   const uint32_t at = start - r.begin;
   return wedge != 0 && (r.closed ? wedge < r.length : at + wedge <= r.length);
 }
@@ -237,21 +236,23 @@ uint32_t LeafMesh::WalkFan(uint32_t vl, uint32_t wedge) const {
   return fan_[WalkCorner(wedge - 1)].third;
 }
 
+inline int64_t LeafMesh::ThirdDist2(uint32_t i) const {
+  const GridPos& s = positions_[prepared_vs_];
+  const GridPos& b = positions_[fan_[i].third];
+  const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
 void LeafMesh::ScorePreparedNeighbors(uint32_t wedge) {
   if (ranked_wedge_ == wedge) return;
   ranked_wedge_ = wedge;
-  const GridPos& s = positions_[prepared_vs_];
   // Prefix sums of the thirds' squared distances from vs along the fan:
   // the walk from each corner scores the thirds of its first wedge - 1
   // corners, a difference of two sums, or of four round a cycle's end.
   const uint32_t n = fan_size_;
   fan_dist2_.resize(n + 1);
   fan_dist2_[0] = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const GridPos& b = positions_[fan_[i].third];
-    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
-    fan_dist2_[i + 1] = fan_dist2_[i] + dx * dx + dy * dy + dz * dz;
-  }
+  for (uint32_t i = 0; i < n; ++i) fan_dist2_[i + 1] = fan_dist2_[i] + ThirdDist2(i);
   ranked_.resize(neighbor_count_);
   for (const Run& r : runs_) {
     // The walk from the corner at position `at` of the run: possible when it
@@ -282,13 +283,8 @@ uint32_t LeafMesh::BestOfCycle(uint32_t wedge) {
     for (uint32_t i = 1; i < n; ++i) best = std::min(best, fan_[i].next);
     return best;
   }
-  const GridPos& s = positions_[prepared_vs_];
   fan_dist2_.resize(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    const GridPos& b = positions_[fan_[i].third];
-    const int64_t dx = b[0] - s[0], dy = b[1] - s[1], dz = b[2] - s[2];
-    fan_dist2_[i] = dx * dx + dy * dy + dz * dz;
-  }
+  for (uint32_t i = 0; i < n; ++i) fan_dist2_[i] = ThirdDist2(i);
   int64_t window = 0;
   for (uint32_t i = 0; i + 1 < wedge; ++i) window += fan_dist2_[i];
   int64_t best_score = window;

@@ -170,6 +170,8 @@ class LeafMesh {
   // Fills ranked_, unordered, with each neighbour's score for a wedge of
   // `wedge` faces (spec section 11, "vl rank").
   void ScorePreparedNeighbors(uint32_t wedge);
+  // The squared distance of fan_[i]'s third vertex from the prepared vertex.
+  int64_t ThirdDist2(uint32_t i) const;
   // Rank 0 for a wedge of `wedge` faces when the fan is one cycle.
   uint32_t BestOfCycle(uint32_t wedge);
 
@@ -181,19 +183,21 @@ class LeafMesh {
     uint32_t begin, length;  // in run_order_
     bool closed;
   };
+  // The run that holds fan index i.
+  const Run& RunOf(uint32_t i) const { return runs_[runs_.size() == 1 ? 0 : run_of_[i]]; }
   // Whether a walk of `wedge` corners from corner `start` along its run is
   // possible.
   bool RunWalk(uint32_t start, uint32_t wedge) const;
   // The fan index of the last walk's i-th corner (i below its run's length).
   uint32_t WalkCorner(uint32_t i) const {
-    const Run& r = runs_[runs_.size() == 1 ? 0 : run_of_[walk_start_]];
+    const Run& r = RunOf(walk_start_);
     const uint32_t at = walk_start_ + i;
     return at < r.begin + r.length ? at : at - r.length;
   }
   std::vector<std::pair<uint32_t, uint32_t>> by_next_;  // (next vertex, fan index), sorted
   std::vector<Run> runs_;                   // ranges of the fan, which FindRuns puts in run order
   std::vector<uint32_t> run_order_;         // FindRuns' scratch: fan indices in run order
-  std::vector<uint32_t> run_of_;            // per fan index its run; unset when there is one
+  std::vector<uint32_t> run_of_;            // per fan index its run; unset when there is one (RunOf)
 
   std::vector<Corner> fan_;              // scratch for the split in progress; GatherFan never shrinks it
   uint32_t fan_size_ = 0;                // corners of fan_ in use
