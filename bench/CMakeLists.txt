@@ -10,20 +10,23 @@ target_link_libraries(vdpm_surface_distance PUBLIC vdpm_codec)
 target_link_libraries(vdpm_draco_peer PUBLIC vdpm_codec draco::draco)
 add_library(vdpm_meshopt_peer STATIC meshopt_peer.cc)
 target_link_libraries(vdpm_meshopt_peer PUBLIC vdpm_codec PRIVATE meshoptimizer::meshoptimizer zstd::libzstd_shared)
+add_library(vdpm_openmesh_peer STATIC openmesh_peer.cc)
+target_link_libraries(vdpm_openmesh_peer PUBLIC vdpm_codec PRIVATE OpenMeshCore OpenMeshTools)
+# OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
+target_compile_options(vdpm_openmesh_peer PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
 
 add_executable(codec_bench codec_bench.cc)
-target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_repaired_input benchmark::benchmark)
+target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input benchmark::benchmark
+  zstd::libzstd_shared)
 target_compile_definitions(codec_bench PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Draco and OpenMesh .pm sizes for sizes.sh.
 add_executable(peer_sizes peer_sizes.cc)
-target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_repaired_input OpenMeshCore OpenMeshTools zstd::libzstd_shared)
-# OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
-target_compile_options(peer_sizes PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
+target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input zstd::libzstd_shared)
 
-# Bytes against geometric error, beside Draco (bench/rate_distortion.sh).
+# Bytes against geometric error, beside Draco and OpenMesh (bench/rate_distortion.sh).
 add_executable(rate_distortion rate_distortion.cc)
-target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_surface_distance vdpm_repaired_input)
+target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_openmesh_peer vdpm_surface_distance vdpm_repaired_input zstd::libzstd_shared)
 
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
@@ -37,7 +40,15 @@ if(VDPM_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "BALL +after change of view"
     FAIL_REGULAR_EXPRESSION "missing|rror")
   add_test(NAME size_regression COMMAND ${CMAKE_SOURCE_DIR}/bench/check_sizes.sh)
+  add_executable(bench_peer_tests openmesh_peer_test.cc)
+  target_link_libraries(bench_peer_tests PRIVATE vdpm_openmesh_peer vdpm_repaired_input GTest::gtest_main)
+  target_compile_definitions(bench_peer_tests PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(bench_peer_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Encode time and peak memory, one process per encode (bench/encode_cost.sh).
+add_executable(encode_cost encode_cost.cc)
+target_link_libraries(encode_cost PRIVATE vdpm_draco_peer vdpm_openmesh_peer vdpm_repaired_input)
 
 # Peak heap of a full decode against Draco's, same run (issue 5's 3x target).
 add_executable(decode_memory decode_memory.cc)

@@ -1,5 +1,6 @@
-// Encode and decode speed, beside Draco decoding the same mesh at the same
-// quantization, all in one run. Meshes: the bundled cow, the bunny when
+// Encode and decode speed, beside Draco coding the same mesh at the same
+// quantization, OpenMesh's progressive mesh and meshoptimizer + zstd, all in
+// one run. Meshes: the bundled cow, the bunny when
 // VDPM_MESH_CACHE points at scripts/fetch-meshes.sh's cache, and the dragon
 // when VDPM_DRAGON names its PLY (bench/README.md says where to get it).
 // Quote medians (--benchmark_repetitions=5) and the ratios to Draco.
@@ -14,7 +15,9 @@
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 #include "meshopt_peer.h"
+#include "openmesh_peer.h"
 #include "repaired_input.h"
+#include "zstd.h"
 
 namespace {
 
@@ -23,6 +26,7 @@ struct Fixture {
   std::vector<uint8_t> vdpm_file;
   std::map<int, std::vector<char>> draco_file;  // by compression level
   MeshoptFile meshopt_file;
+  std::string pm_file, pm_zstd_file;  // OpenMesh .pm, raw and zstd -19; made on first use (slow)
 };
 
 std::string MeshPath(const std::string& name) {
@@ -53,12 +57,28 @@ Fixture* Get(const std::string& name) {
   return &cache.emplace(name, std::move(f)).first->second;
 }
 
-void BM_Encode(benchmark::State& state, const std::string& name) {
+Fixture* GetWithPm(const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f || !f->pm_file.empty()) return f;
+  auto pm = OpenMeshEncodePm(f->mesh);
+  if (!pm.ok()) return nullptr;
+  f->pm_file = pm.value();
+  f->pm_zstd_file.resize(ZSTD_compressBound(f->pm_file.size()));
+  f->pm_zstd_file.resize(
+      ZSTD_compress(&f->pm_zstd_file[0], f->pm_zstd_file.size(), f->pm_file.data(), f->pm_file.size(), 19));
+  return f;
+}
+
+// `threads` encoding threads (leaves and nodes are independent; the file is
+// the same for any count). Draco and OpenMesh encode on one.
+void BM_Encode(benchmark::State& state, const std::string& name, unsigned threads) {
   Fixture* f = Get(name);
   if (!f) return state.SkipWithError("mesh not available");
+  vdpm::EncodeOptions options;
+  options.threads = threads;
   for (auto _ : state) {
     vdpm::EncodeReport report;
-    auto bytes = vdpm::EncodeMesh(f->mesh, vdpm::EncodeOptions(), &report);
+    auto bytes = vdpm::EncodeMesh(f->mesh, options, &report);
     benchmark::DoNotOptimize(bytes);
   }
   state.counters["faces"] = double(f->mesh.triangles.size());
@@ -128,6 +148,43 @@ void BM_DracoDecode(benchmark::State& state, const std::string& name, int level)
   state.counters["bytes"] = double(bytes.size());
 }
 
+void BM_DracoEncode(benchmark::State& state, const std::string& name, int level) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  for (auto _ : state) benchmark::DoNotOptimize(DracoEncodeMesh(f->mesh, level, 12));
+}
+
+// OpenMesh's progressive mesh: quadric decimation recording every collapse.
+void BM_OpenMeshPmEncode(benchmark::State& state, const std::string& name) {
+  Fixture* f = Get(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  for (auto _ : state) benchmark::DoNotOptimize(OpenMeshEncodePm(f->mesh));
+}
+
+// OpenMesh's progressive mesh played back to full resolution, as OpenMesh's
+// ProgViewer does: parse, build the coarsest mesh, every vertex split, then
+// the arrays; `zstd` first decompresses the .pm it was sent.
+void BM_OpenMeshPmDecode(benchmark::State& state, const std::string& name, bool zstd) {
+  Fixture* f = GetWithPm(name);
+  if (!f) return state.SkipWithError("mesh not available");
+  std::string pm(f->pm_file.size(), '\0');
+  std::vector<float> positions;
+  std::vector<uint32_t> indices;
+  size_t splits = 0;
+  for (auto _ : state) {
+    if (zstd && ZSTD_decompress(&pm[0], pm.size(), f->pm_zstd_file.data(), f->pm_zstd_file.size()) != pm.size())
+      return state.SkipWithError("zstd decode failed");
+    auto player = PmPlayer::Open(zstd ? pm : f->pm_file);
+    if (!player.ok()) return state.SkipWithError(player.status().message().c_str());
+    splits = player.value()->split_count();
+    player.value()->RefineTo(splits);
+    player.value()->Arrays(&positions, &indices);
+    benchmark::DoNotOptimize(positions.data());
+  }
+  state.counters["vsplits/s"] = benchmark::Counter(double(splits), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bytes"] = double(zstd ? f->pm_zstd_file.size() : f->pm_file.size());
+}
+
 // meshoptimizer's codecs after zstd: the speed reference.
 void BM_MeshoptDecode(benchmark::State& state, const std::string& name) {
   Fixture* f = Get(name);
@@ -144,7 +201,10 @@ void BM_MeshoptDecode(benchmark::State& state, const std::string& name) {
 
 void Register() {
   for (std::string name : {"cow", "bunny", "dragon"}) {
-    benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("Encode_2threads/" + name).c_str(), BM_Encode, name, 2u)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeFull_2threads/" + name).c_str(), BM_DecodeFull, name, 2u)
         ->Unit(benchmark::kMillisecond)
@@ -159,6 +219,13 @@ void Register() {
     benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("MeshoptZstdDecode/" + name).c_str(), BM_MeshoptDecode, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("OpenMeshPmDecode/" + name).c_str(), BM_OpenMeshPmDecode, name, false)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("OpenMeshPmZstdDecode/" + name).c_str(), BM_OpenMeshPmDecode, name, true)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DracoEncode_cl7/" + name).c_str(), BM_DracoEncode, name, 7)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DracoEncode_cl10/" + name).c_str(), BM_DracoEncode, name, 10)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("OpenMeshPmEncode/" + name).c_str(), BM_OpenMeshPmEncode, name)->Unit(benchmark::kMillisecond);
   }
 }
 

@@ -2,8 +2,9 @@
 //
 // For a mesh: vdpm in full-mesh order (header, directory, hierarchy, the
 // root's merged base, then layer 1 of every leaf, layer 2, ...), vdpm as a
-// view-dependent stream for view (0,0,1), and Draco single-rate at several
-// quantization levels. Error: RMS and maximum distance from points sampled
+// view-dependent stream for view (0,0,1), Draco single-rate at several
+// quantization levels, and OpenMesh's progressive mesh as its vertex splits
+// arrive (raw .pm, and each prefix of it compressed alone with zstd -19). Error: RMS and maximum distance from points sampled
 // uniformly on the input surface to the received mesh, in units of the
 // input's bounding-box diagonal. Prints CSV and writes an SVG plot.
 //
@@ -25,8 +26,10 @@
 #include "codec/stream_decoder.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
+#include "openmesh_peer.h"
 #include "repaired_input.h"
 #include "surface_distance.h"
+#include "zstd.h"
 
 namespace {
 
@@ -160,17 +163,47 @@ int main(int argc, char** argv) {
     }
     series.push_back({"Draco -cl 10, 6..14 bits", s});
   }
+  // OpenMesh's progressive mesh: its coarsest mesh, then prefixes of its
+  // vertex splits at geometrically spaced counts.
+  {
+    const std::string pm = OpenMeshEncodePm(mesh).value();
+    auto player = PmPlayer::Open(pm).value();
+    std::vector<Point> raw, packed;
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    const size_t n = player->split_count();
+    size_t last = SIZE_MAX;
+    for (int k = 0; k <= 24; ++k) {
+      const size_t splits = k == 0 ? 0 : static_cast<size_t>(std::llround(std::pow(double(n), k / 24.0)));
+      if (splits == last) continue;
+      last = splits;
+      player->RefineTo(splits);
+      player->Arrays(&pos, &idx);
+      const size_t prefix = player->PrefixBytes(splits);
+      std::string z(ZSTD_compressBound(prefix), '\0');
+      const size_t zsize = ZSTD_compress(&z[0], z.size(), pm.data(), prefix, 19);
+      Point p = measure(pos, idx, double(prefix));
+      raw.push_back(p);
+      p.bytes = double(zsize);
+      packed.push_back(p);
+    }
+    series.push_back({"OpenMesh .pm", raw});
+    series.push_back({"OpenMesh .pm + zstd -19", packed});
+  }
 
   std::printf("series,bytes,rms_over_diagonal,max_over_diagonal\n");
   for (const auto& [name, pts] : series)
     for (const Point& p : pts) std::printf("%s,%.0f,%.6g,%.6g\n", name.c_str(), p.bytes, p.rms, p.max);
 
-  // SVG: log-log, bytes against RMS error.
+  // SVG: log-log, bytes against RMS error. The .pm's last point is the float
+  // input itself (an error of float rounding, ~1e-9): it would stretch the
+  // axis to nothing, so points below kExact stay in the CSV only.
+  constexpr double kExact = 1e-7;
   const double W = 720, H = 440, L = 70, R = 20, T = 30, B = 50;
   double bmin = 1e300, bmax = 0, emin = 1e300, emax = 0;
   for (const auto& [name, pts] : series)
     for (const Point& p : pts)
-      if (p.rms > 0) bmin = std::min(bmin, p.bytes), bmax = std::max(bmax, p.bytes), emin = std::min(emin, p.rms), emax = std::max(emax, p.rms);
+      if (p.rms > kExact) bmin = std::min(bmin, p.bytes), bmax = std::max(bmax, p.bytes), emin = std::min(emin, p.rms), emax = std::max(emax, p.rms);
   auto X = [&](double b) { return L + (std::log10(b) - std::log10(bmin)) / (std::log10(bmax) - std::log10(bmin)) * (W - L - R); };
   auto Y = [&](double e) { return T + (std::log10(emax) - std::log10(e)) / (std::log10(emax) - std::log10(emin)) * (H - T - B); };
   std::ostringstream svg;
@@ -183,12 +216,13 @@ int main(int argc, char** argv) {
     if (b >= bmin) svg << "<text x='" << X(b) - 15 << "' y='" << H - B + 18 << "'>" << b << "</text>\n";
   for (double e = std::pow(10, std::floor(std::log10(emin))); e <= emax * 1.01; e *= 10)
     if (e >= emin) svg << "<text x='5' y='" << Y(e) + 4 << "'>" << e << "</text>\n";
-  const char* colours[] = {"#c0392b", "#2e86c1", "#27ae60"};
+  const char* colours[] = {"#c0392b", "#2e86c1", "#27ae60", "#8e44ad", "#d68910"};
+  const size_t kColours = sizeof(colours) / sizeof(colours[0]);
   for (size_t i = 0; i < series.size(); ++i) {
-    svg << "<polyline fill='none' stroke='" << colours[i % 3] << "' stroke-width='2' points='";
+    svg << "<polyline fill='none' stroke='" << colours[i % kColours] << "' stroke-width='2' points='";
     for (const Point& p : series[i].second)
-      if (p.rms > 0) svg << X(p.bytes) << "," << Y(p.rms) << " ";
-    svg << "'/>\n<text x='" << W - 300 << "' y='" << T + 20 + 16 * i << "' fill='" << colours[i % 3] << "'>"
+      if (p.rms > kExact) svg << X(p.bytes) << "," << Y(p.rms) << " ";
+    svg << "'/>\n<text x='" << W - 300 << "' y='" << T + 20 + 16 * i << "' fill='" << colours[i % kColours] << "'>"
         << series[i].first << "</text>\n";
   }
   svg << "<text x='" << (W / 2) << "' y='" << H - 10 << "'>bytes</text>\n</svg>\n";

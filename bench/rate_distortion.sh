@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Rate-distortion curves (bytes received against RMS distance to the input,
 # over the whole surface) for vdpm in full-mesh order, vdpm as a
-# view-dependent stream, and Draco at 6..14 bits; writes bench/rd_<mesh>.svg
+# view-dependent stream, Draco at 6..14 bits and OpenMesh's progressive
+# mesh (raw and zstd -19) as its splits arrive; writes bench/rd_<mesh>.svg
 # and prints the points as CSV. Run after scripts/build.sh (and
 # scripts/fetch-meshes.sh for the bunny).
 set -euo pipefail

@@ -37,7 +37,7 @@ for m in "${meshes[@]}"; do
   file="$(echo "$info" | json_field file_bytes)"
   full="$(echo "$info" | json_field full_transmission_bytes)"
   verts="$(echo "$info" | json_field vertices)"
-  read -r d10 d7 pm pmz splits mo < <(build/bench/peer_sizes "$m" "$qbits" "$work/$name.pm")
+  read -r d10 d7 pm pmz splits mo < <(build/bench/peer_sizes "$m" "$qbits")
   if [ $csv -eq 1 ]; then
     echo "$name,$verts,$qbits,$k,$levels,$file,$full,$d10,$d7,$pm,$pmz,$mo"
     continue
