@@ -2,7 +2,8 @@
 # Sizes on the same meshes at the same quantization: the whole .vdpm file and
 # a full-resolution transmission beside Draco single-rate (-cl 10, -cl 7) and
 # OpenMesh's progressive mesh (.pm, raw and zstd -19), and meshoptimizer's
-# codecs with zstd -19 (the speed reference).
+# codecs with zstd -19 (the speed reference); and the first static view, the
+# stream `vdpm stream --view 0,0,1` sends (packets included).
 # usage: bench/sizes.sh [--csv] [--small] [QBITS] [K] [LEVELS]   (after
 # scripts/build.sh; run scripts/fetch-meshes.sh first to include the bunny,
 # and set VDPM_DRAGON to a dragon_vrip.ply to include the dragon).
@@ -26,9 +27,9 @@ fi
 json_field() { grep -o "\"$1\":[0-9]*" | head -n 1 | cut -d: -f2; }
 
 if [ $csv -eq 1 ]; then
-  echo "mesh,vertices,qbits,k,levels,vdpm_bytes,full_bytes,draco_cl10_bytes,draco_cl7_bytes,pm_bytes,pm_zstd_bytes,meshopt_zstd_bytes"
+  echo "mesh,vertices,qbits,k,levels,vdpm_bytes,full_bytes,draco_cl10_bytes,draco_cl7_bytes,pm_bytes,pm_zstd_bytes,meshopt_zstd_bytes,first_view_bytes"
 else
-  printf '%-10s %8s %9s %9s %9s %9s %9s %9s %9s %7s %7s\n' mesh vertices vdpm full draco_cl10 draco_cl7 pm pm_zstd meshopt vdpm/d10 full/d10
+  printf '%-10s %8s %9s %9s %9s %9s %9s %9s %9s %9s %7s %7s\n' mesh vertices vdpm full view draco_cl10 draco_cl7 pm pm_zstd meshopt vdpm/d10 full/d10
 fi
 for m in "${meshes[@]}"; do
   name="$(basename "${m%.*}")"
@@ -37,11 +38,12 @@ for m in "${meshes[@]}"; do
   file="$(echo "$info" | json_field file_bytes)"
   full="$(echo "$info" | json_field full_transmission_bytes)"
   verts="$(echo "$info" | json_field vertices)"
+  view="$(build/examples/vdpm plan "$work/$name.vdpm" --view 0,0,1 --json | json_field bytes_transmitted)"
   read -r d10 d7 pm pmz splits mo < <(build/bench/peer_sizes "$m" "$qbits")
   if [ $csv -eq 1 ]; then
-    echo "$name,$verts,$qbits,$k,$levels,$file,$full,$d10,$d7,$pm,$pmz,$mo"
+    echo "$name,$verts,$qbits,$k,$levels,$file,$full,$d10,$d7,$pm,$pmz,$mo,$view"
     continue
   fi
-  awk -v n="$name" -v v="$verts" -v f="$file" -v t="$full" -v a="$d10" -v b="$d7" -v p="$pm" -v z="$pmz" -v o="$mo" 'BEGIN {
-    printf "%-10s %8d %9d %9d %9d %9d %9d %9d %9d %7.2f %7.2f\n", n, v, f, t, a, b, p, z, o, f / a, t / a }'
+  awk -v n="$name" -v v="$verts" -v f="$file" -v t="$full" -v w="$view" -v a="$d10" -v b="$d7" -v p="$pm" -v z="$pmz" -v o="$mo" 'BEGIN {
+    printf "%-10s %8d %9d %9d %9d %9d %9d %9d %9d %9d %7.2f %7.2f\n", n, v, f, t, w, a, b, p, z, o, f / a, t / a }'
 done
