@@ -2,9 +2,10 @@
 # Size regression check: recomputes the rows of bench/results.csv for the
 # small meshes (the bundled cow, and the bunny when the mesh cache has it, as
 # it does in CI) and fails if a .vdpm file, a full-resolution transmission
-# or the first static view's stream grew. A change that makes them larger on purpose updates results.csv in
-# the same commit (VDPM_DRAGON=... bench/sizes.sh --csv > bench/results.csv)
-# and says why in its message.
+# or the first static view's stream grew. A change that makes them larger
+# on purpose updates results.csv in the same commit
+# (VDPM_DRAGON=... bench/sizes.sh --csv > bench/results.csv) and says why in
+# its message.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 current="$(VDPM_DRAGON= bench/sizes.sh --csv | tail -n +2)"
