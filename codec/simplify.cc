@@ -75,15 +75,19 @@ class Simplifier {
     std::vector<uint32_t> touched(pos_.size(), 0);
     for (uint32_t pass = 1; pass <= options.max_passes; ++pass) {
       candidates.clear();
+      CacheNeighbors();
       for (uint32_t v0 = 0; v0 < pos_.size(); ++v0) {
         if (removed_[v0] || locked_[v0]) continue;
         Collapse best;
         bool found = false;
-        Neighbors(v0, &nb0_);
-        for (uint32_t v1 : nb0_) {
+        for (uint32_t v1 : Cached(v0)) {
+          // The cheapest legal collapse, the first of equal cost: a candidate
+          // that cannot be cheaper than the best so far needs no legality test.
           Collapse c;
-          if (!Legal(v0, v1, &c)) continue;
-          if (!found || c.cost < best.cost) best = c, found = true;
+          Score(v0, v1, &c);
+          if (found && !(c.cost < best.cost)) continue;
+          if (!Legal(&c)) continue;
+          best = c, found = true;
         }
         if (found) candidates.push_back(best);
       }
@@ -129,6 +133,27 @@ class Simplifier {
     out->erase(std::unique(out->begin(), out->end()), out->end());
   }
 
+  // Sorted distinct neighbours of every vertex as a pass starts: the mesh
+  // does not change while the pass scores its candidates, and each list is
+  // asked for once per neighbour.
+  struct Range {
+    const uint32_t *first, *last;
+    const uint32_t* begin() const { return first; }
+    const uint32_t* end() const { return last; }
+  };
+  void CacheNeighbors() {
+    cached_start_.assign(pos_.size() + 1, 0);
+    cached_.clear();
+    for (uint32_t v = 0; v < pos_.size(); ++v) {
+      if (!removed_[v]) {
+        Neighbors(v, &nb0_);
+        cached_.insert(cached_.end(), nb0_.begin(), nb0_.end());
+      }
+      cached_start_[v + 1] = static_cast<uint32_t>(cached_.size());
+    }
+  }
+  Range Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
+
   uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
     for (uint32_t f : vf_[a])
       for (int k = 0; k < 3; ++k)
@@ -142,41 +167,59 @@ class Simplifier {
     return UINT32_MAX;
   }
 
-  bool Legal(uint32_t v0, uint32_t v1, Collapse* c) {
-    uint32_t fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
-    if (fl == UINT32_MAX || fr == UINT32_MAX) return false;
+  // The collapse's cost and error, whether or not it is legal.
+  void Score(uint32_t v0, uint32_t v1, Collapse* c) const {
     c->v0 = v0;
     c->v1 = v1;
+    Quadric q = quadric_[v0];
+    q.Add(quadric_[v1]);
+    const V3 target = ToV3(pos_[v1]);
+    const double x[3] = {target[0], target[1], target[2]};
+    const double quadric_error = q.Eval(x);
+    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, Cached(v0));
+    // RMS distance to the planes the kept vertex now stands for.
+    c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
+  }
+
+  // Whether collapsing c->v0 onto c->v1 keeps the mesh a manifold without
+  // flipped faces; sets c->vl and c->vr.
+  bool Legal(Collapse* c) {
+    const uint32_t v0 = c->v0, v1 = c->v1;
+    uint32_t fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
+    if (fl == UINT32_MAX || fr == UINT32_MAX) return false;
     c->vl = Third(faces_[fl], v0, v1);
     c->vr = Third(faces_[fr], v0, v1);
     if (c->vl == c->vr) return false;
     // The split that undoes this collapse splits v1 in the faces it has now.
     if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
     // Link condition: v0 and v1 share exactly the neighbours vl and vr.
-    Neighbors(v0, &link0_);
-    Neighbors(v1, &link1_);
+    const Range link0 = Cached(v0), link1 = Cached(v1);
     size_t common = 0;
-    for (uint32_t w : link0_)
-      if (std::binary_search(link1_.begin(), link1_.end(), w)) ++common;
+    for (uint32_t w : link0)
+      if (std::binary_search(link1.begin(), link1.end(), w)) ++common;
     if (common != 2) return false;
     // No new edge between two boundary vertices: such a chord lets two
     // neighbouring leaves both cut the same corner of their joint boundary,
     // and their union would have an edge in four faces.
     if (locked_[v1])
-      for (uint32_t w : link0_)
-        if (w != v1 && locked_[w] && !std::binary_search(link1_.begin(), link1_.end(), w)) return false;
+      for (uint32_t w : link0)
+        if (w != v1 && locked_[w] && !std::binary_search(link1.begin(), link1.end(), w)) return false;
     V3 target = ToV3(pos_[v1]);
     for (uint32_t f : vf_[v0]) {
       if (f == fl || f == fr) continue;
       const Triangle& t = faces_[f];
       // A face that would duplicate one of v1's faces (the tetrahedron case).
+      // Its other two vertices a and b would be neighbours of both v0 and v1
+      // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
+      // condition those are vl and vr alone; so only such a face can.
       uint32_t a = UINT32_MAX, b = UINT32_MAX;
       for (uint32_t w : t)
         if (w != v0) (a == UINT32_MAX ? a : b) = w;
-      for (uint32_t g : vf_[v1]) {
-        const Triangle& u = faces_[g];
-        if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
-      }
+      if ((a == c->vl && b == c->vr) || (a == c->vr && b == c->vl))
+        for (uint32_t g : vf_[v1]) {
+          const Triangle& u = faces_[g];
+          if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
+        }
       // No flipped or degenerate face.
       V3 p[3], q[3];
       for (int k = 0; k < 3; ++k) {
@@ -192,23 +235,17 @@ class Simplifier {
       if (len_new == 0 && len_old > 0) return false;
       if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
     }
-    Quadric q = quadric_[v0];
-    q.Add(quadric_[v1]);
-    double x[3] = {target[0], target[1], target[2]};
-    const double quadric_error = q.Eval(x);
-    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1);
-    // RMS distance to the planes the kept vertex now stands for.
-    c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
     return true;
   }
 
   // Squared distance of v0 from the midpoint of v1 and the mean of v0's
-  // other neighbours (link0_ holds them): a cheap stand-in for the
-  // residual the split that restores v0 will code (spec section 11, step 7).
-  double PredictionError2(uint32_t v0, uint32_t v1) const {
+  // other neighbours (`link0` holds v0's neighbours): a cheap stand-in for
+  // the residual the split that restores v0 will code (spec section 11,
+  // step 7).
+  double PredictionError2(uint32_t v0, uint32_t v1, Range link0) const {
     V3 mean{0, 0, 0};
     int n = 0;
-    for (uint32_t w : link0_) {
+    for (uint32_t w : link0) {
       if (w == v1) continue;
       const V3 p = ToV3(pos_[w]);
       for (int k = 0; k < 3; ++k) mean[k] += p[k];
@@ -246,7 +283,8 @@ class Simplifier {
   std::vector<std::vector<uint32_t>> vf_;
   std::vector<bool> removed_, locked_;
   std::vector<Quadric> quadric_;
-  std::vector<uint32_t> nb0_, link0_, link1_;
+  std::vector<uint32_t> nb0_;
+  std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
 };
 
