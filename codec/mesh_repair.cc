@@ -1,9 +1,7 @@
 #include "codec/mesh_repair.h"
 
 #include <algorithm>
-#include <map>
 #include <numeric>
-#include <unordered_map>
 
 namespace vdpm {
 namespace {
@@ -50,45 +48,64 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
     if (same) ++report->welded_vertices;
   }
 
-  // 2. Drop degenerate and duplicate faces.
-  std::vector<Triangle> faces;
-  faces.reserve(input.triangles.size());
-  std::unordered_map<uint64_t, std::vector<uint32_t>> seen;  // hash of sorted triple -> faces
+  // 2. Drop degenerate and duplicate faces: a face is a duplicate of the
+  // first face with the same three vertices (in any order).
+  std::vector<Triangle> welded, sorted;
+  welded.reserve(input.triangles.size());
   for (const Triangle& t : input.triangles) {
     Triangle w = {weld[t[0]], weld[t[1]], weld[t[2]]};
     if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
       ++report->degenerate_faces;
       continue;
     }
-    Triangle s = w;
-    std::sort(s.begin(), s.end());
-    uint64_t h = (static_cast<uint64_t>(s[0]) * 0x9E3779B97F4A7C15ull) ^ (static_cast<uint64_t>(s[1]) << 21) ^ s[2];
-    bool duplicate = false;
-    for (uint32_t f : seen[h]) {
-      Triangle o = faces[f];
-      std::sort(o.begin(), o.end());
-      if (o == s) duplicate = true;
-    }
-    if (duplicate) {
-      ++report->duplicate_faces;
-      continue;
-    }
-    seen[h].push_back(static_cast<uint32_t>(faces.size()));
-    faces.push_back(w);
+    welded.push_back(w);
+    std::sort(w.begin(), w.end());
+    sorted.push_back(w);
   }
+  std::vector<uint32_t> by_vertices(welded.size());
+  std::iota(by_vertices.begin(), by_vertices.end(), 0u);
+  std::stable_sort(by_vertices.begin(), by_vertices.end(),
+                   [&](uint32_t a, uint32_t b) { return sorted[a] < sorted[b]; });
+  std::vector<bool> duplicate(welded.size(), false);
+  for (size_t i = 1; i < by_vertices.size(); ++i)
+    if (sorted[by_vertices[i]] == sorted[by_vertices[i - 1]]) duplicate[by_vertices[i]] = true;
+  std::vector<Triangle> faces;
+  faces.reserve(welded.size());
+  for (size_t i = 0; i < welded.size(); ++i)
+    if (duplicate[i])
+      ++report->duplicate_faces;
+    else
+      faces.push_back(welded[i]);
   if (faces.empty()) return Status::Error("empty mesh: every face is degenerate");
 
-  // 3. Edge -> faces; reject non-manifold edges.
-  std::unordered_map<uint64_t, std::vector<uint32_t>> edge_faces;
-  edge_faces.reserve(faces.size() * 2);
+  // 3. Edges: reject an edge in three or more faces (naming the first face,
+  // in face order, that makes it so); then for every side k of every face f
+  // (from corner k to corner k+1), the other face on that edge, across[3f+k].
+  struct Side {
+    uint64_t edge;
+    uint32_t side;  // 3f + k
+    bool operator<(const Side& o) const { return edge != o.edge ? edge < o.edge : side < o.side; }
+  };
+  std::vector<Side> sides(3 * faces.size());
   for (uint32_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      auto& list = edge_faces[EdgeKey(faces[f][k], faces[f][(k + 1) % 3])];
-      list.push_back(f);
-      if (list.size() > 2)
-        return Status::Error("non-manifold edge between input vertices " + std::to_string(faces[f][k]) + " and " +
-                             std::to_string(faces[f][(k + 1) % 3]) + " (in 3 or more faces)");
-    }
+    for (int k = 0; k < 3; ++k) sides[3 * f + k] = {EdgeKey(faces[f][k], faces[f][(k + 1) % 3]), 3 * f + k};
+  std::sort(sides.begin(), sides.end());
+  constexpr uint32_t kNone = UINT32_MAX;
+  uint32_t first_third = kNone;
+  std::vector<uint32_t> across(3 * faces.size(), kNone);
+  for (size_t i = 0; i < sides.size();) {
+    size_t j = i;
+    while (j < sides.size() && sides[j].edge == sides[i].edge) ++j;
+    if (j - i > 2) first_third = std::min(first_third, sides[i + 2].side);
+    if (j - i == 2) across[sides[i].side] = sides[i + 1].side / 3, across[sides[i + 1].side] = sides[i].side / 3;
+    i = j;
+  }
+  if (first_third != kNone) {
+    const Triangle& t = faces[first_third / 3];
+    const int k = static_cast<int>(first_third % 3);
+    return Status::Error("non-manifold edge between input vertices " + std::to_string(t[k]) + " and " +
+                         std::to_string(t[(k + 1) % 3]) + " (in 3 or more faces)");
+  }
 
   // 4. Consistent orientation per component, by breadth-first flood.
   auto has_directed = [&](const Triangle& t, uint32_t a, uint32_t b) {
@@ -106,20 +123,21 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
       uint32_t f = queue[qi];
       for (int k = 0; k < 3; ++k) {
         uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
-        for (uint32_t g : edge_faces[EdgeKey(a, b)]) {
-          if (g == f) continue;
-          bool consistent = has_directed(faces[g], b, a);
-          if (!state[g]) {
-            if (!consistent) {
-              std::swap(faces[g][1], faces[g][2]);
-              ++report->flipped_faces;
-            }
-            state[g] = 1;
-            queue.push_back(g);
-          } else if (!consistent) {
-            return Status::Error("non-orientable surface (at the edge between input vertices " + std::to_string(a) +
-                                 " and " + std::to_string(b) + ")");
+        const uint32_t g = across[3 * f + k];
+        if (g == kNone) continue;
+        bool consistent = has_directed(faces[g], b, a);
+        if (!state[g]) {
+          if (!consistent) {
+            // Reversing g swaps its corners 1 and 2, so its sides 0 and 2.
+            std::swap(faces[g][1], faces[g][2]);
+            std::swap(across[3 * g], across[3 * g + 2]);
+            ++report->flipped_faces;
           }
+          state[g] = 1;
+          queue.push_back(g);
+        } else if (!consistent) {
+          return Status::Error("non-orientable surface (at the edge between input vertices " + std::to_string(a) +
+                               " and " + std::to_string(b) + ")");
         }
       }
     }
@@ -139,41 +157,45 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
       new_index[v] = static_cast<uint32_t>(positions.size());
       positions.push_back(input.positions[v]);
     }
+  std::vector<int> fan(faces.size(), -1);  // face -> fan id round the vertex in hand; reset after it
+  std::vector<uint32_t> stack;
   for (uint32_t v = 0; v < n; ++v) {
     if (weld[v] == v && vertex_faces[v].empty()) ++report->unused_vertices;
     const auto& vf = vertex_faces[v];
     if (vf.size() < 2) continue;
-    std::map<uint32_t, int> fan;  // face -> fan id
     int fans = 0;
     for (uint32_t f0 : vf) {
-      if (fan.count(f0)) continue;
+      if (fan[f0] >= 0) continue;
       fan[f0] = fans;
-      std::vector<uint32_t> stack = {f0};
+      stack.assign(1, f0);
       while (!stack.empty()) {
         uint32_t f = stack.back();
         stack.pop_back();
-        for (uint32_t w : faces[f]) {
-          if (w == v) continue;
-          for (uint32_t g : edge_faces[EdgeKey(v, w)])
-            if (!fan.count(g)) {
-              fan[g] = fans;
-              stack.push_back(g);
-            }
+        // The two sides of f at v: the faces across them share an edge with f at v.
+        for (int k = 0; k < 3; ++k) {
+          if (faces[f][k] != v && faces[f][(k + 1) % 3] != v) continue;
+          const uint32_t g = across[3 * f + k];
+          if (g != kNone && fan[g] < 0) {
+            fan[g] = fans;
+            stack.push_back(g);
+          }
         }
       }
       ++fans;
     }
-    if (fans == 1) continue;
-    report->split_vertices += fans - 1;
-    std::vector<uint32_t> copy(fans);
-    copy[0] = new_index[v];
-    for (int i = 1; i < fans; ++i) {
-      copy[i] = static_cast<uint32_t>(positions.size());
-      positions.push_back(input.positions[v]);
+    if (fans > 1) {
+      report->split_vertices += fans - 1;
+      std::vector<uint32_t> copy(fans);
+      copy[0] = new_index[v];
+      for (int i = 1; i < fans; ++i) {
+        copy[i] = static_cast<uint32_t>(positions.size());
+        positions.push_back(input.positions[v]);
+      }
+      for (uint32_t f : vf)
+        for (int k = 0; k < 3; ++k)
+          if (faces[f][k] == v) corner_index[3 * f + k] = copy[fan[f]];
     }
-    for (uint32_t f : vf)
-      for (int k = 0; k < 3; ++k)
-        if (faces[f][k] == v) corner_index[3 * f + k] = copy[fan[f]];
+    for (uint32_t f : vf) fan[f] = -1;
   }
   for (uint32_t f = 0; f < faces.size(); ++f)
     for (int k = 0; k < 3; ++k)
