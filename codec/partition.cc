@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <unordered_map>
 
 namespace vdpm {
 namespace {
@@ -80,16 +79,19 @@ std::vector<uint32_t> KMeansSeeds(const Mesh& mesh, const std::vector<uint32_t>&
 }  // namespace
 
 std::vector<std::array<uint32_t, 3>> FaceNeighbors(const Mesh& mesh) {
-  std::unordered_map<uint64_t, uint32_t> half;  // directed edge (a,b) -> face
+  // Directed edges (a, b) -> face, sorted; a repeated directed edge (only in
+  // input that was not repaired) names its last face.
+  std::vector<std::pair<uint64_t, uint32_t>> half;
   half.reserve(mesh.triangles.size() * 3);
   for (uint32_t f = 0; f < mesh.triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      half[(uint64_t(mesh.triangles[f][k]) << 32) | mesh.triangles[f][(k + 1) % 3]] = f;
+    for (int k = 0; k < 3; ++k) half.push_back({(uint64_t(mesh.triangles[f][k]) << 32) | mesh.triangles[f][(k + 1) % 3], f});
+  std::sort(half.begin(), half.end());
   std::vector<std::array<uint32_t, 3>> nb(mesh.triangles.size(), {kNone, kNone, kNone});
   for (uint32_t f = 0; f < mesh.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k) {
-      auto it = half.find((uint64_t(mesh.triangles[f][(k + 1) % 3]) << 32) | mesh.triangles[f][k]);
-      if (it != half.end()) nb[f][k] = it->second;
+      const uint64_t reverse = (uint64_t(mesh.triangles[f][(k + 1) % 3]) << 32) | mesh.triangles[f][k];
+      auto it = std::upper_bound(half.begin(), half.end(), std::make_pair(reverse, UINT32_MAX));
+      if (it != half.begin() && (--it)->first == reverse) nb[f][k] = it->second;
     }
   return nb;
 }
@@ -101,7 +103,7 @@ std::vector<std::array<uint32_t, 3>> FaceNeighbors(const Mesh& mesh) {
 // stays as connected as it was; a child's last face never moves.
 template <class InNode>
 void SmoothBoundaries(const std::vector<std::array<uint32_t, 3>>& neighbors, const std::vector<uint32_t>& faces,
-                      InNode&& in_node, uint32_t k, std::unordered_map<uint32_t, uint32_t>* claim) {
+                      InNode&& in_node, uint32_t k, std::vector<uint32_t>* claim) {
   std::vector<size_t> size(k, 0);
   for (uint32_t f : faces) ++size[(*claim)[f]];
   for (int pass = 0; pass < 16; ++pass) {
@@ -149,6 +151,7 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
   node_faces[0].resize(nf);
   for (uint32_t f = 0; f < nf; ++f) node_faces[0][f] = f;
   std::vector<uint32_t> vertex_mark(mesh.positions.size(), kNone);
+  std::vector<uint32_t> claim(nf, kNone);  // the node being split: face -> child
 
   for (uint32_t level = 0; level < tree.levels; ++level) {
     std::vector<std::vector<uint32_t>> next(node_faces.size() * tree.k);
@@ -181,19 +184,21 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
       // breadth-first growth follows the triangulation's grain instead, and
       // its regions meet along jagged joint boundaries, whose every vertex
       // is locked in every base: against it, files are 4.8% (cow), 2.4%
-      // (bunny) and 2.4% (dragon) smaller. claim[f] = child index.
-      std::unordered_map<uint32_t, uint32_t> claim;
-      claim.reserve(faces.size() * 2);
+      // (bunny) and 2.4% (dragon) smaller. claim[f] = child index, kNone
+      // while unclaimed (reset for the node's faces when it is done).
+      size_t claimed = 0;
+      auto is_claimed = [&](uint32_t f) { return claim[f] != kNone; };
       auto in_node = [&](uint32_t f) { return f != kNone && node_of[f] == node; };
       using Reach = std::pair<double, uint32_t>;  // path length, face
       std::vector<std::priority_queue<Reach, std::vector<Reach>, std::greater<Reach>>> frontier(tree.k);
       std::vector<size_t> sizes(tree.k, 0);
       auto take = [&](uint32_t f, uint32_t c, double length) {
-        claim.emplace(f, c);
+        claim[f] = c;
+        ++claimed;
         ++sizes[c];
         const Vec3& from = centroids[f];
         for (uint32_t g : neighbors[f]) {
-          if (!in_node(g) || claim.count(g)) continue;
+          if (!in_node(g) || is_claimed(g)) continue;
           const Vec3& to = centroids[g];
           const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
           frontier[c].push({length + std::sqrt(dx * dx + dy * dy + dz * dz), g});
@@ -203,14 +208,14 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
         // Seed face: the lowest-numbered unclaimed face of the node at the seed vertex.
         uint32_t seed_face = kNone;
         for (uint32_t f : faces)
-          if (!claim.count(f) && (mesh.triangles[f][0] == seeds[c] || mesh.triangles[f][1] == seeds[c] ||
+          if (!is_claimed(f) && (mesh.triangles[f][0] == seeds[c] || mesh.triangles[f][1] == seeds[c] ||
                                   mesh.triangles[f][2] == seeds[c])) {
             seed_face = f;
             break;
           }
         if (seed_face == kNone)
           for (uint32_t f : faces)
-            if (!claim.count(f)) {
+            if (!is_claimed(f)) {
               seed_face = f;
               break;
             }
@@ -218,12 +223,12 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
         take(seed_face, c, 0);
       }
       uint32_t next_unclaimed = 0;  // scan position for faces no seed reaches
-      while (claim.size() < faces.size()) {
+      while (claimed < faces.size()) {
         // The smallest child that can still grow, and the one that can grow
         // nearest (the first on ties).
         uint32_t smallest = kNone, nearest = kNone;
         for (uint32_t c = 0; c < tree.k; ++c) {
-          while (!frontier[c].empty() && claim.count(frontier[c].top().second)) frontier[c].pop();
+          while (!frontier[c].empty() && is_claimed(frontier[c].top().second)) frontier[c].pop();
           if (frontier[c].empty()) continue;
           if (smallest == kNone || sizes[c] < sizes[smallest]) smallest = c;
           if (nearest == kNone || frontier[c].top().first < frontier[nearest].top().first) nearest = c;
@@ -233,7 +238,7 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
         if (turn == kNone) {
           // The node is disconnected: a component no seed reached goes to the
           // child that currently holds the fewest faces, grown from there.
-          while (claim.count(faces[next_unclaimed])) ++next_unclaimed;
+          while (is_claimed(faces[next_unclaimed])) ++next_unclaimed;
           uint32_t fewest = 0;
           for (uint32_t c = 1; c < tree.k; ++c)
             if (sizes[c] < sizes[fewest]) fewest = c;
@@ -245,7 +250,7 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
         take(next.second, turn, next.first);
       }
       SmoothBoundaries(neighbors, faces, in_node, tree.k, &claim);
-      for (uint32_t f : faces) child[claim[f]]->push_back(f);
+      for (uint32_t f : faces) child[claim[f]]->push_back(f), claim[f] = kNone;
     }
     node_faces.swap(next);
     for (uint32_t local = 0; local < node_faces.size(); ++local) {
