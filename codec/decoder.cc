@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
-#include <numeric>
 #include <unordered_map>
 
 #include "codec/base_layer.h"
@@ -313,11 +312,9 @@ Status Decoder::Select(const std::vector<int>& layers) {
       const int64_t target = d.hierarchy.leaf_layers[leaf][layers[leaf]].vertex_count;
       work[leaf] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
     }
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return work[a] > work[b]; });
+  const std::vector<size_t> order = LargestFirst(work);
   ParallelFor(n, d.threads, [&](size_t i) {
-    const uint32_t leaf = order[i];
+    const uint32_t leaf = static_cast<uint32_t>(order[i]);
     if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
     result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
                                &applied[leaf], &undone[leaf]);

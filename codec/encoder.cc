@@ -129,9 +129,13 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   std::vector<std::vector<uint32_t>> leaf_faces(leaf_count);
   for (uint32_t f = 0; f < mesh.triangles.size(); ++f) leaf_faces[partition.face_leaf[f]].push_back(f);
 
-  // 1. Simplify each leaf.
+  // 1. Simplify each leaf, the largest first (for the threads' balance).
+  std::vector<uint64_t> leaf_work(leaf_count);
+  for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) leaf_work[leaf] = leaf_faces[leaf].size();
+  const std::vector<size_t> leaf_order = LargestFirst(leaf_work);
   std::vector<LeafPlan> plans(leaf_count);
-  ParallelFor(leaf_count, options.threads, [&](size_t leaf) {
+  ParallelFor(leaf_count, options.threads, [&](size_t i) {
+    const size_t leaf = leaf_order[i];
     LeafPlan& plan = plans[leaf];
     std::map<uint32_t, uint32_t> local;
     for (uint32_t f : leaf_faces[leaf])
@@ -167,7 +171,9 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   // 3. Replay each leaf from its base, as the decoder will, coding each layer.
   const double step = h.grid.step;
   std::vector<Status> leaf_status(leaf_count);
-  ParallelFor(leaf_count, options.threads, [&](size_t leaf) { leaf_status[leaf] = [&]() -> Status {
+  ParallelFor(leaf_count, options.threads, [&](size_t i) {
+    const size_t leaf = leaf_order[i];
+    leaf_status[leaf] = [&]() -> Status {
     LeafPlan& plan = plans[leaf];
     BaseMesh single;
     std::map<uint32_t, uint32_t> index_of;
@@ -250,7 +256,15 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   ContainerWriter container;
   std::vector<std::vector<uint8_t>> base_payloads(node_count);
   std::vector<Status> node_status(node_count);
-  ParallelFor(node_count, options.threads, [&](size_t node_index) { node_status[node_index] = [&]() -> Status {
+  // The nodes with the most base faces under them first.
+  std::vector<uint64_t> node_work(node_count, 0);
+  for (uint32_t node = 0; node < node_count; ++node)
+    for (uint32_t leaf = h.tree.FirstLeafUnder(node); leaf < h.tree.FirstLeafUnder(node) + h.tree.LeavesUnder(node); ++leaf)
+      node_work[node] += plans[leaf].base_faces_global.size();
+  const std::vector<size_t> node_order = LargestFirst(node_work);
+  ParallelFor(node_count, options.threads, [&](size_t i) {
+    const size_t node_index = node_order[i];
+    node_status[node_index] = [&]() -> Status {
     const uint32_t node = static_cast<uint32_t>(node_index);
     const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
     BaseMesh base;

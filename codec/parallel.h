@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <numeric>
 #include <thread>
 #include <vector>
 
@@ -26,6 +28,16 @@ inline void ParallelFor(size_t n, unsigned threads, const std::function<void(siz
       for (size_t i; (i = next.fetch_add(1)) < n;) fn(i);
     });
   for (std::thread& t : pool) t.join();
+}
+
+// The indices of `work` from the most work to the least (equal work in index
+// order). Handed to ParallelFor in this order, the last job each thread takes
+// is a short one.
+inline std::vector<size_t> LargestFirst(const std::vector<uint64_t>& work) {
+  std::vector<size_t> order(work.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return work[a] > work[b]; });
+  return order;
 }
 
 }  // namespace vdpm
