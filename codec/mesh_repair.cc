@@ -30,6 +30,10 @@ std::vector<std::string> RepairReport::warnings() const {
 StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
   *report = RepairReport();
   if (input.triangles.empty()) return Status::Error("empty mesh: no faces");
+  // Face sides are numbered 3f + k in 32 bits.
+  if (input.triangles.size() > UINT32_MAX / 3)
+    return Status::Error("too many faces: " + std::to_string(input.triangles.size()) + " (at most " +
+                         std::to_string(UINT32_MAX / 3) + ")");
   const size_t n = input.positions.size();
 
   // 1. Weld identical positions (-0.0 equals 0.0). Order: by first occurrence.

@@ -1,11 +1,12 @@
 // Turns a mesh as read into the mesh the encoder codes: one vertex per
 // distinct position, consistently oriented, manifold.
 //
-// Rejected with an error: no triangles, non-manifold edges (an edge in three
-// or more faces), a non-orientable component. Repaired, each with a warning
-// that counts what changed: welded positions, faces made degenerate by
-// welding, duplicate faces, flipped faces, split pinched vertices, unused
-// vertices. Several components and open boundaries are normal input.
+// Rejected with an error: no triangles, more than (2^32 - 1) / 3 of them,
+// non-manifold edges (an edge in three or more faces), a non-orientable
+// component. Repaired, each with a warning that counts what changed: welded
+// positions, faces made degenerate by welding, duplicate faces, flipped
+// faces, split pinched vertices, unused vertices. Several components and
+// open boundaries are normal input.
 #pragma once
 
 #include <string>
