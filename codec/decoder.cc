@@ -312,9 +312,8 @@ Status Decoder::Select(const std::vector<int>& layers) {
       const int64_t target = d.hierarchy.leaf_layers[leaf][layers[leaf]].vertex_count;
       work[leaf] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
     }
-  const std::vector<size_t> order = LargestFirst(work);
-  ParallelFor(n, d.threads, [&](size_t i) {
-    const uint32_t leaf = static_cast<uint32_t>(order[i]);
+  ParallelForInOrder(LargestFirst(work), d.threads, [&](size_t index) {
+    const uint32_t leaf = static_cast<uint32_t>(index);
     if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
     result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
                                &applied[leaf], &undone[leaf]);

@@ -134,8 +134,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) leaf_work[leaf] = leaf_faces[leaf].size();
   const std::vector<size_t> leaf_order = LargestFirst(leaf_work);
   std::vector<LeafPlan> plans(leaf_count);
-  ParallelFor(leaf_count, options.threads, [&](size_t i) {
-    const size_t leaf = leaf_order[i];
+  ParallelForInOrder(leaf_order, options.threads, [&](size_t leaf) {
     LeafPlan& plan = plans[leaf];
     std::map<uint32_t, uint32_t> local;
     for (uint32_t f : leaf_faces[leaf])
@@ -171,9 +170,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   // 3. Replay each leaf from its base, as the decoder will, coding each layer.
   const double step = h.grid.step;
   std::vector<Status> leaf_status(leaf_count);
-  ParallelFor(leaf_count, options.threads, [&](size_t i) {
-    const size_t leaf = leaf_order[i];
-    leaf_status[leaf] = [&]() -> Status {
+  ParallelForInOrder(leaf_order, options.threads, [&](size_t leaf) { leaf_status[leaf] = [&]() -> Status {
     LeafPlan& plan = plans[leaf];
     BaseMesh single;
     std::map<uint32_t, uint32_t> index_of;
@@ -258,13 +255,11 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   std::vector<Status> node_status(node_count);
   // The nodes with the most base faces under them first.
   std::vector<uint64_t> node_work(node_count, 0);
-  for (uint32_t node = 0; node < node_count; ++node)
-    for (uint32_t leaf = h.tree.FirstLeafUnder(node); leaf < h.tree.FirstLeafUnder(node) + h.tree.LeavesUnder(node); ++leaf)
-      node_work[node] += plans[leaf].base_faces_global.size();
-  const std::vector<size_t> node_order = LargestFirst(node_work);
-  ParallelFor(node_count, options.threads, [&](size_t i) {
-    const size_t node_index = node_order[i];
-    node_status[node_index] = [&]() -> Status {
+  for (uint32_t node = 0; node < node_count; ++node) {
+    const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
+    for (uint32_t leaf = first; leaf < first + count; ++leaf) node_work[node] += plans[leaf].base_faces_global.size();
+  }
+  ParallelForInOrder(LargestFirst(node_work), options.threads, [&](size_t node_index) { node_status[node_index] = [&]() -> Status {
     const uint32_t node = static_cast<uint32_t>(node_index);
     const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
     BaseMesh base;

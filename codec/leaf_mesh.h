@@ -82,12 +82,7 @@ class LeafMesh {
   uint32_t PrepareSplit(uint32_t vs);
   // The prepared vertex's distinct neighbours, in no particular order
   // (valid until the mesh changes).
-  struct Neighbors {
-    const uint32_t *first, *last;
-    const uint32_t* begin() const { return first; }
-    const uint32_t* end() const { return last; }
-  };
-  Neighbors PreparedNeighbors() const {
+  VertexRange PreparedNeighbors() const {
     return {prepared_neighbors_.data(), prepared_neighbors_.data() + neighbor_count_};
   }
   // The neighbour of rank `rank` for a wedge of `wedge` faces, or UINT32_MAX
@@ -180,7 +175,7 @@ class LeafMesh {
   // The gathered fan as runs of corners: each corner's next vertex is the
   // previous corner's third. A closed run is a cycle.
   struct Run {
-    uint32_t begin, length;  // in run_order_
+    uint32_t begin, length;  // a range of fan_ (FindRuns puts it in run order)
     bool closed;
   };
   // The run that holds fan index i.

@@ -15,4 +15,12 @@ struct Mesh {
   std::vector<Triangle> triangles;
 };
 
+// A view of vertex ids held elsewhere, for range-for (valid while its
+// owner is unchanged).
+struct VertexRange {
+  const uint32_t *first, *last;
+  const uint32_t* begin() const { return first; }
+  const uint32_t* end() const { return last; }
+};
+
 }  // namespace vdpm

@@ -30,9 +30,15 @@ inline void ParallelFor(size_t n, unsigned threads, const std::function<void(siz
   for (std::thread& t : pool) t.join();
 }
 
+// ParallelFor over `order`: fn(order[i]) for every i, handed out in that order.
+inline void ParallelForInOrder(const std::vector<size_t>& order, unsigned threads,
+                               const std::function<void(size_t)>& fn) {
+  ParallelFor(order.size(), threads, [&](size_t i) { fn(order[i]); });
+}
+
 // The indices of `work` from the most work to the least (equal work in index
-// order). Handed to ParallelFor in this order, the last job each thread takes
-// is a short one.
+// order). Handed out in this order (ParallelForInOrder), the last job each
+// thread takes is a short one.
 inline std::vector<size_t> LargestFirst(const std::vector<uint64_t>& work) {
   std::vector<size_t> order(work.size());
   std::iota(order.begin(), order.end(), size_t{0});

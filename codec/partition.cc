@@ -250,7 +250,10 @@ Partition PartitionMesh(const Mesh& mesh, const Tree& tree) {
         take(next.second, turn, next.first);
       }
       SmoothBoundaries(neighbors, faces, in_node, tree.k, &claim);
-      for (uint32_t f : faces) child[claim[f]]->push_back(f), claim[f] = kNone;
+      for (uint32_t f : faces) {
+        child[claim[f]]->push_back(f);
+        claim[f] = kNone;  // ready for the next node
+      }
     }
     node_faces.swap(next);
     for (uint32_t local = 0; local < node_faces.size(); ++local) {

@@ -136,11 +136,6 @@ class Simplifier {
   // Sorted distinct neighbours of every vertex as a pass starts: the mesh
   // does not change while the pass scores its candidates, and each list is
   // asked for once per neighbour.
-  struct Range {
-    const uint32_t *first, *last;
-    const uint32_t* begin() const { return first; }
-    const uint32_t* end() const { return last; }
-  };
   void CacheNeighbors() {
     cached_start_.assign(pos_.size() + 1, 0);
     cached_.clear();
@@ -152,7 +147,7 @@ class Simplifier {
       cached_start_[v + 1] = static_cast<uint32_t>(cached_.size());
     }
   }
-  Range Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
+  VertexRange Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
 
   uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
     for (uint32_t f : vf_[a])
@@ -193,7 +188,7 @@ class Simplifier {
     // The split that undoes this collapse splits v1 in the faces it has now.
     if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
     // Link condition: v0 and v1 share exactly the neighbours vl and vr.
-    const Range link0 = Cached(v0), link1 = Cached(v1);
+    const VertexRange link0 = Cached(v0), link1 = Cached(v1);
     size_t common = 0;
     for (uint32_t w : link0)
       if (std::binary_search(link1.begin(), link1.end(), w)) ++common;
@@ -242,7 +237,7 @@ class Simplifier {
   // other neighbours (`link0` holds v0's neighbours): a cheap stand-in for
   // the residual the split that restores v0 will code (spec section 11,
   // step 7).
-  double PredictionError2(uint32_t v0, uint32_t v1, Range link0) const {
+  double PredictionError2(uint32_t v0, uint32_t v1, VertexRange link0) const {
     V3 mean{0, 0, 0};
     int n = 0;
     for (uint32_t w : link0) {
