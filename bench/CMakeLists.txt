@@ -8,25 +8,27 @@ add_library(vdpm_draco_peer STATIC draco_peer.cc)
 add_library(vdpm_surface_distance STATIC surface_distance.cc)
 target_link_libraries(vdpm_surface_distance PUBLIC vdpm_codec)
 target_link_libraries(vdpm_draco_peer PUBLIC vdpm_codec draco::draco)
+add_library(vdpm_zstd_bytes STATIC zstd_bytes.cc)
+target_link_libraries(vdpm_zstd_bytes PRIVATE zstd::libzstd_shared)
 add_library(vdpm_meshopt_peer STATIC meshopt_peer.cc)
-target_link_libraries(vdpm_meshopt_peer PUBLIC vdpm_codec PRIVATE meshoptimizer::meshoptimizer zstd::libzstd_shared)
+target_link_libraries(vdpm_meshopt_peer PUBLIC vdpm_codec vdpm_zstd_bytes PRIVATE meshoptimizer::meshoptimizer)
 add_library(vdpm_openmesh_peer STATIC openmesh_peer.cc)
 target_link_libraries(vdpm_openmesh_peer PUBLIC vdpm_codec PRIVATE OpenMeshCore OpenMeshTools)
 # OpenMesh's headers trip -Wmaybe-uninitialized at -O2 (see NOTES-deps).
 target_compile_options(vdpm_openmesh_peer PRIVATE -Wno-maybe-uninitialized -Wno-deprecated-copy)
 
 add_executable(codec_bench codec_bench.cc)
-target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input benchmark::benchmark
-  zstd::libzstd_shared)
+target_link_libraries(codec_bench PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input vdpm_zstd_bytes
+  benchmark::benchmark)
 target_compile_definitions(codec_bench PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Draco and OpenMesh .pm sizes for sizes.sh.
 add_executable(peer_sizes peer_sizes.cc)
-target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input zstd::libzstd_shared)
+target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_openmesh_peer vdpm_repaired_input vdpm_zstd_bytes)
 
 # Bytes against geometric error, beside Draco and OpenMesh (bench/rate_distortion.sh).
 add_executable(rate_distortion rate_distortion.cc)
-target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_openmesh_peer vdpm_surface_distance vdpm_repaired_input zstd::libzstd_shared)
+target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_openmesh_peer vdpm_surface_distance vdpm_repaired_input vdpm_zstd_bytes)
 
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)

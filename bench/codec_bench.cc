@@ -17,7 +17,7 @@
 #include "meshopt_peer.h"
 #include "openmesh_peer.h"
 #include "repaired_input.h"
-#include "zstd.h"
+#include "zstd_bytes.h"
 
 namespace {
 
@@ -26,7 +26,7 @@ struct Fixture {
   std::vector<uint8_t> vdpm_file;
   std::map<int, std::vector<char>> draco_file;  // by compression level
   MeshoptFile meshopt_file;
-  std::string pm_file, pm_zstd_file;  // OpenMesh .pm, raw and zstd -19; made on first use (slow)
+  std::vector<uint8_t> pm_file, pm_zstd_file;  // OpenMesh .pm, raw and zstd -19; made on first use (slow)
 };
 
 std::string MeshPath(const std::string& name) {
@@ -63,9 +63,7 @@ Fixture* GetWithPm(const std::string& name) {
   auto pm = OpenMeshEncodePm(f->mesh);
   if (!pm.ok()) return nullptr;
   f->pm_file = pm.value();
-  f->pm_zstd_file.resize(ZSTD_compressBound(f->pm_file.size()));
-  f->pm_zstd_file.resize(
-      ZSTD_compress(&f->pm_zstd_file[0], f->pm_zstd_file.size(), f->pm_file.data(), f->pm_file.size(), 19));
+  f->pm_zstd_file = Zstd19(f->pm_file);
   return f;
 }
 
@@ -167,13 +165,12 @@ void BM_OpenMeshPmEncode(benchmark::State& state, const std::string& name) {
 void BM_OpenMeshPmDecode(benchmark::State& state, const std::string& name, bool zstd) {
   Fixture* f = GetWithPm(name);
   if (!f) return state.SkipWithError("mesh not available");
-  std::string pm(f->pm_file.size(), '\0');
+  std::vector<uint8_t> pm;
   std::vector<float> positions;
   std::vector<uint32_t> indices;
   size_t splits = 0;
   for (auto _ : state) {
-    if (zstd && ZSTD_decompress(&pm[0], pm.size(), f->pm_zstd_file.data(), f->pm_zstd_file.size()) != pm.size())
-      return state.SkipWithError("zstd decode failed");
+    if (zstd && !Unzstd(f->pm_zstd_file, &pm)) return state.SkipWithError("zstd decode failed");
     auto player = PmPlayer::Open(zstd ? pm : f->pm_file);
     if (!player.ok()) return state.SkipWithError(player.status().message().c_str());
     splits = player.value()->split_count();

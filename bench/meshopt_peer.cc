@@ -1,28 +1,16 @@
 #include "meshopt_peer.h"
 
 #include <meshoptimizer.h>
-#include <zstd.h>
 
 #include <cstdio>
 #include <cstdlib>
 
 #include "codec/grid.h"
+#include "zstd_bytes.h"
 
 namespace {
 constexpr size_t kVertexSize = 4 * sizeof(uint16_t);
 
-std::vector<uint8_t> Zstd(const std::vector<uint8_t>& in) {
-  std::vector<uint8_t> out(ZSTD_compressBound(in.size()));
-  out.resize(ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 19));
-  return out;
-}
-
-bool Unzstd(const std::vector<uint8_t>& in, std::vector<uint8_t>* out) {
-  const unsigned long long size = ZSTD_getFrameContentSize(in.data(), in.size());
-  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN) return false;
-  out->resize(size);
-  return !ZSTD_isError(ZSTD_decompress(out->data(), out->size(), in.data(), in.size()));
-}
 }  // namespace
 
 MeshoptFile MeshoptEncodeMesh(const vdpm::Mesh& mesh, int qbits) {
@@ -47,8 +35,8 @@ MeshoptFile MeshoptEncodeMesh(const vdpm::Mesh& mesh, int qbits) {
   meshopt_encodeIndexVersion(1);
   std::vector<uint8_t> ib(meshopt_encodeIndexBufferBound(indices.size(), f.vertex_count));
   ib.resize(meshopt_encodeIndexBuffer(ib.data(), ib.size(), indices.data(), indices.size()));
-  f.vertices = Zstd(vb);
-  f.indices = Zstd(ib);
+  f.vertices = Zstd19(vb);
+  f.indices = Zstd19(ib);
   // What the benchmarks time must be a decode that gives the mesh back (the
   // index codec keeps triangle order but may rotate a triangle's corners).
   std::vector<uint16_t> decoded_vertices;

@@ -6,11 +6,13 @@
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <string>
 
 namespace {
 
@@ -28,8 +30,8 @@ constexpr size_t kHeaderBytes = 8 + 3 * 4;
 constexpr size_t kVertexBytes = 12, kFaceBytes = 12, kSplitBytes = 24;
 constexpr uint32_t kNoVertex = 0xFFFFFFFFu;
 
-uint32_t ReadU32(const unsigned char* p) { return p[0] | p[1] << 8 | p[2] << 16 | uint32_t(p[3]) << 24; }
-float ReadF32(const unsigned char* p) {
+uint32_t ReadU32(const uint8_t* p) { return p[0] | p[1] << 8 | p[2] << 16 | uint32_t(p[3]) << 24; }
+float ReadF32(const uint8_t* p) {
   uint32_t u = ReadU32(p);
   float f;
   std::memcpy(&f, &u, 4);
@@ -43,7 +45,7 @@ struct Split {
 
 }  // namespace
 
-vdpm::StatusOr<std::string> OpenMeshEncodePm(const vdpm::Mesh& mesh) {
+vdpm::StatusOr<std::vector<uint8_t>> OpenMeshEncodePm(const vdpm::Mesh& mesh) {
   DecimationMesh tm;
   std::vector<DecimationMesh::VertexHandle> vh;
   vh.reserve(mesh.positions.size());
@@ -64,7 +66,7 @@ vdpm::StatusOr<std::string> OpenMeshEncodePm(const vdpm::Mesh& mesh) {
   close(fd);
   const bool written = decimater.module(progressive).write(path);
   std::ifstream in(path, std::ios::binary);
-  std::string pm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> pm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::remove(path.c_str());
   if (!written || pm.empty()) return vdpm::Status::Error("OpenMesh could not write its .pm file");
   return pm;
@@ -80,8 +82,8 @@ struct PmPlayer::Impl {
 PmPlayer::PmPlayer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 PmPlayer::~PmPlayer() = default;
 
-vdpm::StatusOr<std::unique_ptr<PmPlayer>> PmPlayer::Open(const std::string& pm) {
-  const auto* p = reinterpret_cast<const unsigned char*>(pm.data());
+vdpm::StatusOr<std::unique_ptr<PmPlayer>> PmPlayer::Open(const std::vector<uint8_t>& pm) {
+  const uint8_t* p = pm.data();
   if (pm.size() < kHeaderBytes || std::memcmp(p, kMagic, 8) != 0) return vdpm::Status::Error(".pm: no ProgMesh header");
   const uint64_t base_vertices = ReadU32(p + 8), base_faces = ReadU32(p + 12), split_count = ReadU32(p + 16);
   const uint64_t expected =

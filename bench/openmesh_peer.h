@@ -11,14 +11,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <vector>
 
 #include "bitstream/status.h"
 #include "codec/mesh.h"
 
 // The .pm bytes of `mesh` (float positions, as the input has them).
-vdpm::StatusOr<std::string> OpenMeshEncodePm(const vdpm::Mesh& mesh);
+vdpm::StatusOr<std::vector<uint8_t>> OpenMeshEncodePm(const vdpm::Mesh& mesh);
 
 class PmPlayer {
  public:
@@ -27,7 +26,7 @@ class PmPlayer {
   // index that names a vertex not yet present. Only the bounds are checked: a
   // split that is in bounds but topologically wrong trips OpenMesh's own
   // assertions, so play back only files OpenMeshEncodePm wrote.
-  static vdpm::StatusOr<std::unique_ptr<PmPlayer>> Open(const std::string& pm);
+  static vdpm::StatusOr<std::unique_ptr<PmPlayer>> Open(const std::vector<uint8_t>& pm);
   ~PmPlayer();
 
   size_t split_count() const;     // vertex splits the file holds

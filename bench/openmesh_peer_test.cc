@@ -62,16 +62,16 @@ TEST(OpenMeshPeer, PlaysBackToTheInput) {
 TEST(OpenMeshPeer, RejectsMalformedFiles) {
   auto mesh = ReadRepairedMesh(std::string(VDPM_SOURCE_DIR) + "/data/cow.off");
   ASSERT_TRUE(mesh.ok());
-  const std::string pm = OpenMeshEncodePm(mesh.value()).value();
-  EXPECT_FALSE(PmPlayer::Open(pm.substr(0, pm.size() - 1)).ok());
-  EXPECT_FALSE(PmPlayer::Open("ProgMes").ok());
-  std::string bad_magic = pm;
+  const std::vector<uint8_t> pm = OpenMeshEncodePm(mesh.value()).value();
+  EXPECT_FALSE(PmPlayer::Open(std::vector<uint8_t>(pm.begin(), pm.end() - 1)).ok());
+  EXPECT_FALSE(PmPlayer::Open(std::vector<uint8_t>(pm.begin(), pm.begin() + 7)).ok());
+  std::vector<uint8_t> bad_magic = pm;
   bad_magic[0] = 'Q';
   EXPECT_FALSE(PmPlayer::Open(bad_magic).ok());
   // The first split's v1 (bytes 12..15 of its record) names a vertex far past the base.
-  const size_t base_vertices = static_cast<unsigned char>(pm[8]) | static_cast<unsigned char>(pm[9]) << 8;
-  const size_t base_faces = static_cast<unsigned char>(pm[12]) | static_cast<unsigned char>(pm[13]) << 8;
-  std::string bad_index = pm;
+  const size_t base_vertices = pm[8] | pm[9] << 8;
+  const size_t base_faces = pm[12] | pm[13] << 8;
+  std::vector<uint8_t> bad_index = pm;
   bad_index[20 + 12 * base_vertices + 12 * base_faces + 15] = 0x7f;
   auto r = PmPlayer::Open(bad_index);
   ASSERT_FALSE(r.ok());

@@ -6,8 +6,6 @@
 //  * meshoptimizer's vertex and index codecs with zstd -19, positions at QBITS.
 // Prints "draco_cl10 draco_cl7 pm pm_zstd vertex_splits meshopt_zstd" in bytes.
 // usage: peer_sizes INPUT QBITS
-#include <zstd.h>
-
 #include <cstdio>
 #include <cstdlib>
 
@@ -15,6 +13,7 @@
 #include "meshopt_peer.h"
 #include "openmesh_peer.h"
 #include "repaired_input.h"
+#include "zstd_bytes.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) return std::fprintf(stderr, "usage: peer_sizes INPUT QBITS\n"), 1;
@@ -26,8 +25,7 @@ int main(int argc, char** argv) {
   auto player = PmPlayer::Open(pm.value());
   if (!player.ok()) return std::fprintf(stderr, "%s\n", player.status().message().c_str()), 1;
   const size_t splits = player.value()->split_count();
-  std::string z(ZSTD_compressBound(pm->size()), '\0');
-  size_t zsize = ZSTD_compress(&z[0], z.size(), pm->data(), pm->size(), 19);
+  const size_t zsize = Zstd19(pm.value()).size();
   std::printf("%zu %zu %zu %zu %zu %zu\n", DracoEncodeMesh(mesh.value(), 10, qbits).size(),
               DracoEncodeMesh(mesh.value(), 7, qbits).size(), pm->size(), zsize, splits,
               MeshoptEncodeMesh(mesh.value(), qbits).bytes());

@@ -29,7 +29,7 @@
 #include "openmesh_peer.h"
 #include "repaired_input.h"
 #include "surface_distance.h"
-#include "zstd.h"
+#include "zstd_bytes.h"
 
 namespace {
 
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   // OpenMesh's progressive mesh: its coarsest mesh, then prefixes of its
   // vertex splits at geometrically spaced counts.
   {
-    const std::string pm = OpenMeshEncodePm(mesh).value();
+    const std::vector<uint8_t> pm = OpenMeshEncodePm(mesh).value();
     auto player = PmPlayer::Open(pm).value();
     std::vector<Point> raw, packed;
     std::vector<float> pos;
@@ -180,8 +180,7 @@ int main(int argc, char** argv) {
       player->RefineTo(splits);
       player->Arrays(&pos, &idx);
       const size_t prefix = player->PrefixBytes(splits);
-      std::string z(ZSTD_compressBound(prefix), '\0');
-      const size_t zsize = ZSTD_compress(&z[0], z.size(), pm.data(), prefix, 19);
+      const size_t zsize = Zstd19(pm.data(), prefix).size();
       Point p = measure(pos, idx, double(prefix));
       raw.push_back(p);
       p.bytes = double(zsize);
