@@ -6,6 +6,8 @@
 // Quote medians (--benchmark_repetitions=5) and the ratios to Draco.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <cstdlib>
 #include <map>
 
@@ -229,6 +231,15 @@ void Register() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // glibc serves large requests by mmap and gives freed memory back to the
+  // system by thresholds that move with the heap's history, i.e. with what
+  // the fixtures' encodes allocated and freed; a decode whose buffers are
+  // mmapped anew each iteration pays for faulting their pages in. Fixed
+  // here for every codec alike: on the bunny, Draco -cl 7's decode measured
+  // 5.3 or 19.3 ms per call depending on which vdpm encoder had built the
+  // fixtures, and vdpm's 15.1 or 24.8 ms.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   Register();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
