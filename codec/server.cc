@@ -57,7 +57,10 @@ StatusOr<Transmission> Server::Transmit(const View& view, ViewingMode mode, Deci
 
 StatusOr<Transmission> Server::TransmitAll() {
   std::vector<LeafDecision> all(hierarchy().tree.leaf_count());
-  for (uint32_t leaf = 0; leaf < all.size(); ++leaf) all[leaf] = {1, true, hierarchy().layer_count(leaf)};
+  for (uint32_t leaf = 0; leaf < all.size(); ++leaf) {
+    const uint32_t layers = hierarchy().layer_count(leaf);
+    all[leaf] = {1, true, layers, SplitsInLayers(hierarchy(), leaf, layers)};
+  }
   return TransmitDecisions(std::move(all), ReceiverState::Empty(hierarchy()));
 }
 

@@ -117,4 +117,19 @@ StatusOr<std::vector<uint8_t>> WriteStream(const std::vector<uint8_t>& file, con
   return out;
 }
 
+PieceCounts CountTransmittedPieces(const Hierarchy& h, const TransmissionPlan& plan,
+                                   const std::vector<LeafDecision>& decisions,
+                                   const std::vector<uint32_t>& splits_held) {
+  PieceCounts c;
+  for (uint32_t n : plan.base_nodes) c.vertices += h.nodes[n].base_vertex_count, c.faces += h.nodes[n].base_face_count;
+  for (uint32_t leaf = 0; leaf < decisions.size(); ++leaf) {
+    const uint32_t held = leaf < splits_held.size() ? splits_held[leaf] : 0;
+    if (decisions[leaf].visible && decisions[leaf].splits > held) {
+      c.vertices += decisions[leaf].splits - held;
+      c.faces += 2 * uint64_t(decisions[leaf].splits - held);
+    }
+  }
+  return c;
+}
+
 }  // namespace vdpm

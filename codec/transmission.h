@@ -46,6 +46,19 @@ struct TransmissionPlan {
 TransmissionPlan PlanTransmission(const Hierarchy& h, const std::vector<LeafDecision>& decisions,
                                   const ReceiverState& receiver, bool merge = true);
 
+// The thesis's count of what a transmission carries (its Tables 4.4 and
+// 4.8): the vertices and faces of every transmitted piece, a merged base
+// counting its own joint boundaries once, plus one vertex and two faces for
+// each vertex split the decisions ask for beyond `splits_held` (per leaf;
+// empty for a receiver that holds none). A vertex shared by two pieces is
+// counted in each, so this is not the decoded mesh's size.
+struct PieceCounts {
+  uint64_t vertices = 0, faces = 0;
+};
+PieceCounts CountTransmittedPieces(const Hierarchy& h, const TransmissionPlan& plan,
+                                   const std::vector<LeafDecision>& decisions,
+                                   const std::vector<uint32_t>& splits_held = {});
+
 // The stream's bytes: packets for the plan's chunks, cut from the file.
 StatusOr<std::vector<uint8_t>> WriteStream(const std::vector<uint8_t>& file, const ContainerIndex& index,
                                            const Hierarchy& h, const TransmissionPlan& plan);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "codec/decoder.h"
@@ -51,6 +52,30 @@ TEST(Transmission, StaticMergeMatchesThesisFigure39) {
     sent[leaf] = layer;
   }
   EXPECT_EQ(sent, (std::vector<uint32_t>{0, 3, 0, 0, 2, 4, 1, 5}));
+}
+
+// The thesis's count (Table 4.4) takes each transmitted piece's vertices:
+// a merged base once, two sibling bases each with their own.
+TEST(Transmission, PiecesCountEachTransmittedBaseAndTheSplitsAskedFor) {
+  Hierarchy h = ThesisFig39();
+  for (NodeInfo& n : h.nodes) n.base_vertex_count = 10;
+  h.nodes[0].base_vertex_count = 50;  // fewer than 8 leaves x 10: shared boundaries counted once
+  std::vector<LeafDecision> d = Decisions({1, 1, 1, 1, 1, 1, 1, -1});
+  for (LeafDecision& x : d) x.splits = x.visible ? 7 : 0;
+  d[7] = {-0.5, false, 0, 0};
+  // Leaves 0-6 visible, 7 not: no single node covers them all.
+  TransmissionPlan split_up = PlanTransmission(h, d, ReceiverState::Empty(h));
+  PieceCounts a = CountTransmittedPieces(h, split_up, d);
+  uint64_t base_vertices = 0, base_faces = 0;
+  for (uint32_t n : split_up.base_nodes) base_vertices += h.nodes[n].base_vertex_count, base_faces += h.nodes[n].base_face_count;
+  EXPECT_EQ(a.vertices, base_vertices + 7 * 7);
+  EXPECT_EQ(a.faces, base_faces + 2 * 7 * 7);
+  // All visible: one root base; what the receiver already holds is not counted.
+  d[7] = d[6];
+  TransmissionPlan root = PlanTransmission(h, d, ReceiverState::Empty(h));
+  ASSERT_EQ(root.base_nodes, (std::vector<uint32_t>{0}));
+  PieceCounts b = CountTransmittedPieces(h, root, d, std::vector<uint32_t>(8, 5));
+  EXPECT_EQ(b.vertices, 50u + 8 * 2);
 }
 
 TEST(Transmission, AllVisibleMergesIntoTheRoot) {
@@ -204,6 +229,44 @@ TEST_F(StreamTest, DecisionsFollowTheView) {
   EXPECT_LT(visible, h.tree.leaf_count());
   // The hierarchy-only rule is conservative: it never hides a leaf the vertex rule shows.
   EXPECT_EQ(agree, h.tree.leaf_count());
+}
+
+// --thesis's two readings (codec/view.h): theta_A over the visible vertices
+// only makes every leaf with a visible vertex visible and never lowers its
+// cosine; R in splits asks for round(splits * cos) and sends the fewest
+// layers holding them.
+TEST_F(StreamTest, ThesisReadingsOfTheResolutionRule) {
+  auto server = Server::Open(*file_);
+  ASSERT_TRUE(server.ok());
+  const Hierarchy& h = server.value()->hierarchy();
+  View all, visible, splits;
+  all.direction = visible.direction = splits.direction = Vec3{0, 0, 1};
+  visible.theta_over_visible = true;
+  splits.resolution_in_splits = true;
+  auto decide = [&](const View& v) {
+    return server.value()->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals, ReceiverState::Empty(h)).value().decisions;
+  };
+  const auto a = decide(all), b = decide(visible), c = decide(splits);
+  uint32_t more_visible = 0;
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    EXPECT_GE(b[leaf].cos_theta, a[leaf].cos_theta - 1e-12) << leaf;
+    if (a[leaf].visible) {
+      EXPECT_TRUE(b[leaf].visible) << leaf;
+    }
+    more_visible += b[leaf].visible && !a[leaf].visible;
+    // Default: the splits of the chosen layers.
+    EXPECT_EQ(a[leaf].splits, SplitsInLayers(h, leaf, a[leaf].layers));
+    // In splits: same cosine, R counted in splits, the fewest layers that hold them.
+    EXPECT_EQ(c[leaf].cos_theta, a[leaf].cos_theta);
+    const uint32_t total = SplitsInLayers(h, leaf, h.layer_count(leaf));
+    const uint32_t want = c[leaf].visible ? static_cast<uint32_t>(std::lround(total * c[leaf].cos_theta)) : 0;
+    EXPECT_EQ(c[leaf].splits, std::min(want, total)) << leaf;
+    EXPECT_GE(SplitsInLayers(h, leaf, c[leaf].layers), c[leaf].splits) << leaf;
+    if (c[leaf].layers > 0) {
+      EXPECT_LT(SplitsInLayers(h, leaf, c[leaf].layers - 1), c[leaf].splits) << leaf;
+    }
+  }
+  EXPECT_GT(more_visible, 0u);  // the cow seen from +z has leaves with some visible vertices and a negative mean
 }
 
 TEST_F(StreamTest, ScreenSpaceRefinesWhenZoomingIn) {

@@ -19,9 +19,24 @@ Vec3 ViewVector(const View& view, const Vec3& p) {
   return view.eye ? Unit(Sub(*view.eye, p)) : Unit(*view.direction);
 }
 
-uint32_t LayersFromCos(double c, uint32_t rmax) {
+uint32_t ResolutionFromCos(double c, uint32_t rmax) {
   if (c <= 0) return 0;
   return std::min<uint32_t>(rmax, static_cast<uint32_t>(std::lround(rmax * c)));
+}
+
+// R = round(Rmax cos theta) (thesis eq. 3.10), in layers or, with
+// view.resolution_in_splits, in vertex splits (then the layers sent are the
+// fewest that hold them).
+void SetResolution(const Hierarchy& h, uint32_t leaf, const View& view, double c, LeafDecision* d) {
+  const uint32_t rmax_layers = h.layer_count(leaf);
+  if (!view.resolution_in_splits) {
+    d->layers = ResolutionFromCos(c, rmax_layers);
+    d->splits = SplitsInLayers(h, leaf, d->layers);
+    return;
+  }
+  d->splits = ResolutionFromCos(c, SplitsInLayers(h, leaf, rmax_layers));
+  d->layers = 0;
+  while (d->layers < rmax_layers && SplitsInLayers(h, leaf, d->layers) < d->splits) ++d->layers;
 }
 
 // Screen-space refinement: the fewest layers whose geometric error, seen from
@@ -58,21 +73,30 @@ void ApplyScreenSpace(const Hierarchy& h, const View& view, std::vector<LeafDeci
   if (view.visible_full)
     for (uint32_t leaf = 0; leaf < out->size(); ++leaf)
       if ((*out)[leaf].visible) (*out)[leaf].layers = h.layer_count(leaf);
-  if (!view.eye || !view.fov_degrees) return;
-  for (uint32_t leaf = 0; leaf < out->size(); ++leaf) {
-    LeafDecision& d = (*out)[leaf];
-    if (!d.visible) continue;
-    uint32_t layers;
-    if (!ScreenSpaceLayers(h, leaf, view, &layers)) {
-      d.visible = false;
-      d.layers = 0;
-    } else {
-      d.layers = layers;
+  if (view.eye && view.fov_degrees) {
+    for (uint32_t leaf = 0; leaf < out->size(); ++leaf) {
+      LeafDecision& d = (*out)[leaf];
+      if (!d.visible) continue;
+      uint32_t layers;
+      if (!ScreenSpaceLayers(h, leaf, view, &layers)) {
+        d.visible = false;
+        d.layers = 0;
+      } else {
+        d.layers = layers;
+      }
     }
   }
+  // Where these rules chose the layers, the view asks for all their splits.
+  if (view.visible_full || (view.eye && view.fov_degrees))
+    for (uint32_t leaf = 0; leaf < out->size(); ++leaf) (*out)[leaf].splits = SplitsInLayers(h, leaf, (*out)[leaf].layers);
 }
 
 }  // namespace
+
+uint32_t SplitsInLayers(const Hierarchy& h, uint32_t leaf, uint32_t layers) {
+  const auto& L = h.leaf_layers[leaf];
+  return L[std::min<size_t>(layers, L.size() - 1)].vertex_count - L[0].vertex_count;
+}
 
 std::vector<LeafVertices> LeafVertexNormals(const DecodedMesh& mesh, uint32_t leaf_count) {
   const size_t nv = mesh.vertex_count();
@@ -113,17 +137,22 @@ std::vector<LeafDecision> DecideFromVertices(const std::vector<LeafVertices>& le
   for (uint32_t leaf = 0; leaf < out.size() && leaf < leaves.size(); ++leaf) {
     const LeafVertices& lv = leaves[leaf];
     if (lv.positions.empty()) continue;
-    double mean_angle = 0, min_angle = M_PI;
+    double angle_sum = 0, visible_angle_sum = 0, min_angle = M_PI;
+    size_t visible_count = 0;
     for (size_t i = 0; i < lv.positions.size(); ++i) {
       const double c = std::clamp(Dot(lv.normals[i], ViewVector(view, lv.positions[i])), -1.0, 1.0);
       const double theta = std::acos(c);
-      mean_angle += theta / lv.positions.size();
+      angle_sum += theta;
+      if (c > 0) visible_angle_sum += theta, ++visible_count;
       min_angle = std::min(min_angle, theta);
     }
+    double theta_a = angle_sum / lv.positions.size();
+    if (mode == ViewingMode::kDynamic) theta_a = min_angle;
+    else if (view.theta_over_visible && visible_count > 0) theta_a = visible_angle_sum / visible_count;
     LeafDecision& d = out[leaf];
-    d.cos_theta = std::cos(mode == ViewingMode::kStatic ? mean_angle : min_angle);
+    d.cos_theta = std::cos(theta_a);
     d.visible = d.cos_theta > 0;
-    d.layers = LayersFromCos(d.cos_theta, h.layer_count(leaf));
+    SetResolution(h, leaf, view, d.cos_theta, &d);
   }
   ApplyScreenSpace(h, view, &out);
   return out;
@@ -151,7 +180,7 @@ std::vector<LeafDecision> DecideFromHierarchy(const Hierarchy& h, const View& vi
     // Static: the axis stands for the mean normal; dynamic: the nearest normal.
     d.cos_theta = mode == ViewingMode::kStatic ? std::cos(axis_angle) : std::cos(nearest);
     d.visible = std::cos(nearest) > 0;
-    d.layers = d.visible ? LayersFromCos(std::max(d.cos_theta, 0.0), h.layer_count(leaf)) : 0;
+    SetResolution(h, leaf, view, d.visible ? std::max(d.cos_theta, 0.0) : 0.0, &d);
   }
   ApplyScreenSpace(h, view, &out);
   return out;

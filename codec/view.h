@@ -44,6 +44,19 @@ struct View {
   // the visible part then decodes exactly (to the grid); cos(theta) still
   // orders the transmission.
   bool visible_full = false;
+  // The thesis's text where this project's default rules read it otherwise
+  // (docs/thesis.md lists both readings and what each changes):
+  //  * theta_over_visible: static theta_A is the mean over the leaf's
+  //    visible vertices only (section 3.3's text; the default averages over
+  //    all of them, which is what the negative cosines in its Tables 4.1-4.3
+  //    need); a leaf with no visible vertex is invisible.
+  //  * resolution_in_splits: Rmax is the leaf's number of vertex splits, one
+  //    resolution step per split (eqs. 3.4, 3.5), so R = round(Rmax cos
+  //    theta_A) counts splits; the layers sent are the fewest that hold R
+  //    splits (a layer is the format's smallest unit). The default counts
+  //    layers.
+  bool theta_over_visible = false;
+  bool resolution_in_splits = false;
 };
 
 enum class ViewingMode { kStatic, kDynamic };
@@ -52,7 +65,13 @@ struct LeafDecision {
   double cos_theta = -1;  // cos of the leaf's representative angle
   bool visible = false;
   uint32_t layers = 0;    // enhancement layers the view needs (0 if invisible)
+  // Vertex splits the view asks for: R in splits with resolution_in_splits
+  // (at most those `layers` hold), otherwise all the splits of `layers`.
+  uint32_t splits = 0;
 };
+
+// Vertex splits in the first `layers` enhancement layers of `leaf`.
+uint32_t SplitsInLayers(const Hierarchy& h, uint32_t leaf, uint32_t layers);
 
 // Each leaf's full-resolution vertices: positions and unit vertex normals.
 struct LeafVertices {

@@ -34,6 +34,7 @@ const char kUsage[] =
     "      --hash prints the canonical hash of the decoded mesh (spec section 13); -o is then optional\n"
     "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
     "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
+    "            [--visible-full] [--thesis | --theta-over visible|all --resolution layers|splits]\n"
     "      decode of streams exits 3 when packets were rejected (the mesh of the rest is written)\n";
 
 int Fail(const std::string& message) {
@@ -255,7 +256,8 @@ bool ParseVec3(const std::string& flag, const std::string& text, vdpm::Vec3* out
 
 const std::map<std::string, bool> kViewFlags = {
     {"--view", true},   {"--eye", true},         {"--fov", true},      {"--viewport", true},
-    {"--pixel-error", true}, {"--target", true}, {"--decision", true}, {"--visible-full", false}};
+    {"--pixel-error", true}, {"--target", true}, {"--decision", true}, {"--visible-full", false},
+    {"--thesis", false},     {"--theta-over", true}, {"--resolution", true}};
 
 // The view from --view or --eye (exactly one) and the screen-space options.
 bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::string* error) {
@@ -312,6 +314,26 @@ bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::
     view->pixel_error = p;
   }
   view->visible_full = args.flags.count("--visible-full") > 0;
+  // --thesis: the thesis's text where the default rules read it otherwise
+  // (codec/view.h, docs/thesis.md); the two options it sets can be given alone.
+  const bool thesis = args.flags.count("--thesis") > 0;
+  view->theta_over_visible = view->resolution_in_splits = thesis;
+  if (args.flags.count("--theta-over")) {
+    const std::string& t = args.flags["--theta-over"];
+    if (t != "visible" && t != "all") {
+      *error = "--theta-over must be visible or all";
+      return false;
+    }
+    view->theta_over_visible = t == "visible";
+  }
+  if (args.flags.count("--resolution")) {
+    const std::string& r = args.flags["--resolution"];
+    if (r != "splits" && r != "layers") {
+      *error = "--resolution must be splits or layers";
+      return false;
+    }
+    view->resolution_in_splits = r == "splits";
+  }
   *source = vdpm::DecisionSource::kVertexNormals;
   if (args.flags.count("--decision")) {
     const std::string& d = args.flags["--decision"];
@@ -356,6 +378,7 @@ int Plan(int argc, char** argv) {
   const bool dynamic = args.flags.count("--from") > 0;
   const bool merge = !args.flags.count("--no-merge");
   uint64_t before_bytes = 0;
+  std::vector<uint32_t> splits_held;  // the splits the first view's decisions asked for
   if (dynamic) {
     // The receiver first got the static transmission for the earlier view.
     vdpm::View from = view;
@@ -366,6 +389,7 @@ int Plan(int argc, char** argv) {
     if (!first.ok()) return Fail(first.status().message());
     state = first->after;
     before_bytes = first->stream.size();
+    for (const vdpm::LeafDecision& d : first->decisions) splits_held.push_back(d.visible ? d.splits : 0);
   }
   const vdpm::ReceiverState before = state;
   auto t = s.Transmit(view, dynamic ? vdpm::ViewingMode::kDynamic : vdpm::ViewingMode::kStatic, source, state, merge);
@@ -379,19 +403,23 @@ int Plan(int argc, char** argv) {
   auto full = s.TransmitAll();
   if (!full.ok()) return Fail(full.status().message());
   const uint64_t bytes_full = full->stream.size();
+  const vdpm::PieceCounts pieces = vdpm::CountTransmittedPieces(h, t->plan, t->decisions, splits_held);
   if (args.flags.count("--json")) {
     std::printf("{\"mode\":\"%s\",\"file_bytes\":%llu,\"bytes_full\":%llu,\"bytes_transmitted\":%zu,\"bytes_before\":%llu,"
                 "\"vertices_original\":%zu,\"faces_original\":%zu,\"vertices_transmitted\":%zu,\"faces_transmitted\":%zu,"
+                "\"vertices_pieces\":%llu,\"faces_pieces\":%llu,"
                 "\"merged_visible\":[%s],\"merged_invisible\":[%s],\"split\":[%s],\"leaves\":[",
                 dynamic ? "dynamic" : "static", (unsigned long long)file_bytes, (unsigned long long)bytes_full,
-                t->stream.size(), (unsigned long long)before_bytes, v0, f0, v1, f1,
-                Nodes(h, t->plan.merged_visible, true).c_str(), Nodes(h, t->plan.merged_invisible, true).c_str(),
+                t->stream.size(), (unsigned long long)before_bytes, v0, f0, v1, f1, (unsigned long long)pieces.vertices,
+                (unsigned long long)pieces.faces, Nodes(h, t->plan.merged_visible, true).c_str(), Nodes(h, t->plan.merged_invisible, true).c_str(),
                 Nodes(h, t->plan.split_nodes, true).c_str());
     for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
       const vdpm::LeafDecision& d = t->decisions[leaf];
-      std::printf("%s{\"id\":%u,\"R\":%u,\"cos\":%.4f,\"visible\":%s,\"rmax\":%u,\"layers_held\":%u,\"layers_sent\":%u}",
+      std::printf("%s{\"id\":%u,\"R\":%u,\"cos\":%.4f,\"visible\":%s,\"rmax\":%u,\"layers_held\":%u,\"layers_sent\":%u,"
+                  "\"splits\":%u,\"splits_max\":%u}",
                   leaf ? "," : "", leaf, d.layers, d.cos_theta, d.visible ? "true" : "false", h.layer_count(leaf),
-                  before.layers[leaf], sent_layers[leaf] > before.layers[leaf] ? sent_layers[leaf] - before.layers[leaf] : 0);
+                  before.layers[leaf], sent_layers[leaf] > before.layers[leaf] ? sent_layers[leaf] - before.layers[leaf] : 0,
+                  d.splits, vdpm::SplitsInLayers(h, leaf, h.layer_count(leaf)));
     }
     std::printf("]}\n");
     return 0;
@@ -415,6 +443,8 @@ int Plan(int argc, char** argv) {
   std::printf("received    %8zu %7zu %10llu  (%s)\n", v1, f1, (unsigned long long)(before_bytes + t->stream.size()),
               dynamic ? "both streams" : "this stream");
   if (dynamic) std::printf("added now   %8s %7s %10zu\n", "", "", t->stream.size());
+  std::printf("pieces      %8llu %7llu             (the thesis's count: each piece's vertices and faces%s)\n",
+              (unsigned long long)pieces.vertices, (unsigned long long)pieces.faces, dynamic ? ", added now" : "");
   std::printf("gain        %7.1f%% %6.1f%% %9.1f%%\n", 100.0 * (1 - double(v1) / v0), 100.0 * (1 - double(f1) / f0),
               100.0 * (1 - double(before_bytes + t->stream.size()) / bytes_full));
   return 0;
