@@ -30,6 +30,10 @@ target_link_libraries(peer_sizes PRIVATE vdpm_draco_peer vdpm_meshopt_peer vdpm_
 add_executable(rate_distortion rate_distortion.cc)
 target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_openmesh_peer vdpm_surface_distance vdpm_repaired_input vdpm_zstd_bytes)
 
+# The thesis's tables under both readings of its rules, for thesis_experiment.sh.
+add_executable(thesis_tables thesis_tables.cc)
+target_link_libraries(thesis_tables PRIVATE vdpm_codec)
+
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
 target_link_libraries(view_quality PRIVATE vdpm_surface_distance)
@@ -42,6 +46,9 @@ if(VDPM_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "BALL +after change of view"
     FAIL_REGULAR_EXPRESSION "missing|rror")
   add_test(NAME size_regression COMMAND ${CMAKE_SOURCE_DIR}/bench/check_sizes.sh)
+  # The figures README.md and docs/thesis.md quote, against what the code
+  # produces now (the thesis experiment's tables, the size table).
+  add_test(NAME readme_figures COMMAND ${CMAKE_SOURCE_DIR}/bench/readme_figures.sh)
   add_executable(bench_peer_tests openmesh_peer_test.cc)
   target_link_libraries(bench_peer_tests PRIVATE vdpm_openmesh_peer vdpm_repaired_input GTest::gtest_main)
   target_compile_definitions(bench_peer_tests PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

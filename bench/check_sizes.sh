@@ -1,26 +1,31 @@
 #!/usr/bin/env bash
-# Size regression check: recomputes the rows of bench/results.csv for the
-# small meshes (the bundled cow, and the bunny when the mesh cache has it, as
-# it does in CI) and fails if a .vdpm file, a full-resolution transmission
-# or the first static view's stream grew. A change that makes them larger
-# on purpose updates results.csv in the same commit
+# Size check: recomputes the rows of bench/results.csv (the bundled cow, and
+# the bunny and the dragon when the mesh cache has them, as it does in CI)
+# and fails if any figure differs, so the table the README shows from it
+# (bench/readme_figures.sh) is what the code produces now. A change that
+# moves the sizes updates results.csv in the same commit
 # (VDPM_DRAGON=... bench/sizes.sh --csv > bench/results.csv) and says why in
 # its message.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-current="$(VDPM_DRAGON= bench/sizes.sh --csv | tail -n +2)"
+cache="${VDPM_MESH_CACHE:-.cache/meshes}"
+dragon="${VDPM_DRAGON:-}"
+[ -z "$dragon" ] && [ -s "$cache/dragon.ply" ] && dragon="$cache/dragon.ply"
+current="$(VDPM_DRAGON="$dragon" bench/sizes.sh --csv | tail -n +2)"
 status=0
-while IFS=, read -r name _ _ _ _ file_now full_now _ _ _ _ _ view_now; do
+while IFS= read -r row; do
+  name="${row%%,*}"
   recorded="$(grep "^$name," bench/results.csv)" || { echo "$name: no row in bench/results.csv" >&2; status=1; continue; }
+  IFS=, read -r _ _ _ _ _ file_now full_now _ _ _ _ _ view_now <<<"$row"
   IFS=, read -r _ _ _ _ _ file_was full_was _ _ _ _ _ view_was <<<"$recorded"
   echo "$name: file $file_now bytes (recorded $file_was), full transmission $full_now (recorded $full_was)," \
     "first view $view_now (recorded $view_was)"
-  if [ "$file_now" -gt "$file_was" ] || [ "$full_now" -gt "$full_was" ] || [ "$view_now" -gt "$view_was" ]; then
-    echo "$name: size regression: update bench/results.csv if intended" >&2
+  if [ "$row" != "$recorded" ]; then
+    echo "$name: differs from bench/results.csv (now: $row; recorded: $recorded); if intended, update it" >&2
     status=1
-  elif [ "$file_now" -lt "$file_was" ] || [ "$full_now" -lt "$full_was" ] || [ "$view_now" -lt "$view_was" ]; then
-    echo "$name: smaller than recorded: update bench/results.csv to keep the improvement"
   fi
 done <<<"$current"
-grep -q '^bunny,' <<<"$current" || echo "bunny: not in the mesh cache (scripts/fetch-meshes.sh), not checked"
+for name in bunny dragon; do
+  grep -q "^$name," <<<"$current" || echo "$name: not in the mesh cache (scripts/fetch-meshes.sh), not checked"
+done
 exit $status

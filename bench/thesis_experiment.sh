@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
 # The thesis's experiment (Kim 2003, chapter 4) on its three models:
-#   COW (K=2, L=5), MUSHROOM (K=2, L=3), BALL (K=3, L=3, a 38 x 21 UV sphere);
-#   static viewing from (0,0,1), then a change of view to (1,0,-1).
-# Prints Table 4.4's columns (original and transmitted vertices and faces,
-# gain) with bytes, beside the thesis's reported gains and beside Yang's flat
-# scheme (every leaf's base sent on its own, no merge); then Table 4.8's for
-# the change of view; then the surface distance of what was received.
+#   COW (K=2, L=5), MUSHROOM (K=2, L=3), BALL (K=3, L=3; a 38 x 21 UV sphere
+#   with the thesis's BALL's counts, since its shape is not given);
+#   static viewing from (0,0,1), then a change of view to (1,0,-1) (the
+#   captions' view; the text's (1,0,1) is in Table 4.8 too).
+# Prints, under this project's rules and under the thesis's text (vdpm
+# --thesis; docs/thesis.md), the per-partition Tables 4.1-4.3 and 4.5-4.7,
+# Table 4.4 (transmitted vertices and faces counted both as decoded and as
+# the thesis counts pieces, bytes beside Yang's flat scheme) and Table 4.8,
+# each beside the figures the thesis published (bench/thesis_published.txt);
+# then the surface distance of what was received. The README's copy of this
+# output is checked against it (bench/readme_figures.sh).
 # usage: bench/thesis_experiment.sh   (after scripts/build.sh and scripts/fetch-meshes.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -x build/examples/vdpm ] && [ -x build/bench/view_quality ] || { echo "build first: scripts/build.sh" >&2; exit 1; }
+[ -x build/examples/vdpm ] && [ -x build/bench/view_quality ] && [ -x build/bench/thesis_tables ] || { echo "build first: scripts/build.sh" >&2; exit 1; }
 cache="${VDPM_MESH_CACHE:-.cache/meshes}"
 vdpm=build/examples/vdpm
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
@@ -31,47 +36,25 @@ awk 'BEGIN {
   for (j = 0; j < S; j++) print 3, 1 + (T - 2) * S + j, south, 1 + (T - 2) * S + (j + 1) % S;
 }' > "$work/ball.off"
 
-# name, mesh, K, L, the thesis's Table 4.4 gain (the one legible column of
-# our copy of the table; its face gains and counts did not survive extraction)
-models=("COW data/cow.off 2 5 24.5" "MUSHROOM $cache/mushroom.off 2 3 23.8" "BALL $work/ball.off 3 3 33.4")
+# name, mesh, K, L
+models=("COW data/cow.off 2 5" "MUSHROOM $cache/mushroom.off 2 3" "BALL $work/ball.off 3 3")
 
-field() { grep -o "\"$1\":[0-9]*" | head -n 1 | cut -d: -f2; }
-
-echo "Static viewing, view (0,0,1)    [Table 4.4]"
-printf '%-9s %5s %5s %6s %6s %6s %6s %7s %7s %9s %9s %9s %8s\n' model K/L V F V_tx F_tx gainV gainF thesis bytes_full bytes_tx yang_tx merge_saves
+files=()
 for m in "${models[@]}"; do
-  read -r name path k l tv <<<"$m"
-  [ -s "$path" ] || { echo "$name: $path missing (run scripts/fetch-meshes.sh)"; continue; }
+  read -r name path k l <<<"$m"
+  [ -s "$path" ] || { echo "$name: $path missing (run scripts/fetch-meshes.sh)" >&2; exit 1; }
   "$vdpm" encode "$path" -o "$work/$name.vdpm" --k "$k" --levels "$l" >/dev/null 2>&1
-  j="$("$vdpm" plan "$work/$name.vdpm" --view 0,0,1 --json)"
-  y="$("$vdpm" plan "$work/$name.vdpm" --view 0,0,1 --no-merge --json)"
-  awk -v n="$name" -v kl="$k/$l" -v v0="$(echo "$j" | field vertices_original)" -v f0="$(echo "$j" | field faces_original)" \
-      -v v1="$(echo "$j" | field vertices_transmitted)" -v f1="$(echo "$j" | field faces_transmitted)" \
-      -v bf="$(echo "$j" | field bytes_full)" -v bt="$(echo "$j" | field bytes_transmitted)" \
-      -v yt="$(echo "$y" | field bytes_transmitted)" -v tv="$tv" 'BEGIN {
-    printf "%-9s %5s %5d %6d %6d %6d %5.1f%% %5.1f%% %6.1f%% %9d %9d %9d %7.1f%%\n", n, kl, v0, f0, v1, f1,
-      100 * (1 - v1 / v0), 100 * (1 - f1 / f0), tv, bf, bt, yt, 100 * (1 - bt / yt) }'
+  files+=("$name=$work/$name.vdpm")
 done
-
-echo
-echo "Dynamic viewing, view changed to (1,0,-1)    [Table 4.8]"
-printf '%-9s %7s %8s %9s %9s %9s %8s\n' model leaves_more layers_added bytes_before bytes_added bytes_full V_after
-for m in "${models[@]}"; do
-  read -r name path k l tv <<<"$m"
-  [ -s "$work/$name.vdpm" ] || continue
-  j="$("$vdpm" plan "$work/$name.vdpm" --view 1,0,-1 --from 0,0,1 --json)"
-  more="$(echo "$j" | grep -o '"layers_sent":[0-9]*' | awk -F: '$2 > 0 {n++} END {print n + 0}')"
-  added="$(echo "$j" | grep -o '"layers_sent":[0-9]*' | awk -F: '{s += $2} END {print s + 0}')"
-  printf '%-9s %7s %8s %9s %9s %9s %8s\n' "$name" "$more" "$added" "$(echo "$j" | field bytes_before)" \
-    "$(echo "$j" | field bytes_transmitted)" "$(echo "$j" | field bytes_full)" "$(echo "$j" | field vertices_transmitted)"
-done
+# The per-partition tables (4.1-4.3, 4.5-4.7), Table 4.4 and Table 4.8 under
+# the project's rules and the thesis's text, beside what the thesis published.
+build/bench/thesis_tables bench/thesis_published.txt "${files[@]}"
 
 echo
 echo "Distance from the full-resolution surface to what was received (model units; faces facing the view)"
 printf '%-9s %-22s %11s %11s %11s %11s %11s\n' model transmission rms_visible max_visible rms_front max_front half_step
 for m in "${models[@]}"; do
-  read -r name path k l tv <<<"$m"
-  [ -s "$work/$name.vdpm" ] || continue
+  read -r name path k l <<<"$m"
   printf '%-9s %-22s %11s %11s %11s %11s %11s\n' "$name" "static R=Rmax*cos" $(build/bench/view_quality "$work/$name.vdpm" 0,0,1)
   printf '%-9s %-22s %11s %11s %11s %11s %11s\n' "$name" "static visible-full" $(VDPM_VISIBLE_FULL=1 build/bench/view_quality "$work/$name.vdpm" 0,0,1)
   printf '%-9s %-22s %11s %11s %11s %11s %11s\n' "$name" "after change of view" $(build/bench/view_quality "$work/$name.vdpm" 1,0,-1 0,0,1)

@@ -114,7 +114,11 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("%.6g %.6g %.6g %.6g %.6g\n", std::sqrt(sum2[0] / std::max<size_t>(1, count[0])), max_d[0],
-              std::sqrt(sum2[1] / std::max<size_t>(1, count[1])), max_d[1], s.hierarchy().grid.step / 2);
+  // Four significant digits, and rounding noise far below the grid step as
+  // 0: the README quotes this output and a test compares it (bench/readme_figures.sh).
+  const double step = s.hierarchy().grid.step;
+  auto shown = [&](double d) { return d < 1e-6 * step ? 0.0 : d; };
+  std::printf("%.4g %.4g %.4g %.4g %.4g\n", shown(std::sqrt(sum2[0] / std::max<size_t>(1, count[0]))), shown(max_d[0]),
+              shown(std::sqrt(sum2[1] / std::max<size_t>(1, count[1]))), shown(max_d[1]), step / 2);
   return 0;
 }
