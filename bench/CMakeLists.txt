@@ -34,6 +34,10 @@ target_link_libraries(rate_distortion PRIVATE vdpm_draco_peer vdpm_openmesh_peer
 add_executable(thesis_tables thesis_tables.cc)
 target_link_libraries(thesis_tables PRIVATE vdpm_codec)
 
+# The hierarchy's errors checked as bounds against dense sampling.
+add_executable(error_bounds error_bounds.cc)
+target_link_libraries(error_bounds PRIVATE vdpm_surface_distance)
+
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
 target_link_libraries(view_quality PRIVATE vdpm_surface_distance)
