@@ -269,6 +269,42 @@ TEST_F(StreamTest, ThesisReadingsOfTheResolutionRule) {
   EXPECT_GT(more_visible, 0u);  // the cow seen from +z has leaves with some visible vertices and a negative mean
 }
 
+// Screen space (codec/view.h): a leaf stays at its base only when every one
+// of its faces is back-facing, so leaves seen edge-on, whose mean cosine can
+// be negative, are refined like the rest.
+TEST_F(StreamTest, ScreenSpaceRefinesEveryLeafThatMayShowAFace) {
+  auto server = Server::Open(*file_).value();
+  const Hierarchy& h = server->hierarchy();
+  auto decoder = Decoder::Open(std::make_unique<MemorySource>(file_->data(), file_->size())).value();
+  std::vector<int> all(decoder->leaf_count());
+  for (uint32_t leaf = 0; leaf < all.size(); ++leaf) all[leaf] = decoder->layer_count(leaf);
+  ASSERT_TRUE(decoder->Select(all).ok());
+  const DecodedMesh m = decoder->Mesh();
+  View v;
+  v.eye = Vec3{0.2, 0.1, 3};
+  v.fov_degrees = 60;
+  v.pixel_error = 1;
+  auto t = server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals, ReceiverState::Empty(h));
+  ASSERT_TRUE(t.ok());
+  std::vector<bool> shows(h.tree.leaf_count(), false);
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    Vec3 p[3];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) p[k][c] = m.positions[3 * m.indices[3 * f + k] + c];
+    const Vec3 a{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const Vec3 b{p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const Vec3 n{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    const Vec3 e{(*v.eye)[0] - p[0][0], (*v.eye)[1] - p[0][1], (*v.eye)[2] - p[0][2]};
+    if (n[0] * e[0] + n[1] * e[1] + n[2] * e[2] > 0) shows[m.face_leaf[f]] = true;
+  }
+  uint32_t edge_on = 0;
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    EXPECT_EQ(t->decisions[leaf].visible, shows[leaf]) << leaf;
+    edge_on += t->decisions[leaf].visible && t->decisions[leaf].cos_theta <= 0;
+  }
+  EXPECT_GT(edge_on, 0u);  // the case the rule is for occurs on the cow
+}
+
 TEST_F(StreamTest, ScreenSpaceRefinesWhenZoomingIn) {
   auto server = Server::Open(*file_).value();
   const Hierarchy& h = server->hierarchy();

@@ -101,6 +101,7 @@ uint32_t SplitsInLayers(const Hierarchy& h, uint32_t leaf, uint32_t layers) {
 std::vector<LeafVertices> LeafVertexNormals(const DecodedMesh& mesh, uint32_t leaf_count) {
   const size_t nv = mesh.vertex_count();
   std::vector<Vec3> sum(nv, Vec3{0, 0, 0});
+  std::vector<Vec3> face_normal(mesh.face_count()), face_corner(mesh.face_count());
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     Vec3 p[3];
     for (int k = 0; k < 3; ++k) {
@@ -113,11 +114,17 @@ std::vector<LeafVertices> LeafVertexNormals(const DecodedMesh& mesh, uint32_t le
       const uint32_t v = mesh.indices[3 * f + k];
       for (int c = 0; c < 3; ++c) sum[v][c] += n[c];  // eq. 3.7: the mean's direction
     }
+    face_normal[f] = n;
+    face_corner[f] = p[0];
   }
   std::vector<std::vector<uint32_t>> used(leaf_count);
   for (size_t f = 0; f < mesh.face_count(); ++f)
     for (int k = 0; k < 3; ++k) used[mesh.face_leaf[f]].push_back(mesh.indices[3 * f + k]);
   std::vector<LeafVertices> leaves(leaf_count);
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    leaves[mesh.face_leaf[f]].face_corners.push_back(face_corner[f]);
+    leaves[mesh.face_leaf[f]].face_normals.push_back(face_normal[f]);
+  }
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) {
     std::vector<uint32_t>& u = used[leaf];
     std::sort(u.begin(), u.end());
@@ -152,7 +159,13 @@ std::vector<LeafDecision> DecideFromVertices(const std::vector<LeafVertices>& le
     LeafDecision& d = out[leaf];
     d.cos_theta = std::cos(theta_a);
     d.visible = d.cos_theta > 0;
-    SetResolution(h, leaf, view, d.cos_theta, &d);
+    if (view.eye && view.fov_degrees) {
+      // Screen space: any face not back-facing may show, the silhouette too.
+      d.visible = false;
+      for (size_t f = 0; f < lv.face_normals.size() && !d.visible; ++f)
+        d.visible = Dot(lv.face_normals[f], Sub(*view.eye, lv.face_corners[f])) > 0;
+    }
+    SetResolution(h, leaf, view, d.visible ? std::max(d.cos_theta, 0.0) : 0.0, &d);
   }
   ApplyScreenSpace(h, view, &out);
   return out;

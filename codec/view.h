@@ -14,6 +14,12 @@
 // With a screen-space tolerance (Eye with fov, viewport and pixel error),
 // a visible leaf gets the fewest layers whose projected geometric error is
 // within the tolerance, and leaves outside the view frustum are invisible.
+// Visible then means "may show a face": from the vertices, a leaf is
+// invisible only when every one of its faces is back-facing (the eye
+// behind the face's plane), so leaves seen edge-on, which hold the
+// silhouette, get the same test as the rest; from the hierarchy, when no
+// normal of the cone can face the eye from anywhere in the sphere. Without
+// it the thesis's rule R = Rmax cos(theta) holds, visibility by theta_A.
 #pragma once
 
 #include <cstdint>
@@ -73,10 +79,14 @@ struct LeafDecision {
 // Vertex splits in the first `layers` enhancement layers of `leaf`.
 uint32_t SplitsInLayers(const Hierarchy& h, uint32_t leaf, uint32_t layers);
 
-// Each leaf's full-resolution vertices: positions and unit vertex normals.
+// Each leaf's full-resolution vertices (positions and unit vertex normals)
+// and faces (a corner and the unit normal of each), the faces for the
+// screen-space rule's back-facing test.
 struct LeafVertices {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
+  std::vector<Vec3> face_corners;
+  std::vector<Vec3> face_normals;
 };
 
 // Vertex normals as the thesis defines them: unit face normals (eq. 3.6)
