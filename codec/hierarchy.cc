@@ -100,6 +100,11 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
     layers[0].face_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base face_count"));
     layers[0].error_q = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "geometric_error"));
     node.base_face_count = layers[0].face_count;
+    // An empty leaf (no base faces) has no base vertices and no layers.
+    if (layers[0].face_count == 0 && (count > 0 || layers[0].vertex_count > 0)) {
+      r.Fail("leaf " + std::to_string(leaf) + " is empty but has layers or base vertices");
+      break;
+    }
     for (uint64_t l = 1; l <= count && r.ok(); ++l) {
       const LayerInfo& prev = layers[l - 1];
       const uint64_t added = r.VarintAtMost(UINT32_MAX, "added_vertices");
@@ -126,6 +131,9 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
     if (sum > UINT32_MAX) return Status::Error("hierarchy: node " + std::to_string(n) + " base face count too large");
     h.nodes[n].base_face_count = static_cast<uint32_t>(sum);
   }
+  for (uint32_t n = 0; n < node_count; ++n)
+    if (h.nodes[n].base_face_count == 0 && h.nodes[n].base_vertex_count > 0)
+      return Status::Error("hierarchy: node " + std::to_string(n) + " has base vertices but no base faces");
   return h;
 }
 

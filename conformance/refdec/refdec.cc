@@ -6,8 +6,13 @@
 // It aims at clarity, not speed: it decodes a selection and prints the
 // canonical hash of the result (section 13).
 //
-//   refdec FILE.vdpm [all|base|LEAF:LAYERS,...]
+//   refdec [--no-fallback] FILE.vdpm [all|base|LEAF:LAYERS,...]
 //   refdec STREAM.vdps [STREAM.vdps ...]
+//
+// A leaf's base comes from the merged base of the highest node all of whose
+// leaves are selected (section 13's SHOULD); when that chunk is damaged or
+// rejected, from its children's chunks, unless --no-fallback is given: then
+// those leaves are unavailable and the selection is rejected.
 //
 // Exit status: 0 with the hash on stdout; 1 with "refdec: <reason>" on
 // stderr when the input is rejected.
@@ -385,6 +390,8 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
       if (x.vertices > 0xFFFFFFFFu || x.faces > 0xFFFFFFFFu) Reject("hierarchy: layer counts too large");
       ls.push_back(x);
     }
+    // Errata 2026-12-18 (E8): an empty leaf has no base vertices and no layers.
+    if (ls[0].faces == 0 && (count > 0 || ls[0].vertices > 0)) Reject("hierarchy: an empty leaf with layers or base vertices");
     h.base_faces[h.shape.leaf_node(leaf)] = ls[0].faces;
     total += ls.back().faces;
     h.layers.push_back(ls);
@@ -394,6 +401,9 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
   // An inner node's base faces are its children's (children come later).
   for (uint64_t node = h.shape.first_of_level(h.shape.levels); node-- > 0;)
     for (uint64_t c = 1; c <= h.shape.k; ++c) h.base_faces[node] += h.base_faces[node * h.shape.k + c];
+  // Errata 2026-12-18 (E8): a node without base faces has no base vertices.
+  for (uint64_t node = 0; node < nodes; ++node)
+    if (h.base_faces[node] == 0 && h.base_vertices[node] > 0) Reject("hierarchy: an empty node with base vertices");
   return h;
 }
 
@@ -759,7 +769,9 @@ Bytes ReadFile(const std::string& path) {
   return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// The chunks a decoder holds, by (kind, node, layer).
+// The chunks a decoder holds, by (kind, node, layer): in a file, every chunk
+// whose bytes match its checksum (a damaged chunk is left out, section 4);
+// in a stream, what was received and accepted.
 using Chunks = std::map<std::tuple<int, uint64_t, uint64_t>, Bytes>;
 
 struct Source {
@@ -789,37 +801,96 @@ Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
   return s;
 }
 
-// Builds each selected leaf from the nearest chunk holding its base (its
-// own first), then applies its layers.
-std::string DecodeSelection(const Source& s, const std::vector<int>& selection) {
+// Installs the bases `node`'s chunk holds for the selected leaves under it
+// that have none yet; false if the chunk is missing or rejected.
+bool InstallBases(const Source& s, uint64_t node, const std::vector<int>& selection, std::vector<Leaf>& leaves,
+                  std::vector<bool>& has, std::string* why) {
+  auto it = s.chunks.find({2, node, 0});
+  if (it == s.chunks.end()) {
+    *why = "base chunk of node " + std::to_string(node) + " damaged or missing";
+    return false;
+  }
+  std::vector<LeafBase> bases;
+  try {
+    bases = ReadBase(it->second.data(), it->second.size(), s.h, node);
+  } catch (const Rejected& r) {
+    *why = r.why + " (node " + std::to_string(node) + ")";
+    return false;
+  }
+  const uint64_t first = s.h.shape.first_leaf_under(node);
+  for (uint64_t i = 0; i < bases.size(); ++i) {
+    if (selection[first + i] < 0 || has[first + i]) continue;
+    Leaf& m = leaves[first + i];
+    m.keys = bases[i].keys;
+    for (const Key& k : bases[i].keys) m.q.push_back({k[0], k[1], k[2]});
+    m.faces = bases[i].faces;
+    m.base_faces = bases[i].faces;
+    has[first + i] = true;
+  }
+  return true;
+}
+
+// Section 13: the bases of the selected leaves under `node`. A node all of
+// whose leaves are selected gives them its merged base (the SHOULD of
+// section 13); a leaf node gives its own. When that chunk is missing or
+// rejected, `fallback` takes the bases from the node's children instead
+// (and, for a leaf, from an ancestor: DecodeSelection); without it (refdec
+// --no-fallback) the leaves under the node are unavailable and the
+// selection is rejected. A partly selected node always defers to its
+// children.
+void TakeBases(const Source& s, uint64_t node, const std::vector<int>& selection, bool fallback, std::vector<Leaf>& leaves,
+               std::vector<bool>& has) {
+  const uint64_t first = s.h.shape.first_leaf_under(node), count = s.h.shape.leaves_under(node);
+  uint64_t selected = 0;
+  for (uint64_t l = first; l < first + count; ++l) selected += selection[l] >= 0;
+  if (selected == 0) return;
+  const bool is_leaf = s.h.shape.level_of(node) == s.h.shape.levels;
+  if (selected == count || is_leaf) {
+    if (s.h.base_faces[node] == 0) return;  // every leaf under it is empty: nothing to read
+    std::string why;
+    if (InstallBases(s, node, selection, leaves, has, &why)) return;
+    if (!fallback) Reject("no base for leaf " + std::to_string(first) + ": " + why);
+    if (is_leaf) return;  // an ancestor may stand in (DecodeSelection)
+  }
+  for (uint64_t c = 1; c <= s.h.shape.k; ++c) TakeBases(s, node * s.h.shape.k + c, selection, fallback, leaves, has);
+}
+
+// Builds the selected leaves' bases (TakeBases), then applies their layers.
+std::string DecodeSelection(const Source& s, const std::vector<int>& selection, bool fallback) {
   std::vector<Leaf> leaves(s.h.shape.leaves());
+  std::vector<bool> has(leaves.size());
+  for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) has[leaf] = s.h.layers[leaf][0].faces == 0;
+  TakeBases(s, 0, selection, fallback, leaves, has);
+  // A selected leaf still without a base (its own chunk damaged or missing)
+  // takes it from the nearest ancestor whose merged base is intact.
   for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) {
-    if (selection[leaf] < 0) continue;
-    Leaf& m = leaves[leaf];
-    if (s.h.layers[leaf][0].faces > 0) {
-      uint64_t node = s.h.shape.leaf_node(leaf);
-      for (;;) {
-        if (s.chunks.count({2, node, 0})) break;
-        if (node == 0) Reject("no base for leaf " + std::to_string(leaf));
-        node = s.h.shape.parent(node);
-      }
-      const Bytes& bytes = s.chunks.at({2, node, 0});
-      std::vector<LeafBase> bases = ReadBase(bytes.data(), bytes.size(), s.h, node);
-      LeafBase& b = bases[leaf - s.h.shape.first_leaf_under(node)];
-      m.keys = b.keys;
-      for (const Key& k : b.keys) m.q.push_back({k[0], k[1], k[2]});
-      m.faces = b.faces;
-      m.base_faces = b.faces;
+    if (selection[leaf] < 0 || has[leaf]) continue;
+    std::string why = "base chunk damaged or missing";
+    for (uint64_t node = s.h.shape.leaf_node(leaf); node > 0 && !has[leaf];) {
+      node = s.h.shape.parent(node);
+      std::string ignored;
+      InstallBases(s, node, selection, leaves, has, &ignored);
     }
+    if (!has[leaf]) Reject("no base for leaf " + std::to_string(leaf) + ": " + why);
+  }
+  for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) {
     for (int l = 1; l <= selection[leaf]; ++l) {
-      const Bytes& bytes = s.chunks.at({3, s.h.shape.leaf_node(leaf), static_cast<uint64_t>(l)});
-      ApplyLayer(bytes.data(), bytes.size(), s.h, m, s.h.layers[leaf][l]);
+      auto it = s.chunks.find({3, s.h.shape.leaf_node(leaf), static_cast<uint64_t>(l)});
+      if (it == s.chunks.end())
+        Reject("layer " + std::to_string(l) + " of leaf " + std::to_string(leaf) + " damaged or missing");
+      ApplyLayer(it->second.data(), it->second.size(), s.h, leaves[leaf], s.h.layers[leaf][l]);
     }
   }
   return Hash(s.h, leaves, selection);
 }
 
-std::string DecodeFile(const std::string& path, const std::string& select) {
+// A decimal number of at most 9 digits, or -1.
+long long Number(const std::string& t) {
+  if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stoll(t);
+}
+
+std::string DecodeFile(const std::string& path, const std::string& select, bool fallback) {
   Bytes file = ReadFile(path);
   Index index = ReadIndex(file.data(), file.size(), true);
   const Entry& he = index.entries[0];
@@ -827,31 +898,33 @@ std::string DecodeFile(const std::string& path, const std::string& select) {
   Source s = Prepare(index, file.data() + he.offset, he.length);
   for (const Entry& e : s.index.entries) {  // named by the hierarchy
     if (e.kind == 1) continue;
-    if (Crc32c(file.data() + e.offset, e.length) != e.checksum) Reject("chunk checksum mismatch");
+    // Section 4: a damaged chunk is not decoded; what depends on it is unavailable.
+    if (Crc32c(file.data() + e.offset, e.length) != e.checksum) continue;
     s.chunks[{e.kind, e.node, e.layer}] = Bytes(file.begin() + e.offset, file.begin() + e.offset + e.length);
   }
-  // Files: each leaf from its own base chunk (section 13 allows any).
+  // Section 13, Selections: all, base, or LEAF:LAYERS entries, each leaf
+  // (a leaf index) at most once; leaves not named are absent.
   std::vector<int> selection(s.h.shape.leaves(), -1);
   if (select == "all" || select == "base") {
     for (uint64_t l = 0; l < selection.size(); ++l)
       selection[l] = select == "all" ? static_cast<int>(s.h.layers[l].size() - 1) : 0;
   } else {
     size_t at = 0;
-    while (at < select.size()) {
+    for (;;) {
       size_t comma = select.find(',', at);
       std::string item = select.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
       size_t colon = item.find(':');
       if (colon == std::string::npos) Reject("bad selection " + item);
-      const uint64_t leaf = std::stoull(item.substr(0, colon));
-      if (leaf >= selection.size()) Reject("bad selection " + item);
-      const std::string l = item.substr(colon + 1);
-      selection[leaf] = l == "full" ? static_cast<int>(s.h.layers[leaf].size() - 1) : std::stoi(l);
-      if (selection[leaf] < 0 || selection[leaf] >= static_cast<int>(s.h.layers[leaf].size())) Reject("bad selection " + item);
+      const long long leaf = Number(item.substr(0, colon)), layers = Number(item.substr(colon + 1));
+      if (leaf < 0 || layers < 0 || static_cast<uint64_t>(leaf) >= selection.size()) Reject("bad selection " + item);
+      if (selection[leaf] >= 0) Reject("selection names leaf " + std::to_string(leaf) + " twice");
+      if (layers >= static_cast<long long>(s.h.layers[leaf].size())) Reject("bad selection " + item);
+      selection[leaf] = static_cast<int>(layers);
       if (comma == std::string::npos) break;
       at = comma + 1;
     }
   }
-  return DecodeSelection(s, selection);
+  return DecodeSelection(s, selection, fallback);
 }
 
 // ---- Section 16: streams ---------------------------------------------------
@@ -859,7 +932,18 @@ std::string DecodeFile(const std::string& path, const std::string& select) {
 std::string DecodeStreams(const std::vector<std::string>& paths) {
   std::unique_ptr<Source> s;
   Bytes header;
-  Chunks early;  // chunks that came before the header
+  // Packets of types 2 and 3 that came before the stream header, in order,
+  // every copy: judged against the directory when the header arrives.
+  std::vector<std::pair<std::tuple<int, uint64_t, uint64_t>, Bytes>> early;
+  // Keeps a chunk packet if the directory has its chunk with its length and
+  // checksum and no copy is held yet; otherwise the packet is refused.
+  auto judge = [&](int type, uint64_t node, uint64_t layer, const Bytes& bytes) {
+    if (s->chunks.count({type, node, layer})) return;
+    for (const Entry& e : s->index.entries)
+      if (e.kind == type && e.node == node && e.layer == layer && e.length == bytes.size() &&
+          Crc32c(bytes.data(), bytes.size()) == e.checksum)
+        s->chunks[{type, node, layer}] = bytes;
+  };
   for (const std::string& path : paths) {
     Bytes b = ReadFile(path);
     size_t at = 0;
@@ -872,12 +956,12 @@ std::string DecodeStreams(const std::vector<std::string>& paths) {
       int type = 0;
       uint64_t node = 0, layer = 0;
       Bytes bytes;
-      try {  // a packet that does not parse or check out is skipped a byte at a time
+      try {  // an unreadable packet (bad field, checksum, truncated) is skipped a byte at a time
         Reader r(b.data() + at, b.size() - at, "packet");
         r.take(2);
         type = r.u8();
-        node = r.varint();
-        layer = r.varint();
+        node = r.varint(0, 0xFFFFFFFFu, "node");
+        layer = r.varint(0, 0xFFFFFFFFu, "layer");
         const uint64_t length = r.varint(0, uint64_t(1) << 32, "length");
         if (type < 1 || type > 3) Reject("packet type");
         const uint8_t* payload = r.take(length);
@@ -889,29 +973,30 @@ std::string DecodeStreams(const std::vector<std::string>& paths) {
         ++at;
         continue;
       }
-      try {  // a packet that checks out but that the file does not accept is dropped
-        if (type == 1) {
-          if (s) {
-            if (bytes != header) Reject("stream header from a different file");
-            continue;
-          }
+      // A packet that checks out but is refused is dropped whole.
+      if (type == 1) {
+        if (node != 0 || layer != 0) continue;  // errata E3: a stream header names node 0, layer 0
+        if (s) {
+          // Errata E3: another file's header rejects the whole stream set.
+          if (bytes != header) Reject("stream header from a different file");
+          continue;
+        }
+        try {
           Index index = ReadIndex(bytes.data(), bytes.size(), false);
           const Entry& he = index.entries[0];
           if (he.offset + he.length != bytes.size()) Reject("header packet does not end with the hierarchy");
           if (Crc32c(bytes.data() + he.offset, he.length) != he.checksum) Reject("hierarchy checksum mismatch");
           s = std::make_unique<Source>(Prepare(index, bytes.data() + he.offset, he.length));
-          header = bytes;
-          for (auto& [key, value] : early) s->chunks[key] = value;
-        } else if (s) {
-          for (const Entry& e : s->index.entries)
-            if (e.kind == type && e.node == node && e.layer == layer && e.length == bytes.size() &&
-                Crc32c(bytes.data(), bytes.size()) == e.checksum)
-              s->chunks[{type, node, layer}] = bytes;
-        } else {
-          early[{type, node, layer}] = bytes;
+        } catch (const Rejected&) {
+          continue;  // refused; a later header may still come
         }
-      } catch (const Rejected& r) {
-        if (r.why == "stream header from a different file") throw;
+        header = bytes;
+        for (const auto& [key, value] : early) judge(std::get<0>(key), std::get<1>(key), std::get<2>(key), value);
+        early.clear();
+      } else if (s) {
+        judge(type, node, layer, bytes);
+      } else {
+        early.push_back({{type, node, layer}, bytes});
       }
     }
   }
@@ -931,7 +1016,7 @@ std::string DecodeStreams(const std::vector<std::string>& paths) {
       ++layers;
     selection[leaf] = layers;
   }
-  return DecodeSelection(*s, selection);
+  return DecodeSelection(*s, selection, true);
 }
 
 bool EndsWith(const std::string& s, const std::string& t) {
@@ -941,14 +1026,18 @@ bool EndsWith(const std::string& s, const std::string& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: refdec FILE.vdpm [all|base|LEAF:LAYERS,...] | refdec STREAM.vdps...\n");
+  std::vector<std::string> args(argv + 1, argv + argc);
+  // --no-fallback: a leaf's base comes from the merged base of the highest
+  // node all of whose leaves are selected, and nowhere else (files only).
+  const bool fallback = args.empty() || args[0] != "--no-fallback";
+  if (!fallback) args.erase(args.begin());
+  if (args.empty()) {
+    std::fprintf(stderr, "usage: refdec [--no-fallback] FILE.vdpm [all|base|LEAF:LAYERS,...] | refdec STREAM.vdps...\n");
     return 2;
   }
   try {
-    std::vector<std::string> args(argv + 1, argv + argc);
     std::string hash = EndsWith(args[0], ".vdps") ? DecodeStreams(args)
-                                                  : DecodeFile(args[0], args.size() > 1 ? args[1] : "all");
+                                                  : DecodeFile(args[0], args.size() > 1 ? args[1] : "all", fallback);
     std::printf("%s\n", hash.c_str());
     return 0;
   } catch (const Rejected& r) {
