@@ -17,6 +17,10 @@ find_package(draco CONFIG REQUIRED)      # draco::draco
 find_package(zstd CONFIG REQUIRED)       # zstd::libzstd_shared
 
 add_compile_options(-Wall -Wextra)
+# The canonical form (spec section 13) computes origin + q * step with two
+# binary64 roundings; a fused multiply-add would round once. GCC fuses by
+# default wherever the target has FMA instructions.
+add_compile_options(-ffp-contract=off)
 if(VDPM_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -59,6 +59,7 @@ struct Decoder::Impl {
   std::vector<LeafState> leaves;
   Stats stats;
   unsigned threads = 1;
+  bool fallback = true;
 
   const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
@@ -112,19 +113,42 @@ struct Decoder::Impl {
       failures->push_back("leaf " + std::to_string(first) + ": base not received");
       return Status::Error("base not received");
     }
+    bool tried = false;
     if (available && (needed == count || tree.IsLeafNode(node))) {
+      tried = true;
       Status st = FetchNodeBase(node);
       if (st.ok()) return st;
       if (tree.IsLeafNode(node)) {
         failures->push_back("leaf " + std::to_string(first) + ": " + st.message());
         return st;
       }
-      // A damaged merged base: fall back to the children's own chunks.
+      // A damaged merged base: fall back to the children's own chunks
+      // (unless fallback is off: then its leaves are unavailable).
+      if (!fallback) {
+        for (uint32_t l = first; l < first + count; ++l)
+          if (needs[l]) failures->push_back("leaf " + std::to_string(l) + ": " + st.message());
+        return st;
+      }
     }
     for (uint32_t c = 0; c < tree.k; ++c) {
       Status st = FetchBases(tree.Child(node, c), needs, failures);
       (void)st;
     }
+    // Leaves whose own chunks are missing or damaged take their base from
+    // this node's merged base when it is at hand (spec section 13: any
+    // ancestor's merged base will do), unless fallback is off.
+    bool lacking = false;
+    for (uint32_t l = first; l < first + count; ++l) lacking = lacking || (needs[l] && !leaves[l].has_base);
+    if (lacking && fallback && !tried && hierarchy.nodes[node].base_face_count != 0 && available &&
+        FetchNodeBase(node).ok())
+      failures->erase(std::remove_if(failures->begin(), failures->end(),
+                                     [&](const std::string& f) {
+                                       for (uint32_t l = first; l < first + count; ++l)
+                                         if (leaves[l].has_base && f.rfind("leaf " + std::to_string(l) + ":", 0) == 0)
+                                           return true;
+                                       return false;
+                                     }),
+                      failures->end());
     return Status();
   }
 
@@ -277,6 +301,7 @@ uint32_t Decoder::layer_count(uint32_t leaf) const { return impl_->hierarchy.lay
 int Decoder::selected(uint32_t leaf) const { return impl_->leaves[leaf].selected; }
 const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
 void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
+void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
 
 Status Decoder::Select(const std::vector<int>& layers) {
   Impl& d = *impl_;

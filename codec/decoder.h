@@ -99,6 +99,12 @@ class Decoder {
   // source on the calling thread.
   void set_threads(unsigned threads);
 
+  // Whether a leaf whose merged base (spec section 13) is damaged or
+  // rejected takes its base from the chunks of the node's descendants (the
+  // default). With false, those leaves fail instead: conformance/run
+  // --no-fallback tests the merged-base path on its own that way.
+  void set_fallback(bool fallback);
+
  private:
   struct Impl;
   explicit Decoder(std::unique_ptr<Impl> impl);

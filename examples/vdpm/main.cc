@@ -25,7 +25,8 @@ const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N]\n"
+    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
+    "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
     "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--no-merge] [--json]\n"
@@ -193,7 +194,7 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}}, &args, &error, true))
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}, {"--no-fallback", false}}, &args, &error, true))
     return Fail(error);
   unsigned threads = 0;
   if (!ParseThreads(args, &threads, &error)) return Fail(error);
@@ -205,6 +206,7 @@ int Decode(int argc, char** argv) {
   const bool streams = args.inputs.size() > 1 || args.input == "-" || EndsWith(args.input, ".vdps");
   if (streams) {
     if (args.flags.count("--select")) return Fail("--select applies to .vdpm files; a stream decodes what it carries");
+    if (args.flags.count("--no-fallback")) return Fail("--no-fallback applies to .vdpm files");
     return DecodeStreams(args, out, hash);
   }
   auto source = vdpm::FileSource::Open(args.input);
@@ -212,6 +214,7 @@ int Decode(int argc, char** argv) {
   auto decoder = vdpm::Decoder::Open(std::move(source.value()));
   if (!decoder.ok()) return Fail(args.input + ": " + decoder.status().message());
   decoder.value()->set_threads(threads);
+  decoder.value()->set_fallback(!args.flags.count("--no-fallback"));
   auto selection = vdpm::ParseSelection(args.flags.count("--select") ? args.flags["--select"] : "all",
                                         decoder.value()->hierarchy());
   if (!selection.ok()) return Fail(selection.status().message());
