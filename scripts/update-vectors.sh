@@ -5,7 +5,8 @@
 #
 # A released version's vectors are frozen (a FROZEN file in their directory):
 # they are never rewritten, since every decoder must go on decoding them as
-# they are. The script then writes to a scratch directory and says whether
+# they are. The set may grow: vectors added later (spec section 19, errata)
+# go into a new dated directory beside them, written once. The script then writes to a scratch directory and says whether
 # today's tools would write the same files; after an intended change to the
 # encoder they will not, which is harmless (the frozen files remain valid
 # files of their version). A format change is a new version: it raises
@@ -16,14 +17,27 @@ scripts/build.sh >/dev/null
 version="$(sed -n 's/^constexpr uint16_t kFormatVersion = \([0-9]*\);.*/\1/p' bitstream/container.h)"
 dir="conformance/vectors/v$version"
 if [ -e "$dir/FROZEN" ]; then
+  # A frozen version's files are never rewritten. make_vectors writes every
+  # set to a scratch directory: the frozen set (valid/, invalid/) and each
+  # dated set of additions (added-YYYY-MM-DD/). A set that exists is only
+  # compared; a set that does not exist yet is copied in whole (a set is
+  # written once, so its expected.txt always matches its files).
   scratch="$(mktemp -d)"
   mkdir -p "$scratch/valid" "$scratch/invalid"
   build/conformance/tools/make_vectors . "$scratch"
-  if diff -rq "$dir/valid" "$scratch/valid" >/dev/null && diff -rq "$dir/invalid" "$scratch/invalid" >/dev/null; then
-    echo "$dir is frozen; today's tools write the same vectors"
-  else
-    echo "$dir is frozen and left as it is; today's tools would write different vectors ($scratch)"
-  fi
+  for set in "valid invalid" $(cd "$scratch" && ls -d added-* 2>/dev/null); do
+    present=1
+    for d in $set; do [ -e "$dir/$d" ] || present=0; done
+    if [ $present = 1 ]; then
+      same=1
+      for d in $set; do diff -rq "$dir/$d" "$scratch/$d" >/dev/null || same=0; done
+      if [ $same = 1 ]; then echo "$dir/{${set// /,}} is frozen; today's tools write the same files"
+      else echo "$dir/{${set// /,}} is frozen and left as it is; today's tools would write different files ($scratch)"; fi
+    else
+      for d in $set; do cp -r "$scratch/$d" "$dir/$d"; done
+      echo "$dir/{${set// /,}}: new set of vectors added beside the frozen ones"
+    fi
+  done
   exit 0
 fi
 rm -rf "$dir/valid" "$dir/invalid"

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -46,8 +47,12 @@ void Die(const std::string& why) {
   std::exit(1);
 }
 
+// The vector set being written: "" for the frozen v1 set, then the
+// directory of the additions (written beside the frozen files, never over them).
+std::string g_set;
+
 void Write(const std::string& path, const Bytes& bytes) {
-  std::ofstream out(g_out + "/" + path, std::ios::binary);
+  std::ofstream out(g_out + "/" + g_set + path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) Die("cannot write " + path);
 }
@@ -436,6 +441,445 @@ Bytes WithFloatBases(const Bytes& file) {
   return Rebuild(p);
 }
 
+// ---- Additions of 2026-12-18 ------------------------------------------------
+
+constexpr const char* kAdditions = "added-2026-12-18";
+std::ostringstream g_no_fallback;
+
+std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
+  vdpm::PacketReader reader;
+  reader.Push(stream.data(), stream.size());
+  std::vector<vdpm::Packet> packets;
+  vdpm::Packet p;
+  std::string problem;
+  while (reader.Next(&p, &problem) == vdpm::PacketReader::Result::kPacket) packets.push_back(p);
+  return packets;
+}
+
+Bytes Join(const std::vector<vdpm::Packet>& packets) {
+  Bytes out;
+  for (const vdpm::Packet& p : packets) vdpm::WritePacket(p, &out);
+  return out;
+}
+
+// The stream header packet of `file` (spec section 16: its bytes up to the
+// end of the hierarchy chunk).
+vdpm::Packet HeaderPacket(const Bytes& file) {
+  Parts p = Split(file);
+  vdpm::Packet h;
+  h.type = 1;
+  const auto& e = p.index.chunks[0];
+  h.payload.assign(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(e.offset + e.length));
+  return h;
+}
+
+// A stream of `file` carrying its header, the base chunks of `base_nodes`
+// only, and every layer of every leaf (by layer, then leaf): a receiver can
+// take the bases only from those (merged) chunks.
+Bytes StreamWithBases(const Bytes& file, const std::vector<uint32_t>& base_nodes) {
+  Parts p = Split(file);
+  std::vector<vdpm::Packet> packets{HeaderPacket(file)};
+  for (uint32_t node : base_nodes) {
+    bool found = false;
+    for (size_t i = 0; i < p.index.chunks.size(); ++i)
+      if (p.index.chunks[i].kind == vdpm::ChunkKind::kBase && p.index.chunks[i].node == node) {
+        packets.push_back({2, node, 0, p.payloads[i]});
+        found = true;
+      }
+    if (!found) Die("no base chunk of node " + std::to_string(node));
+  }
+  for (size_t i = 0; i < p.index.chunks.size(); ++i)
+    if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer)
+      packets.push_back({3, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]});
+  return Join(packets);
+}
+
+// The canonical hash the production stream decoder gives `streams`, fed in
+// order; `clean`: no packet may be rejected.
+std::string StreamHash(const std::vector<const Bytes*>& streams, bool clean) {
+  vdpm::StreamDecoder dec;
+  for (const Bytes* b : streams) {
+    dec.Feed(b->data(), b->size());
+    dec.Finish();
+  }
+  if (!dec.status().ok()) Die("stream: " + dec.status().message());
+  if (clean && !dec.problems().empty()) Die("stream problems: " + dec.problems()[0]);
+  return vdpm::CanonicalHash(dec.Mesh());
+}
+
+std::string AllHash(const Bytes& file) {
+  auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size()));
+  if (!d.ok()) Die(d.status().message());
+  std::vector<int> all(d.value()->leaf_count());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(d.value()->layer_count(i));
+  return HashOf(file, all);
+}
+
+// A valid stream whose hash must equal `want` (the hash of what it carries,
+// known independently of the stream decoder).
+void ValidStream(const std::string& name, const Bytes& stream, const std::string& want, const std::string& what) {
+  Write("valid/" + name, stream);
+  g_valid_expected << name << " - " << want << "\n";
+  g_valid_readme << "| `" << name << "` | " << stream.size() << " | " << what << " |\n";
+}
+
+// Sorts a Parts' chunks into directory order (kind, layer, node).
+Parts Sorted(const Parts& p) {
+  std::vector<size_t> order(p.index.chunks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](size_t i) {
+    const auto& e = p.index.chunks[i];
+    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  Parts sorted = p;
+  for (size_t i = 0; i < order.size(); ++i) {
+    sorted.index.chunks[i] = p.index.chunks[order[i]];
+    sorted.payloads[i] = p.payloads[order[i]];
+  }
+  return sorted;
+}
+
+// A container whose chunk `at` holds `bytes` while the directory keeps the
+// old length and checksum (so the chunk is damaged, section 4). Same length.
+Bytes WithDamagedChunk(const Bytes& file, size_t at) {
+  Parts p = Split(file);
+  Bytes out = file;
+  const auto& e = p.index.chunks[at];
+  out[e.offset + e.length / 2] ^= 0x10;
+  return out;
+}
+
+// Grid origin x and step for `file` such that, for one base vertex, origin +
+// q * step with both binary64 roundings (spec section 13, step 1) is exactly
+// halfway between two binary32 values, and a fused multiply-add would land
+// on the other side of that tie. The step is the binary64 value nearest 1/3.
+Bytes WithRoundingTie(const Bytes& file) {
+  Parts p = Split(file);
+  const double step = 1.0 / 3.0;
+  std::vector<int32_t> xs;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+    const auto& e = p.index.chunks[i];
+    if (e.kind != vdpm::ChunkKind::kBase) continue;
+    auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), p.hierarchy.tree.LeavesUnder(e.node),
+                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, nullptr);
+    if (!base.ok()) Die(base.status().message());
+    for (const auto& k : base->vertices) xs.push_back(k.q[0]);
+  }
+  std::sort(xs.begin(), xs.end());
+  for (int32_t q : xs) {
+    const double product = double(q) * step;
+    const double error = std::fma(double(q), step, -product);  // exact: q * step - product
+    if (error == 0) continue;
+    int e = 0;
+    std::frexp(product, &e);
+    for (int k = e; k > e - 60; --k) {
+      // A tie between two binary32 neighbours whose even one lies on the
+      // side away from `error`: the unfused sum lands on the tie and rounds
+      // to even, the fused one lands beside it and rounds the other way.
+      const double tie = std::ldexp(1.0 + (error < 0 ? 3 : 1) * std::ldexp(1.0, -24), k - 1);
+      const double origin = tie - product;
+      {  // Knuth's TwoSum: tie - product is exact iff its rounding error is 0
+        const double bb = origin - tie, err = (tie - (origin - bb)) + (-product - bb);
+        if (err != 0 || origin + product != tie) continue;
+      }
+      const float unfused = static_cast<float>(origin + double(q) * step);
+      const float fused = static_cast<float>(std::fma(double(q), step, origin));
+      if (unfused == fused || static_cast<double>(unfused) == tie) continue;
+      p.hierarchy.grid.origin[0] = origin;
+      p.hierarchy.grid.step = step;
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      return Rebuild(p);
+    }
+  }
+  Die("no base vertex gives a binary32 tie");
+  return {};
+}
+
+std::string g_src;
+
+// A frozen v1 vector, read from the source tree: the additions are cut from
+// the frozen files (which every decoder decodes), not from today's encoder.
+Bytes Frozen(const std::string& path) {
+  std::ifstream in(g_src + "/conformance/vectors/v1/" + path, std::ios::binary);
+  if (!in) Die("cannot read the frozen vector " + path);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void Additions() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  const Bytes cow_k2_l3 = Frozen("valid/cow_k2_l3.vdpm"), good = Frozen("invalid/_source.vdpm");
+  const std::string cow_all = AllHash(cow_k2_l3);
+
+  // -- merged bases, decoded with no leaf chunk to fall back to
+  {
+    const Bytes k1 = Frozen("valid/sphere_k1_l3.vdpm");
+    for (uint32_t node : {0u, 1u}) {
+      const std::string name = "sphere_k1_l3_node" + std::to_string(node) + "_base.vdps";
+      const Bytes s = StreamWithBases(k1, {node});
+      if (StreamHash({&s}, true) != AllHash(k1)) Die(name + ": hash differs from the file's");
+      ValidStream(name, s, AllHash(k1),
+                  "sphere_k1_l3.vdpm (K=1) with the base of inner node " + std::to_string(node) +
+                      " only, and every layer: a K=1 inner base has no face_leaf stream (errata E1)");
+    }
+    const Bytes root_only = StreamWithBases(cow_k2_l3, {0});
+    if (StreamHash({&root_only}, true) != cow_all) Die("cow root stream: hash differs");
+    ValidStream("cow_k2_l3_root_base.vdps", root_only, cow_all,
+                "cow_k2_l3.vdpm with the root's merged base only, and every layer: K=2 merged base, no leaf base to fall back to");
+    const Bytes level1 = StreamWithBases(cow_k2_l3, {1, 2});
+    if (StreamHash({&level1}, true) != cow_all) Die("cow level-1 stream: hash differs");
+    ValidStream("cow_k2_l3_level1_bases.vdps", level1, cow_all,
+                "cow_k2_l3.vdpm with the merged bases of nodes 1 and 2 only, and every layer");
+    struct Shape {
+      std::string name;
+      Bytes file;
+      std::vector<uint32_t> nodes;
+      std::string what;
+    };
+    const std::vector<Shape> shapes = {
+        {"ball_k3_l3_root_base.vdps", Frozen("valid/ball_k3_l3.vdpm"), {0},
+         "ball_k3_l3.vdpm (K=3) with the root's merged base only (27 leaves in one base), and every layer"},
+        {"sphere_k64_l1_root_base.vdps", Frozen("valid/sphere_k64_l1.vdpm"), {0},
+         "sphere_k64_l1.vdpm with the root's merged base only (face_leaf over 64 leaves), and every layer"},
+        {"cow_q4_ties_root_base.vdps", Frozen("valid/cow_q4_ties.vdpm"), {0},
+         "cow_q4_ties.vdpm with the root's merged base only: tie ranks and Draco point copies in a merged base"},
+        {"tetra_k2_l3_root_base.vdps", Frozen("valid/tetra_k2_l3.vdpm"), {0},
+         "tetra_k2_l3.vdpm with the root's merged base only: a merged base over empty leaves"},
+    };
+    for (const Shape& sh : shapes) {
+      const Bytes s = StreamWithBases(sh.file, sh.nodes);
+      const std::string want = AllHash(sh.file);
+      if (StreamHash({&s}, true) != want) Die(sh.name + ": hash differs from the file's");
+      ValidStream(sh.name, s, want, sh.what);
+    }
+  }
+
+  // -- a damaged merged base, its descendants standing in; a damaged leaf
+  // base, an ancestor standing in (errata E5). Cut from valid/cow_k2_l3.vdpm
+  // (8 leaves; node 3 holds leaves 0 and 1).
+  {
+    const Bytes& file = cow_k2_l3;
+    Parts p = Split(file);
+    auto base_of = [&](uint32_t node) {
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind == vdpm::ChunkKind::kBase && p.index.chunks[i].node == node) return i;
+      Die("no base chunk of node " + std::to_string(node));
+      return size_t(0);
+    };
+    const uint32_t leaves = p.hierarchy.tree.leaf_count();
+    std::vector<int> all(leaves), base(leaves, 0), pair(leaves, -1), one(leaves, -1);
+    for (uint32_t i = 0; i < leaves; ++i) all[i] = static_cast<int>(p.hierarchy.layer_count(i));
+    pair[0] = 1, pair[1] = 2, one[0] = 2;
+    auto lines = [&](const std::string& name, const Bytes& bytes, const std::string& what) {
+      Write("valid/" + name, bytes);
+      g_valid_expected << name << " all " << HashOf(file, all) << "\n" << name << " base " << HashOf(file, base) << "\n";
+      g_valid_expected << name << " 0:1,1:2 " << HashOf(file, pair) << "\n" << name << " 0:2 " << HashOf(file, one) << "\n";
+      g_valid_readme << "| `" << name << "` | " << bytes.size() << " | " << what << " |\n";
+    };
+    lines("cow_k2_l3_root_base_damaged.vdpm", WithDamagedChunk(file, base_of(0)),
+          "valid/cow_k2_l3.vdpm with a bit flipped in the root's merged base (its checksum fails): `all` and `base` "
+          "decode from the children's chunks; without fallback they are rejected; `0:1,1:2` (node 3's base) and `0:2` "
+          "(leaf 0's) are untouched");
+    g_no_fallback << "cow_k2_l3_root_base_damaged.vdpm all reject\ncow_k2_l3_root_base_damaged.vdpm base reject\n";
+    Parts q = p;
+    q.payloads[base_of(0)].push_back(0);  // a byte after the last field: rejected (section 10), checksum fresh
+    lines("cow_k2_l3_root_base_rejected.vdpm", Rebuild(q),
+          "the same with the root's merged base followed by one byte (the chunk's checksum holds, its payload is "
+          "rejected, section 10)");
+    g_no_fallback << "cow_k2_l3_root_base_rejected.vdpm all reject\ncow_k2_l3_root_base_rejected.vdpm base reject\n";
+    lines("cow_k2_l3_leaf0_base_damaged.vdpm", WithDamagedChunk(file, base_of(p.hierarchy.tree.LeafNode(0))),
+          "valid/cow_k2_l3.vdpm with a bit flipped in leaf 0's own base chunk: `0:2` takes leaf 0's base from an "
+          "ancestor's merged base (node 3, 1 or the root); without fallback it is rejected");
+    g_no_fallback << "cow_k2_l3_leaf0_base_damaged.vdpm 0:2 reject\n";
+  }
+
+  // -- the canonical form's arithmetic (errata E8): two binary64 roundings,
+  // then binary32 round to nearest even; and selections (errata E6)
+  {
+    const Bytes tie = WithRoundingTie(good);
+    Valid("grid_rounding_tie.vdpm", tie,
+          "grid origin x and step chosen so that one base vertex's x, origin + q * step in binary64 (two roundings), is "
+          "exactly halfway between two binary32 values: a decoder that rounds to nearest even passes, one that fuses "
+          "the multiply-add or rounds ties otherwise fails");
+    g_valid_expected << "grid_rounding_tie.vdpm 1:0 " << HashOf(tie, {-1, 0}) << "\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 1:0,0:2 " << HashOf(tie, {2, 0}) << "\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 0:1,0:1 reject\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 2:0 reject\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 0:4 reject\n";
+    const uint32_t layers0 = Split(tie).hierarchy.layer_count(0);
+    if (layers0 < 2 || layers0 > 3) Die("grid_rounding_tie: leaf 0 has " + std::to_string(layers0) + " layers");
+    g_valid_readme << "| (selections) | | on `grid_rounding_tie.vdpm`: `1:0` (leaf 0 absent), `1:0,0:2` (any order), and "
+                      "three a decoder must reject: a leaf named twice, leaf 2 of 2, 4 layers of leaf 0's "
+                   << layers0 << " |\n";
+  }
+
+  // -- streams (errata E3, E8), cut from valid/cow_k2_l3_static.vdps
+  {
+    const Bytes stat = Frozen("valid/cow_k2_l3_static.vdps");
+    const std::string want = StreamHash({&stat}, true);
+    const std::vector<vdpm::Packet> packets = PacketsOf(stat);
+    auto damaged = [](vdpm::Packet p) {  // same chunk, wrong bytes; the packet's own checksum holds
+      p.payload[p.payload.size() / 2] ^= 0x10;
+      return p;
+    };
+    size_t first_base = 0, last_layer = 0;
+    for (size_t i = 0; i < packets.size(); ++i) {
+      if (packets[i].type == 2 && first_base == 0) first_base = i;
+      if (packets[i].type == 3) last_layer = i;
+    }
+    {
+      // Header last (as in cow_k2_l3_reordered.vdps): a damaged copy of a
+      // base packet before its good copy, a damaged copy of a layer packet
+      // after its good one; all judged when the header arrives.
+      std::vector<vdpm::Packet> out;
+      for (size_t i = packets.size(); i-- > 0;) {
+        if (i == first_base) out.push_back(damaged(packets[i]));
+        out.push_back(packets[i]);
+        if (i == last_layer) out.push_back(damaged(packets[i]));
+      }
+      const Bytes s = Join(out);
+      ValidStream("cow_k2_l3_early_damaged_copies.vdps", s, want,
+                  "the static stream's packets in reverse order (header last), with a damaged copy (checksum of the "
+                  "packet holds, of the chunk does not) of a base packet before its good copy and of a layer packet "
+                  "after its good copy: packets before the header are held and judged when it arrives; a rejected "
+                  "copy blocks no good one (errata E3)");
+    }
+    {
+      std::vector<vdpm::Packet> out{packets[0], damaged(packets[first_base])};
+      out.insert(out.end(), packets.begin() + 1, packets.end());
+      ValidStream("cow_k2_l3_damaged_then_good.vdps", Join(out), want,
+                  "the static stream with a damaged copy of its first base packet right after the header, before the "
+                  "good copy (errata E3)");
+    }
+    {
+      Bytes s = {'x', 'V', 'P', 0x07, 'V', 0x00, 0xFF};
+      s.insert(s.end(), stat.begin(), stat.end());
+      ValidStream("cow_k2_l3_leading_bytes.vdps", s, want,
+                  "7 bytes before the static stream, one of them a false sync (`VP` then a type of 7): skipped by the "
+                  "scan for the next packet (errata E8)");
+    }
+    {
+      // The last layer packet travels only inside the payload of a packet of
+      // type 4 whose checksum holds: a receiver that rescans from the byte
+      // after the unknown packet's sync finds it.
+      std::vector<vdpm::Packet> out;
+      for (size_t i = 0; i < packets.size(); ++i) {
+        if (i != last_layer) {
+          out.push_back(packets[i]);
+          continue;
+        }
+        vdpm::Packet unknown;
+        unknown.type = 4;
+        vdpm::WritePacket(packets[i], &unknown.payload);
+        out.push_back(unknown);
+      }
+      ValidStream("cow_k2_l3_unknown_type.vdps", Join(out), want,
+                  "the static stream with its last layer packet carried only inside the payload of a type-4 packet "
+                  "whose checksum holds: an unknown type is an unreadable packet, the scan resumes after its sync and "
+                  "finds the layer packet (errata E8)");
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out[0].node = 1;
+      Write("invalid/header_node_1.vdps", Join(out));
+      g_invalid_expected << "header_node_1.vdps no stream header\n";
+      g_invalid_readme << "| `header_node_1.vdps` | the static stream with node 1 in its stream header packet (checksum "
+                          "fresh): the header is refused and no other comes (errata E3) | `no stream header` |\n";
+      out = packets;
+      out[0].layer = 1;
+      Write("invalid/header_layer_1.vdps", Join(out));
+      g_invalid_expected << "header_layer_1.vdps no stream header\n";
+      g_invalid_readme << "| `header_layer_1.vdps` | the same with layer 1 in the stream header packet | `no stream header` |\n";
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out.insert(out.begin() + static_cast<std::ptrdiff_t>(packets.size() / 2), HeaderPacket(good));
+      Write("invalid/second_header_other_file.vdps", Join(out));
+      g_invalid_expected << "second_header_other_file.vdps different file\n";
+      g_invalid_readme << "| `second_header_other_file.vdps` | the static stream with another file's stream header "
+                          "packet in its middle: the stream set is rejected (errata E8) | `different file` |\n";
+    }
+  }
+
+  // -- the allocation guard of section 11 (errata E4, E9)
+  {
+    Parts p = Split(good);
+    auto& L = p.hierarchy.leaf_layers[0];
+    const size_t at = [&] {
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer && p.index.chunks[i].layer == 1 &&
+            p.index.chunks[i].node == p.hierarchy.tree.LeafNode(0))
+          return i;
+      Die("no layer 1 of leaf 0");
+      return size_t(0);
+    }();
+    const uint64_t n = p.index.chunks[at].length;
+    // Layer 1 adds 2^31 - 2^20 vertices: far above 160 * (n + 4), and every
+    // other field of the hierarchy consistent (later layers add theirs).
+    const uint32_t added = (1u << 31) - (1u << 20);
+    const int64_t delta = int64_t(L[0].vertex_count) + added - int64_t(L[1].vertex_count);
+    for (size_t l = 1; l < L.size(); ++l) {
+      L[l].vertex_count = static_cast<uint32_t>(L[l].vertex_count + delta);
+      L[l].face_count = static_cast<uint32_t>(L[l].face_count + 2 * delta);
+    }
+    p.hierarchy.vertex_count = static_cast<uint32_t>(p.hierarchy.vertex_count + delta);
+    p.hierarchy.face_count = static_cast<uint32_t>(p.hierarchy.face_count + 2 * delta);
+    p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+    if (!vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).ok()) Die("layer_split_claim_huge: hierarchy");
+    Invalid("layer_split_claim_huge.vdpm", Rebuild(p), "too short for its split count",
+            "leaf 0's layer 1 adds " + std::to_string(added) + " vertices in a chunk of " + std::to_string(n) +
+                " bytes, above 160 * (" + std::to_string(n) + " + 4), the hierarchy otherwise consistent: rejected "
+                "before decoding the chunk or allocating for its vertices (section 11; errata E4)");
+  }
+
+  // -- empty leaves (errata E8)
+  {
+    const Bytes tetra = Frozen("valid/tetra_k2_l3.vdpm");
+    Parts p = Split(tetra);
+    uint32_t empty = UINT32_MAX;
+    for (uint32_t leaf = 0; leaf < p.hierarchy.tree.leaf_count() && empty == UINT32_MAX; ++leaf)
+      if (p.hierarchy.leaf_layers[leaf][0].face_count == 0) empty = leaf;
+    if (empty == UINT32_MAX) Die("no empty leaf");
+    const uint32_t node = p.hierarchy.tree.LeafNode(empty);
+    {
+      Parts q = p;
+      q.hierarchy.leaf_layers[empty].push_back({1, 2, 0});
+      q.hierarchy.face_count += 2;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      vdpm::ChunkEntry e;
+      e.kind = vdpm::ChunkKind::kLayer;
+      e.node = node;
+      e.layer = 1;
+      q.index.chunks.push_back(e);
+      q.payloads.push_back(Bytes{});
+      Invalid("empty_leaf_with_layer.vdpm", Rebuild(Sorted(q)), "is empty but has layers",
+              "leaf " + std::to_string(empty) + " has no base faces but one layer (adding 1 vertex; its chunk is "
+              "present): rejected with the hierarchy (errata E8)");
+    }
+    {
+      Parts q = p;
+      q.hierarchy.nodes[node].base_vertex_count = 1;
+      q.hierarchy.leaf_layers[empty][0].vertex_count = 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("empty_leaf_with_vertices.vdpm", Rebuild(q), "is empty but has layers or base vertices",
+              "leaf " + std::to_string(empty) + " has no base faces but base_vertex_count 1 (errata E8)");
+    }
+    {
+      Parts q = p;
+      uint32_t inner = UINT32_MAX;
+      for (uint32_t n = 0; n < q.hierarchy.tree.first_leaf_node() && inner == UINT32_MAX; ++n)
+        if (q.hierarchy.nodes[n].base_face_count == 0) inner = n;
+      if (inner == UINT32_MAX) Die("no empty inner node");
+      q.hierarchy.nodes[inner].base_vertex_count = 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("empty_node_with_vertices.vdpm", Rebuild(q), "base vertices but no base faces",
+              "inner node " + std::to_string(inner) + " has no base faces (its leaves are empty) but base_vertex_count "
+              "1 (errata E8)");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -453,7 +897,7 @@ int main(int argc, char** argv) {
   Valid("cow_k3_l2_layers1.vdpm", Encode(cow.value(), 3, 2, 12, 1), "cow, K=3, one enhancement layer per leaf (several rounds in one layer)");
   Valid("ball_k3_l3.vdpm", Encode(vdpm::shapes::UvSphere(38, 21), 3, 3, 12, 8), "the thesis's BALL: 38 x 21 UV sphere, K=3, L=3");
   Valid("sphere_l0.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8), "L=0: the root is the only leaf");
-  Valid("sphere_k1_l3.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf");
+  Valid("sphere_k1_l3.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf (its inner nodes' bases have no face_leaf stream, errata E1)");
   Valid("sphere_k9_l1.vdpm", Encode(vdpm::shapes::UvSphere(20, 12), 9, 1, 12, 8), "large K: 9 children of the root");
   Valid("tetra_k2_l3.vdpm", Encode(tetra, 2, 3, 12, 8), "4 faces in 8 leaves: empty leaves, empty nodes without base chunks, leaves whose base is the whole leaf");
   Valid("grid_open_k2_l2.vdpm", Encode(vdpm::shapes::WavyGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
@@ -562,7 +1006,10 @@ int main(int argc, char** argv) {
             h.face_count += f - L.back().face_count;
             for (size_t l = 1; l < L.size(); ++l) L[l] = {v, f, 0};
           }),
-          "", "leaf 0 claims 1.5 billion vertices: the decoder must refuse, not allocate for them");
+          "",
+          "leaf 0's layer records are (1499999987, 0), (0, 0), (0, 0): layers 2 and 3 add no vertex, so a decoder rejects "
+          "the hierarchy (section 8) and never reaches the allocation guard of section 11 that the name suggests; "
+          "`added-2026-12-18/invalid/layer_split_claim_huge.vdpm` tests that guard");
   // Vertex splits written by hand against leaf 0's base (spec sections 11, 12).
   {
     const uint32_t base_vertices = parts.hierarchy.leaf_layers[0][0].vertex_count;
@@ -733,7 +1180,8 @@ int main(int argc, char** argv) {
     auto headless = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy, has_header);
     Write("invalid/no_header.vdps", headless->stream);
     g_invalid_expected << "no_header.vdps no stream header\n";
-    g_invalid_readme << "| `no_header.vdps` | a stream whose first packet is not a stream header | `no stream header` |\n";
+    g_invalid_readme << "| `no_header.vdps` | a stream with no stream header packet at all (a stream set that ends without "
+                        "one is rejected as a whole, errata E3) | `no stream header` |\n";
   }
 
   std::ofstream(g_out + "/valid/expected.txt") << g_valid_expected.str();
@@ -748,6 +1196,30 @@ int main(int argc, char** argv) {
       << "# Invalid vectors (version 1)\n\nA decoder MUST reject these (decoding the full selection, or the stream). "
          "`expected.txt` gives each file and the text the reference CLI's error contains (empty: any error). "
          "`_source.vdpm` is the valid file the others are cut from.\n\n| file | what is wrong | error |\n| --- | --- | --- |\n"
+      << g_invalid_readme.str();
+
+  // ---- additions of 2026-12-18 (spec section 19, errata): new files beside
+  // the frozen ones, closing the coverage holes of issue 18.
+  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
+  g_set = std::string(kAdditions) + "/";
+  g_src = src;
+  Additions();
+  const std::string set = g_out + "/" + g_set;
+  std::ofstream(set + "valid/expected.txt") << g_valid_expected.str();
+  std::ofstream(set + "valid/no_fallback.txt") << g_no_fallback.str();
+  std::ofstream(set + "invalid/expected.txt") << g_invalid_expected.str();
+  std::ofstream(set + "valid/README.md")
+      << "# Valid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata); the "
+         "frozen files are unchanged. A decoder MUST decode these. `expected.txt` as in `../../valid/`, except that a "
+         "line may want `reject`: the decoder must then exit non-zero. `no_fallback.txt` gives the lines whose outcome "
+         "differs when the decoder runs without falling back from a damaged merged base to its descendants' chunks "
+         "(`conformance/run --no-fallback`).\n\n| file | bytes | what it exercises |\n| --- | --- | --- |\n"
+      << g_valid_readme.str();
+  std::ofstream(set + "invalid/README.md")
+      << "# Invalid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata). A "
+         "decoder MUST reject these (decoding the full selection, or the streams). `expected.txt` gives each file and "
+         "the text the reference CLI's error contains (empty: any error).\n\n| file | what is wrong | error |\n"
+         "| --- | --- | --- |\n"
       << g_invalid_readme.str();
   return 0;
 }
