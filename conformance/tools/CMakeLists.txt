@@ -3,10 +3,15 @@ add_executable(make_vectors make_vectors.cc)
 target_link_libraries(make_vectors PRIVATE vdpm_codec)
 
 if(VDPM_BUILD_TESTS)
-  # Both decoders against the frozen vectors; they must agree on every hash.
+  # Both decoders against the vectors (the frozen set and its additions); they
+  # must agree on every hash.
   add_test(NAME conformance_refdec COMMAND ${CMAKE_SOURCE_DIR}/conformance/run)
   add_test(NAME conformance_vdpm COMMAND ${CMAKE_SOURCE_DIR}/conformance/run vdpm)
-  set_tests_properties(conformance_refdec conformance_vdpm PROPERTIES
+  # The same with the fallback from damaged merged bases off: each decoder's
+  # merged-base path on its own (spec section 13).
+  add_test(NAME conformance_refdec_no_fallback COMMAND ${CMAKE_SOURCE_DIR}/conformance/run --no-fallback)
+  add_test(NAME conformance_vdpm_no_fallback COMMAND ${CMAKE_SOURCE_DIR}/conformance/run --no-fallback vdpm)
+  set_tests_properties(conformance_refdec conformance_vdpm conformance_refdec_no_fallback conformance_vdpm_no_fallback PROPERTIES
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} FAIL_REGULAR_EXPRESSION "FAIL"
     ENVIRONMENT VDPM_BUILD_DIR=${CMAKE_BINARY_DIR})
 endif()
