@@ -249,7 +249,7 @@ Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_face
   const uint16_t flags = in.U16();
   in.U8();  // traversal decoder type: Draco checks it
   const uint64_t encoded_vertices = in.Varint(), faces = in.Varint();
-  if (!in.ok()) return Status::Error("Draco mesh truncated inside its header");
+  if (!in.ok()) return Status::Error("Draco mesh header: " + in.error());
   if (std::memcmp(magic, "DRACO", 5) != 0) return Status::Error("base chunk does not hold a Draco mesh");
   if (major != 2 || minor != 2) return Status::Error("Draco bitstream version is not 2.2");
   if (geometry != 1 || method != 1) return Status::Error("Draco data is not an Edgebreaker-coded mesh");

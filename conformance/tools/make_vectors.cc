@@ -465,10 +465,11 @@ Bytes Join(const std::vector<vdpm::Packet>& packets) {
 // The stream header packet of `file` (spec section 16: its bytes up to the
 // end of the hierarchy chunk).
 vdpm::Packet HeaderPacket(const Bytes& file) {
-  Parts p = Split(file);
+  auto index = vdpm::ParseContainerIndex(file.data(), file.size(), file.size());  // not the hierarchy: it may be bad
+  if (!index.ok()) Die(index.status().message());
   vdpm::Packet h;
   h.type = 1;
-  const auto& e = p.index.chunks[0];
+  const auto& e = index->chunks[0];
   h.payload.assign(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(e.offset + e.length));
   return h;
 }
@@ -753,6 +754,18 @@ void Additions() {
                   "good copy (errata E3)");
     }
     {
+      // A header packet whose hierarchy breaks section 8 (a byte after its
+      // last record; checksums fresh), then the good stream: refused, and
+      // the good header after it is accepted.
+      Parts bad = Split(cow_k2_l3);
+      bad.payloads[0].push_back(0);
+      std::vector<vdpm::Packet> out{HeaderPacket(Rebuild(bad))};
+      out.insert(out.end(), packets.begin(), packets.end());
+      ValidStream("cow_k2_l3_bad_header_then_good.vdps", Join(out), want,
+                  "a stream header packet whose hierarchy chunk has a byte after its last record (every checksum "
+                  "holds), then the static stream: the bad header is refused, the good one accepted (errata E8)");
+    }
+    {
       Bytes s = {'x', 'V', 'P', 0x07, 'V', 0x00, 0xFF};
       s.insert(s.end(), stat.begin(), stat.end());
       ValidStream("cow_k2_l3_leading_bytes.vdps", s, want,
@@ -800,6 +813,51 @@ void Additions() {
       g_invalid_readme << "| `second_header_other_file.vdps` | the static stream with another file's stream header "
                           "packet in its middle: the stream set is rejected (errata E8) | `different file` |\n";
     }
+  }
+
+  // -- Draco data inside a base chunk (errata E8), cut from valid/sphere_l0.vdpm
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    auto with_draco = [&](std::function<Bytes(const Bytes&)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      const Bytes draco = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size));
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      p.payloads[at] = w.Take();
+      return Rebuild(p);
+    };
+    Valid("base_draco_padding.vdpm", with_draco([](const Bytes& d) {
+            Bytes out = d;
+            out.insert(out.end(), {0, 0, 0});
+            return out;
+          }),
+          "valid/sphere_l0.vdpm with 3 zero bytes after the Draco mesh, inside draco_size: Draco leaves them unread, "
+          "and that is no reason to reject (errata E8)");
+    Invalid("draco_header_varint_long.vdpm", with_draco([](const Bytes& d) {
+              // num_faces, after the 11-byte header, the traversal byte and
+              // num_encoded_vertices, written one byte longer than minimal.
+              vdpm::ByteReader h(d.data() + 12, d.size() - 12);
+              h.Varint();
+              const size_t faces_at = 12 + h.position();
+              h.Varint();
+              const size_t faces_end = 12 + h.position();
+              Bytes out(d.begin(), d.begin() + faces_end);
+              out.back() |= 0x80;
+              out.push_back(0);
+              out.insert(out.end(), d.begin() + faces_end, d.end());
+              (void)faces_at;
+              return out;
+            }),
+            "non-minimal varint",
+            "valid/sphere_l0.vdpm with the num_faces varint of its Draco header one byte longer than minimal (Draco "
+            "would read it; section 1's rules reject it, errata E8)");
   }
 
   // -- the allocation guard of section 11 (errata E4, E9)
