@@ -839,7 +839,7 @@ bool InstallBases(const Source& s, uint64_t node, const std::vector<int>& select
 // selection is rejected. A partly selected node always defers to its
 // children.
 void TakeBases(const Source& s, uint64_t node, const std::vector<int>& selection, bool fallback, std::vector<Leaf>& leaves,
-               std::vector<bool>& has) {
+               std::vector<bool>& has, std::vector<std::string>& why_not) {
   const uint64_t first = s.h.shape.first_leaf_under(node), count = s.h.shape.leaves_under(node);
   uint64_t selected = 0;
   for (uint64_t l = first; l < first + count; ++l) selected += selection[l] >= 0;
@@ -850,9 +850,12 @@ void TakeBases(const Source& s, uint64_t node, const std::vector<int>& selection
     std::string why;
     if (InstallBases(s, node, selection, leaves, has, &why)) return;
     if (!fallback) Reject("no base for leaf " + std::to_string(first) + ": " + why);
-    if (is_leaf) return;  // an ancestor may stand in (DecodeSelection)
+    if (is_leaf) {  // an ancestor may stand in (DecodeSelection)
+      why_not[first] = why;
+      return;
+    }
   }
-  for (uint64_t c = 1; c <= s.h.shape.k; ++c) TakeBases(s, node * s.h.shape.k + c, selection, fallback, leaves, has);
+  for (uint64_t c = 1; c <= s.h.shape.k; ++c) TakeBases(s, node * s.h.shape.k + c, selection, fallback, leaves, has, why_not);
 }
 
 // Builds the selected leaves' bases (TakeBases), then applies their layers.
@@ -860,12 +863,13 @@ std::string DecodeSelection(const Source& s, const std::vector<int>& selection, 
   std::vector<Leaf> leaves(s.h.shape.leaves());
   std::vector<bool> has(leaves.size());
   for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) has[leaf] = s.h.layers[leaf][0].faces == 0;
-  TakeBases(s, 0, selection, fallback, leaves, has);
+  std::vector<std::string> why_not(leaves.size());
+  TakeBases(s, 0, selection, fallback, leaves, has, why_not);
   // A selected leaf still without a base (its own chunk damaged or missing)
   // takes it from the nearest ancestor whose merged base is intact.
   for (uint64_t leaf = 0; leaf < leaves.size(); ++leaf) {
     if (selection[leaf] < 0 || has[leaf]) continue;
-    std::string why = "base chunk damaged or missing";
+    const std::string why = why_not[leaf].empty() ? "base chunk damaged or missing" : why_not[leaf];
     for (uint64_t node = s.h.shape.leaf_node(leaf); node > 0 && !has[leaf];) {
       node = s.h.shape.parent(node);
       std::string ignored;

@@ -23,6 +23,7 @@
 #include "bitstream/packet.h"
 #include "bitstream/crc32c.h"
 #include "bitstream/range_coder.h"
+#include "bitstream/symbol_coding.h"
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
@@ -211,6 +212,7 @@ struct HandSplit {
   uint32_t vs = 0, vl_rank = 0;
   int64_t wedge = 1;
   std::array<int32_t, 3> residual{0, 0, 0};
+  bool long_uint = false;  // the wedge offset's uint prefix as 31 ones, then stop
 };
 
 // The predictor table of section 11, step 7, as the spec writes it.
@@ -272,6 +274,13 @@ Bytes LayerBytes(vdpm::LeafMesh mesh, const std::vector<std::vector<HandSplit>>&
       while ((uint32_t(1) << b) < d) ++b;
       if (s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
       const int wedge_class = faces <= 5 ? 0 : faces >= 8 ? 3 : int(faces) - 5;  // "Wedge class"
+      if (s.long_uint) {  // section 5.3: a decoder must reject k = 31
+        rc.Bit(wedge[wedge_class].zero, 1);
+        rc.Bit(wedge[wedge_class].sign, 0);
+        for (auto& prefix : wedge[wedge_class].magnitude.prefix) rc.Bit(prefix, 1);
+        stopped = true;
+        break;
+      }
       rc.SInt(wedge[wedge_class], static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
       if (b <= 4)
         rc.Tree(vl[b], b, s.vl_rank);
@@ -766,6 +775,41 @@ void Additions() {
                   "holds), then the static stream: the bad header is refused, the good one accepted (errata E8)");
     }
     {
+      std::vector<vdpm::Packet> out{packets[0]};
+      out[0].payload.push_back(0);
+      out.insert(out.end(), packets.begin(), packets.end());
+      ValidStream("cow_k2_l3_long_header_then_good.vdps", Join(out), want,
+                  "a stream header packet whose payload goes one byte past the hierarchy chunk (packet checksum "
+                  "fresh), then the static stream: the long header is refused, the good one accepted (section 16)");
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out.insert(out.begin() + 1, vdpm::Packet{3, 7, 99, packets[last_layer].payload});
+      out.push_back(vdpm::Packet{2, 1000, 0, packets[first_base].payload});
+      ValidStream("cow_k2_l3_unknown_chunk.vdps", Join(out), want,
+                  "the static stream with two packets for chunks the directory does not have (layer 99 of node 7, the "
+                  "base of node 1000): refused (section 16)");
+    }
+    {
+      Bytes s;
+      for (size_t i = 0; i < packets.size(); ++i) {
+        Bytes one;
+        vdpm::WritePacket(packets[i], &one);
+        if (i == packets.size() / 2) {  // a copy with a payload byte changed and the old checksum: unreadable
+          Bytes bad = one;
+          bad[bad.size() / 2] ^= 0x01;
+          s.insert(s.end(), bad.begin(), bad.end());
+        }
+        s.insert(s.end(), one.begin(), one.end());
+      }
+      Bytes tail;
+      vdpm::WritePacket(packets[first_base], &tail);
+      s.insert(s.end(), tail.begin(), tail.begin() + static_cast<std::ptrdiff_t>(tail.size() / 2));  // truncated
+      ValidStream("cow_k2_l3_damaged_packets.vdps", s, want,
+                  "the static stream with a copy of one packet whose checksum fails, and a packet cut in half at its "
+                  "end: both unreadable, skipped (section 16)");
+    }
+    {
       Bytes s = {'x', 'V', 'P', 0x07, 'V', 0x00, 0xFF};
       s.insert(s.end(), stat.begin(), stat.end());
       ValidStream("cow_k2_l3_leading_bytes.vdps", s, want,
@@ -812,6 +856,256 @@ void Additions() {
       g_invalid_expected << "second_header_other_file.vdps different file\n";
       g_invalid_readme << "| `second_header_other_file.vdps` | the static stream with another file's stream header "
                           "packet in its middle: the stream set is rejected (errata E8) | `different file` |\n";
+    }
+  }
+
+  // -- the rest of sections 1 to 13, so that every decoder requirement has a
+  // vector (conformance/README.md, Coverage)
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    // Section 1: varints (the hierarchy's first field, k, rewritten).
+    auto with_k_bytes = [&](const Bytes& k) {
+      Parts p = Split(good);
+      Bytes h(k);
+      h.insert(h.end(), p.payloads[0].begin() + 1, p.payloads[0].end());
+      p.payloads[0] = h;
+      return Rebuild(p);
+    };
+    const uint8_t k = Split(good).payloads[0][0];
+    Invalid("varint_not_minimal.vdpm", with_k_bytes({uint8_t(k | 0x80), 0x00}), "non-minimal varint",
+            "the hierarchy's k written in 2 bytes, the last 0 (section 1)");
+    Invalid("varint_10th_byte_2.vdpm", with_k_bytes({uint8_t(k | 0x80), 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x02}),
+            "overflows 64 bits", "the hierarchy's k as a 10-byte varint whose 10th byte is 2 (a value of 2^64 or more; section 1)");
+    Invalid("varint_11_bytes.vdpm",
+            with_k_bytes({uint8_t(k | 0x80), 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x00}), "overflows 64 bits",
+            "the hierarchy's k as an 11-byte varint (section 1)");
+    // Section 4: the directory ends with its last entry.
+    {
+      Parts p = Split(good);
+      vdpm::ByteWriter dir;
+      dir.Varint(p.index.chunks.size());
+      for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+        dir.Varint(p.payloads[i].size());
+        dir.U32(vdpm::Crc32c(p.payloads[i].data(), p.payloads[i].size()));
+      }
+      dir.U8(0);
+      vdpm::ByteWriter out;
+      out.Bytes(vdpm::kMagic, 4);
+      out.U16(1);
+      out.U16(0);
+      out.U32(static_cast<uint32_t>(dir.size()));
+      out.U32(vdpm::Crc32c(dir.bytes().data(), dir.size()));
+      out.Bytes(dir.bytes());
+      for (const Bytes& b : p.payloads) out.Bytes(b);
+      Invalid("directory_trailing_byte.vdpm", out.Take(), "trailing bytes after the last directory entry",
+              "one byte after the directory's last entry, inside directory_size (section 4)");
+    }
+    // Section 8.
+    {
+      Parts p = Split(good);
+      p.payloads[0].push_back(0);
+      Invalid("hierarchy_trailing_byte.vdpm", Rebuild(p), "trailing bytes",
+              "one byte after the hierarchy chunk's last leaf record (section 8)");
+    }
+    {
+      // Leaf 0's layer 1 adds 2^32 - 1 vertices: in range, but its derived
+      // vertex count passes 2^32 - 1. Written with a marker value, then the
+      // marker's varint replaced.
+      Parts p = Split(good);
+      auto& L = p.hierarchy.leaf_layers[0];
+      const uint32_t marker = 0x0FEDCBA;
+      const int64_t delta = int64_t(L[0].vertex_count) + marker - int64_t(L[1].vertex_count);
+      for (size_t l = 1; l < L.size(); ++l) {
+        L[l].vertex_count = static_cast<uint32_t>(L[l].vertex_count + delta);
+        L[l].face_count = static_cast<uint32_t>(L[l].face_count + 2 * delta);
+      }
+      p.hierarchy.face_count = static_cast<uint32_t>(p.hierarchy.face_count + 2 * delta);
+      Bytes h = vdpm::WriteHierarchy(p.hierarchy);
+      vdpm::ByteWriter from, to;
+      from.Varint(marker);
+      to.Varint(0xFFFFFFFFu);
+      auto at = std::search(h.begin(), h.end(), from.bytes().begin(), from.bytes().end());
+      if (at == h.end()) Die("marker not found");
+      const size_t pos = static_cast<size_t>(at - h.begin());
+      h.erase(h.begin() + pos, h.begin() + pos + from.size());
+      h.insert(h.begin() + pos, to.bytes().begin(), to.bytes().end());
+      p.payloads[0] = h;
+      Invalid("layer_count_overflow.vdpm", Rebuild(p), "added_vertices out of range",
+              "leaf 0's layer 1 adds 2^32 - 1 vertices (in its field's range), so its derived vertex count exceeds "
+              "2^32 - 1 (section 8)");
+    }
+    {
+      Parts p = Split(good);
+      auto& L = p.hierarchy.leaf_layers[0];
+      const uint32_t old_faces = L.back().face_count;
+      while (L.size() < 257) L.push_back({L.back().vertex_count + 1, L.back().face_count + 2, 0});
+      p.hierarchy.face_count += L.back().face_count - old_faces;
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      Invalid("layer_count_256.vdpm", Rebuild(p), "layer_count",
+              "leaf 0 with 256 layers, one above the limit (sections 8, 13; the directory is not reached)");
+    }
+    // Section 10, on the one-chunk valid/sphere_l0.vdpm (no other chunk holds
+    // its base).
+    auto with_base = [&](std::function<Bytes(const Bytes& draco, const Bytes& rest)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      p.payloads[at] = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size),
+                              Bytes(chunk.begin() + draco_at + draco_size, chunk.end()));
+      return Rebuild(p);
+    };
+    auto chunk_of = [](const Bytes& draco, const Bytes& rest) {
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(rest);
+      return w.Take();
+    };
+    const size_t l0_points = [&] {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      return vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, p.hierarchy.grid.bits,
+                                   p.hierarchy.nodes[0].base_face_count, nullptr)
+          .value()
+          .vertices.size();
+    }();
+    Invalid("draco_mesh_truncated.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              return chunk_of(Bytes(d.begin(), d.begin() + 24), rest);
+            }),
+            "malformed Draco mesh", "the base's Draco mesh cut to its first 24 bytes (its header intact): Draco does not decode it (section 10)");
+    Invalid("draco_header_version_2_1.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = d;
+              x[6] = 1;
+              return chunk_of(x, rest);
+            }),
+            "not 2.2", "the base's Draco header says version 2.1 (section 10)");
+    Invalid("draco_header_flags.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = d;
+              x[9] = 1;
+              return chunk_of(x, rest);
+            }),
+            "flags are not 0", "the base's Draco header flags are 1 (section 10)");
+    Invalid("tie_mode_2.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = rest;
+              x[0] = 2;
+              return chunk_of(d, x);
+            }),
+            "tie_mode above 1", "the base's tie_mode is 2 (section 10)");
+    if (with_base([&](const Bytes& d, const Bytes& rest) { return chunk_of(d, rest); }) != l0) Die("sphere_l0 rebuilt differs");
+    if (Split(l0).payloads[1].back() != 0) Die("sphere_l0 has tie ranks");
+    auto ranks = [&](bool extra) {
+      vdpm::ByteWriter s;
+      vdpm::WriteSymbolStream(std::vector<uint32_t>(l0_points, 0), s);
+      Bytes stream = s.Take();
+      if (extra) {
+        vdpm::ByteReader r(stream.data(), stream.size());
+        const uint64_t length = r.Varint();
+        vdpm::ByteWriter w;
+        w.Varint(length + 1);
+        w.Bytes(stream.data() + r.position(), stream.size() - r.position());
+        w.U8(0);
+        stream = w.Take();
+      }
+      return stream;
+    };
+    Valid("tie_ranks_all_zero.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+            Bytes x{1};
+            const Bytes s = ranks(false);
+            x.insert(x.end(), s.begin(), s.end());
+            return chunk_of(d, x);
+          }),
+          "valid/sphere_l0.vdpm with tie_mode 1 and a tie rank stream of zeros (no encoder writes it; same mesh)");
+    Invalid("tie_ranks_empty_stream.vdpm", with_base([&](const Bytes& d, const Bytes&) { return chunk_of(d, Bytes{1, 0}); }),
+            "empty but symbols are expected", "tie_mode 1 with a tie rank stream of length 0, though the base has points (section 5.1)");
+    Invalid("tie_ranks_extra_byte.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+              Bytes x{1};
+              const Bytes s = ranks(true);
+              x.insert(x.end(), s.begin(), s.end());
+              return chunk_of(d, x);
+            }),
+            "symbol stream has trailing bytes", "tie_mode 1 with a tie rank stream of zeros followed, inside its stream_length, by a byte that no escape uses (section 5.1)");
+    {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
+                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      base.vertices.back().q[0] = 4096;  // one step past the 12-bit grid
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13);
+      if (!bytes.ok()) Die(bytes.status().message());
+      p.payloads[at] = bytes.value();
+      Invalid("base_position_off_grid.vdpm", Rebuild(p), "not on the grid",
+              "a base vertex at x = 4096 on a 12-bit grid (section 10)");
+    }
+    // A merged base whose face_leaf names a leaf out of range: the leaves'
+    // own chunks stand in (invalid/_source.vdpm's root, m = 2).
+    {
+      Parts p = Split(good);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      if (p.index.chunks[at].node != 0) Die("first base is not the root's");
+      const Bytes& chunk = p.payloads[at];
+      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      r.Bytes(static_cast<size_t>(r.Varint()));
+      if (r.U8() != 0) Die("_source root has tie ranks");
+      Bytes out(chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(r.position()));
+      std::vector<uint32_t> deltas(base.face_leaf.size());
+      uint32_t prev = 0;
+      for (size_t f = 0; f < deltas.size(); ++f) {
+        deltas[f] = (base.face_leaf[f] + 2 - prev) % 2;
+        prev = base.face_leaf[f];
+      }
+      deltas[0] += 2;  // the same leaf modulo 2, but not below m
+      vdpm::ByteWriter w;
+      vdpm::WriteSymbolStream(deltas, w);
+      out.insert(out.end(), w.bytes().begin(), w.bytes().end());
+      p.payloads[at] = out;
+      const Bytes file = Rebuild(p);
+      Write("valid/root_face_leaf_out_of_range.vdpm", file);
+      const std::string name = "root_face_leaf_out_of_range.vdpm";
+      g_valid_expected << name << " all " << HashOf(good, {int(p.hierarchy.layer_count(0)), int(p.hierarchy.layer_count(1))})
+                       << "\n" << name << " base " << HashOf(good, {0, 0}) << "\n";
+      g_no_fallback << name << " all reject\n" << name << " base reject\n";
+      g_valid_readme << "| `" << name << "` | " << file.size() << " | invalid/_source.vdpm whose root base's first "
+                        "face_leaf symbol is 2 where m = 2 (section 10: rejected), its checksum fresh: the leaves' own "
+                        "chunks stand in; without fallback, rejected |\n";
+    }
+  }
+  // Sections 5.2 and 11: layer chunks of invalid/_source.vdpm's leaf 0.
+  {
+    Parts p = Split(good);
+    const uint32_t leaf_node = p.hierarchy.tree.LeafNode(0);
+    size_t at = p.index.chunks.size();
+    for (size_t i = 0; i < p.index.chunks.size(); ++i)
+      if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer && p.index.chunks[i].node == leaf_node && p.index.chunks[i].layer == 1)
+        at = i;
+    {
+      Parts q = p;
+      q.payloads[at].insert(q.payloads[at].end(), 5, 0);
+      Invalid("layer_bytes_left_over.vdpm", Rebuild(q), "trailing bytes after the layer",
+              "leaf 0's first layer chunk with 5 zero bytes appended: the values read are the same (zeros past the "
+              "end), but bytes are left over (sections 5.2, 11)");
+    }
+    {
+      // The first split's wedge offset with a uint prefix of 31 ones.
+      const size_t base_at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX) + 1;  // leaf 0's own base follows the root's
+      if (p.index.chunks[base_at].node != leaf_node) Die("no base of leaf 0");
+      auto leaf_base = vdpm::DecodeBaseChunk(p.payloads[base_at].data(), p.payloads[base_at].size(), 1, 12,
+                                             p.hierarchy.nodes[leaf_node].base_face_count, nullptr).value();
+      vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
+      vdpm::LeafMesh m;
+      std::vector<vdpm::GridPos> q;
+      for (const auto& key : lb.vertices) q.push_back(key.q);
+      if (!m.Init(q, lb.faces)) Die("leaf base");
+      HandSplit h;
+      h.vs = 0;
+      h.long_uint = true;
+      Parts r = p;
+      r.payloads[at] = LayerBytes(m, {h});
+      Invalid("uint_prefix_31.vdpm", Rebuild(r), "integer code longer than any encoder writes",
+              "leaf 0's first layer: vertex 0 splits, and its wedge offset's uint prefix is 31 ones (section 5.3)");
     }
   }
 
