@@ -48,15 +48,17 @@ std::vector<uint32_t> ReadSymbolStream(ByteReader& in, size_t count) {
     in.Fail("symbol stream is empty but symbols are expected");
     return {};
   }
-  if (count > kMaxSymbolsPerByte * length) {
-    in.Fail("symbol stream too short for " + std::to_string(count) + " symbols");
-    return {};
-  }
   ByteReader body(bytes, static_cast<size_t>(length));
   uint64_t coded_length = body.VarintAtMost(body.remaining(), "symbol stream coded length");
   const uint8_t* coded = body.Bytes(static_cast<size_t>(coded_length));
   if (!body.ok() || coded_length == 0) {
     in.Fail("malformed symbol stream");
+    return {};
+  }
+  // Spec section 13, Limits: per byte of the coded part (escape bytes carry
+  // no symbols), checked before allocating for them.
+  if (count > kMaxSymbolsPerByte * coded_length) {
+    in.Fail("symbol stream too short for " + std::to_string(count) + " symbols");
     return {};
   }
   std::vector<uint32_t> symbols(count);

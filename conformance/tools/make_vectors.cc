@@ -1109,6 +1109,136 @@ void Additions() {
     }
   }
 
+  // -- the Draco header's other fields, a face that repeats a key, and two
+  // bounds that need a big base: a vertex in 32769 faces (section 11, step
+  // 4) and a symbol stream of more than 32768 symbols per coded byte
+  // (section 13, Limits)
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    auto with_draco = [&](std::function<void(Bytes&)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      Bytes draco(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size);
+      change(draco);
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      p.payloads[at] = w.Take();
+      return Rebuild(p);
+    };
+    Invalid("draco_header_magic.vdpm", with_draco([](Bytes& d) { d[0] = 'X'; }), "does not hold a Draco mesh",
+            "the base's Draco magic is `XRACO` (section 10)");
+    Invalid("draco_header_method.vdpm", with_draco([](Bytes& d) { d[8] = 0; }), "not an Edgebreaker-coded mesh",
+            "the base's Draco method byte is 0, sequential (section 10)");
+    Invalid("draco_vertices_huge.vdpm", with_draco([](Bytes& d) {
+              vdpm::ByteReader h(d.data() + 12, d.size() - 12);
+              h.Varint();
+              const size_t vertices_end = 12 + h.position();
+              const uint64_t faces = h.Varint();
+              vdpm::ByteWriter v;
+              v.Varint(3 * faces + 1);
+              Bytes out(d.begin(), d.begin() + 12);
+              out.insert(out.end(), v.bytes().begin(), v.bytes().end());
+              out.insert(out.end(), d.begin() + vertices_end, d.end());
+              d = out;
+            }),
+            "more vertices than its faces have corners",
+            "the base's Draco header declares 3 * num_faces + 1 encoded vertices (section 10)");
+    {
+      // Two vertices of one face moved onto one grid position, both tie rank
+      // 0: one key, so the face repeats a vertex; the hierarchy counts one
+      // base vertex fewer, so only that rule is broken.
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
+                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      const vdpm::Triangle t = base.faces[0];
+      base.vertices[t[1]].q = base.vertices[t[0]].q;
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12);
+      if (bytes.ok()) {
+        p.payloads[at] = bytes.value();
+        p.hierarchy.nodes[0].base_vertex_count -= 1;
+        for (auto& l : p.hierarchy.leaf_layers[0]) l.vertex_count -= 1;
+        p.hierarchy.vertex_count -= 1;
+        p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+        Invalid("base_face_repeats_vertex.vdpm", Rebuild(p), "repeats a vertex",
+                "two vertices of a base face on one grid position with tie rank 0, so one key: the face uses a "
+                "vertex twice (section 10; the counts agree)");
+      } else {
+        Die("base_face_repeats_vertex: " + bytes.status().message());
+      }
+    }
+    {
+      // A closed double cone on a 23-bit grid: apex A (the smallest key, so
+      // local id 0) and apex B joined by a ring of 32769 vertices; A and B
+      // lie in 32769 faces each.
+      constexpr uint32_t kRing = 32769;
+      vdpm::BaseMesh cone;
+      cone.vertices.push_back({{0, 4000000, 4000000}, 0});        // A
+      cone.vertices.push_back({{2000000, 4000000, 4000000}, 0});  // B
+      // The ring zigzags along y (decoders check topology and the grid, not
+      // shape), so that Draco codes its positions in a few bits each.
+      for (uint32_t i = 0; i < kRing; ++i)
+        cone.vertices.push_back({{1000000, int32_t(4000000 - kRing / 2 + i), int32_t(4000000 + (i % 2) * 16)}, 0});
+      for (uint32_t i = 0; i < kRing; ++i) {
+        const uint32_t r0 = 2 + i, r1 = 2 + (i + 1) % kRing;
+        cone.faces.push_back({0, r1, r0});
+        cone.faces.push_back({1, r0, r1});
+      }
+      cone.face_leaf.assign(cone.faces.size(), 0);
+      auto base = vdpm::EncodeBaseChunk(cone, 1, 23);
+      if (!base.ok()) Die("cone: " + base.status().message());
+      Parts p = Split(l0);
+      vdpm::Hierarchy& h = p.hierarchy;
+      h.grid.bits = 23;
+      h.grid.origin = {0, 0, 0};
+      h.grid.step = 1;
+      h.nodes[0].center_q[0] = 1000000, h.nodes[0].center_q[1] = 4000000, h.nodes[0].center_q[2] = 4000000;
+      h.nodes[0].radius_q = 3000002;
+      h.nodes[0].cone_axis_q[0] = 0, h.nodes[0].cone_axis_q[1] = 0, h.nodes[0].cone_axis_q[2] = 127;
+      h.nodes[0].cone_cos_q = -127;
+      h.nodes[0].base_vertex_count = kRing + 2;
+      h.nodes[0].base_face_count = 2 * kRing;
+      auto build = [&](uint32_t layers, const Bytes& base_chunk, const Bytes& layer) {
+        Parts q = p;
+        q.hierarchy.leaf_layers[0] = {{kRing + 2, 2 * kRing, 0}};
+        if (layers) q.hierarchy.leaf_layers[0].push_back({kRing + 3, 2 * kRing + 2, 0});
+        q.hierarchy.vertex_count = q.hierarchy.leaf_layers[0].back().vertex_count;
+        q.hierarchy.face_count = q.hierarchy.leaf_layers[0].back().face_count;
+        q.index.chunks.resize(2 + layers);
+        q.payloads.resize(2 + layers);
+        q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+        q.index.chunks[1].kind = vdpm::ChunkKind::kBase, q.index.chunks[1].node = 0, q.index.chunks[1].layer = 0;
+        q.payloads[1] = base_chunk;
+        if (layers) {
+          q.index.chunks[2].kind = vdpm::ChunkKind::kLayer, q.index.chunks[2].node = 0, q.index.chunks[2].layer = 1;
+          q.payloads[2] = layer;
+        }
+        return Rebuild(q);
+      };
+      // The layer: predictor 0, then A's flag (context 6: 32769 faces) set.
+      vdpm::RangeEncoder rc;
+      rc.Direct(0, 2);
+      vdpm::BitModel flag;
+      rc.Bit(flag, 1);
+      Invalid("split_faces_32769.vdpm", build(1, base.value(), rc.Finish()), "more than 32768 faces",
+              "a one-leaf file whose base is a double cone with apexes in 32769 faces; its layer's first flag splits "
+              "apex A: rejected (section 11, step 4)");
+      Bytes ties = base.value();
+      if (ties.back() != 0) Die("cone has tie ranks");
+      ties.back() = 1;                         // tie_mode 1
+      ties.insert(ties.end(), {2, 1, 0x00});  // stream_length 2, coded_length 1, one coded byte
+      Invalid("symbols_per_byte.vdpm", build(0, ties, {}), "too short for 32771 symbols",
+              "the double cone's base (32771 points) with tie_mode 1 and a tie rank stream whose coded part is 1 "
+              "byte: more than 32768 symbols per coded byte, rejected before decoding (section 13, Limits)");
+    }
+  }
+
   // -- Draco data inside a base chunk (errata E8), cut from valid/sphere_l0.vdpm
   {
     const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
