@@ -36,6 +36,8 @@
 #include "codec/server.h"
 #include "codec/shapes.h"
 #include "codec/stream_decoder.h"
+#include "draco/compression/entropy/symbol_encoding.h"
+#include "draco/core/encoder_buffer.h"
 
 namespace {
 
@@ -1018,6 +1020,43 @@ void Additions() {
             return chunk_of(d, x);
           }),
           "valid/sphere_l0.vdpm with tie_mode 1 and a tie rank stream of zeros (no encoder writes it; same mesh)");
+    {
+      // A coded part that decodes a symbol above 65535 (Draco codes any
+      // 32-bit value), and a clamped symbol with its escape missing.
+      std::vector<uint32_t> big(l0_points, 0);
+      big[0] = 70000;
+      draco::EncoderBuffer coded;
+      if (!draco::EncodeSymbols(big.data(), static_cast<int>(big.size()), 1, nullptr, &coded)) Die("EncodeSymbols");
+      vdpm::ByteWriter inner, stream;
+      inner.Varint(coded.size());
+      inner.Bytes(reinterpret_cast<const uint8_t*>(coded.data()), coded.size());
+      stream.Varint(inner.size());
+      stream.Bytes(inner.bytes());
+      Invalid("tie_ranks_symbol_above_65535.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+                Bytes x{1};
+                x.insert(x.end(), stream.bytes().begin(), stream.bytes().end());
+                return chunk_of(d, x);
+              }),
+              "symbol above the escape value",
+              "tie_mode 1 with a tie rank stream whose coded part decodes 70000 for the first point (section 5.1)");
+      std::vector<uint32_t> escaped(l0_points, 0);
+      escaped[0] = 65535;  // coded as 65535 plus an escape varint of 0, its last byte
+      vdpm::ByteWriter e;
+      vdpm::WriteSymbolStream(escaped, e);
+      Bytes es = e.Take();
+      if (es.back() != 0) Die("escape");
+      vdpm::ByteReader er(es.data(), es.size());
+      const uint64_t length = er.Varint();
+      vdpm::ByteWriter cut;
+      cut.Varint(length - 1);
+      cut.Bytes(es.data() + er.position(), es.size() - er.position() - 1);
+      Invalid("tie_ranks_escape_missing.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+                Bytes x{1};
+                x.insert(x.end(), cut.bytes().begin(), cut.bytes().end());
+                return chunk_of(d, x);
+              }),
+              "", "tie_mode 1 with a tie rank stream whose first symbol is 65535 and whose escape varint is missing (section 5.1)");
+    }
     Invalid("tie_ranks_empty_stream.vdpm", with_base([&](const Bytes& d, const Bytes&) { return chunk_of(d, Bytes{1, 0}); }),
             "empty but symbols are expected", "tie_mode 1 with a tie rank stream of length 0, though the base has points (section 5.1)");
     Invalid("tie_ranks_extra_byte.vdpm", with_base([&](const Bytes& d, const Bytes&) {
