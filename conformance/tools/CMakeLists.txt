@@ -14,4 +14,8 @@ if(VDPM_BUILD_TESTS)
   set_tests_properties(conformance_refdec conformance_vdpm conformance_refdec_no_fallback conformance_vdpm_no_fallback PROPERTIES
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} FAIL_REGULAR_EXPRESSION "FAIL"
     ENVIRONMENT VDPM_BUILD_DIR=${CMAKE_BINARY_DIR})
+  # Every MUST of the spec has a row in conformance/README.md's coverage
+  # table, every row's vectors exist, and no frozen vector file changed.
+  add_test(NAME conformance_coverage COMMAND ${CMAKE_SOURCE_DIR}/conformance/coverage)
+  set_tests_properties(conformance_coverage PROPERTIES WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
