@@ -1143,6 +1143,21 @@ void Additions() {
       h.long_uint = true;
       Parts r = p;
       r.payloads[at] = LayerBytes(m, {h});
+      // A split of an interior vertex whose wedge is its whole fan: the walk
+      // comes back to vl (vr = vl, section 12, step 2).
+      uint32_t hv = UINT32_MAX;
+      for (uint32_t v = 0; v < m.vertex_count() && hv == UINT32_MAX; ++v)
+        if (!m.OnBaseBorder(v) && m.FaceCount(v) >= 3) hv = v;
+      if (hv == UINT32_MAX) Die("no interior vertex in leaf 0");
+      HandSplit whole;
+      whole.vs = hv;
+      whole.vl_rank = 0;
+      whole.wedge = m.FaceCount(hv);
+      Parts w = p;
+      w.payloads[at] = LayerBytes(m, {whole});
+      Invalid("vsplit_wedge_whole_fan.vdpm", Rebuild(w), "wedge does not fit",
+              "a split of an interior vertex whose wedge is all F faces of its fan: the walk returns to vl, so vr = vl "
+              "(section 12, step 2)");
       Invalid("uint_prefix_31.vdpm", Rebuild(r), "integer code longer than any encoder writes",
               "leaf 0's first layer: vertex 0 splits, and its wedge offset's uint prefix is 31 ones (section 5.3)");
     }
