@@ -49,9 +49,18 @@ TEST(Resilience, DamageInOneChunkCostsOnlyItsLeaf) {
     const bool layer = e.kind == ChunkKind::kLayer;
     EXPECT_EQ(st.ok(), !layer) << ChunkKindName(e.kind) << " node " << e.node;
     if (e.kind == ChunkKind::kBase && tree.IsLeafNode(e.node)) {
-      // That leaf alone does read its own base chunk, and loses it.
+      // That leaf alone reads its own base chunk first; an ancestor's merged
+      // base stands in for it (spec section 13, Damaged chunks), unless
+      // fallback is off.
+      const uint32_t leaf = e.node - tree.first_leaf_node();
       auto alone = Decoder::Open(std::make_unique<MemorySource>(damaged.data(), damaged.size())).value();
-      Status one = alone->SetLeaf(e.node - tree.first_leaf_node(), 0);
+      EXPECT_TRUE(alone->SetLeaf(leaf, 0).ok()) << "leaf " << leaf;
+      auto base_only = Decoder::Open(std::make_unique<MemorySource>(file.data(), file.size())).value();
+      ASSERT_TRUE(base_only->SetLeaf(leaf, 0).ok());
+      EXPECT_EQ(LeafFaces(alone->Mesh(), leaf), LeafFaces(base_only->Mesh(), leaf)) << "leaf " << leaf;
+      auto strict = Decoder::Open(std::make_unique<MemorySource>(damaged.data(), damaged.size())).value();
+      strict->set_fallback(false);
+      Status one = strict->SetLeaf(leaf, 0);
       EXPECT_NE(one.message().find("checksum mismatch"), std::string::npos) << one.message();
     }
     for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) {
