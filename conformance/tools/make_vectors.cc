@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -22,6 +23,7 @@
 #include "bitstream/packet.h"
 #include "bitstream/crc32c.h"
 #include "bitstream/range_coder.h"
+#include "bitstream/symbol_coding.h"
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
@@ -34,6 +36,8 @@
 #include "codec/server.h"
 #include "codec/shapes.h"
 #include "codec/stream_decoder.h"
+#include "draco/compression/entropy/symbol_encoding.h"
+#include "draco/core/encoder_buffer.h"
 
 namespace {
 
@@ -46,8 +50,12 @@ void Die(const std::string& why) {
   std::exit(1);
 }
 
+// The vector set being written: "" for the frozen v1 set, then the
+// directory of the additions (written beside the frozen files, never over them).
+std::string g_set;
+
 void Write(const std::string& path, const Bytes& bytes) {
-  std::ofstream out(g_out + "/" + path, std::ios::binary);
+  std::ofstream out(g_out + "/" + g_set + path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) Die("cannot write " + path);
 }
@@ -206,6 +214,7 @@ struct HandSplit {
   uint32_t vs = 0, vl_rank = 0;
   int64_t wedge = 1;
   std::array<int32_t, 3> residual{0, 0, 0};
+  bool long_uint = false;  // the wedge offset's uint prefix as 31 ones, then stop
 };
 
 // The predictor table of section 11, step 7, as the spec writes it.
@@ -267,6 +276,13 @@ Bytes LayerBytes(vdpm::LeafMesh mesh, const std::vector<std::vector<HandSplit>>&
       while ((uint32_t(1) << b) < d) ++b;
       if (s.vl_rank >= (1u << b)) Die("hand-written vl_rank does not fit its code");
       const int wedge_class = faces <= 5 ? 0 : faces >= 8 ? 3 : int(faces) - 5;  // "Wedge class"
+      if (s.long_uint) {  // section 5.3: a decoder must reject k = 31
+        rc.Bit(wedge[wedge_class].zero, 1);
+        rc.Bit(wedge[wedge_class].sign, 0);
+        for (auto& prefix : wedge[wedge_class].magnitude.prefix) rc.Bit(prefix, 1);
+        stopped = true;
+        break;
+      }
       rc.SInt(wedge[wedge_class], static_cast<int32_t>(s.wedge - int64_t(faces / 2)));
       if (b <= 4)
         rc.Tree(vl[b], b, s.vl_rank);
@@ -436,6 +452,970 @@ Bytes WithFloatBases(const Bytes& file) {
   return Rebuild(p);
 }
 
+// ---- Additions of 2026-12-18 ------------------------------------------------
+
+constexpr const char* kAdditions = "added-2026-12-18";
+std::ostringstream g_no_fallback;
+
+std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
+  vdpm::PacketReader reader;
+  reader.Push(stream.data(), stream.size());
+  std::vector<vdpm::Packet> packets;
+  vdpm::Packet p;
+  std::string problem;
+  while (reader.Next(&p, &problem) == vdpm::PacketReader::Result::kPacket) packets.push_back(p);
+  return packets;
+}
+
+Bytes Join(const std::vector<vdpm::Packet>& packets) {
+  Bytes out;
+  for (const vdpm::Packet& p : packets) vdpm::WritePacket(p, &out);
+  return out;
+}
+
+// The stream header packet of `file` (spec section 16: its bytes up to the
+// end of the hierarchy chunk).
+vdpm::Packet HeaderPacket(const Bytes& file) {
+  auto index = vdpm::ParseContainerIndex(file.data(), file.size(), file.size());  // not the hierarchy: it may be bad
+  if (!index.ok()) Die(index.status().message());
+  vdpm::Packet h;
+  h.type = 1;
+  const auto& e = index->chunks[0];
+  h.payload.assign(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(e.offset + e.length));
+  return h;
+}
+
+// A stream of `file` carrying its header, the base chunks of `base_nodes`
+// only, and every layer of every leaf (by layer, then leaf): a receiver can
+// take the bases only from those (merged) chunks.
+Bytes StreamWithBases(const Bytes& file, const std::vector<uint32_t>& base_nodes) {
+  Parts p = Split(file);
+  std::vector<vdpm::Packet> packets{HeaderPacket(file)};
+  for (uint32_t node : base_nodes) {
+    bool found = false;
+    for (size_t i = 0; i < p.index.chunks.size(); ++i)
+      if (p.index.chunks[i].kind == vdpm::ChunkKind::kBase && p.index.chunks[i].node == node) {
+        packets.push_back({2, node, 0, p.payloads[i]});
+        found = true;
+      }
+    if (!found) Die("no base chunk of node " + std::to_string(node));
+  }
+  for (size_t i = 0; i < p.index.chunks.size(); ++i)
+    if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer)
+      packets.push_back({3, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]});
+  return Join(packets);
+}
+
+// The canonical hash the production stream decoder gives `streams`, fed in
+// order; `clean`: no packet may be rejected.
+std::string StreamHash(const std::vector<const Bytes*>& streams, bool clean) {
+  vdpm::StreamDecoder dec;
+  for (const Bytes* b : streams) {
+    dec.Feed(b->data(), b->size());
+    dec.Finish();
+  }
+  if (!dec.status().ok()) Die("stream: " + dec.status().message());
+  if (clean && !dec.problems().empty()) Die("stream problems: " + dec.problems()[0]);
+  return vdpm::CanonicalHash(dec.Mesh());
+}
+
+std::string AllHash(const Bytes& file) {
+  auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(file.data(), file.size()));
+  if (!d.ok()) Die(d.status().message());
+  std::vector<int> all(d.value()->leaf_count());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(d.value()->layer_count(i));
+  return HashOf(file, all);
+}
+
+// A valid stream whose hash must equal `want` (the hash of what it carries,
+// known independently of the stream decoder).
+void ValidStream(const std::string& name, const Bytes& stream, const std::string& want, const std::string& what) {
+  Write("valid/" + name, stream);
+  g_valid_expected << name << " - " << want << "\n";
+  g_valid_readme << "| `" << name << "` | " << stream.size() << " | " << what << " |\n";
+}
+
+// Sorts a Parts' chunks into directory order (kind, layer, node).
+Parts Sorted(const Parts& p) {
+  std::vector<size_t> order(p.index.chunks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](size_t i) {
+    const auto& e = p.index.chunks[i];
+    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  Parts sorted = p;
+  for (size_t i = 0; i < order.size(); ++i) {
+    sorted.index.chunks[i] = p.index.chunks[order[i]];
+    sorted.payloads[i] = p.payloads[order[i]];
+  }
+  return sorted;
+}
+
+// A container whose chunk `at` holds `bytes` while the directory keeps the
+// old length and checksum (so the chunk is damaged, section 4). Same length.
+Bytes WithDamagedChunk(const Bytes& file, size_t at) {
+  Parts p = Split(file);
+  Bytes out = file;
+  const auto& e = p.index.chunks[at];
+  out[e.offset + e.length / 2] ^= 0x10;
+  return out;
+}
+
+// Grid origin x and step for `file` such that, for one base vertex, origin +
+// q * step with both binary64 roundings (spec section 13, step 1) is exactly
+// halfway between two binary32 values, and a fused multiply-add would land
+// on the other side of that tie. The step is the binary64 value nearest 1/3.
+Bytes WithRoundingTie(const Bytes& file) {
+  Parts p = Split(file);
+  const double step = 1.0 / 3.0;
+  std::vector<int32_t> xs;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+    const auto& e = p.index.chunks[i];
+    if (e.kind != vdpm::ChunkKind::kBase) continue;
+    auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), p.hierarchy.tree.LeavesUnder(e.node),
+                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, nullptr);
+    if (!base.ok()) Die(base.status().message());
+    for (const auto& k : base->vertices) xs.push_back(k.q[0]);
+  }
+  std::sort(xs.begin(), xs.end());
+  for (int32_t q : xs) {
+    const double product = double(q) * step;
+    const double error = std::fma(double(q), step, -product);  // exact: q * step - product
+    if (error == 0) continue;
+    int e = 0;
+    std::frexp(product, &e);
+    for (int k = e; k > e - 60; --k) {
+      // A tie between two binary32 neighbours whose even one lies on the
+      // side away from `error`: the unfused sum lands on the tie and rounds
+      // to even, the fused one lands beside it and rounds the other way.
+      const double tie = std::ldexp(1.0 + (error < 0 ? 3 : 1) * std::ldexp(1.0, -24), k - 1);
+      const double origin = tie - product;
+      {  // Knuth's TwoSum: tie - product is exact iff its rounding error is 0
+        const double bb = origin - tie, err = (tie - (origin - bb)) + (-product - bb);
+        if (err != 0 || origin + product != tie) continue;
+      }
+      const float unfused = static_cast<float>(origin + double(q) * step);
+      const float fused = static_cast<float>(std::fma(double(q), step, origin));
+      if (unfused == fused || static_cast<double>(unfused) == tie) continue;
+      p.hierarchy.grid.origin[0] = origin;
+      p.hierarchy.grid.step = step;
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      return Rebuild(p);
+    }
+  }
+  Die("no base vertex gives a binary32 tie");
+  return {};
+}
+
+std::string g_src;
+
+// A frozen v1 vector, read from the source tree: the additions are cut from
+// the frozen files (which every decoder decodes), not from today's encoder.
+Bytes Frozen(const std::string& path) {
+  std::ifstream in(g_src + "/conformance/vectors/v1/" + path, std::ios::binary);
+  if (!in) Die("cannot read the frozen vector " + path);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void Additions() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  const Bytes cow_k2_l3 = Frozen("valid/cow_k2_l3.vdpm"), good = Frozen("invalid/_source.vdpm");
+  const std::string cow_all = AllHash(cow_k2_l3);
+
+  // -- merged bases, decoded with no leaf chunk to fall back to
+  {
+    const Bytes k1 = Frozen("valid/sphere_k1_l3.vdpm");
+    for (uint32_t node : {0u, 1u}) {
+      const std::string name = "sphere_k1_l3_node" + std::to_string(node) + "_base.vdps";
+      const Bytes s = StreamWithBases(k1, {node});
+      if (StreamHash({&s}, true) != AllHash(k1)) Die(name + ": hash differs from the file's");
+      ValidStream(name, s, AllHash(k1),
+                  "sphere_k1_l3.vdpm (K=1) with the base of inner node " + std::to_string(node) +
+                      " only, and every layer: a K=1 inner base has no face_leaf stream (errata E1)");
+    }
+    const Bytes root_only = StreamWithBases(cow_k2_l3, {0});
+    if (StreamHash({&root_only}, true) != cow_all) Die("cow root stream: hash differs");
+    ValidStream("cow_k2_l3_root_base.vdps", root_only, cow_all,
+                "cow_k2_l3.vdpm with the root's merged base only, and every layer: K=2 merged base, no leaf base to fall back to");
+    const Bytes level1 = StreamWithBases(cow_k2_l3, {1, 2});
+    if (StreamHash({&level1}, true) != cow_all) Die("cow level-1 stream: hash differs");
+    ValidStream("cow_k2_l3_level1_bases.vdps", level1, cow_all,
+                "cow_k2_l3.vdpm with the merged bases of nodes 1 and 2 only, and every layer");
+    struct Shape {
+      std::string name;
+      Bytes file;
+      std::vector<uint32_t> nodes;
+      std::string what;
+    };
+    const std::vector<Shape> shapes = {
+        {"ball_k3_l3_root_base.vdps", Frozen("valid/ball_k3_l3.vdpm"), {0},
+         "ball_k3_l3.vdpm (K=3) with the root's merged base only (27 leaves in one base), and every layer"},
+        {"sphere_k64_l1_root_base.vdps", Frozen("valid/sphere_k64_l1.vdpm"), {0},
+         "sphere_k64_l1.vdpm with the root's merged base only (face_leaf over 64 leaves), and every layer"},
+        {"cow_q4_ties_root_base.vdps", Frozen("valid/cow_q4_ties.vdpm"), {0},
+         "cow_q4_ties.vdpm with the root's merged base only: tie ranks and Draco point copies in a merged base"},
+        {"tetra_k2_l3_root_base.vdps", Frozen("valid/tetra_k2_l3.vdpm"), {0},
+         "tetra_k2_l3.vdpm with the root's merged base only: a merged base over empty leaves"},
+    };
+    for (const Shape& sh : shapes) {
+      const Bytes s = StreamWithBases(sh.file, sh.nodes);
+      const std::string want = AllHash(sh.file);
+      if (StreamHash({&s}, true) != want) Die(sh.name + ": hash differs from the file's");
+      ValidStream(sh.name, s, want, sh.what);
+    }
+  }
+
+  // -- a damaged merged base, its descendants standing in; a damaged leaf
+  // base, an ancestor standing in (errata E5). Cut from valid/cow_k2_l3.vdpm
+  // (8 leaves; node 3 holds leaves 0 and 1).
+  {
+    const Bytes& file = cow_k2_l3;
+    Parts p = Split(file);
+    auto base_of = [&](uint32_t node) {
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind == vdpm::ChunkKind::kBase && p.index.chunks[i].node == node) return i;
+      Die("no base chunk of node " + std::to_string(node));
+      return size_t(0);
+    };
+    const uint32_t leaves = p.hierarchy.tree.leaf_count();
+    std::vector<int> all(leaves), base(leaves, 0), pair(leaves, -1), one(leaves, -1);
+    for (uint32_t i = 0; i < leaves; ++i) all[i] = static_cast<int>(p.hierarchy.layer_count(i));
+    pair[0] = 1, pair[1] = 2, one[0] = 2;
+    auto lines = [&](const std::string& name, const Bytes& bytes, const std::string& what) {
+      Write("valid/" + name, bytes);
+      g_valid_expected << name << " all " << HashOf(file, all) << "\n" << name << " base " << HashOf(file, base) << "\n";
+      g_valid_expected << name << " 0:1,1:2 " << HashOf(file, pair) << "\n" << name << " 0:2 " << HashOf(file, one) << "\n";
+      g_valid_readme << "| `" << name << "` | " << bytes.size() << " | " << what << " |\n";
+    };
+    lines("cow_k2_l3_root_base_damaged.vdpm", WithDamagedChunk(file, base_of(0)),
+          "valid/cow_k2_l3.vdpm with a bit flipped in the root's merged base (its checksum fails): `all` and `base` "
+          "decode from the children's chunks; without fallback they are rejected; `0:1,1:2` (node 3's base) and `0:2` "
+          "(leaf 0's) are untouched");
+    g_no_fallback << "cow_k2_l3_root_base_damaged.vdpm all reject\ncow_k2_l3_root_base_damaged.vdpm base reject\n";
+    Parts q = p;
+    q.payloads[base_of(0)].push_back(0);  // a byte after the last field: rejected (section 10), checksum fresh
+    lines("cow_k2_l3_root_base_rejected.vdpm", Rebuild(q),
+          "the same with the root's merged base followed by one byte (the chunk's checksum holds, its payload is "
+          "rejected, section 10)");
+    g_no_fallback << "cow_k2_l3_root_base_rejected.vdpm all reject\ncow_k2_l3_root_base_rejected.vdpm base reject\n";
+    lines("cow_k2_l3_leaf0_base_damaged.vdpm", WithDamagedChunk(file, base_of(p.hierarchy.tree.LeafNode(0))),
+          "valid/cow_k2_l3.vdpm with a bit flipped in leaf 0's own base chunk: `0:2` takes leaf 0's base from an "
+          "ancestor's merged base (node 3, 1 or the root); without fallback it is rejected");
+    g_no_fallback << "cow_k2_l3_leaf0_base_damaged.vdpm 0:2 reject\n";
+  }
+
+  // -- the canonical form's arithmetic (errata E8): two binary64 roundings,
+  // then binary32 round to nearest even; and selections (errata E6)
+  {
+    const Bytes tie = WithRoundingTie(good);
+    Valid("grid_rounding_tie.vdpm", tie,
+          "grid origin x and step chosen so that one base vertex's x, origin + q * step in binary64 (two roundings), is "
+          "exactly halfway between two binary32 values: a decoder that rounds to nearest even passes, one that fuses "
+          "the multiply-add or rounds ties otherwise fails");
+    g_valid_expected << "grid_rounding_tie.vdpm 1:0 " << HashOf(tie, {-1, 0}) << "\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 1:0,0:2 " << HashOf(tie, {2, 0}) << "\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 0:1,0:1 reject\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 2:0 reject\n";
+    g_valid_expected << "grid_rounding_tie.vdpm 0:4 reject\n";
+    const uint32_t layers0 = Split(tie).hierarchy.layer_count(0);
+    if (layers0 < 2 || layers0 > 3) Die("grid_rounding_tie: leaf 0 has " + std::to_string(layers0) + " layers");
+    g_valid_readme << "| (selections) | | on `grid_rounding_tie.vdpm`: `1:0` (leaf 0 absent), `1:0,0:2` (any order), and "
+                      "three a decoder must reject: a leaf named twice, leaf 2 of 2, 4 layers of leaf 0's "
+                   << layers0 << " |\n";
+  }
+
+  // -- streams (errata E3, E8), cut from valid/cow_k2_l3_static.vdps
+  {
+    const Bytes stat = Frozen("valid/cow_k2_l3_static.vdps");
+    const std::string want = StreamHash({&stat}, true);
+    const std::vector<vdpm::Packet> packets = PacketsOf(stat);
+    auto damaged = [](vdpm::Packet p) {  // same chunk, wrong bytes; the packet's own checksum holds
+      p.payload[p.payload.size() / 2] ^= 0x10;
+      return p;
+    };
+    size_t first_base = 0, last_layer = 0;
+    for (size_t i = 0; i < packets.size(); ++i) {
+      if (packets[i].type == 2 && first_base == 0) first_base = i;
+      if (packets[i].type == 3) last_layer = i;
+    }
+    {
+      // Header last (as in cow_k2_l3_reordered.vdps): a damaged copy of a
+      // base packet before its good copy, a damaged copy of a layer packet
+      // after its good one; all judged when the header arrives.
+      std::vector<vdpm::Packet> out;
+      for (size_t i = packets.size(); i-- > 0;) {
+        if (i == first_base) out.push_back(damaged(packets[i]));
+        out.push_back(packets[i]);
+        if (i == last_layer) out.push_back(damaged(packets[i]));
+      }
+      const Bytes s = Join(out);
+      ValidStream("cow_k2_l3_early_damaged_copies.vdps", s, want,
+                  "the static stream's packets in reverse order (header last), with a damaged copy (checksum of the "
+                  "packet holds, of the chunk does not) of a base packet before its good copy and of a layer packet "
+                  "after its good copy: packets before the header are held and judged when it arrives; a rejected "
+                  "copy blocks no good one (errata E3)");
+    }
+    {
+      std::vector<vdpm::Packet> out{packets[0], damaged(packets[first_base])};
+      out.insert(out.end(), packets.begin() + 1, packets.end());
+      ValidStream("cow_k2_l3_damaged_then_good.vdps", Join(out), want,
+                  "the static stream with a damaged copy of its first base packet right after the header, before the "
+                  "good copy (errata E3)");
+    }
+    {
+      // A header packet whose hierarchy breaks section 8 (a byte after its
+      // last record; checksums fresh), then the good stream: refused, and
+      // the good header after it is accepted.
+      Parts bad = Split(cow_k2_l3);
+      bad.payloads[0].push_back(0);
+      std::vector<vdpm::Packet> out{HeaderPacket(Rebuild(bad))};
+      out.insert(out.end(), packets.begin(), packets.end());
+      ValidStream("cow_k2_l3_bad_header_then_good.vdps", Join(out), want,
+                  "a stream header packet whose hierarchy chunk has a byte after its last record (every checksum "
+                  "holds), then the static stream: the bad header is refused, the good one accepted (errata E8)");
+    }
+    {
+      std::vector<vdpm::Packet> out{packets[0]};
+      out[0].payload.push_back(0);
+      out.insert(out.end(), packets.begin(), packets.end());
+      ValidStream("cow_k2_l3_long_header_then_good.vdps", Join(out), want,
+                  "a stream header packet whose payload goes one byte past the hierarchy chunk (packet checksum "
+                  "fresh), then the static stream: the long header is refused, the good one accepted (section 16)");
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out.insert(out.begin() + 1, vdpm::Packet{3, 7, 99, packets[last_layer].payload});
+      out.push_back(vdpm::Packet{2, 1000, 0, packets[first_base].payload});
+      ValidStream("cow_k2_l3_unknown_chunk.vdps", Join(out), want,
+                  "the static stream with two packets for chunks the directory does not have (layer 99 of node 7, the "
+                  "base of node 1000): refused (section 16)");
+    }
+    {
+      Bytes s;
+      for (size_t i = 0; i < packets.size(); ++i) {
+        Bytes one;
+        vdpm::WritePacket(packets[i], &one);
+        if (i == packets.size() / 2) {  // a copy with a payload byte changed and the old checksum: unreadable
+          Bytes bad = one;
+          bad[bad.size() / 2] ^= 0x01;
+          s.insert(s.end(), bad.begin(), bad.end());
+        }
+        s.insert(s.end(), one.begin(), one.end());
+      }
+      Bytes tail;
+      vdpm::WritePacket(packets[first_base], &tail);
+      s.insert(s.end(), tail.begin(), tail.begin() + static_cast<std::ptrdiff_t>(tail.size() / 2));  // truncated
+      ValidStream("cow_k2_l3_damaged_packets.vdps", s, want,
+                  "the static stream with a copy of one packet whose checksum fails, and a packet cut in half at its "
+                  "end: both unreadable, skipped (section 16)");
+    }
+    {
+      Bytes s = {'x', 'V', 'P', 0x07, 'V', 0x00, 0xFF};
+      s.insert(s.end(), stat.begin(), stat.end());
+      ValidStream("cow_k2_l3_leading_bytes.vdps", s, want,
+                  "7 bytes before the static stream, one of them a false sync (`VP` then a type of 7): skipped by the "
+                  "scan for the next packet (errata E8)");
+    }
+    {
+      // The last layer packet travels only inside the payload of a packet of
+      // type 4 whose checksum holds: a receiver that rescans from the byte
+      // after the unknown packet's sync finds it.
+      std::vector<vdpm::Packet> out;
+      for (size_t i = 0; i < packets.size(); ++i) {
+        if (i != last_layer) {
+          out.push_back(packets[i]);
+          continue;
+        }
+        vdpm::Packet unknown;
+        unknown.type = 4;
+        vdpm::WritePacket(packets[i], &unknown.payload);
+        out.push_back(unknown);
+      }
+      ValidStream("cow_k2_l3_unknown_type.vdps", Join(out), want,
+                  "the static stream with its last layer packet carried only inside the payload of a type-4 packet "
+                  "whose checksum holds: an unknown type is an unreadable packet, the scan resumes after its sync and "
+                  "finds the layer packet (errata E8)");
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out[0].node = 1;
+      Write("invalid/header_node_1.vdps", Join(out));
+      g_invalid_expected << "header_node_1.vdps no stream header\n";
+      g_invalid_readme << "| `header_node_1.vdps` | the static stream with node 1 in its stream header packet (checksum "
+                          "fresh): the header is refused and no other comes (errata E3) | `no stream header` |\n";
+      out = packets;
+      out[0].layer = 1;
+      Write("invalid/header_layer_1.vdps", Join(out));
+      g_invalid_expected << "header_layer_1.vdps no stream header\n";
+      g_invalid_readme << "| `header_layer_1.vdps` | the same with layer 1 in the stream header packet | `no stream header` |\n";
+    }
+    {
+      std::vector<vdpm::Packet> out = packets;
+      out.insert(out.begin() + static_cast<std::ptrdiff_t>(packets.size() / 2), HeaderPacket(good));
+      Write("invalid/second_header_other_file.vdps", Join(out));
+      g_invalid_expected << "second_header_other_file.vdps different file\n";
+      g_invalid_readme << "| `second_header_other_file.vdps` | the static stream with another file's stream header "
+                          "packet in its middle: the stream set is rejected (errata E8) | `different file` |\n";
+    }
+  }
+
+  // -- the rest of sections 1 to 13, so that every decoder requirement has a
+  // vector (conformance/README.md, Coverage)
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    // Section 1: varints (the hierarchy's first field, k, rewritten).
+    auto with_k_bytes = [&](const Bytes& k) {
+      Parts p = Split(good);
+      Bytes h(k);
+      h.insert(h.end(), p.payloads[0].begin() + 1, p.payloads[0].end());
+      p.payloads[0] = h;
+      return Rebuild(p);
+    };
+    const uint8_t k = Split(good).payloads[0][0];
+    Invalid("varint_not_minimal.vdpm", with_k_bytes({uint8_t(k | 0x80), 0x00}), "non-minimal varint",
+            "the hierarchy's k written in 2 bytes, the last 0 (section 1)");
+    Invalid("varint_10th_byte_2.vdpm", with_k_bytes({uint8_t(k | 0x80), 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x02}),
+            "overflows 64 bits", "the hierarchy's k as a 10-byte varint whose 10th byte is 2 (a value of 2^64 or more; section 1)");
+    Invalid("varint_11_bytes.vdpm",
+            with_k_bytes({uint8_t(k | 0x80), 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x00}), "overflows 64 bits",
+            "the hierarchy's k as an 11-byte varint (section 1)");
+    // Section 4: the directory ends with its last entry.
+    {
+      Parts p = Split(good);
+      vdpm::ByteWriter dir;
+      dir.Varint(p.index.chunks.size());
+      for (size_t i = 0; i < p.index.chunks.size(); ++i) {
+        dir.Varint(p.payloads[i].size());
+        dir.U32(vdpm::Crc32c(p.payloads[i].data(), p.payloads[i].size()));
+      }
+      dir.U8(0);
+      vdpm::ByteWriter out;
+      out.Bytes(vdpm::kMagic, 4);
+      out.U16(1);
+      out.U16(0);
+      out.U32(static_cast<uint32_t>(dir.size()));
+      out.U32(vdpm::Crc32c(dir.bytes().data(), dir.size()));
+      out.Bytes(dir.bytes());
+      for (const Bytes& b : p.payloads) out.Bytes(b);
+      Invalid("directory_trailing_byte.vdpm", out.Take(), "trailing bytes after the last directory entry",
+              "one byte after the directory's last entry, inside directory_size (section 4)");
+    }
+    // Section 8.
+    {
+      Parts p = Split(good);
+      p.payloads[0].push_back(0);
+      Invalid("hierarchy_trailing_byte.vdpm", Rebuild(p), "trailing bytes",
+              "one byte after the hierarchy chunk's last leaf record (section 8)");
+    }
+    {
+      // Leaf 0's layer 1 adds 2^32 - 1 vertices: in range, but its derived
+      // vertex count passes 2^32 - 1. Written with a marker value, then the
+      // marker's varint replaced.
+      Parts p = Split(good);
+      auto& L = p.hierarchy.leaf_layers[0];
+      const uint32_t marker = 0x0FEDCBA;
+      const int64_t delta = int64_t(L[0].vertex_count) + marker - int64_t(L[1].vertex_count);
+      for (size_t l = 1; l < L.size(); ++l) {
+        L[l].vertex_count = static_cast<uint32_t>(L[l].vertex_count + delta);
+        L[l].face_count = static_cast<uint32_t>(L[l].face_count + 2 * delta);
+      }
+      p.hierarchy.face_count = static_cast<uint32_t>(p.hierarchy.face_count + 2 * delta);
+      Bytes h = vdpm::WriteHierarchy(p.hierarchy);
+      vdpm::ByteWriter from, to;
+      from.Varint(marker);
+      to.Varint(0xFFFFFFFFu);
+      auto at = std::search(h.begin(), h.end(), from.bytes().begin(), from.bytes().end());
+      if (at == h.end()) Die("marker not found");
+      const size_t pos = static_cast<size_t>(at - h.begin());
+      h.erase(h.begin() + pos, h.begin() + pos + from.size());
+      h.insert(h.begin() + pos, to.bytes().begin(), to.bytes().end());
+      p.payloads[0] = h;
+      Invalid("layer_count_overflow.vdpm", Rebuild(p), "added_vertices out of range",
+              "leaf 0's layer 1 adds 2^32 - 1 vertices (in its field's range), so its derived vertex count exceeds "
+              "2^32 - 1 (section 8)");
+    }
+    {
+      Parts p = Split(good);
+      auto& L = p.hierarchy.leaf_layers[0];
+      const uint32_t old_faces = L.back().face_count;
+      while (L.size() < 257) L.push_back({L.back().vertex_count + 1, L.back().face_count + 2, 0});
+      p.hierarchy.face_count += L.back().face_count - old_faces;
+      p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+      Invalid("layer_count_256.vdpm", Rebuild(p), "layer_count",
+              "leaf 0 with 256 layers, one above the limit (sections 8, 13; the directory is not reached)");
+    }
+    // Section 10, on the one-chunk valid/sphere_l0.vdpm (no other chunk holds
+    // its base).
+    auto with_base = [&](std::function<Bytes(const Bytes& draco, const Bytes& rest)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      p.payloads[at] = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size),
+                              Bytes(chunk.begin() + draco_at + draco_size, chunk.end()));
+      return Rebuild(p);
+    };
+    auto chunk_of = [](const Bytes& draco, const Bytes& rest) {
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(rest);
+      return w.Take();
+    };
+    const size_t l0_points = [&] {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      return vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, p.hierarchy.grid.bits,
+                                   p.hierarchy.nodes[0].base_face_count, nullptr)
+          .value()
+          .vertices.size();
+    }();
+    Invalid("draco_mesh_truncated.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              return chunk_of(Bytes(d.begin(), d.begin() + 24), rest);
+            }),
+            "malformed Draco mesh", "the base's Draco mesh cut to its first 24 bytes (its header intact): Draco does not decode it (section 10)");
+    Invalid("draco_header_version_2_1.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = d;
+              x[6] = 1;
+              return chunk_of(x, rest);
+            }),
+            "not 2.2", "the base's Draco header says version 2.1 (section 10)");
+    Invalid("draco_header_flags.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = d;
+              x[9] = 1;
+              return chunk_of(x, rest);
+            }),
+            "flags are not 0", "the base's Draco header flags are 1 (section 10)");
+    Invalid("tie_mode_2.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
+              Bytes x = rest;
+              x[0] = 2;
+              return chunk_of(d, x);
+            }),
+            "tie_mode above 1", "the base's tie_mode is 2 (section 10)");
+    if (with_base([&](const Bytes& d, const Bytes& rest) { return chunk_of(d, rest); }) != l0) Die("sphere_l0 rebuilt differs");
+    if (Split(l0).payloads[1].back() != 0) Die("sphere_l0 has tie ranks");
+    auto ranks = [&](bool extra) {
+      vdpm::ByteWriter s;
+      vdpm::WriteSymbolStream(std::vector<uint32_t>(l0_points, 0), s);
+      Bytes stream = s.Take();
+      if (extra) {
+        vdpm::ByteReader r(stream.data(), stream.size());
+        const uint64_t length = r.Varint();
+        vdpm::ByteWriter w;
+        w.Varint(length + 1);
+        w.Bytes(stream.data() + r.position(), stream.size() - r.position());
+        w.U8(0);
+        stream = w.Take();
+      }
+      return stream;
+    };
+    Valid("tie_ranks_all_zero.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+            Bytes x{1};
+            const Bytes s = ranks(false);
+            x.insert(x.end(), s.begin(), s.end());
+            return chunk_of(d, x);
+          }),
+          "valid/sphere_l0.vdpm with tie_mode 1 and a tie rank stream of zeros (no encoder writes it; same mesh)");
+    {
+      // A coded part that decodes a symbol above 65535 (Draco codes any
+      // 32-bit value), and a clamped symbol with its escape missing.
+      std::vector<uint32_t> big(l0_points, 0);
+      big[0] = 70000;
+      draco::EncoderBuffer coded;
+      if (!draco::EncodeSymbols(big.data(), static_cast<int>(big.size()), 1, nullptr, &coded)) Die("EncodeSymbols");
+      vdpm::ByteWriter inner, stream;
+      inner.Varint(coded.size());
+      inner.Bytes(reinterpret_cast<const uint8_t*>(coded.data()), coded.size());
+      stream.Varint(inner.size());
+      stream.Bytes(inner.bytes());
+      Invalid("tie_ranks_symbol_above_65535.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+                Bytes x{1};
+                x.insert(x.end(), stream.bytes().begin(), stream.bytes().end());
+                return chunk_of(d, x);
+              }),
+              "symbol above the escape value",
+              "tie_mode 1 with a tie rank stream whose coded part decodes 70000 for the first point (section 5.1)");
+      std::vector<uint32_t> escaped(l0_points, 0);
+      escaped[0] = 65535;  // coded as 65535 plus an escape varint of 0, its last byte
+      vdpm::ByteWriter e;
+      vdpm::WriteSymbolStream(escaped, e);
+      Bytes es = e.Take();
+      if (es.back() != 0) Die("escape");
+      vdpm::ByteReader er(es.data(), es.size());
+      const uint64_t length = er.Varint();
+      vdpm::ByteWriter cut;
+      cut.Varint(length - 1);
+      cut.Bytes(es.data() + er.position(), es.size() - er.position() - 1);
+      Invalid("tie_ranks_escape_missing.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+                Bytes x{1};
+                x.insert(x.end(), cut.bytes().begin(), cut.bytes().end());
+                return chunk_of(d, x);
+              }),
+              "", "tie_mode 1 with a tie rank stream whose first symbol is 65535 and whose escape varint is missing (section 5.1)");
+    }
+    Invalid("tie_ranks_empty_stream.vdpm", with_base([&](const Bytes& d, const Bytes&) { return chunk_of(d, Bytes{1, 0}); }),
+            "empty but symbols are expected", "tie_mode 1 with a tie rank stream of length 0, though the base has points (section 5.1)");
+    Invalid("tie_ranks_extra_byte.vdpm", with_base([&](const Bytes& d, const Bytes&) {
+              Bytes x{1};
+              const Bytes s = ranks(true);
+              x.insert(x.end(), s.begin(), s.end());
+              return chunk_of(d, x);
+            }),
+            "symbol stream has trailing bytes", "tie_mode 1 with a tie rank stream of zeros followed, inside its stream_length, by a byte that no escape uses (section 5.1)");
+    {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
+                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      base.vertices.back().q[0] = 4096;  // one step past the 12-bit grid
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13);
+      if (!bytes.ok()) Die(bytes.status().message());
+      p.payloads[at] = bytes.value();
+      Invalid("base_position_off_grid.vdpm", Rebuild(p), "not on the grid",
+              "a base vertex at x = 4096 on a 12-bit grid (section 10)");
+    }
+    // A merged base whose face_leaf names a leaf out of range: the leaves'
+    // own chunks stand in (invalid/_source.vdpm's root, m = 2).
+    {
+      Parts p = Split(good);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      if (p.index.chunks[at].node != 0) Die("first base is not the root's");
+      const Bytes& chunk = p.payloads[at];
+      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      r.Bytes(static_cast<size_t>(r.Varint()));
+      if (r.U8() != 0) Die("_source root has tie ranks");
+      Bytes out(chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(r.position()));
+      std::vector<uint32_t> deltas(base.face_leaf.size());
+      uint32_t prev = 0;
+      for (size_t f = 0; f < deltas.size(); ++f) {
+        deltas[f] = (base.face_leaf[f] + 2 - prev) % 2;
+        prev = base.face_leaf[f];
+      }
+      deltas[0] += 2;  // the same leaf modulo 2, but not below m
+      vdpm::ByteWriter w;
+      vdpm::WriteSymbolStream(deltas, w);
+      out.insert(out.end(), w.bytes().begin(), w.bytes().end());
+      p.payloads[at] = out;
+      const Bytes file = Rebuild(p);
+      Write("valid/root_face_leaf_out_of_range.vdpm", file);
+      const std::string name = "root_face_leaf_out_of_range.vdpm";
+      g_valid_expected << name << " all " << HashOf(good, {int(p.hierarchy.layer_count(0)), int(p.hierarchy.layer_count(1))})
+                       << "\n" << name << " base " << HashOf(good, {0, 0}) << "\n";
+      g_no_fallback << name << " all reject\n" << name << " base reject\n";
+      g_valid_readme << "| `" << name << "` | " << file.size() << " | invalid/_source.vdpm whose root base's first "
+                        "face_leaf symbol is 2 where m = 2 (section 10: rejected), its checksum fresh: the leaves' own "
+                        "chunks stand in; without fallback, rejected |\n";
+    }
+  }
+  // Sections 5.2 and 11: layer chunks of invalid/_source.vdpm's leaf 0.
+  {
+    Parts p = Split(good);
+    const uint32_t leaf_node = p.hierarchy.tree.LeafNode(0);
+    size_t at = p.index.chunks.size();
+    for (size_t i = 0; i < p.index.chunks.size(); ++i)
+      if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer && p.index.chunks[i].node == leaf_node && p.index.chunks[i].layer == 1)
+        at = i;
+    {
+      Parts q = p;
+      q.payloads[at].insert(q.payloads[at].end(), 5, 0);
+      Invalid("layer_bytes_left_over.vdpm", Rebuild(q), "trailing bytes after the layer",
+              "leaf 0's first layer chunk with 5 zero bytes appended: the values read are the same (zeros past the "
+              "end), but bytes are left over (sections 5.2, 11)");
+    }
+    {
+      // The first split's wedge offset with a uint prefix of 31 ones.
+      const size_t base_at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX) + 1;  // leaf 0's own base follows the root's
+      if (p.index.chunks[base_at].node != leaf_node) Die("no base of leaf 0");
+      auto leaf_base = vdpm::DecodeBaseChunk(p.payloads[base_at].data(), p.payloads[base_at].size(), 1, 12,
+                                             p.hierarchy.nodes[leaf_node].base_face_count, nullptr).value();
+      vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
+      vdpm::LeafMesh m;
+      std::vector<vdpm::GridPos> q;
+      for (const auto& key : lb.vertices) q.push_back(key.q);
+      if (!m.Init(q, lb.faces)) Die("leaf base");
+      HandSplit h;
+      h.vs = 0;
+      h.long_uint = true;
+      Parts r = p;
+      r.payloads[at] = LayerBytes(m, {h});
+      // A split of an interior vertex whose wedge is its whole fan: the walk
+      // comes back to vl (vr = vl, section 12, step 2).
+      uint32_t hv = UINT32_MAX;
+      for (uint32_t v = 0; v < m.vertex_count() && hv == UINT32_MAX; ++v)
+        if (!m.OnBaseBorder(v) && m.FaceCount(v) >= 3) hv = v;
+      if (hv == UINT32_MAX) Die("no interior vertex in leaf 0");
+      HandSplit whole;
+      whole.vs = hv;
+      whole.vl_rank = 0;
+      whole.wedge = m.FaceCount(hv);
+      Parts w = p;
+      w.payloads[at] = LayerBytes(m, {whole});
+      Invalid("vsplit_wedge_whole_fan.vdpm", Rebuild(w), "wedge does not fit",
+              "a split of an interior vertex whose wedge is all F faces of its fan: the walk returns to vl, so vr = vl "
+              "(section 12, step 2)");
+      Invalid("uint_prefix_31.vdpm", Rebuild(r), "integer code longer than any encoder writes",
+              "leaf 0's first layer: vertex 0 splits, and its wedge offset's uint prefix is 31 ones (section 5.3)");
+    }
+  }
+
+  // -- the Draco header's other fields, a face that repeats a key, and two
+  // bounds that need a big base: a vertex in 32769 faces (section 11, step
+  // 4) and a symbol stream of more than 32768 symbols per coded byte
+  // (section 13, Limits)
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    auto with_draco = [&](std::function<void(Bytes&)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      Bytes draco(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size);
+      change(draco);
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      p.payloads[at] = w.Take();
+      return Rebuild(p);
+    };
+    Invalid("draco_header_magic.vdpm", with_draco([](Bytes& d) { d[0] = 'X'; }), "does not hold a Draco mesh",
+            "the base's Draco magic is `XRACO` (section 10)");
+    Invalid("draco_header_method.vdpm", with_draco([](Bytes& d) { d[8] = 0; }), "not an Edgebreaker-coded mesh",
+            "the base's Draco method byte is 0, sequential (section 10)");
+    Invalid("draco_vertices_huge.vdpm", with_draco([](Bytes& d) {
+              vdpm::ByteReader h(d.data() + 12, d.size() - 12);
+              h.Varint();
+              const size_t vertices_end = 12 + h.position();
+              const uint64_t faces = h.Varint();
+              vdpm::ByteWriter v;
+              v.Varint(3 * faces + 1);
+              Bytes out(d.begin(), d.begin() + 12);
+              out.insert(out.end(), v.bytes().begin(), v.bytes().end());
+              out.insert(out.end(), d.begin() + vertices_end, d.end());
+              d = out;
+            }),
+            "more vertices than its faces have corners",
+            "the base's Draco header declares 3 * num_faces + 1 encoded vertices (section 10)");
+    {
+      // Two vertices of one face moved onto one grid position, both tie rank
+      // 0: one key, so the face repeats a vertex; the hierarchy counts one
+      // base vertex fewer, so only that rule is broken.
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
+                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      const vdpm::Triangle t = base.faces[0];
+      base.vertices[t[1]].q = base.vertices[t[0]].q;
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12);
+      if (bytes.ok()) {
+        p.payloads[at] = bytes.value();
+        p.hierarchy.nodes[0].base_vertex_count -= 1;
+        for (auto& l : p.hierarchy.leaf_layers[0]) l.vertex_count -= 1;
+        p.hierarchy.vertex_count -= 1;
+        p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+        Invalid("base_face_repeats_vertex.vdpm", Rebuild(p), "repeats a vertex",
+                "two vertices of a base face on one grid position with tie rank 0, so one key: the face uses a "
+                "vertex twice (section 10; the counts agree)");
+      } else {
+        Die("base_face_repeats_vertex: " + bytes.status().message());
+      }
+    }
+    {
+      // A closed double cone on a 23-bit grid: apex A (the smallest key, so
+      // local id 0) and apex B joined by a ring of 32769 vertices; A and B
+      // lie in 32769 faces each.
+      constexpr uint32_t kRing = 32769;
+      vdpm::BaseMesh cone;
+      cone.vertices.push_back({{0, 4000000, 4000000}, 0});        // A
+      cone.vertices.push_back({{2000000, 4000000, 4000000}, 0});  // B
+      // The ring zigzags along y (decoders check topology and the grid, not
+      // shape), so that Draco codes its positions in a few bits each.
+      for (uint32_t i = 0; i < kRing; ++i)
+        cone.vertices.push_back({{1000000, int32_t(4000000 - kRing / 2 + i), int32_t(4000000 + (i % 2) * 16)}, 0});
+      for (uint32_t i = 0; i < kRing; ++i) {
+        const uint32_t r0 = 2 + i, r1 = 2 + (i + 1) % kRing;
+        cone.faces.push_back({0, r1, r0});
+        cone.faces.push_back({1, r0, r1});
+      }
+      cone.face_leaf.assign(cone.faces.size(), 0);
+      auto base = vdpm::EncodeBaseChunk(cone, 1, 23);
+      if (!base.ok()) Die("cone: " + base.status().message());
+      Parts p = Split(l0);
+      vdpm::Hierarchy& h = p.hierarchy;
+      h.grid.bits = 23;
+      h.grid.origin = {0, 0, 0};
+      h.grid.step = 1;
+      h.nodes[0].center_q[0] = 1000000, h.nodes[0].center_q[1] = 4000000, h.nodes[0].center_q[2] = 4000000;
+      h.nodes[0].radius_q = 3000002;
+      h.nodes[0].cone_axis_q[0] = 0, h.nodes[0].cone_axis_q[1] = 0, h.nodes[0].cone_axis_q[2] = 127;
+      h.nodes[0].cone_cos_q = -127;
+      h.nodes[0].base_vertex_count = kRing + 2;
+      h.nodes[0].base_face_count = 2 * kRing;
+      auto build = [&](uint32_t layers, const Bytes& base_chunk, const Bytes& layer) {
+        Parts q = p;
+        q.hierarchy.leaf_layers[0] = {{kRing + 2, 2 * kRing, 0}};
+        if (layers) q.hierarchy.leaf_layers[0].push_back({kRing + 3, 2 * kRing + 2, 0});
+        q.hierarchy.vertex_count = q.hierarchy.leaf_layers[0].back().vertex_count;
+        q.hierarchy.face_count = q.hierarchy.leaf_layers[0].back().face_count;
+        q.index.chunks.resize(2 + layers);
+        q.payloads.resize(2 + layers);
+        q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+        q.index.chunks[1].kind = vdpm::ChunkKind::kBase, q.index.chunks[1].node = 0, q.index.chunks[1].layer = 0;
+        q.payloads[1] = base_chunk;
+        if (layers) {
+          q.index.chunks[2].kind = vdpm::ChunkKind::kLayer, q.index.chunks[2].node = 0, q.index.chunks[2].layer = 1;
+          q.payloads[2] = layer;
+        }
+        return Rebuild(q);
+      };
+      // The layer: predictor 0, then A's flag (context 6: 32769 faces) set.
+      vdpm::RangeEncoder rc;
+      rc.Direct(0, 2);
+      vdpm::BitModel flag;
+      rc.Bit(flag, 1);
+      Invalid("split_faces_32769.vdpm", build(1, base.value(), rc.Finish()), "more than 32768 faces",
+              "a one-leaf file whose base is a double cone with apexes in 32769 faces; its layer's first flag splits "
+              "apex A: rejected (section 11, step 4)");
+      Bytes ties = base.value();
+      if (ties.back() != 0) Die("cone has tie ranks");
+      ties.back() = 1;                         // tie_mode 1
+      ties.insert(ties.end(), {2, 1, 0x00});  // stream_length 2, coded_length 1, one coded byte
+      Invalid("symbols_per_byte.vdpm", build(0, ties, {}), "too short for 32771 symbols",
+              "the double cone's base (32771 points) with tie_mode 1 and a tie rank stream whose coded part is 1 "
+              "byte: more than 32768 symbols per coded byte, rejected before decoding (section 13, Limits)");
+    }
+  }
+
+  // -- Draco data inside a base chunk (errata E8), cut from valid/sphere_l0.vdpm
+  {
+    const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
+    auto with_draco = [&](std::function<Bytes(const Bytes&)> change) {
+      Parts p = Split(l0);
+      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+      const Bytes& chunk = p.payloads[at];
+      vdpm::ByteReader r(chunk.data(), chunk.size());
+      const uint64_t draco_size = r.Varint();
+      const size_t draco_at = r.position();
+      const Bytes draco = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size));
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      p.payloads[at] = w.Take();
+      return Rebuild(p);
+    };
+    Valid("base_draco_padding.vdpm", with_draco([](const Bytes& d) {
+            Bytes out = d;
+            out.insert(out.end(), {0, 0, 0});
+            return out;
+          }),
+          "valid/sphere_l0.vdpm with 3 zero bytes after the Draco mesh, inside draco_size: Draco leaves them unread, "
+          "and that is no reason to reject (errata E8)");
+    Invalid("draco_header_varint_long.vdpm", with_draco([](const Bytes& d) {
+              // num_faces, after the 11-byte header, the traversal byte and
+              // num_encoded_vertices, written one byte longer than minimal.
+              vdpm::ByteReader h(d.data() + 12, d.size() - 12);
+              h.Varint();
+              const size_t faces_at = 12 + h.position();
+              h.Varint();
+              const size_t faces_end = 12 + h.position();
+              Bytes out(d.begin(), d.begin() + faces_end);
+              out.back() |= 0x80;
+              out.push_back(0);
+              out.insert(out.end(), d.begin() + faces_end, d.end());
+              (void)faces_at;
+              return out;
+            }),
+            "non-minimal varint",
+            "valid/sphere_l0.vdpm with the num_faces varint of its Draco header one byte longer than minimal (Draco "
+            "would read it; section 1's rules reject it, errata E8)");
+  }
+
+  // -- the allocation guard of section 11 (errata E4, E9)
+  {
+    Parts p = Split(good);
+    auto& L = p.hierarchy.leaf_layers[0];
+    const size_t at = [&] {
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind == vdpm::ChunkKind::kLayer && p.index.chunks[i].layer == 1 &&
+            p.index.chunks[i].node == p.hierarchy.tree.LeafNode(0))
+          return i;
+      Die("no layer 1 of leaf 0");
+      return size_t(0);
+    }();
+    const uint64_t n = p.index.chunks[at].length;
+    // Layer 1 adds 2^31 - 2^20 vertices: far above 160 * (n + 4), and every
+    // other field of the hierarchy consistent (later layers add theirs).
+    const uint32_t added = (1u << 31) - (1u << 20);
+    const int64_t delta = int64_t(L[0].vertex_count) + added - int64_t(L[1].vertex_count);
+    for (size_t l = 1; l < L.size(); ++l) {
+      L[l].vertex_count = static_cast<uint32_t>(L[l].vertex_count + delta);
+      L[l].face_count = static_cast<uint32_t>(L[l].face_count + 2 * delta);
+    }
+    p.hierarchy.vertex_count = static_cast<uint32_t>(p.hierarchy.vertex_count + delta);
+    p.hierarchy.face_count = static_cast<uint32_t>(p.hierarchy.face_count + 2 * delta);
+    p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+    if (!vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).ok()) Die("layer_split_claim_huge: hierarchy");
+    Invalid("layer_split_claim_huge.vdpm", Rebuild(p), "too short for its split count",
+            "leaf 0's layer 1 adds " + std::to_string(added) + " vertices in a chunk of " + std::to_string(n) +
+                " bytes, above 160 * (" + std::to_string(n) + " + 4), the hierarchy otherwise consistent: rejected "
+                "before decoding the chunk or allocating for its vertices (section 11; errata E4)");
+  }
+
+  // -- empty leaves (errata E8)
+  {
+    const Bytes tetra = Frozen("valid/tetra_k2_l3.vdpm");
+    Parts p = Split(tetra);
+    uint32_t empty = UINT32_MAX;
+    for (uint32_t leaf = 0; leaf < p.hierarchy.tree.leaf_count() && empty == UINT32_MAX; ++leaf)
+      if (p.hierarchy.leaf_layers[leaf][0].face_count == 0) empty = leaf;
+    if (empty == UINT32_MAX) Die("no empty leaf");
+    const uint32_t node = p.hierarchy.tree.LeafNode(empty);
+    {
+      Parts q = p;
+      q.hierarchy.leaf_layers[empty].push_back({1, 2, 0});
+      q.hierarchy.face_count += 2;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      vdpm::ChunkEntry e;
+      e.kind = vdpm::ChunkKind::kLayer;
+      e.node = node;
+      e.layer = 1;
+      q.index.chunks.push_back(e);
+      q.payloads.push_back(Bytes{});
+      Invalid("empty_leaf_with_layer.vdpm", Rebuild(Sorted(q)), "is empty but has layers",
+              "leaf " + std::to_string(empty) + " has no base faces but one layer (adding 1 vertex; its chunk is "
+              "present): rejected with the hierarchy (errata E8)");
+    }
+    {
+      Parts q = p;
+      q.hierarchy.nodes[node].base_vertex_count = 1;
+      q.hierarchy.leaf_layers[empty][0].vertex_count = 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("empty_leaf_with_vertices.vdpm", Rebuild(q), "is empty but has layers or base vertices",
+              "leaf " + std::to_string(empty) + " has no base faces but base_vertex_count 1 (errata E8)");
+    }
+    {
+      Parts q = p;
+      uint32_t inner = UINT32_MAX;
+      for (uint32_t n = 0; n < q.hierarchy.tree.first_leaf_node() && inner == UINT32_MAX; ++n)
+        if (q.hierarchy.nodes[n].base_face_count == 0) inner = n;
+      if (inner == UINT32_MAX) Die("no empty inner node");
+      q.hierarchy.nodes[inner].base_vertex_count = 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("empty_node_with_vertices.vdpm", Rebuild(q), "base vertices but no base faces",
+              "inner node " + std::to_string(inner) + " has no base faces (its leaves are empty) but base_vertex_count "
+              "1 (errata E8)");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -453,7 +1433,7 @@ int main(int argc, char** argv) {
   Valid("cow_k3_l2_layers1.vdpm", Encode(cow.value(), 3, 2, 12, 1), "cow, K=3, one enhancement layer per leaf (several rounds in one layer)");
   Valid("ball_k3_l3.vdpm", Encode(vdpm::shapes::UvSphere(38, 21), 3, 3, 12, 8), "the thesis's BALL: 38 x 21 UV sphere, K=3, L=3");
   Valid("sphere_l0.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8), "L=0: the root is the only leaf");
-  Valid("sphere_k1_l3.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf");
+  Valid("sphere_k1_l3.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 3, 12, 8), "K=1: a chain of single children, one leaf (its inner nodes' bases have no face_leaf stream, errata E1)");
   Valid("sphere_k9_l1.vdpm", Encode(vdpm::shapes::UvSphere(20, 12), 9, 1, 12, 8), "large K: 9 children of the root");
   Valid("tetra_k2_l3.vdpm", Encode(tetra, 2, 3, 12, 8), "4 faces in 8 leaves: empty leaves, empty nodes without base chunks, leaves whose base is the whole leaf");
   Valid("grid_open_k2_l2.vdpm", Encode(vdpm::shapes::WavyGrid(16), 2, 2, 12, 8), "open surface: every border vertex locked");
@@ -562,7 +1542,10 @@ int main(int argc, char** argv) {
             h.face_count += f - L.back().face_count;
             for (size_t l = 1; l < L.size(); ++l) L[l] = {v, f, 0};
           }),
-          "", "leaf 0 claims 1.5 billion vertices: the decoder must refuse, not allocate for them");
+          "",
+          "leaf 0's layer records are (1499999987, 0), (0, 0), (0, 0): layers 2 and 3 add no vertex, so a decoder rejects "
+          "the hierarchy (section 8) and never reaches the allocation guard of section 11 that the name suggests; "
+          "`added-2026-12-18/invalid/layer_split_claim_huge.vdpm` tests that guard");
   // Vertex splits written by hand against leaf 0's base (spec sections 11, 12).
   {
     const uint32_t base_vertices = parts.hierarchy.leaf_layers[0][0].vertex_count;
@@ -733,7 +1716,8 @@ int main(int argc, char** argv) {
     auto headless = server->Transmit(v, vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kHierarchy, has_header);
     Write("invalid/no_header.vdps", headless->stream);
     g_invalid_expected << "no_header.vdps no stream header\n";
-    g_invalid_readme << "| `no_header.vdps` | a stream whose first packet is not a stream header | `no stream header` |\n";
+    g_invalid_readme << "| `no_header.vdps` | a stream with no stream header packet at all (a stream set that ends without "
+                        "one is rejected as a whole, errata E3) | `no stream header` |\n";
   }
 
   std::ofstream(g_out + "/valid/expected.txt") << g_valid_expected.str();
@@ -748,6 +1732,30 @@ int main(int argc, char** argv) {
       << "# Invalid vectors (version 1)\n\nA decoder MUST reject these (decoding the full selection, or the stream). "
          "`expected.txt` gives each file and the text the reference CLI's error contains (empty: any error). "
          "`_source.vdpm` is the valid file the others are cut from.\n\n| file | what is wrong | error |\n| --- | --- | --- |\n"
+      << g_invalid_readme.str();
+
+  // ---- additions of 2026-12-18 (spec section 19, errata): new files beside
+  // the frozen ones, closing the coverage holes of issue 18.
+  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
+  g_set = std::string(kAdditions) + "/";
+  g_src = src;
+  Additions();
+  const std::string set = g_out + "/" + g_set;
+  std::ofstream(set + "valid/expected.txt") << g_valid_expected.str();
+  std::ofstream(set + "valid/no_fallback.txt") << g_no_fallback.str();
+  std::ofstream(set + "invalid/expected.txt") << g_invalid_expected.str();
+  std::ofstream(set + "valid/README.md")
+      << "# Valid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata); the "
+         "frozen files are unchanged. A decoder MUST decode these. `expected.txt` as in `../../valid/`, except that a "
+         "line may want `reject`: the decoder must then exit non-zero. `no_fallback.txt` gives the lines whose outcome "
+         "differs when the decoder runs without falling back from a damaged merged base to its descendants' chunks "
+         "(`conformance/run --no-fallback`).\n\n| file | bytes | what it exercises |\n| --- | --- | --- |\n"
+      << g_valid_readme.str();
+  std::ofstream(set + "invalid/README.md")
+      << "# Invalid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata). A "
+         "decoder MUST reject these (decoding the full selection, or the streams). `expected.txt` gives each file and "
+         "the text the reference CLI's error contains (empty: any error).\n\n| file | what is wrong | error |\n"
+         "| --- | --- | --- |\n"
       << g_invalid_readme.str();
   return 0;
 }
