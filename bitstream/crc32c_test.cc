@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <vector>
 
 namespace vdpm {
 namespace {
@@ -23,3 +24,15 @@ TEST(Crc32c, DetectsSingleBitFlip) {
 
 }  // namespace
 }  // namespace vdpm
+
+// PacketReader's resynchronisation takes a range's CRC from prefix CRCs.
+TEST(Crc32c, ExtendAndSuffixAgreeWithWholeRange) {
+  std::vector<uint8_t> bytes(1000);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<uint8_t>(i * 37 + 11);
+  for (size_t a : {size_t(0), size_t(1), size_t(17), size_t(500)})
+    for (size_t b : {a, a + 1, a + 9, size_t(1000)}) {
+      const uint32_t whole = vdpm::Crc32c(bytes.data(), b), prefix = vdpm::Crc32c(bytes.data(), a);
+      EXPECT_EQ(vdpm::Crc32cExtend(prefix, bytes.data() + a, b - a), whole);
+      EXPECT_EQ(vdpm::Crc32cOfSuffix(whole, prefix, b - a), vdpm::Crc32c(bytes.data() + a, b - a)) << a << " " << b;
+    }
+}

@@ -47,14 +47,36 @@ class PacketReader {
   bool Finish(std::string* problem);
 
   uint64_t bytes_consumed() const { return consumed_; }
+  // Bytes read to compute checksums so far: at most about twice the bytes
+  // pushed, however the stream is damaged (the tests hold it to that).
+  uint64_t bytes_checksummed() const { return checksummed_; }
 
  private:
   enum class Parse { kOk, kIncomplete, kBad };
-  Parse TryParse(size_t pos, Packet* packet, size_t* end, std::string* problem) const;
+  // Parses the packet at unread offset `pos`. With `packet` null (a probe
+  // during resynchronisation) nothing is copied.
+  Parse TryParse(size_t pos, Packet* packet, size_t* end, std::string* problem);
+  // The CRC-32C of unread bytes [a, b), from prefix CRCs extended as far as
+  // needed: each byte is read once however many candidates cover it.
+  uint32_t RangeCrc(size_t a, size_t b);
   void Drop(size_t n);
+  size_t unread() const { return buffer_.size() - start_; }
 
+  // Time: linear in the bytes pushed. Packets are read in place (start_
+  // moves; the consumed front is discarded once it is half the buffer), and
+  // resynchronisation checks each candidate sync's header first and its
+  // checksum in O(log n) from prefix CRCs, so no byte is read again for
+  // each candidate that covers it (issue 14, finding 4: every candidate
+  // checksummed over the rest of the stream made resynchronisation
+  // quadratic).
   std::vector<uint8_t> buffer_;
-  uint64_t consumed_ = 0;  // stream offset of buffer_[0]
+  size_t start_ = 0;         // buffer_[start_] is the first unread byte
+  uint64_t consumed_ = 0;    // stream offset of buffer_[start_]
+  // prefix_[i] = CRC-32C of buffer_[prefix_at_ .. prefix_at_ + i), computed
+  // only while resynchronising.
+  std::vector<uint32_t> prefix_;
+  size_t prefix_at_ = 0;
+  uint64_t checksummed_ = 0;
   bool finished_ = false;
 };
 
