@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <new>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "bitstream/byte_io.h"
@@ -78,12 +80,22 @@ StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int float_bi
 }
 
 StatusOr<std::unique_ptr<draco::Mesh>> DracoDecode(const uint8_t* data, size_t size) {
-  draco::DecoderBuffer buffer;
-  buffer.Init(reinterpret_cast<const char*>(data), size);
-  draco::Decoder decoder;
-  auto result = decoder.DecodeMeshFromBuffer(&buffer);
-  if (!result.ok()) return Status::Error(std::string("malformed Draco mesh: ") + result.status().error_msg());
-  return std::move(result).value();
+  // Draco allocates for its declared counts with std::vector: up to about
+  // 6 KB per byte of a chunk at the format's 256 faces a byte (see
+  // kMaxBaseFacesPerDracoByte). Where the allocator refuses, that is this
+  // chunk's error, never an exception through the decoder.
+  try {
+    draco::DecoderBuffer buffer;
+    buffer.Init(reinterpret_cast<const char*>(data), size);
+    draco::Decoder decoder;
+    auto result = decoder.DecodeMeshFromBuffer(&buffer);
+    if (!result.ok()) return Status::Error(std::string("malformed Draco mesh: ") + result.status().error_msg());
+    return std::move(result).value();
+  } catch (const std::bad_alloc&) {
+    return Status::Error("out of memory decoding the Draco mesh (" + std::to_string(size) + " bytes)");
+  } catch (const std::length_error&) {
+    return Status::Error("Draco mesh too large to decode (" + std::to_string(size) + " bytes)");
+  }
 }
 
 // Rotation-invariant key of an oriented triangle.
@@ -345,6 +357,26 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     costs->Add(cost::kBaseFaceLeaf, in.position() - leaf_start);
   }
   return base;
+}
+
+StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
+                                               ByteCosts* costs) {
+  const Tree& tree = h.tree;
+  const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
+  const NodeInfo& n = h.nodes[node];
+  auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, costs);
+  if (!base.ok()) return base.status();
+  if (base->vertices.size() != n.base_vertex_count || base->faces.size() != n.base_face_count)
+    return Status::Error("disagrees with the hierarchy's counts: " + std::to_string(base->vertices.size()) + " vertices, " +
+                         std::to_string(base->faces.size()) + " faces; the hierarchy says " +
+                         std::to_string(n.base_vertex_count) + " and " + std::to_string(n.base_face_count));
+  std::vector<LeafBase> leaves = SplitBaseByLeaf(base.value(), count);
+  for (uint32_t i = 0; i < count; ++i) {
+    const LayerInfo& want = h.leaf_layers[first + i][0];
+    if (leaves[i].vertices.size() != want.vertex_count || leaves[i].faces.size() != want.face_count)
+      return Status::Error("leaf " + std::to_string(first + i) + "'s part disagrees with the hierarchy's counts");
+  }
+  return leaves;
 }
 
 }  // namespace vdpm

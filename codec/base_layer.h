@@ -17,6 +17,7 @@
 #include "bitstream/status.h"
 #include "codec/costs.h"
 #include "codec/grid.h"
+#include "codec/hierarchy.h"
 #include "codec/mesh.h"
 
 namespace vdpm {
@@ -72,5 +73,13 @@ constexpr uint64_t kMaxBaseFacesPerDracoByte = 256;
 // given, receives the chunk's bytes by category.
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
                                    uint64_t expected_faces, ByteCosts* costs);
+
+// Decodes node `node`'s base chunk and checks everything spec section 10
+// requires of it against the hierarchy: the Draco header, the node's vertex
+// and face counts, each leaf's vertex_count(0) and face_count(0). Returns
+// the bases of the node's leaves (local ids). The one check of a base chunk
+// that the decoder, `info` and the server all use.
+StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
+                                               ByteCosts* costs);
 
 }  // namespace vdpm

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <new>
 #include <unordered_map>
 
 #include "codec/base_layer.h"
@@ -56,6 +57,9 @@ struct Decoder::Impl {
   ContainerIndex index;
   Hierarchy hierarchy;
   std::map<std::tuple<int, uint32_t, uint32_t>, size_t> chunk_of;  // (kind, node, layer) -> entry
+  // Chunks that failed their checksum or decoding, by entry, with why: not
+  // fetched again (a stream may still bring another chunk for the leaves).
+  std::unordered_map<size_t, std::string> rejected;
   std::vector<LeafState> leaves;
   Stats stats;
   unsigned threads = 1;
@@ -64,20 +68,48 @@ struct Decoder::Impl {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
     return it == chunk_of.end() ? nullptr : &index.chunks[it->second];
   }
+  size_t EntryIndex(const ChunkEntry& e) const { return static_cast<size_t>(&e - index.chunks.data()); }
+  const std::string* Rejection(ChunkKind kind, uint32_t node, uint32_t layer) const {
+    const ChunkEntry* e = Entry(kind, node, layer);
+    if (!e) return nullptr;
+    auto it = rejected.find(EntryIndex(*e));
+    return it == rejected.end() ? nullptr : &it->second;
+  }
+  void Reject(ChunkKind kind, uint32_t node, uint32_t layer, const std::string& why) {
+    if (const ChunkEntry* e = Entry(kind, node, layer)) rejected.emplace(EntryIndex(*e), why);
+  }
 
   bool Available(ChunkKind kind, uint32_t node, uint32_t layer) const {
     const ChunkEntry* e = Entry(kind, node, layer);
-    return e && fetcher->Available(*e);
+    return e && !rejected.count(EntryIndex(*e)) && fetcher->Available(*e);
+  }
+
+  bool BaseAvailable(uint32_t leaf) const {
+    const Tree& tree = hierarchy.tree;
+    if (leaves[leaf].has_base || hierarchy.leaf_layers[leaf][0].face_count == 0) return true;
+    for (uint32_t node = tree.LeafNode(leaf);; node = tree.Parent(node)) {
+      if (Available(ChunkKind::kBase, node, 0)) return true;
+      if (node == 0) return false;
+    }
+  }
+
+  static std::string ChunkName(ChunkKind kind, uint32_t node, uint32_t layer) {
+    return std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
+           (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "");
   }
 
   StatusOr<std::vector<uint8_t>> Fetch(ChunkKind kind, uint32_t node, uint32_t layer) {
-    const std::string name = std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
-                             (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "");
+    const std::string name = ChunkName(kind, node, layer);
     const ChunkEntry* e = Entry(kind, node, layer);
     if (!e) return Status::Error("missing " + name);
+    if (const std::string* why = Rejection(kind, node, layer)) return Status::Error(name + " was rejected: " + *why);
     std::vector<uint8_t> bytes;
     VDPM_RETURN_IF_ERROR(fetcher->Fetch(*e, &bytes).Context(name));
-    VDPM_RETURN_IF_ERROR(VerifyChunk(*e, bytes.data(), bytes.size()).Context(name));
+    Status verified = VerifyChunk(*e, bytes.data(), bytes.size());
+    if (!verified.ok()) {
+      Reject(kind, node, layer, verified.message());
+      return verified.Context(name);
+    }
     ++stats.chunks_fetched;
     stats.bytes_fetched += bytes.size();
     return bytes;
@@ -99,27 +131,34 @@ struct Decoder::Impl {
     return Status();
   }
 
-  // Fetches the bases of every leaf under `node` that needs one, using the
-  // node's merged base when all of them do.
-  Status FetchBases(uint32_t node, const std::vector<bool>& needs, std::vector<std::string>* failures) {
+  // Fetches the bases of the leaves in `needs` (sorted) under `node`, using
+  // the node's merged base when all of its leaves need one. Visits only the
+  // nodes above needing leaves.
+  Status FetchBases(uint32_t node, const std::vector<uint32_t>& needs, std::vector<std::string>* failures) {
     const Tree& tree = hierarchy.tree;
     const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
-    uint32_t needed = 0;
-    for (uint32_t l = first; l < first + count; ++l) needed += needs[l];
+    const uint32_t needed = static_cast<uint32_t>(std::lower_bound(needs.begin(), needs.end(), first + count) -
+                                                  std::lower_bound(needs.begin(), needs.end(), first));
     if (needed == 0) return Status();
-    const bool available = hierarchy.nodes[node].base_face_count == 0 || Available(ChunkKind::kBase, node, 0);
+    const bool no_chunk = hierarchy.nodes[node].base_face_count == 0;
+    const bool available = no_chunk || Available(ChunkKind::kBase, node, 0);
     if (tree.IsLeafNode(node) && !available) {
-      failures->push_back("leaf " + std::to_string(first) + ": base not received");
-      return Status::Error("base not received");
+      const std::string* why = Rejection(ChunkKind::kBase, node, 0);
+      failures->push_back("leaf " + std::to_string(first) + ": " +
+                          (why ? ChunkName(ChunkKind::kBase, node, 0) + " was rejected: " + *why : "base not received"));
+      return Status::Error("base unavailable");
     }
     if (available && (needed == count || tree.IsLeafNode(node))) {
       Status st = FetchNodeBase(node);
       if (st.ok()) return st;
+      if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
       if (tree.IsLeafNode(node)) {
         failures->push_back("leaf " + std::to_string(first) + ": " + st.message());
         return st;
       }
-      // A damaged merged base: fall back to the children's own chunks.
+      // A damaged merged base: reported (the file breaks a MUST), and the
+      // children's own chunks stand in for it.
+      failures->push_back(st.message() + " (its leaves fall back to their own base chunks)");
     }
     for (uint32_t c = 0; c < tree.k; ++c) {
       Status st = FetchBases(tree.Child(node, c), needs, failures);
@@ -135,13 +174,9 @@ struct Decoder::Impl {
     if (hierarchy.nodes[node].base_face_count != 0) {
       auto bytes = Fetch(ChunkKind::kBase, node, 0);
       if (!bytes.ok()) return bytes.status();
-      auto base = DecodeBaseChunk(bytes->data(), bytes->size(), count, hierarchy.grid.bits,
-                                  hierarchy.nodes[node].base_face_count, nullptr);
-      if (!base.ok()) return base.status().Context("base chunk of node " + std::to_string(node));
-      if (base->vertices.size() != hierarchy.nodes[node].base_vertex_count ||
-          base->faces.size() != hierarchy.nodes[node].base_face_count)
-        return Status::Error("base chunk of node " + std::to_string(node) + " disagrees with the hierarchy's counts");
-      bases = SplitBaseByLeaf(base.value(), count);
+      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr);
+      if (!decoded.ok()) return decoded.status().Context(ChunkName(ChunkKind::kBase, node, 0));
+      bases = std::move(decoded.value());
     }
     for (uint32_t i = 0; i < count; ++i)
       if (!leaves[first + i].has_base) VDPM_RETURN_IF_ERROR(InstallBase(first + i, std::move(bases[i])));
@@ -163,9 +198,10 @@ struct Decoder::Impl {
   // Brings `leaf` to `target` layers: undoes, re-applies decoded layers, and
   // decodes `chunks` (the next layers not yet decoded, in order). Touches
   // only this leaf's state, so leaves can be set in parallel; the counts of
-  // splits applied and undone go to `applied` and `undone`.
+  // splits applied and undone go to `applied` and `undone`, and a layer
+  // whose chunk failed to `failed_layer`.
   Status SetLayers(uint32_t leaf, uint32_t target, const std::vector<std::vector<uint8_t>>& chunks, uint64_t* applied,
-                   uint64_t* undone) {
+                   uint64_t* undone, uint32_t* failed_layer) {
     LeafState& s = leaves[leaf];
     while (s.applied() > target) {
       std::vector<VertexSplit>& kept = s.undone[s.applied() - 1];
@@ -177,18 +213,9 @@ struct Decoder::Impl {
       *undone += s.applied_splits.back();
       s.applied_splits.pop_back();
     }
-    if (s.applied() < target) {
-      // Room for the target once, not layer by layer (each reservation would
-      // copy the mesh), within what the chunks at hand can hold: the counts
-      // are the hierarchy's, which a hostile file may inflate.
-      uint64_t vertices = s.mesh.vertex_count();
-      for (uint32_t layer = s.applied() + 1; layer <= std::min(target, s.decoded); ++layer)
-        vertices += s.undone[layer - 1].size();
-      for (const std::vector<uint8_t>& bytes : chunks) vertices += MaxSplitsInLayerChunk(bytes.size());
-      vertices = std::min<uint64_t>(vertices, hierarchy.leaf_layers[leaf][target].vertex_count);
-      if (vertices > s.mesh.vertex_count())
-        s.mesh.Reserve(vertices, s.mesh.faces().size() + 2 * (vertices - s.mesh.vertex_count()));
-    }
+    // No room is reserved for the target: its counts are the hierarchy's,
+    // which a hostile file may inflate; the mesh grows (amortised) with the
+    // splits decoded or re-applied.
     size_t next_chunk = 0;
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;
@@ -206,6 +233,7 @@ struct Decoder::Impl {
         if (!s.models) s.models = std::make_unique<LayerModels>();
         Status st = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
                                 hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, s.models.get(), nullptr);
+        *failed_layer = layer;  // until it has proved good
         if (!st.ok()) return st.Context("layer " + std::to_string(layer));
         ++s.decoded;
         if (s.decoded == hierarchy.layer_count(leaf)) s.models.reset();
@@ -217,6 +245,7 @@ struct Decoder::Impl {
       const LayerInfo& want = hierarchy.leaf_layers[leaf][layer];
       if (s.mesh.vertex_count() != want.vertex_count || s.mesh.faces().size() != want.face_count)
         return Status::Error("layer " + std::to_string(layer) + " disagrees with the hierarchy's counts");
+      *failed_layer = 0;
     }
     return Status();
   }
@@ -279,74 +308,112 @@ const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
 void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 
 Status Decoder::Select(const std::vector<int>& layers) {
-  Impl& d = *impl_;
   const uint32_t n = leaf_count();
   if (layers.size() != n)
     return Status::Error("selection names " + std::to_string(layers.size()) + " leaves; the file has " + std::to_string(n));
+  // Only the leaves whose selection changes need work.
+  std::vector<std::pair<uint32_t, int>> changes;
   for (uint32_t leaf = 0; leaf < n; ++leaf)
-    if (layers[leaf] < kAbsent || (layers[leaf] > int(layer_count(leaf))))
-      return Status::Error("leaf " + std::to_string(leaf) + " has " + std::to_string(layer_count(leaf)) +
-                           " layers; " + std::to_string(layers[leaf]) + " requested");
-  std::vector<bool> needs(n);
-  for (uint32_t leaf = 0; leaf < n; ++leaf) needs[leaf] = layers[leaf] != kAbsent && !d.leaves[leaf].has_base;
-  std::vector<std::string> failures;
-  d.FetchBases(0, needs, &failures);
-  // Fetch what each leaf lacks (sequentially), then decode the leaves in
-  // parallel: each touches only its own state.
-  std::vector<std::vector<std::vector<uint8_t>>> chunks(n);
-  std::vector<Status> result(n);
-  for (uint32_t leaf = 0; leaf < n; ++leaf) {
-    if (layers[leaf] == kAbsent) continue;
-    if (!d.leaves[leaf].has_base) {
-      result[leaf] = Status::Error("base unavailable");
-      continue;
-    }
-    result[leaf] = d.FetchLayers(leaf, static_cast<uint32_t>(layers[leaf]), &chunks[leaf]);
-  }
-  std::vector<uint64_t> applied(n, 0), undone(n, 0);
-  // Longest first, so that the last leaf a thread takes is a short one (the
-  // work is the vertices to add or remove); the results do not depend on it.
-  std::vector<uint64_t> work(n, 0);
-  for (uint32_t leaf = 0; leaf < n; ++leaf)
-    if (layers[leaf] != kAbsent && result[leaf].ok()) {
-      const int64_t target = d.hierarchy.leaf_layers[leaf][layers[leaf]].vertex_count;
-      work[leaf] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
-    }
-  ParallelForInOrder(LargestFirst(work), d.threads, [&](size_t index) {
-    const uint32_t leaf = static_cast<uint32_t>(index);
-    if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
-    result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
-                               &applied[leaf], &undone[leaf]);
-  });
-  for (uint32_t leaf = 0; leaf < n; ++leaf) {
-    d.stats.vsplits_applied += applied[leaf];
-    d.stats.vsplits_undone += undone[leaf];
-    if (layers[leaf] == kAbsent) {
-      d.leaves[leaf].selected = kAbsent;
-      continue;
-    }
-    const Status& st = result[leaf];
-    if (!st.ok()) {
-      const std::string prefix = "leaf " + std::to_string(leaf) + ":";
-      if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) { return f.rfind(prefix, 0) == 0; }))
-        failures.push_back(prefix + " " + st.message());
-      d.Discard(leaf);
-      continue;
-    }
-    d.leaves[leaf].selected = layers[leaf];
-  }
-  if (failures.empty()) return Status();
-  std::string message = std::to_string(failures.size()) + " damaged leaves; first: " + failures[0];
-  return Status::Error(message);
+    if (layers[leaf] != impl_->leaves[leaf].selected) changes.push_back({leaf, layers[leaf]});
+  return SelectLeaves(changes);
 }
 
-Status Decoder::SetLeaf(uint32_t leaf, int layers) {
-  if (leaf >= leaf_count()) return Status::Error("no leaf " + std::to_string(leaf));
-  std::vector<int> all(leaf_count());
-  for (uint32_t i = 0; i < leaf_count(); ++i) all[i] = impl_->leaves[i].selected;
-  all[leaf] = layers;
-  return Select(all);
+Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& changes) {
+  Impl& d = *impl_;
+  std::vector<std::pair<uint32_t, int>> todo = changes;
+  std::sort(todo.begin(), todo.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < todo.size(); ++i) {
+    const auto [leaf, layers] = todo[i];
+    if (leaf >= leaf_count()) return Status::Error("no leaf " + std::to_string(leaf));
+    if (i > 0 && todo[i - 1].first == leaf) return Status::Error("leaf " + std::to_string(leaf) + " listed twice");
+    if (layers < kAbsent || layers > int(layer_count(leaf)))
+      return Status::Error("leaf " + std::to_string(leaf) + " has " + std::to_string(layer_count(leaf)) + " layers; " +
+                           std::to_string(layers) + " requested");
+  }
+  const size_t m = todo.size();
+  d.stats.leaves_updated += m;
+  std::vector<uint32_t> needs;  // sorted
+  for (const auto& [leaf, layers] : todo)
+    if (layers != kAbsent && !d.leaves[leaf].has_base) needs.push_back(leaf);
+  std::vector<std::string> failures;
+  try {
+    d.FetchBases(0, needs, &failures);
+    // Fetch what each leaf lacks (sequentially), then decode the leaves in
+    // parallel: each touches only its own state.
+    std::vector<std::vector<std::vector<uint8_t>>> chunks(m);
+    std::vector<Status> result(m);
+    for (size_t i = 0; i < m; ++i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers == kAbsent) continue;
+      if (!d.leaves[leaf].has_base) {
+        result[i] = Status::Error("base unavailable");
+        continue;
+      }
+      result[i] = d.FetchLayers(leaf, static_cast<uint32_t>(layers), &chunks[i]);
+    }
+    std::vector<uint64_t> applied(m, 0), undone(m, 0);
+    std::vector<uint32_t> failed_layer(m, 0);
+    // Longest first, so that the last leaf a thread takes is a short one (the
+    // work is the vertices to add or remove); the results do not depend on it.
+    std::vector<uint64_t> work(m, 0);
+    for (size_t i = 0; i < m; ++i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers != kAbsent && result[i].ok()) {
+        const int64_t target = d.hierarchy.leaf_layers[leaf][layers].vertex_count;
+        work[i] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
+      }
+    }
+    ParallelForInOrder(LargestFirst(work), d.threads, [&](size_t i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers == kAbsent || !result[i].ok()) return;
+      // A leaf's own allocation failing is its error, not the process's.
+      try {
+        result[i] = d.SetLayers(leaf, static_cast<uint32_t>(layers), chunks[i], &applied[i], &undone[i], &failed_layer[i]);
+      } catch (const std::bad_alloc&) {
+        result[i] = Status::Error("out of memory");
+      }
+    });
+    for (size_t i = 0; i < m; ++i) {
+      const auto [leaf, layers] = todo[i];
+      d.stats.vsplits_applied += applied[i];
+      d.stats.vsplits_undone += undone[i];
+      if (layers == kAbsent) {
+        d.leaves[leaf].selected = kAbsent;
+        continue;
+      }
+      const Status& st = result[i];
+      if (!st.ok()) {
+        if (failed_layer[i] != 0)
+          d.Reject(ChunkKind::kLayer, d.hierarchy.tree.LeafNode(leaf), failed_layer[i], st.message());
+        const std::string prefix = "leaf " + std::to_string(leaf) + ":";
+        if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) { return f.rfind(prefix, 0) == 0; }))
+          failures.push_back(prefix + " " + st.message());
+        d.Discard(leaf);
+        continue;
+      }
+      d.leaves[leaf].selected = layers;
+    }
+  } catch (const std::bad_alloc&) {
+    // Every count is checked against the bytes before it is allocated for;
+    // a process short of memory still gets an error, not an abort.
+    for (const auto& [leaf, layers] : todo)
+      if (layers != kAbsent && d.leaves[leaf].selected != layers) d.Discard(leaf);
+    failures.push_back("out of memory");
+  }
+  if (failures.empty()) return Status();
+  return Status::Error(failures.size() == 1 ? failures[0]
+                                            : std::to_string(failures.size()) + " problems; first: " + failures[0]);
 }
+
+Status Decoder::SetLeaf(uint32_t leaf, int layers) { return SelectLeaves({{leaf, layers}}); }
+
+bool Decoder::ChunkUsable(ChunkKind kind, uint32_t node, uint32_t layer) const {
+  return impl_->Available(kind, node, layer);
+}
+const ChunkEntry* Decoder::FindChunk(ChunkKind kind, uint32_t node, uint32_t layer) const {
+  return impl_->Entry(kind, node, layer);
+}
+bool Decoder::BaseAvailable(uint32_t leaf) const { return impl_->BaseAvailable(leaf); }
 
 DecodedMesh Decoder::Mesh() const {
   const Impl& d = *impl_;

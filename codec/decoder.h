@@ -15,15 +15,31 @@
 // node's merged base chunk is fetched instead of one chunk per leaf.
 //
 // Untrusted input: every field is validated against the spec; a bad file or
-// chunk gives an error Status naming it, never a crash or an out-of-bounds
-// read. Memory grows with what the hierarchy declares, which is checked
-// against the chunk sizes before anything large is allocated, plus 1.9 KB
-// of layer models for each leaf with layers decoded and layers still to
-// decode (at most 65536 leaves: 123 MB at worst; 15 KB for 8 leaves).
+// chunk gives an error Status naming it, never a crash, an out-of-bounds
+// read or an exception (an allocation that fails is that chunk's or leaf's
+// error). A chunk that fails its checksum or its decoding is rejected for
+// good (not fetched again) and reported, also when its leaves recover from
+// other chunks (a damaged merged base: the children's own bases).
+//
+// Memory (issue 14): nothing is allocated for a count before the bytes
+// prove it; what stays is what the data decoded to. Peak memory is at most
+//   c x (bytes of the chunks the selection reads) + 123 MB,
+// c = 6.5 KB: a base chunk may declare 256 faces per byte (spec section 10)
+// and Draco allocates about 24 bytes per declared face (its corner table)
+// before reading them, a layer chunk at most 160 vertex splits per byte,
+// each about 100 bytes of mesh while decoding (vectors grow as the data
+// proves the splits, amortised; never sized from the hierarchy's claim).
+// The fixed part is 1.9 KB of layer models for each leaf with layers still
+// to decode (65536 leaves at most: 123 MB; 15 KB for 8 leaves). Real files
+// are far below c: the cow's full decode peaks at about 40 bytes per file
+// byte. Time: linear in the bytes read, plus O(F log F) per split for F
+// faces around its vertex; Select and SelectLeaves touch only the leaves
+// whose selection changes.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "bitstream/container.h"
@@ -62,6 +78,7 @@ class Decoder {
     uint64_t bytes_fetched = 0;
     uint64_t vsplits_applied = 0;
     uint64_t vsplits_undone = 0;
+    uint64_t leaves_updated = 0;  // leaves Select and SelectLeaves worked on
   };
 
   // Reads and validates the header, directory and hierarchy.
@@ -83,9 +100,22 @@ class Decoder {
   // leaves that failed are left out and reported in the message; the others
   // hold their new selection.
   Status Select(const std::vector<int>& layers);
+  // Changes the listed leaves (leaf, layers), each listed once; the others
+  // are untouched. The work is the listed leaves' and the chunks they need,
+  // whatever the file's leaf count.
+  Status SelectLeaves(const std::vector<std::pair<uint32_t, int>>& leaf_layers);
   // Changes one leaf; the others are untouched.
   Status SetLeaf(uint32_t leaf, int layers);
   int selected(uint32_t leaf) const;
+
+  // The directory entry of a chunk, or null.
+  const ChunkEntry* FindChunk(ChunkKind kind, uint32_t node, uint32_t layer) const;
+  // Whether the chunk is in the directory, the fetcher has it and it has not
+  // been rejected.
+  bool ChunkUsable(ChunkKind kind, uint32_t node, uint32_t layer) const;
+  // Whether `leaf` has its base or can get it: no base faces, or a usable
+  // base chunk of its own or of an ancestor.
+  bool BaseAvailable(uint32_t leaf) const;
 
   // The selected leaves as one mesh. Vertices shared by leaves (joint
   // boundaries) appear once, so any selection is crack-free.

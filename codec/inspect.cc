@@ -1,6 +1,7 @@
 #include "codec/inspect.h"
 
 #include <cstdio>
+#include <new>
 #include <sstream>
 
 #include "codec/base_layer.h"
@@ -16,9 +17,7 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-}  // namespace
-
-StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
+StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   FileInfo info;
   info.file_bytes = size;
   auto index = ParseContainerIndex(data, size, size);
@@ -51,12 +50,13 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
     VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.kind == ChunkKind::kBase) {
-      auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits,
-                                  h.nodes[e.node].base_face_count, &info.categories);
-      if (!base.ok()) return base.status().Context(where);
+      // Every check the decoder makes of a base chunk (the hierarchy's
+      // counts included), for every base chunk, merged or not.
+      auto bases = DecodeNodeBase(h, e.node, data + e.offset, e.length, &info.categories);
+      if (!bases.ok()) return bases.status().Context(where);
       info.base_bytes_by_level[tree.Level(e.node)] += e.length;
       if (tree.IsLeafNode(e.node)) {
-        LeafBase lb = std::move(SplitBaseByLeaf(base.value(), 1)[0]);
+        LeafBase lb = std::move(bases.value()[0]);
         std::vector<GridPos> positions;
         for (const VertexKey& k : lb.vertices) positions.push_back(k.q);
         if (!leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces)))
@@ -70,6 +70,16 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
     }
   }
   return info;
+}
+
+}  // namespace
+
+StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
+  try {
+    return Inspect(data, size);
+  } catch (const std::bad_alloc&) {
+    return Status::Error("out of memory");
+  }
 }
 
 std::string FormatInfoText(const FileInfo& info) {

@@ -1,6 +1,9 @@
 // What `vdpm info` reports: the hierarchy and where every byte of a file
-// goes. Inspect decodes and validates every chunk, so it doubles as a full
-// check of a file.
+// goes. InspectFile decodes and validates every chunk with the decoder's
+// own checks (every base chunk against the hierarchy's counts, merged or
+// not; every layer), so it doubles as a full check of a file: it fails
+// wherever any selection's decoding would. Memory and time as the
+// Decoder's for the whole file (decoder.h).
 #pragma once
 
 #include <cstdint>

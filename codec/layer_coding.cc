@@ -148,12 +148,14 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   // The hierarchy fixes how many splits the layer holds. A split decodes at
   // least five adaptive bits, each of which costs at least log2(2048/2033)
   // bits (spec 5.2): no chunk holds more than 151 splits a byte of the data
-  // it reads. This bounds what a hostile hierarchy count makes us allocate.
+  // it reads. Even so nothing is allocated for the claim: the mesh grows
+  // (amortised) with the splits the data actually decodes, so junk that
+  // claims the bound fails at its first round having allocated nothing
+  // (issue 14, finding 2: 300 KB of it made 1.07 GB).
   const uint32_t start_vertices = mesh->vertex_count();
   if (expected_vertex_count <= start_vertices) return Status::Error("layer adds no vertices");
   const uint64_t split_count = expected_vertex_count - start_vertices;
   if (split_count > MaxSplitsInLayerChunk(size)) return Status::Error("layer chunk too short for its split count");
-  mesh->Reserve(expected_vertex_count, mesh->faces().size() + 2 * split_count);
 
   RangeDecoder rc(data, size);
   const uint32_t predictor = rc.Direct(kPredictorBits);

@@ -73,15 +73,6 @@ bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
   return unique_directed_edges_;
 }
 
-void LeafMesh::Reserve(size_t vertices, size_t faces) {
-  positions_.reserve(vertices);
-  head_.reserve(vertices);
-  face_count_.reserve(vertices);
-  faces_.reserve(faces);
-  // corner_next_ may be longer than 3 faces: sized once here, not per split.
-  if (corner_next_.size() < 3 * faces) corner_next_.resize(3 * faces, kNone);
-}
-
 void LeafMesh::SortedNeighbors(uint32_t v, std::vector<uint32_t>* out) const {
   out->clear();
   // Each neighbour appears in two faces around v: skip repeats while

@@ -109,8 +109,6 @@ class LeafMesh {
   // split of vs between vl and vr moves), or 0 if the walk never gets there.
   uint32_t WedgeSize(uint32_t vs, uint32_t vl, uint32_t vr) const;
   void SetPosition(uint32_t v, const GridPos& p) { positions_[v] = p; }
-  // Room for this many vertices and faces without reallocation.
-  void Reserve(size_t vertices, size_t faces);
 
  private:
   // The face in which vs is directly followed by `next`, or UINT32_MAX.

@@ -44,10 +44,12 @@ TEST(Resilience, DamageInOneChunkCostsOnlyItsLeaf) {
     Status st = d->Select(Full(*d));
     const DecodedMesh out = d->Mesh();
     // A damaged merged base is replaced by its children's bases, and a full
-    // selection never reads a leaf's own base: nothing is lost. A damaged
-    // layer costs its leaf only.
+    // selection never reads a leaf's own base: nothing is lost, but the
+    // root's damaged base (the one a full selection reads) is reported. A
+    // damaged layer costs its leaf only.
     const bool layer = e.kind == ChunkKind::kLayer;
-    EXPECT_EQ(st.ok(), !layer) << ChunkKindName(e.kind) << " node " << e.node;
+    const bool read = layer || (e.kind == ChunkKind::kBase && e.node == 0);
+    EXPECT_EQ(st.ok(), !read) << ChunkKindName(e.kind) << " node " << e.node;
     if (e.kind == ChunkKind::kBase && tree.IsLeafNode(e.node)) {
       // That leaf alone does read its own base chunk, and loses it.
       auto alone = Decoder::Open(std::make_unique<MemorySource>(damaged.data(), damaged.size())).value();

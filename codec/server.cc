@@ -1,12 +1,20 @@
 #include "codec/server.h"
 
+#include <set>
+#include <tuple>
+
 #include "bitstream/packet.h"
+#include "codec/inspect.h"
 
 namespace vdpm {
 
 StatusOr<std::unique_ptr<Server>> Server::Open(std::vector<uint8_t> file) {
   auto server = std::unique_ptr<Server>(new Server());
   server->file_ = std::move(file);
+  // Every chunk the server may send, validated first as a receiver would
+  // decode it (leaf base chunks included, which no full decode reads).
+  auto checked = InspectFile(server->file_.data(), server->file_.size());
+  if (!checked.ok()) return checked.status();
   auto d = Decoder::Open(std::make_unique<MemorySource>(server->file_.data(), server->file_.size()));
   if (!d.ok()) return d.status();
   server->decoder_ = std::move(d.value());
@@ -15,6 +23,13 @@ StatusOr<std::unique_ptr<Server>> Server::Open(std::vector<uint8_t> file) {
 
 StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t>>& have) const {
   ReceiverState state = ReceiverState::Empty(hierarchy());
+  // Held: what the receiver accepted. A packet whose own checksum holds may
+  // still be rejected against the directory, or be bytes other than the
+  // file's that the receiver's decoding rejects; only the file's own bytes
+  // for a chunk count (Open validated them), the rest the receiver lacks
+  // and is sent again. Recorded in chunk order, so that layers received out
+  // of order still count.
+  std::set<std::tuple<int, uint32_t, uint32_t>> held;
   for (size_t s = 0; s < have.size(); ++s) {
     PacketReader reader;
     reader.Push(have[s].data(), have[s].size());
@@ -31,10 +46,17 @@ StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t
         if (p.payload.size() != h.offset + h.length ||
             !std::equal(p.payload.begin(), p.payload.end(), file_.begin()))
           return Status::Error("stream " + std::to_string(s + 1) + " was cut from a different file");
+        state.has_header = true;
+        continue;
       }
-      state.Receive(hierarchy(), kind, p.node, p.layer);
+      const ChunkEntry* e = decoder_->FindChunk(kind, p.node, p.layer);
+      if (!e || p.payload.size() != e->length ||
+          !std::equal(p.payload.begin(), p.payload.end(), file_.begin() + static_cast<std::ptrdiff_t>(e->offset)))
+        continue;
+      held.insert({static_cast<int>(kind), p.node, p.layer});
     }
   }
+  for (const auto& [kind, node, layer] : held) state.Receive(hierarchy(), static_cast<ChunkKind>(kind), node, layer);
   return state;
 }
 

@@ -23,9 +23,18 @@ struct Transmission {
   ReceiverState after;          // what the receiver holds once it has the stream
 };
 
+// Promises (issue 14): the server sends no chunk it has not validated:
+// Open checks every chunk of the file as a receiver would decode it (the
+// decoder's checks, leaf base chunks included; see InspectFile) and fails on
+// the first that breaks the spec. StateAfter counts as held only what the
+// receiver accepted: the file's own bytes for a chunk (a packet whose own
+// checksum holds but whose bytes differ is lacking, and sent again).
+// Memory and time: Open as InspectFile (the Decoder's bound, decoder.h, for
+// the whole file); StateAfter linear in the streams' bytes; a transmission
+// linear in the file's size.
 class Server {
  public:
-  // Takes the file's bytes (validated as a decoder would).
+  // Takes the file's bytes, validated in full as described above.
   static StatusOr<std::unique_ptr<Server>> Open(std::vector<uint8_t> file);
 
   const Hierarchy& hierarchy() const { return decoder_->hierarchy(); }

@@ -7,13 +7,28 @@
 //   vdpm::DecodedMesh mesh = dec.Mesh();
 //
 // Every complete packet is checked (its own checksum, then the chunk's
-// checksum from the file's directory) and applied at once: a leaf appears
-// when its base (or an ancestor's merged base) arrives and refines with each
-// further layer, through the same incremental Decoder as files use. A
-// damaged or truncated packet is reported in problems() and skipped; the
-// packets after it still apply unless they depend on what was lost (a
-// layer waits for the layers before it; a leaf without a base waits).
-// Several streams of one file can be fed one after another.
+// length and checksum from the file's directory) and applied at once: a
+// leaf appears when its base (or an ancestor's merged base) arrives and
+// refines with each further layer, through the same incremental Decoder as
+// files use. A damaged or truncated packet is reported in problems() and
+// skipped; the packets after it still apply unless they depend on what was
+// lost (a layer waits for the layers before it; a leaf without a base
+// waits). Several streams of one file can be fed one after another.
+//
+// Packets before the stream header are held and judged against the
+// directory when it arrives; a packet that fails its chunk's length or
+// checksum is rejected (reported as such) and a later good copy of that
+// chunk is accepted; a repeat of a chunk held changes nothing. A stream set
+// that ends with no header received is rejected as a whole (has_header()
+// false, Mesh() empty).
+//
+// Time: linear in the bytes fed (resynchronisation included: see
+// PacketReader), plus the chunks' decoding; each accepted packet refreshes
+// only the leaves it serves (a base chunk: the leaves under its node; a
+// layer chunk: its leaf), never every leaf. Memory: the Decoder's bound
+// (decoder.h) for the chunks received, plus the packets held, plus five
+// bytes per byte of a stretch being resynchronised (buffer and prefix
+// checksums).
 #pragma once
 
 #include <memory>
@@ -47,15 +62,20 @@ class StreamDecoder {
 
  private:
   class Received;
+  static std::string Describe(const Packet& packet);
   void Apply(Packet packet);
-  void Refresh();
+  // Judges a packet against the directory and keeps it; false when it is
+  // rejected or a repeat.
+  bool Accept(Packet packet);
+  // The layers `leaf` can have from what is held: 1 .. l all usable.
+  uint32_t WantedLayers(uint32_t leaf) const;
+  void Refresh(const std::vector<uint32_t>& leaves);
 
   PacketReader reader_;
   std::unique_ptr<Decoder> decoder_;
   Received* received_ = nullptr;  // owned by decoder_ once it exists
-  std::unique_ptr<Received> pending_;
+  std::vector<Packet> held_;      // packets that came before the header
   std::vector<uint8_t> header_payload_;
-  std::vector<bool> damaged_;  // per leaf: gave up on it
   std::vector<std::string> problems_;
   Status fatal_;
 };
