@@ -24,6 +24,13 @@ target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)
 target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco Threads::Threads)
 
+# Issue 14's hostile inputs, generated with valid checksums (not part of the
+# library): for the tests, bench/hostile_check.sh and the fuzz seeds.
+add_library(vdpm_hostile_inputs STATIC hostile_inputs.cc)
+target_link_libraries(vdpm_hostile_inputs PUBLIC vdpm_codec)
+add_executable(make_hostile make_hostile.cc)
+target_link_libraries(make_hostile PRIVATE vdpm_hostile_inputs)
+
 if(VDPM_BUILD_TESTS)
   add_library(vdpm_test_support STATIC test_support.cc)
   target_link_libraries(vdpm_test_support PUBLIC vdpm_codec GTest::gtest)
@@ -42,7 +49,8 @@ if(VDPM_BUILD_TESTS)
     transmission_test.cc
     hierarchy_test.cc
     resilience_test.cc
+    hostile_test.cc
   )
-  target_link_libraries(codec_tests PRIVATE vdpm_test_support GTest::gtest_main)
+  target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
