@@ -257,13 +257,19 @@ TEST(HostileInput, EveryBaseIsCheckedWhereverItIsUsedServedOrCounted) {
   Status st = d->Select(All(*d));
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("base chunk of node 0"), std::string::npos) << st.message();
-  EXPECT_FALSE(Server::Open(off_by_one).ok());
+  auto off_server = Server::Open(off_by_one).value();
+  auto all = off_server->TransmitAll();  // would send the root's base
+  ASSERT_FALSE(all.ok());
+  EXPECT_NE(all.status().message().find("disagrees with the hierarchy"), std::string::npos) << all.status().message();
 
   const Bytes leaf_broken = hostile::LeafBaseBroken();
   EXPECT_FALSE(InspectFile(leaf_broken.data(), leaf_broken.size()).ok());
-  auto served = Server::Open(leaf_broken);
-  ASSERT_FALSE(served.ok());
-  EXPECT_NE(served.status().message().find("trailing bytes"), std::string::npos) << served.status().message();
+  auto server = Server::Open(leaf_broken).value();
+  EXPECT_TRUE(server->TransmitAll().ok());  // the root's merged base: leaf 0's own chunk is not sent
+  std::vector<LeafDecision> every(server->hierarchy().tree.leaf_count(), LeafDecision{1, true, 0});
+  auto flat = server->TransmitDecisions(every, ReceiverState::Empty(server->hierarchy()), /*merge=*/false);
+  ASSERT_FALSE(flat.ok());
+  EXPECT_NE(flat.status().message().find("trailing bytes"), std::string::npos) << flat.status().message();
 }
 
 // Finding 6: `--have` counted a packet whose own checksum held as held, even

@@ -1,6 +1,7 @@
 #include "codec/inspect.h"
 
 #include <cstdio>
+#include <memory>
 #include <new>
 #include <sstream>
 
@@ -39,7 +40,10 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   info.base_bytes_by_level.assign(tree.levels + 1, 0);
 
   std::vector<LeafMesh> leaf_mesh(tree.leaf_count());
-  std::vector<LayerModels> leaf_models(tree.leaf_count());  // layers come in order: directory order is by layer
+  // Layers come in order (the directory's is by layer), each leaf's models
+  // carried from one to the next: held only from a leaf's first layer to
+  // its last, not 1.9 KB for every leaf of the file at once.
+  std::vector<std::unique_ptr<LayerModels>> leaf_models(tree.leaf_count());
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
   info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
@@ -64,9 +68,11 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
       }
     } else {
       const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
+      if (!leaf_models[leaf]) leaf_models[leaf] = std::make_unique<LayerModels>();
       Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                              &leaf_mesh[leaf], &leaf_models[leaf], &info.categories);
+                              &leaf_mesh[leaf], leaf_models[leaf].get(), &info.categories);
       if (!st.ok()) return st.Context(where);
+      if (e.layer == h.layer_count(leaf)) leaf_models[leaf].reset();
     }
   }
   return info;

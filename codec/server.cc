@@ -1,24 +1,48 @@
 #include "codec/server.h"
 
+#include <algorithm>
+#include <map>
 #include <set>
 #include <tuple>
 
 #include "bitstream/packet.h"
-#include "codec/inspect.h"
+#include "codec/base_layer.h"
 
 namespace vdpm {
 
 StatusOr<std::unique_ptr<Server>> Server::Open(std::vector<uint8_t> file) {
   auto server = std::unique_ptr<Server>(new Server());
   server->file_ = std::move(file);
-  // Every chunk the server may send, validated first as a receiver would
-  // decode it (leaf base chunks included, which no full decode reads).
-  auto checked = InspectFile(server->file_.data(), server->file_.size());
-  if (!checked.ok()) return checked.status();
   auto d = Decoder::Open(std::make_unique<MemorySource>(server->file_.data(), server->file_.size()));
   if (!d.ok()) return d.status();
   server->decoder_ = std::move(d.value());
+  server->base_checked_.assign(server->hierarchy().tree.node_count(), false);
   return server;
+}
+
+Status Server::Validate(const std::vector<uint32_t>& nodes,
+                        const std::vector<std::pair<uint32_t, uint32_t>>& layers) const {
+  const Hierarchy& h = hierarchy();
+  for (uint32_t node : nodes) {
+    if (base_checked_[node]) continue;
+    const std::string name = "base chunk of node " + std::to_string(node);
+    const ChunkEntry* e = decoder_->FindChunk(ChunkKind::kBase, node, 0);
+    if (!e) return Status::Error("internal: no " + name);
+    const uint8_t* bytes = file_.data() + e->offset;
+    VDPM_RETURN_IF_ERROR(VerifyChunk(*e, bytes, static_cast<size_t>(e->length)).Context(name));
+    auto bases = DecodeNodeBase(h, node, bytes, static_cast<size_t>(e->length), nullptr);
+    if (!bases.ok()) return bases.status().Context(name);
+    base_checked_[node] = true;
+  }
+  // Layers: decoded by the server's own decoder up to the highest layer
+  // needed (a layer is valid exactly when it decodes on the ones before).
+  std::map<uint32_t, uint32_t> highest;
+  for (const auto& [leaf, layer] : layers) highest[leaf] = std::max(highest[leaf], layer);
+  std::vector<std::pair<uint32_t, int>> raise;
+  for (const auto& [leaf, layer] : highest)
+    if (decoder_->selected(leaf) < int(layer)) raise.push_back({leaf, int(layer)});
+  if (raise.empty()) return Status();
+  return decoder_->SelectLeaves(raise);
 }
 
 StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t>>& have) const {
@@ -56,6 +80,14 @@ StatusOr<ReceiverState> Server::StateAfter(const std::vector<std::vector<uint8_t
       held.insert({static_cast<int>(kind), p.node, p.layer});
     }
   }
+  // Held chunks count once they validate; the receiver rejected the others.
+  std::vector<uint32_t> nodes;
+  std::vector<std::pair<uint32_t, uint32_t>> layers;
+  for (const auto& [kind, node, layer] : held) {
+    if (static_cast<ChunkKind>(kind) == ChunkKind::kBase) nodes.push_back(node);
+    else layers.push_back({node - hierarchy().tree.first_leaf_node(), layer});
+  }
+  VDPM_RETURN_IF_ERROR(Validate(nodes, layers).Context("a chunk the receiver holds"));
   for (const auto& [kind, node, layer] : held) state.Receive(hierarchy(), static_cast<ChunkKind>(kind), node, layer);
   return state;
 }
@@ -88,6 +120,7 @@ StatusOr<Transmission> Server::TransmitDecisions(std::vector<LeafDecision> decis
   Transmission t;
   t.decisions = std::move(decisions);
   t.plan = PlanTransmission(hierarchy(), t.decisions, receiver, merge);
+  VDPM_RETURN_IF_ERROR(Validate(t.plan.base_nodes, t.plan.layers));
   auto stream = WriteStream(file_, index(), hierarchy(), t.plan);
   if (!stream.ok()) return stream.status();
   t.stream = std::move(stream.value());

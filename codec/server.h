@@ -23,18 +23,21 @@ struct Transmission {
   ReceiverState after;          // what the receiver holds once it has the stream
 };
 
-// Promises (issue 14): the server sends no chunk it has not validated:
-// Open checks every chunk of the file as a receiver would decode it (the
-// decoder's checks, leaf base chunks included; see InspectFile) and fails on
-// the first that breaks the spec. StateAfter counts as held only what the
-// receiver accepted: the file's own bytes for a chunk (a packet whose own
-// checksum holds but whose bytes differ is lacking, and sent again).
-// Memory and time: Open as InspectFile (the Decoder's bound, decoder.h, for
-// the whole file); StateAfter linear in the streams' bytes; a transmission
-// linear in the file's size.
+// Promises (issue 14): the server sends no chunk it has not validated as
+// a receiver would decode it: before a stream is cut, each base chunk in it
+// is decoded and checked against the hierarchy (DecodeNodeBase: leaf base
+// chunks too, which no full decode reads) and each layer decoded on top of
+// the layers before it (the Decoder's checks); the first that fails fails
+// the transmission, naming it. Results are kept, so each chunk is checked
+// once. StateAfter counts as held only what the receiver accepted: a packet
+// carrying the file's own bytes for a chunk that validates (a packet whose
+// own checksum holds but whose bytes differ is lacking, and sent again).
+// Memory and time: the Decoder's bound (decoder.h) for the chunks sent or
+// counted; StateAfter and a transmission's cutting linear in their bytes.
 class Server {
  public:
-  // Takes the file's bytes, validated in full as described above.
+  // Takes the file's bytes; reads and validates the header, directory and
+  // hierarchy (chunks are validated when first sent or counted).
   static StatusOr<std::unique_ptr<Server>> Open(std::vector<uint8_t> file);
 
   const Hierarchy& hierarchy() const { return decoder_->hierarchy(); }
@@ -56,10 +59,15 @@ class Server {
   // Vertex and face counts of the mesh a receiver in `state` decodes.
   StatusOr<std::pair<size_t, size_t>> DecodedCounts(const ReceiverState& state) const;
 
+  // Validates, as a receiver would decode them, the base chunks of `nodes`
+  // and each leaf's layers 1 .. l for the (leaf, l) in `layers`.
+  Status Validate(const std::vector<uint32_t>& nodes, const std::vector<std::pair<uint32_t, uint32_t>>& layers) const;
+
  private:
   std::vector<uint8_t> file_;
-  std::unique_ptr<Decoder> decoder_;
+  std::unique_ptr<Decoder> decoder_;  // its decoded layers are validated ones
   std::vector<LeafVertices> leaf_vertices_;  // computed on first use
+  mutable std::vector<bool> base_checked_;   // per node: its base chunk validated
 };
 
 }  // namespace vdpm
