@@ -53,4 +53,13 @@ if(VDPM_BUILD_TESTS)
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  # Issue 14's hostile inputs through every CLI command, each under a memory
+  # limit: prlimit, or ASan's own limit in a sanitizer build.
+  set(hostile_check_mode "")
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    set(hostile_check_mode --asan)
+  endif()
+  add_test(NAME hostile_inputs COMMAND ${CMAKE_SOURCE_DIR}/bench/hostile_check.sh ${CMAKE_BINARY_DIR} ${hostile_check_mode})
+  set_tests_properties(hostile_inputs PROPERTIES TIMEOUT 1200)
 endif()

@@ -201,6 +201,17 @@ Bytes JunkBeforeHeader(const Bytes& file) {
   return stream;
 }
 
+std::vector<std::pair<uint32_t, Bytes>> BaseChunks(const Bytes& file) {
+  Parts p = Split(file);
+  std::vector<std::pair<uint32_t, Bytes>> out;
+  for (size_t i = 0; i < p.index.chunks.size(); ++i)
+    if (p.index.chunks[i].kind == ChunkKind::kBase)
+      out.push_back({p.hierarchy.tree.LeavesUnder(p.index.chunks[i].node), p.payloads[i]});
+  return out;
+}
+
+Bytes FullStream(const Bytes& file) { return StreamOf(file); }
+
 Bytes Ball(uint32_t levels) { return Encode(shapes::UvSphere(38, 21), 2, levels, 8); }
 
 Bytes RootBaseCountOffByOne() {

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace vdpm::hostile {
@@ -56,6 +57,12 @@ Bytes LeafBaseBroken();
 // (its own checksum recomputed): a receiver rejects that packet against
 // the directory.
 Bytes WithForgedBasePacket(const Bytes& stream);
+
+// Every base chunk of `file` with the number of leaves under its node.
+std::vector<std::pair<uint32_t, Bytes>> BaseChunks(const Bytes& file);
+
+// The stream of all of `file` at full resolution (Server::TransmitAll).
+Bytes FullStream(const Bytes& file);
 
 // A valid file: the BALL sphere (38 x 21), k = 2, `levels` levels.
 Bytes Ball(uint32_t levels);

@@ -10,11 +10,11 @@ seconds="${FUZZ_SECONDS:-20}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDPM_BUILD_FUZZERS=ON \
   -DVDPM_BUILD_TESTS=OFF -DVDPM_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION" >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target vdpm fuzz_container fuzz_stream fuzz_layer >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target vdpm make_hostile fuzz_container fuzz_stream fuzz_layer fuzz_base >/dev/null
 
 # Seeds from the bundled cow, written by the fuzz build's own tool.
 seeds=.cache/fuzz/seeds
-mkdir -p "$seeds/container" "$seeds/stream" "$seeds/layer"
+mkdir -p "$seeds/container" "$seeds/stream" "$seeds/layer" "$seeds/base"
 vdpm=build-fuzz/examples/vdpm
 printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n' > "$seeds/tetra.off"
 "$vdpm" encode "$seeds/tetra.off" -o "$seeds/container/tetra.vdpm" --k 2 --levels 1 >/dev/null 2>&1
@@ -28,12 +28,19 @@ printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3
 # (top bit clear), one for the open.
 printf '\001\060\200\000' > "$seeds/layer/one_split"
 printf '\201\060\200\000' > "$seeds/layer/one_split_open"
+# Base seeds: the BALL's base chunks and one declaring 256 faces a byte
+# (codec/hostile_inputs.h), each after fuzz_base's leaf count and grid byte.
+build-fuzz/codec/make_hostile --base-seeds "$seeds/base"
 
-for target in container stream layer; do
+for target in container stream layer base; do
   corpus=".cache/fuzz/$target"
   mkdir -p "$corpus"
   echo "fuzz_$target: ${seconds}s"
-  build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # fuzz_base under an allocation cap: Draco's allocation for what a 4 KB
+  # input declares stays under 40 MB (decoder.h); more is a finding.
+  limits=(-rss_limit_mb=2048)
+  [ "$target" = base ] && limits=(-rss_limit_mb=512 -malloc_limit_mb=64 -max_len=4096)
+  build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 "${limits[@]}" \
     -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" 2>&1 |
     grep -E "^(stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" || true
   if ls .cache/fuzz/crash-$target-* >/dev/null 2>&1; then
