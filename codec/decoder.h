@@ -21,20 +21,24 @@
 // good (not fetched again) and reported, also when its leaves recover from
 // other chunks (a damaged merged base: the children's own bases).
 //
-// Memory (issue 14): nothing is allocated for a count before the bytes
-// prove it; what stays is what the data decoded to. Peak memory is at most
-//   c x (bytes of the chunks the selection reads) + 123 MB,
-// c = 6.5 KB: a base chunk may declare 256 faces per byte (spec section 10)
-// and Draco allocates about 24 bytes per declared face (its corner table)
-// before reading them, a layer chunk at most 160 vertex splits per byte,
-// each about 100 bytes of mesh while decoding (vectors grow as the data
-// proves the splits, amortised; never sized from the hierarchy's claim).
+// Memory (issue 14): nothing is allocated for a declared count before the
+// bytes prove it, except what Draco allocates for a base chunk's declared
+// faces (checked first against the hierarchy and against 256 faces a byte,
+// spec section 10). Peak memory is at most
+//   c x (bytes of the chunks the selection reads) + 123 MB,  c = 32 KB,
+// the bound the format's limits imply: a base chunk may declare 256 faces a
+// byte (Draco allocates about 34 bytes a declared face before reading the
+// data, 9 KB a byte: what a hostile chunk can cost; one that truly decodes
+// to that many faces, about 70 bytes a face with the decoder's copies:
+// 18 KB a byte), a layer chunk 160 vertex splits a byte (about 190 bytes a
+// split: the leaf's mesh, grown amortised as the data proves the splits and
+// never from the hierarchy's claim, and the output arrays: 30 KB a byte).
 // The fixed part is 1.9 KB of layer models for each leaf with layers still
 // to decode (65536 leaves at most: 123 MB; 15 KB for 8 leaves). Real files
-// are far below c: the cow's full decode peaks at about 40 bytes per file
-// byte. Time: linear in the bytes read, plus O(F log F) per split for F
-// faces around its vertex; Select and SelectLeaves touch only the leaves
-// whose selection changes.
+// are far below c: the cow at 65536 leaves decodes in 17 bytes a file byte.
+// Time: linear in the bytes read, plus O(F log F) per vertex split for F
+// faces around its vertex; Select and SelectLeaves work on the leaves whose
+// selection changes only.
 #pragma once
 
 #include <cstdint>
