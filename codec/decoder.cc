@@ -257,7 +257,30 @@ struct Decoder::Impl {
 Decoder::Decoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Decoder::~Decoder() = default;
 
+namespace {
+
+StatusOr<std::unique_ptr<Decoder>> OutOfMemory() { return Status::Error("out of memory opening the file"); }
+
+}  // namespace
+
 StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> source) {
+  try {
+    return OpenUnchecked(std::move(source));
+  } catch (const std::bad_alloc&) {
+    return OutOfMemory();
+  }
+}
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
+                                                        std::unique_ptr<ChunkFetcher> fetcher) {
+  try {
+    return OpenIndexedUnchecked(std::move(index), hierarchy_chunk, std::move(fetcher));
+  } catch (const std::bad_alloc&) {
+    return OutOfMemory();
+  }
+}
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenUnchecked(std::unique_ptr<ByteSource> source) {
   const uint64_t file_size = source->size();
   std::vector<uint8_t> head;
   if (file_size < kFileHeaderSize) return Status::Error("file too short for a .vdpm header (" + std::to_string(file_size) + " bytes)");
@@ -273,11 +296,12 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> sou
   auto fetcher = std::make_unique<SourceFetcher>(std::move(source));
   std::vector<uint8_t> hierarchy;
   VDPM_RETURN_IF_ERROR(fetcher->Fetch(index->chunks[0], &hierarchy));
-  return OpenIndexed(std::move(index.value()), hierarchy, std::move(fetcher));
+  return OpenIndexedUnchecked(std::move(index.value()), hierarchy, std::move(fetcher));
 }
 
-StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
-                                                        std::unique_ptr<ChunkFetcher> fetcher) {
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexedUnchecked(ContainerIndex index,
+                                                                 const std::vector<uint8_t>& hierarchy_chunk,
+                                                                 std::unique_ptr<ChunkFetcher> fetcher) {
   auto impl = std::make_unique<Impl>();
   impl->index = std::move(index);
   impl->fetcher = std::move(fetcher);

@@ -136,6 +136,11 @@ class Decoder {
  private:
   struct Impl;
   explicit Decoder(std::unique_ptr<Impl> impl);
+  // Open and OpenIndexed, which turn an allocation failure into an error.
+  static StatusOr<std::unique_ptr<Decoder>> OpenUnchecked(std::unique_ptr<ByteSource> source);
+  static StatusOr<std::unique_ptr<Decoder>> OpenIndexedUnchecked(ContainerIndex index,
+                                                                 const std::vector<uint8_t>& hierarchy_chunk,
+                                                                 std::unique_ptr<ChunkFetcher> fetcher);
   std::unique_ptr<Impl> impl_;
 };
 
