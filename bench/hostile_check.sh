@@ -31,7 +31,7 @@ check() {
   local name="$1" want="$2" message="$3" bound="$4" max_s="$5" was="$6"; shift 7
   local rc
   if [ "$asan" = --asan ]; then
-    ASAN_OPTIONS="allocator_may_return_null=1:hard_rss_limit_mb=$bound:detect_leaks=0" \
+    ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1:hard_rss_limit_mb=$bound" \
       /usr/bin/time -f '%M %e' -o "$work/time" timeout $((max_s * 20)) "$@" >"$work/out" 2>"$work/err"; rc=$?
   else
     /usr/bin/time -f '%M %e' -o "$work/time" timeout $((max_s * 4)) prlimit --as=$((limit_mb << 20)) "$@" \
@@ -42,7 +42,7 @@ check() {
   [ "$rc" -eq "$want" ] || verdict="$verdict exit $rc, want $want;"
   [ "$rc" -eq 124 ] && verdict="$verdict killed after $((max_s * 4)) s;"
   [ "$rc" -ge 128 ] && verdict="$verdict died of signal $((rc - 128));"
-  grep -q "AddressSanitizer\|UndefinedBehaviorSanitizer\|runtime error" "$work/err" && verdict="$verdict sanitizer report;"
+  grep -q "Sanitizer\|runtime error" "$work/err" && verdict="$verdict sanitizer report;"
   if [ -n "$message" ]; then
     if [ "${message:0:1}" = "!" ]; then grep -qF -- "${message:1}" "$work/err" && verdict="$verdict says '${message:1}';"
     else grep -qF -- "$message" "$work/err" || verdict="$verdict lacks '$message';"; fi
