@@ -131,43 +131,72 @@ struct Decoder::Impl {
     return Status();
   }
 
-  // Fetches the bases of the leaves in `needs` (sorted) under `node`, using
-  // the node's merged base when all of its leaves need one. Visits only the
-  // nodes above needing leaves.
-  Status FetchBases(uint32_t node, const std::vector<uint32_t>& needs, std::vector<std::string>* failures) {
+  // A problem Select reports: about a leaf, or (leaf kNoLeaf) a chunk.
+  static constexpr uint32_t kNoLeaf = UINT32_MAX;
+  static constexpr const char* kNotReceived = "base not received";
+  using Failures = std::vector<std::pair<uint32_t, std::string>>;
+
+  // Fetches the bases of the leaves in `needs` (sorted) under `node`: the
+  // node's merged base when all of its leaves need one, else the
+  // descendants', and the node's merged base for the needing leaves the
+  // descendants could not serve (a leaf may take its base from any
+  // ancestor's chunk, spec section 13). Visits only the nodes above needing
+  // leaves.
+  void FetchBases(uint32_t node, const std::vector<uint32_t>& needs, Failures* failures) {
     const Tree& tree = hierarchy.tree;
     const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
     const uint32_t needed = static_cast<uint32_t>(std::lower_bound(needs.begin(), needs.end(), first + count) -
                                                   std::lower_bound(needs.begin(), needs.end(), first));
-    if (needed == 0) return Status();
+    if (needed == 0) return;
     const bool no_chunk = hierarchy.nodes[node].base_face_count == 0;
-    const bool available = no_chunk || Available(ChunkKind::kBase, node, 0);
-    if (tree.IsLeafNode(node) && !available) {
-      const std::string* why = Rejection(ChunkKind::kBase, node, 0);
-      failures->push_back("leaf " + std::to_string(first) + ": " +
-                          (why ? ChunkName(ChunkKind::kBase, node, 0) + " was rejected: " + *why : "base not received"));
-      return Status::Error("base unavailable");
-    }
-    if (available && (needed == count || tree.IsLeafNode(node))) {
-      Status st = FetchNodeBase(node);
-      if (st.ok()) return st;
-      if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
-      if (tree.IsLeafNode(node)) {
-        failures->push_back("leaf " + std::to_string(first) + ": " + st.message());
-        return st;
+    bool available = no_chunk || Available(ChunkKind::kBase, node, 0);
+    if (tree.IsLeafNode(node)) {
+      if (!available) {
+        const std::string* why = Rejection(ChunkKind::kBase, node, 0);
+        failures->push_back({first, why ? ChunkName(ChunkKind::kBase, node, 0) + " was rejected: " + *why : kNotReceived});
+        return;
       }
+      Status st = FetchNodeBase(node, needs);
+      if (!st.ok()) {
+        if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
+        failures->push_back({first, st.message()});
+      }
+      return;
+    }
+    if (available && needed == count) {
+      Status st = FetchNodeBase(node, needs);
+      if (st.ok()) return;
+      if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
       // A damaged merged base: reported (the file breaks a MUST), and the
       // children's own chunks stand in for it.
-      failures->push_back(st.message() + " (its leaves fall back to their own base chunks)");
+      failures->push_back({kNoLeaf, st.message() + " (its leaves fall back to their own base chunks)"});
+      available = false;
     }
-    for (uint32_t c = 0; c < tree.k; ++c) {
-      Status st = FetchBases(tree.Child(node, c), needs, failures);
-      (void)st;
+    Failures below;
+    for (uint32_t c = 0; c < tree.k; ++c) FetchBases(tree.Child(node, c), needs, &below);
+    if (available && !below.empty()) {
+      Status st = FetchNodeBase(node, needs);
+      if (st.ok()) {
+        // A leaf it served lacks nothing; a damaged chunk of its own is
+        // still reported.
+        Failures kept;
+        for (auto& [leaf, what] : below) {
+          if (leaf == kNoLeaf || !leaves[leaf].has_base) kept.push_back({leaf, std::move(what)});
+          else if (what != kNotReceived)
+            kept.push_back({kNoLeaf, "leaf " + std::to_string(leaf) + ": " + what + " (an ancestor's base stood in)"});
+        }
+        below = std::move(kept);
+      } else {
+        if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
+        failures->push_back({kNoLeaf, st.message()});
+      }
     }
-    return Status();
+    failures->insert(failures->end(), below.begin(), below.end());
   }
 
-  Status FetchNodeBase(uint32_t node) {
+  // Installs the node's base for the leaves in `needs` (sorted) under it
+  // that lack one.
+  Status FetchNodeBase(uint32_t node, const std::vector<uint32_t>& needs) {
     const Tree& tree = hierarchy.tree;
     const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
     std::vector<LeafBase> bases(count);
@@ -178,8 +207,8 @@ struct Decoder::Impl {
       if (!decoded.ok()) return decoded.status().Context(ChunkName(ChunkKind::kBase, node, 0));
       bases = std::move(decoded.value());
     }
-    for (uint32_t i = 0; i < count; ++i)
-      if (!leaves[first + i].has_base) VDPM_RETURN_IF_ERROR(InstallBase(first + i, std::move(bases[i])));
+    for (auto it = std::lower_bound(needs.begin(), needs.end(), first); it != needs.end() && *it < first + count; ++it)
+      if (!leaves[*it].has_base) VDPM_RETURN_IF_ERROR(InstallBase(*it, std::move(bases[*it - first])));
     return Status();
   }
 
@@ -359,7 +388,7 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
   std::vector<uint32_t> needs;  // sorted
   for (const auto& [leaf, layers] : todo)
     if (layers != kAbsent && !d.leaves[leaf].has_base) needs.push_back(leaf);
-  std::vector<std::string> failures;
+  Impl::Failures failures;
   try {
     d.FetchBases(0, needs, &failures);
     // Fetch what each leaf lacks (sequentially), then decode the leaves in
@@ -409,9 +438,8 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
       if (!st.ok()) {
         if (failed_layer[i] != 0)
           d.Reject(ChunkKind::kLayer, d.hierarchy.tree.LeafNode(leaf), failed_layer[i], st.message());
-        const std::string prefix = "leaf " + std::to_string(leaf) + ":";
-        if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) { return f.rfind(prefix, 0) == 0; }))
-          failures.push_back(prefix + " " + st.message());
+        if (std::none_of(failures.begin(), failures.end(), [&](const auto& f) { return f.first == leaf; }))
+          failures.push_back({leaf, st.message()});
         d.Discard(leaf);
         continue;
       }
@@ -422,11 +450,12 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
     // a process short of memory still gets an error, not an abort.
     for (const auto& [leaf, layers] : todo)
       if (layers != kAbsent && d.leaves[leaf].selected != layers) d.Discard(leaf);
-    failures.push_back("out of memory");
+    failures.push_back({Impl::kNoLeaf, "out of memory"});
   }
   if (failures.empty()) return Status();
-  return Status::Error(failures.size() == 1 ? failures[0]
-                                            : std::to_string(failures.size()) + " problems; first: " + failures[0]);
+  const auto& [leaf, what] = failures[0];
+  const std::string first = leaf == Impl::kNoLeaf ? what : "leaf " + std::to_string(leaf) + ": " + what;
+  return Status::Error(failures.size() == 1 ? first : std::to_string(failures.size()) + " problems; first: " + first);
 }
 
 Status Decoder::SetLeaf(uint32_t leaf, int layers) { return SelectLeaves({{leaf, layers}}); }

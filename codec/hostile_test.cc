@@ -244,6 +244,37 @@ TEST(HostileInput, JunkPacketBeforeTheHeaderIsRejectedAndTheGoodCopyUsed) {
   EXPECT_EQ(none.Mesh().face_count(), 0u);
 }
 
+// Spec section 16: a leaf takes its base from any ancestor's merged base it
+// holds, also when a sibling has its own. (A leaf's own base arriving first
+// made the root's merged base unusable for the others: they were given up
+// as "base not received".)
+TEST(HostileInput, StreamLeafTakesAnAncestorsBaseWhenASiblingHasItsOwn) {
+  const Bytes file = hostile::Ball(2);
+  auto d = Open(file);
+  ASSERT_TRUE(d->Select(All(*d)).ok());
+  const std::string want = CanonicalHash(d->Mesh());
+  const ChunkEntry* own = d->FindChunk(ChunkKind::kBase, d->hierarchy().tree.LeafNode(0), 0);
+  ASSERT_TRUE(own);
+  const Bytes all = hostile::FullStream(file);
+  PacketReader reader;
+  reader.Push(all.data(), all.size());
+  Packet p;
+  std::string problem;
+  ASSERT_EQ(reader.Next(&p, &problem), PacketReader::Result::kPacket);  // the header
+  Bytes stream;
+  WritePacket(p, &stream);
+  Packet leaf0;
+  leaf0.type = uint8_t(ChunkKind::kBase);
+  leaf0.node = own->node;
+  leaf0.payload.assign(file.begin() + static_cast<std::ptrdiff_t>(own->offset),
+                       file.begin() + static_cast<std::ptrdiff_t>(own->offset + own->length));
+  WritePacket(leaf0, &stream);
+  stream.insert(stream.end(), all.begin() + static_cast<std::ptrdiff_t>(reader.bytes_consumed()), all.end());
+  StreamDecoder dec;
+  EXPECT_EQ(StreamHash({&stream}, &dec), want);
+  EXPECT_TRUE(dec.problems().empty()) << dec.problems()[0];
+}
+
 // Finding 6: a root base_vertex_count off by one passed `info` and was
 // skipped silently by a full decode (the leaves fell back to their own
 // bases); a broken leaf base chunk, which no full decode reads, was served.
