@@ -102,7 +102,9 @@ class Decoder {
   // Sets every leaf's layer count: kAbsent (left out), or 0 (base) up to
   // layer_count(leaf). `layers.size()` must equal leaf_count(). On error the
   // leaves that failed are left out and reported in the message; the others
-  // hold their new selection.
+  // hold their new selection. A damaged chunk is an error even when its
+  // leaves recovered from other chunks (a merged base's children's, a
+  // leaf's ancestor's): the file breaks a MUST, and the caller hears of it.
   Status Select(const std::vector<int>& layers);
   // Changes the listed leaves (leaf, layers), each listed once; the others
   // are untouched. The work is the listed leaves' and the chunks they need,
