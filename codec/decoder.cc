@@ -427,7 +427,8 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
       }
     });
     for (size_t i = 0; i < m; ++i) {
-      const auto [leaf, layers] = todo[i];
+      const uint32_t leaf = todo[i].first;
+      const int layers = todo[i].second;
       d.stats.vsplits_applied += applied[i];
       d.stats.vsplits_undone += undone[i];
       if (layers == kAbsent) {
