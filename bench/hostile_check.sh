@@ -30,6 +30,9 @@ printf '%-44s %6s %9s %9s %8s  %s\n' command exit peak_mib bound_mib seconds was
 check() {
   local name="$1" want="$2" message="$3" bound="$4" max_s="$5" was="$6"; shift 7
   local rc
+  # ASan's shadow memory and redzones: twice the bound and 64 MiB more,
+  # except finding 1's, which is decoder.h's bound itself (below).
+  [ "$asan" = --asan ] && [ "${name:0:2}" != "1 " ] && bound=$((bound * 2 + 64))
   if [ "$asan" = --asan ]; then
     ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1:hard_rss_limit_mb=$bound" \
       /usr/bin/time -f '%M %e' -o "$work/time" timeout $((max_s * 20)) "$@" >"$work/out" 2>"$work/err"; rc=$?
