@@ -67,7 +67,9 @@ draco_bound=$limit_mb
 [ "$asan" = --asan ] && draco_bound=$((9 * 200000 / 1024 + 128))
 for cmd in info decode plan stream; do
   case $cmd in
-    decode) args=(--hash) ;; plan) args=(--view 0,0,1) ;; stream) args=(--view 0,0,1 -o "$work/s.vdps") ;; *) args=() ;;
+    # One decoding thread: thread stacks count against the limit on a
+    # many-core machine.
+    decode) args=(--hash --threads 1) ;; plan) args=(--view 0,0,1) ;; stream) args=(--view 0,0,1 -o "$work/s.vdps") ;; *) args=() ;;
   esac
   check "1 $cmd draco_faces_256.vdpm" 1 "" $draco_bound 60 "1.2 GB, 4-14 s, SIGABRT at 1 GB" -- \
     "$vdpm" $cmd "$h/draco_faces_256.vdpm" "${args[@]}"
@@ -88,7 +90,7 @@ want="$("$vdpm" decode "$h/ball.vdpm" --hash)"
 grep -q "not received" "$work/err" && { echo "FAIL 5: says 'not received'"; failures=$((failures + 1)); }
 # 6: MUSTs wherever a chunk is used, served or counted.
 check "6 info root_base_count.vdpm" 1 "disagrees with the hierarchy" 64 5 "exit 0" -- "$vdpm" info "$h/root_base_count.vdpm"
-check "6 decode root_base_count.vdpm" 1 "base chunk of node 0" 64 5 "exit 0, silent" -- "$vdpm" decode "$h/root_base_count.vdpm" --hash
+check "6 decode root_base_count.vdpm" 1 "base chunk of node 0" 64 5 "exit 0, silent" -- "$vdpm" decode "$h/root_base_count.vdpm" --hash --threads 1
 check "6 stream root_base_count.vdpm" 1 "disagrees" 64 5 "sent it" -- \
   "$vdpm" stream "$h/root_base_count.vdpm" --view 0,0,1 -o "$work/s.vdps"
 check "6 info leaf_base_broken.vdpm" 1 "trailing bytes" 64 5 "" -- "$vdpm" info "$h/leaf_base_broken.vdpm"
