@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <new>
 #include <unordered_map>
 
 #include "codec/base_layer.h"
@@ -56,6 +57,9 @@ struct Decoder::Impl {
   ContainerIndex index;
   Hierarchy hierarchy;
   std::map<std::tuple<int, uint32_t, uint32_t>, size_t> chunk_of;  // (kind, node, layer) -> entry
+  // Chunks that failed their checksum or decoding, by entry, with why: not
+  // fetched again (a stream may still bring another chunk for the leaves).
+  std::unordered_map<size_t, std::string> rejected;
   std::vector<LeafState> leaves;
   Stats stats;
   unsigned threads = 1;
@@ -65,20 +69,48 @@ struct Decoder::Impl {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
     return it == chunk_of.end() ? nullptr : &index.chunks[it->second];
   }
+  size_t EntryIndex(const ChunkEntry& e) const { return static_cast<size_t>(&e - index.chunks.data()); }
+  const std::string* Rejection(ChunkKind kind, uint32_t node, uint32_t layer) const {
+    const ChunkEntry* e = Entry(kind, node, layer);
+    if (!e) return nullptr;
+    auto it = rejected.find(EntryIndex(*e));
+    return it == rejected.end() ? nullptr : &it->second;
+  }
+  void Reject(ChunkKind kind, uint32_t node, uint32_t layer, const std::string& why) {
+    if (const ChunkEntry* e = Entry(kind, node, layer)) rejected.emplace(EntryIndex(*e), why);
+  }
 
   bool Available(ChunkKind kind, uint32_t node, uint32_t layer) const {
     const ChunkEntry* e = Entry(kind, node, layer);
-    return e && fetcher->Available(*e);
+    return e && !rejected.count(EntryIndex(*e)) && fetcher->Available(*e);
+  }
+
+  bool BaseAvailable(uint32_t leaf) const {
+    const Tree& tree = hierarchy.tree;
+    if (leaves[leaf].has_base || hierarchy.leaf_layers[leaf][0].face_count == 0) return true;
+    for (uint32_t node = tree.LeafNode(leaf);; node = tree.Parent(node)) {
+      if (Available(ChunkKind::kBase, node, 0)) return true;
+      if (node == 0) return false;
+    }
+  }
+
+  static std::string ChunkName(ChunkKind kind, uint32_t node, uint32_t layer) {
+    return std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
+           (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "");
   }
 
   StatusOr<std::vector<uint8_t>> Fetch(ChunkKind kind, uint32_t node, uint32_t layer) {
-    const std::string name = std::string(ChunkKindName(kind)) + " chunk of node " + std::to_string(node) +
-                             (kind == ChunkKind::kLayer ? " layer " + std::to_string(layer) : "");
+    const std::string name = ChunkName(kind, node, layer);
     const ChunkEntry* e = Entry(kind, node, layer);
     if (!e) return Status::Error("missing " + name);
+    if (const std::string* why = Rejection(kind, node, layer)) return Status::Error(name + " was rejected: " + *why);
     std::vector<uint8_t> bytes;
     VDPM_RETURN_IF_ERROR(fetcher->Fetch(*e, &bytes).Context(name));
-    VDPM_RETURN_IF_ERROR(VerifyChunk(*e, bytes.data(), bytes.size()).Context(name));
+    Status verified = VerifyChunk(*e, bytes.data(), bytes.size());
+    if (!verified.ok()) {
+      Reject(kind, node, layer, verified.message());
+      return verified.Context(name);
+    }
     ++stats.chunks_fetched;
     stats.bytes_fetched += bytes.size();
     return bytes;
@@ -100,75 +132,90 @@ struct Decoder::Impl {
     return Status();
   }
 
-  // Fetches the bases of every leaf under `node` that needs one, using the
-  // node's merged base when all of them do.
-  Status FetchBases(uint32_t node, const std::vector<bool>& needs, std::vector<std::string>* failures) {
+  // A problem Select reports: about a leaf, or (leaf kNoLeaf) a chunk.
+  static constexpr uint32_t kNoLeaf = UINT32_MAX;
+  static constexpr const char* kNotReceived = "base not received";
+  using Failures = std::vector<std::pair<uint32_t, std::string>>;
+
+  // Fetches the bases of the leaves in `needs` (sorted) under `node`: the
+  // node's merged base when all of its leaves need one, else the
+  // descendants', and the node's merged base for the needing leaves the
+  // descendants could not serve (a leaf may take its base from any
+  // ancestor's chunk, spec section 13). Visits only the nodes above needing
+  // leaves. With fallback off, neither a damaged merged base's descendants
+  // nor an ancestor stand in (conformance/run --no-fallback).
+  void FetchBases(uint32_t node, const std::vector<uint32_t>& needs, Failures* failures) {
     const Tree& tree = hierarchy.tree;
     const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
-    uint32_t needed = 0;
-    for (uint32_t l = first; l < first + count; ++l) needed += needs[l];
-    if (needed == 0) return Status();
-    const bool available = hierarchy.nodes[node].base_face_count == 0 || Available(ChunkKind::kBase, node, 0);
-    if (tree.IsLeafNode(node) && !available) {
-      failures->push_back("leaf " + std::to_string(first) + ": base not received");
-      return Status::Error("base not received");
-    }
-    bool tried = false;
-    if (available && (needed == count || tree.IsLeafNode(node))) {
-      tried = true;
-      Status st = FetchNodeBase(node);
-      if (st.ok()) return st;
-      if (tree.IsLeafNode(node)) {
-        failures->push_back("leaf " + std::to_string(first) + ": " + st.message());
-        return st;
+    const uint32_t needed = static_cast<uint32_t>(std::lower_bound(needs.begin(), needs.end(), first + count) -
+                                                  std::lower_bound(needs.begin(), needs.end(), first));
+    if (needed == 0) return;
+    const bool no_chunk = hierarchy.nodes[node].base_face_count == 0;
+    bool available = no_chunk || Available(ChunkKind::kBase, node, 0);
+    if (tree.IsLeafNode(node)) {
+      if (!available) {
+        const std::string* why = Rejection(ChunkKind::kBase, node, 0);
+        failures->push_back({first, why ? ChunkName(ChunkKind::kBase, node, 0) + " was rejected: " + *why : kNotReceived});
+        return;
       }
-      // A damaged merged base: fall back to the children's own chunks
-      // (unless fallback is off: then its leaves are unavailable).
-      if (!fallback) {
-        for (uint32_t l = first; l < first + count; ++l)
-          if (needs[l]) failures->push_back("leaf " + std::to_string(l) + ": " + st.message());
-        return st;
+      Status st = FetchNodeBase(node, needs);
+      if (!st.ok()) {
+        if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
+        failures->push_back({first, st.message()});
+      }
+      return;
+    }
+    if (available && needed == count) {
+      Status st = FetchNodeBase(node, needs);
+      if (st.ok()) return;
+      if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
+      if (!fallback) {  // conformance's merged-base-only mode: its leaves are unavailable
+        for (auto it = std::lower_bound(needs.begin(), needs.end(), first); it != needs.end() && *it < first + count; ++it)
+          failures->push_back({*it, st.message()});
+        return;
+      }
+      // A damaged merged base: reported (the file breaks a MUST), and the
+      // children's own chunks stand in for it.
+      failures->push_back({kNoLeaf, st.message() + " (its leaves fall back to their own base chunks)"});
+      available = false;
+    }
+    Failures below;
+    for (uint32_t c = 0; c < tree.k; ++c) FetchBases(tree.Child(node, c), needs, &below);
+    if (available && fallback && !below.empty()) {
+      Status st = FetchNodeBase(node, needs);
+      if (st.ok()) {
+        // A leaf it served lacks nothing; a damaged chunk of its own is
+        // still reported.
+        Failures kept;
+        for (auto& [leaf, what] : below) {
+          if (leaf == kNoLeaf || !leaves[leaf].has_base) kept.push_back({leaf, std::move(what)});
+          else if (what != kNotReceived)
+            kept.push_back({kNoLeaf, "leaf " + std::to_string(leaf) + ": " + what + " (an ancestor's base stood in)"});
+        }
+        below = std::move(kept);
+      } else {
+        if (!no_chunk) Reject(ChunkKind::kBase, node, 0, st.message());
+        failures->push_back({kNoLeaf, st.message()});
       }
     }
-    for (uint32_t c = 0; c < tree.k; ++c) {
-      Status st = FetchBases(tree.Child(node, c), needs, failures);
-      (void)st;
-    }
-    // Leaves whose own chunks are missing or damaged take their base from
-    // this node's merged base when it is at hand (spec section 13: any
-    // ancestor's merged base will do), unless fallback is off.
-    bool lacking = false;
-    for (uint32_t l = first; l < first + count; ++l) lacking = lacking || (needs[l] && !leaves[l].has_base);
-    if (lacking && fallback && !tried && hierarchy.nodes[node].base_face_count != 0 && available &&
-        FetchNodeBase(node).ok())
-      failures->erase(std::remove_if(failures->begin(), failures->end(),
-                                     [&](const std::string& f) {
-                                       for (uint32_t l = first; l < first + count; ++l)
-                                         if (leaves[l].has_base && f.rfind("leaf " + std::to_string(l) + ":", 0) == 0)
-                                           return true;
-                                       return false;
-                                     }),
-                      failures->end());
-    return Status();
+    failures->insert(failures->end(), below.begin(), below.end());
   }
 
-  Status FetchNodeBase(uint32_t node) {
+  // Installs the node's base for the leaves in `needs` (sorted) under it
+  // that lack one.
+  Status FetchNodeBase(uint32_t node, const std::vector<uint32_t>& needs) {
     const Tree& tree = hierarchy.tree;
     const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
     std::vector<LeafBase> bases(count);
     if (hierarchy.nodes[node].base_face_count != 0) {
       auto bytes = Fetch(ChunkKind::kBase, node, 0);
       if (!bytes.ok()) return bytes.status();
-      auto base = DecodeBaseChunk(bytes->data(), bytes->size(), count, hierarchy.grid.bits,
-                                  hierarchy.nodes[node].base_face_count, nullptr);
-      if (!base.ok()) return base.status().Context("base chunk of node " + std::to_string(node));
-      if (base->vertices.size() != hierarchy.nodes[node].base_vertex_count ||
-          base->faces.size() != hierarchy.nodes[node].base_face_count)
-        return Status::Error("base chunk of node " + std::to_string(node) + " disagrees with the hierarchy's counts");
-      bases = SplitBaseByLeaf(base.value(), count);
+      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr);
+      if (!decoded.ok()) return decoded.status().Context(ChunkName(ChunkKind::kBase, node, 0));
+      bases = std::move(decoded.value());
     }
-    for (uint32_t i = 0; i < count; ++i)
-      if (!leaves[first + i].has_base) VDPM_RETURN_IF_ERROR(InstallBase(first + i, std::move(bases[i])));
+    for (auto it = std::lower_bound(needs.begin(), needs.end(), first); it != needs.end() && *it < first + count; ++it)
+      if (!leaves[*it].has_base) VDPM_RETURN_IF_ERROR(InstallBase(*it, std::move(bases[*it - first])));
     return Status();
   }
 
@@ -187,9 +234,10 @@ struct Decoder::Impl {
   // Brings `leaf` to `target` layers: undoes, re-applies decoded layers, and
   // decodes `chunks` (the next layers not yet decoded, in order). Touches
   // only this leaf's state, so leaves can be set in parallel; the counts of
-  // splits applied and undone go to `applied` and `undone`.
+  // splits applied and undone go to `applied` and `undone`, and a layer
+  // whose chunk failed to `failed_layer`.
   Status SetLayers(uint32_t leaf, uint32_t target, const std::vector<std::vector<uint8_t>>& chunks, uint64_t* applied,
-                   uint64_t* undone) {
+                   uint64_t* undone, uint32_t* failed_layer) {
     LeafState& s = leaves[leaf];
     while (s.applied() > target) {
       std::vector<VertexSplit>& kept = s.undone[s.applied() - 1];
@@ -201,18 +249,9 @@ struct Decoder::Impl {
       *undone += s.applied_splits.back();
       s.applied_splits.pop_back();
     }
-    if (s.applied() < target) {
-      // Room for the target once, not layer by layer (each reservation would
-      // copy the mesh), within what the chunks at hand can hold: the counts
-      // are the hierarchy's, which a hostile file may inflate.
-      uint64_t vertices = s.mesh.vertex_count();
-      for (uint32_t layer = s.applied() + 1; layer <= std::min(target, s.decoded); ++layer)
-        vertices += s.undone[layer - 1].size();
-      for (const std::vector<uint8_t>& bytes : chunks) vertices += MaxSplitsInLayerChunk(bytes.size());
-      vertices = std::min<uint64_t>(vertices, hierarchy.leaf_layers[leaf][target].vertex_count);
-      if (vertices > s.mesh.vertex_count())
-        s.mesh.Reserve(vertices, s.mesh.faces().size() + 2 * (vertices - s.mesh.vertex_count()));
-    }
+    // No room is reserved for the target: its counts are the hierarchy's,
+    // which a hostile file may inflate; the mesh grows (amortised) with the
+    // splits decoded or re-applied.
     size_t next_chunk = 0;
     while (s.applied() < target) {
       const uint32_t layer = s.applied() + 1;
@@ -230,6 +269,7 @@ struct Decoder::Impl {
         if (!s.models) s.models = std::make_unique<LayerModels>();
         Status st = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
                                 hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, s.models.get(), nullptr);
+        *failed_layer = layer;  // until it has proved good
         if (!st.ok()) return st.Context("layer " + std::to_string(layer));
         ++s.decoded;
         if (s.decoded == hierarchy.layer_count(leaf)) s.models.reset();
@@ -241,6 +281,7 @@ struct Decoder::Impl {
       const LayerInfo& want = hierarchy.leaf_layers[leaf][layer];
       if (s.mesh.vertex_count() != want.vertex_count || s.mesh.faces().size() != want.face_count)
         return Status::Error("layer " + std::to_string(layer) + " disagrees with the hierarchy's counts");
+      *failed_layer = 0;
     }
     return Status();
   }
@@ -252,7 +293,30 @@ struct Decoder::Impl {
 Decoder::Decoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Decoder::~Decoder() = default;
 
+namespace {
+
+StatusOr<std::unique_ptr<Decoder>> OutOfMemory() { return Status::Error("out of memory opening the file"); }
+
+}  // namespace
+
 StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> source) {
+  try {
+    return OpenUnchecked(std::move(source));
+  } catch (const std::bad_alloc&) {
+    return OutOfMemory();
+  }
+}
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
+                                                        std::unique_ptr<ChunkFetcher> fetcher) {
+  try {
+    return OpenIndexedUnchecked(std::move(index), hierarchy_chunk, std::move(fetcher));
+  } catch (const std::bad_alloc&) {
+    return OutOfMemory();
+  }
+}
+
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenUnchecked(std::unique_ptr<ByteSource> source) {
   const uint64_t file_size = source->size();
   std::vector<uint8_t> head;
   if (file_size < kFileHeaderSize) return Status::Error("file too short for a .vdpm header (" + std::to_string(file_size) + " bytes)");
@@ -268,11 +332,12 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::Open(std::unique_ptr<ByteSource> sou
   auto fetcher = std::make_unique<SourceFetcher>(std::move(source));
   std::vector<uint8_t> hierarchy;
   VDPM_RETURN_IF_ERROR(fetcher->Fetch(index->chunks[0], &hierarchy));
-  return OpenIndexed(std::move(index.value()), hierarchy, std::move(fetcher));
+  return OpenIndexedUnchecked(std::move(index.value()), hierarchy, std::move(fetcher));
 }
 
-StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexed(ContainerIndex index, const std::vector<uint8_t>& hierarchy_chunk,
-                                                        std::unique_ptr<ChunkFetcher> fetcher) {
+StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexedUnchecked(ContainerIndex index,
+                                                                 const std::vector<uint8_t>& hierarchy_chunk,
+                                                                 std::unique_ptr<ChunkFetcher> fetcher) {
   auto impl = std::make_unique<Impl>();
   impl->index = std::move(index);
   impl->fetcher = std::move(fetcher);
@@ -304,74 +369,113 @@ void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
 
 Status Decoder::Select(const std::vector<int>& layers) {
-  Impl& d = *impl_;
   const uint32_t n = leaf_count();
   if (layers.size() != n)
     return Status::Error("selection names " + std::to_string(layers.size()) + " leaves; the file has " + std::to_string(n));
+  // Only the leaves whose selection changes need work.
+  std::vector<std::pair<uint32_t, int>> changes;
   for (uint32_t leaf = 0; leaf < n; ++leaf)
-    if (layers[leaf] < kAbsent || (layers[leaf] > int(layer_count(leaf))))
-      return Status::Error("leaf " + std::to_string(leaf) + " has " + std::to_string(layer_count(leaf)) +
-                           " layers; " + std::to_string(layers[leaf]) + " requested");
-  std::vector<bool> needs(n);
-  for (uint32_t leaf = 0; leaf < n; ++leaf) needs[leaf] = layers[leaf] != kAbsent && !d.leaves[leaf].has_base;
-  std::vector<std::string> failures;
-  d.FetchBases(0, needs, &failures);
-  // Fetch what each leaf lacks (sequentially), then decode the leaves in
-  // parallel: each touches only its own state.
-  std::vector<std::vector<std::vector<uint8_t>>> chunks(n);
-  std::vector<Status> result(n);
-  for (uint32_t leaf = 0; leaf < n; ++leaf) {
-    if (layers[leaf] == kAbsent) continue;
-    if (!d.leaves[leaf].has_base) {
-      result[leaf] = Status::Error("base unavailable");
-      continue;
-    }
-    result[leaf] = d.FetchLayers(leaf, static_cast<uint32_t>(layers[leaf]), &chunks[leaf]);
-  }
-  std::vector<uint64_t> applied(n, 0), undone(n, 0);
-  // Longest first, so that the last leaf a thread takes is a short one (the
-  // work is the vertices to add or remove); the results do not depend on it.
-  std::vector<uint64_t> work(n, 0);
-  for (uint32_t leaf = 0; leaf < n; ++leaf)
-    if (layers[leaf] != kAbsent && result[leaf].ok()) {
-      const int64_t target = d.hierarchy.leaf_layers[leaf][layers[leaf]].vertex_count;
-      work[leaf] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
-    }
-  ParallelForInOrder(LargestFirst(work), d.threads, [&](size_t index) {
-    const uint32_t leaf = static_cast<uint32_t>(index);
-    if (layers[leaf] == kAbsent || !result[leaf].ok()) return;
-    result[leaf] = d.SetLayers(static_cast<uint32_t>(leaf), static_cast<uint32_t>(layers[leaf]), chunks[leaf],
-                               &applied[leaf], &undone[leaf]);
-  });
-  for (uint32_t leaf = 0; leaf < n; ++leaf) {
-    d.stats.vsplits_applied += applied[leaf];
-    d.stats.vsplits_undone += undone[leaf];
-    if (layers[leaf] == kAbsent) {
-      d.leaves[leaf].selected = kAbsent;
-      continue;
-    }
-    const Status& st = result[leaf];
-    if (!st.ok()) {
-      const std::string prefix = "leaf " + std::to_string(leaf) + ":";
-      if (std::none_of(failures.begin(), failures.end(), [&](const std::string& f) { return f.rfind(prefix, 0) == 0; }))
-        failures.push_back(prefix + " " + st.message());
-      d.Discard(leaf);
-      continue;
-    }
-    d.leaves[leaf].selected = layers[leaf];
-  }
-  if (failures.empty()) return Status();
-  std::string message = std::to_string(failures.size()) + " damaged leaves; first: " + failures[0];
-  return Status::Error(message);
+    if (layers[leaf] != impl_->leaves[leaf].selected) changes.push_back({leaf, layers[leaf]});
+  return SelectLeaves(changes);
 }
 
-Status Decoder::SetLeaf(uint32_t leaf, int layers) {
-  if (leaf >= leaf_count()) return Status::Error("no leaf " + std::to_string(leaf));
-  std::vector<int> all(leaf_count());
-  for (uint32_t i = 0; i < leaf_count(); ++i) all[i] = impl_->leaves[i].selected;
-  all[leaf] = layers;
-  return Select(all);
+Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& changes) {
+  Impl& d = *impl_;
+  std::vector<std::pair<uint32_t, int>> todo = changes;
+  std::sort(todo.begin(), todo.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < todo.size(); ++i) {
+    const auto [leaf, layers] = todo[i];
+    if (leaf >= leaf_count()) return Status::Error("no leaf " + std::to_string(leaf));
+    if (i > 0 && todo[i - 1].first == leaf) return Status::Error("leaf " + std::to_string(leaf) + " listed twice");
+    if (layers < kAbsent || layers > int(layer_count(leaf)))
+      return Status::Error("leaf " + std::to_string(leaf) + " has " + std::to_string(layer_count(leaf)) + " layers; " +
+                           std::to_string(layers) + " requested");
+  }
+  const size_t m = todo.size();
+  d.stats.leaves_updated += m;
+  std::vector<uint32_t> needs;  // sorted
+  for (const auto& [leaf, layers] : todo)
+    if (layers != kAbsent && !d.leaves[leaf].has_base) needs.push_back(leaf);
+  Impl::Failures failures;
+  try {
+    d.FetchBases(0, needs, &failures);
+    // Fetch what each leaf lacks (sequentially), then decode the leaves in
+    // parallel: each touches only its own state.
+    std::vector<std::vector<std::vector<uint8_t>>> chunks(m);
+    std::vector<Status> result(m);
+    for (size_t i = 0; i < m; ++i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers == kAbsent) continue;
+      if (!d.leaves[leaf].has_base) {
+        result[i] = Status::Error("base unavailable");
+        continue;
+      }
+      result[i] = d.FetchLayers(leaf, static_cast<uint32_t>(layers), &chunks[i]);
+    }
+    std::vector<uint64_t> applied(m, 0), undone(m, 0);
+    std::vector<uint32_t> failed_layer(m, 0);
+    // Longest first, so that the last leaf a thread takes is a short one (the
+    // work is the vertices to add or remove); the results do not depend on it.
+    std::vector<uint64_t> work(m, 0);
+    for (size_t i = 0; i < m; ++i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers != kAbsent && result[i].ok()) {
+        const int64_t target = d.hierarchy.leaf_layers[leaf][layers].vertex_count;
+        work[i] = static_cast<uint64_t>(std::llabs(target - int64_t(d.leaves[leaf].mesh.vertex_count())));
+      }
+    }
+    ParallelForInOrder(LargestFirst(work), d.threads, [&](size_t i) {
+      const auto [leaf, layers] = todo[i];
+      if (layers == kAbsent || !result[i].ok()) return;
+      // A leaf's own allocation failing is its error, not the process's.
+      try {
+        result[i] = d.SetLayers(leaf, static_cast<uint32_t>(layers), chunks[i], &applied[i], &undone[i], &failed_layer[i]);
+      } catch (const std::bad_alloc&) {
+        result[i] = Status::Error("out of memory");
+      }
+    });
+    for (size_t i = 0; i < m; ++i) {
+      const uint32_t leaf = todo[i].first;
+      const int layers = todo[i].second;
+      d.stats.vsplits_applied += applied[i];
+      d.stats.vsplits_undone += undone[i];
+      if (layers == kAbsent) {
+        d.leaves[leaf].selected = kAbsent;
+        continue;
+      }
+      const Status& st = result[i];
+      if (!st.ok()) {
+        if (failed_layer[i] != 0)
+          d.Reject(ChunkKind::kLayer, d.hierarchy.tree.LeafNode(leaf), failed_layer[i], st.message());
+        if (std::none_of(failures.begin(), failures.end(), [&](const auto& f) { return f.first == leaf; }))
+          failures.push_back({leaf, st.message()});
+        d.Discard(leaf);
+        continue;
+      }
+      d.leaves[leaf].selected = layers;
+    }
+  } catch (const std::bad_alloc&) {
+    // Every count is checked against the bytes before it is allocated for;
+    // a process short of memory still gets an error, not an abort.
+    for (const auto& [leaf, layers] : todo)
+      if (layers != kAbsent && d.leaves[leaf].selected != layers) d.Discard(leaf);
+    failures.push_back({Impl::kNoLeaf, "out of memory"});
+  }
+  if (failures.empty()) return Status();
+  const auto& [leaf, what] = failures[0];
+  const std::string first = leaf == Impl::kNoLeaf ? what : "leaf " + std::to_string(leaf) + ": " + what;
+  return Status::Error(failures.size() == 1 ? first : std::to_string(failures.size()) + " problems; first: " + first);
 }
+
+Status Decoder::SetLeaf(uint32_t leaf, int layers) { return SelectLeaves({{leaf, layers}}); }
+
+bool Decoder::ChunkUsable(ChunkKind kind, uint32_t node, uint32_t layer) const {
+  return impl_->Available(kind, node, layer);
+}
+const ChunkEntry* Decoder::FindChunk(ChunkKind kind, uint32_t node, uint32_t layer) const {
+  return impl_->Entry(kind, node, layer);
+}
+bool Decoder::BaseAvailable(uint32_t leaf) const { return impl_->BaseAvailable(leaf); }
 
 DecodedMesh Decoder::Mesh() const {
   const Impl& d = *impl_;

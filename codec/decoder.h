@@ -15,15 +15,35 @@
 // node's merged base chunk is fetched instead of one chunk per leaf.
 //
 // Untrusted input: every field is validated against the spec; a bad file or
-// chunk gives an error Status naming it, never a crash or an out-of-bounds
-// read. Memory grows with what the hierarchy declares, which is checked
-// against the chunk sizes before anything large is allocated, plus 1.9 KB
-// of layer models for each leaf with layers decoded and layers still to
-// decode (at most 65536 leaves: 123 MB at worst; 15 KB for 8 leaves).
+// chunk gives an error Status naming it, never a crash, an out-of-bounds
+// read or an exception (an allocation that fails is that chunk's or leaf's
+// error). A chunk that fails its checksum or its decoding is rejected for
+// good (not fetched again) and reported, also when its leaves recover from
+// other chunks (a damaged merged base: the children's own bases).
+//
+// Memory (issue 14): nothing is allocated for a declared count before the
+// bytes prove it, except what Draco allocates for a base chunk's declared
+// faces (checked first against the hierarchy and against 256 faces a byte,
+// spec section 10). Peak memory is at most
+//   c x (bytes of the chunks the selection reads) + 123 MB,  c = 32 KB,
+// the bound the format's limits imply: a base chunk may declare 256 faces a
+// byte (Draco allocates about 34 bytes a declared face before reading the
+// data, 9 KB a byte: what a hostile chunk can cost; one that truly decodes
+// to that many faces, about 70 bytes a face with the decoder's copies:
+// 18 KB a byte), a layer chunk 160 vertex splits a byte (about 190 bytes a
+// split: the leaf's mesh, grown amortised as the data proves the splits and
+// never from the hierarchy's claim, and the output arrays: 30 KB a byte).
+// The fixed part is 1.9 KB of layer models for each leaf with layers still
+// to decode (65536 leaves at most: 123 MB; 15 KB for 8 leaves). Real files
+// are far below c: the cow at 65536 leaves decodes in 17 bytes a file byte.
+// Time: linear in the bytes read, plus O(F log F) per vertex split for F
+// faces around its vertex; Select and SelectLeaves work on the leaves whose
+// selection changes only.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "bitstream/container.h"
@@ -62,6 +82,7 @@ class Decoder {
     uint64_t bytes_fetched = 0;
     uint64_t vsplits_applied = 0;
     uint64_t vsplits_undone = 0;
+    uint64_t leaves_updated = 0;  // leaves Select and SelectLeaves worked on
   };
 
   // Reads and validates the header, directory and hierarchy.
@@ -81,11 +102,26 @@ class Decoder {
   // Sets every leaf's layer count: kAbsent (left out), or 0 (base) up to
   // layer_count(leaf). `layers.size()` must equal leaf_count(). On error the
   // leaves that failed are left out and reported in the message; the others
-  // hold their new selection.
+  // hold their new selection. A damaged chunk is an error even when its
+  // leaves recovered from other chunks (a merged base's children's, a
+  // leaf's ancestor's): the file breaks a MUST, and the caller hears of it.
   Status Select(const std::vector<int>& layers);
+  // Changes the listed leaves (leaf, layers), each listed once; the others
+  // are untouched. The work is the listed leaves' and the chunks they need,
+  // whatever the file's leaf count.
+  Status SelectLeaves(const std::vector<std::pair<uint32_t, int>>& leaf_layers);
   // Changes one leaf; the others are untouched.
   Status SetLeaf(uint32_t leaf, int layers);
   int selected(uint32_t leaf) const;
+
+  // The directory entry of a chunk, or null.
+  const ChunkEntry* FindChunk(ChunkKind kind, uint32_t node, uint32_t layer) const;
+  // Whether the chunk is in the directory, the fetcher has it and it has not
+  // been rejected.
+  bool ChunkUsable(ChunkKind kind, uint32_t node, uint32_t layer) const;
+  // Whether `leaf` has its base or can get it: no base faces, or a usable
+  // base chunk of its own or of an ancestor.
+  bool BaseAvailable(uint32_t leaf) const;
 
   // The selected leaves as one mesh. Vertices shared by leaves (joint
   // boundaries) appear once, so any selection is crack-free.
@@ -108,6 +144,11 @@ class Decoder {
  private:
   struct Impl;
   explicit Decoder(std::unique_ptr<Impl> impl);
+  // Open and OpenIndexed, which turn an allocation failure into an error.
+  static StatusOr<std::unique_ptr<Decoder>> OpenUnchecked(std::unique_ptr<ByteSource> source);
+  static StatusOr<std::unique_ptr<Decoder>> OpenIndexedUnchecked(ContainerIndex index,
+                                                                 const std::vector<uint8_t>& hierarchy_chunk,
+                                                                 std::unique_ptr<ChunkFetcher> fetcher);
   std::unique_ptr<Impl> impl_;
 };
 

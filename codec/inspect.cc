@@ -1,6 +1,8 @@
 #include "codec/inspect.h"
 
 #include <cstdio>
+#include <memory>
+#include <new>
 #include <sstream>
 
 #include "codec/base_layer.h"
@@ -16,9 +18,7 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-}  // namespace
-
-StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
+StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   FileInfo info;
   info.file_bytes = size;
   auto index = ParseContainerIndex(data, size, size);
@@ -40,7 +40,10 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
   info.base_bytes_by_level.assign(tree.levels + 1, 0);
 
   std::vector<LeafMesh> leaf_mesh(tree.leaf_count());
-  std::vector<LayerModels> leaf_models(tree.leaf_count());  // layers come in order: directory order is by layer
+  // Layers come in order (the directory's is by layer), each leaf's models
+  // carried from one to the next: held only from a leaf's first layer to
+  // its last, not 1.9 KB for every leaf of the file at once.
+  std::vector<std::unique_ptr<LayerModels>> leaf_models(tree.leaf_count());
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
   info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
@@ -51,12 +54,13 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
     VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.kind == ChunkKind::kBase) {
-      auto base = DecodeBaseChunk(data + e.offset, e.length, tree.LeavesUnder(e.node), h.grid.bits,
-                                  h.nodes[e.node].base_face_count, &info.categories);
-      if (!base.ok()) return base.status().Context(where);
+      // Every check the decoder makes of a base chunk (the hierarchy's
+      // counts included), for every base chunk, merged or not.
+      auto bases = DecodeNodeBase(h, e.node, data + e.offset, e.length, &info.categories);
+      if (!bases.ok()) return bases.status().Context(where);
       info.base_bytes_by_level[tree.Level(e.node)] += e.length;
       if (tree.IsLeafNode(e.node)) {
-        LeafBase lb = std::move(SplitBaseByLeaf(base.value(), 1)[0]);
+        LeafBase lb = std::move(bases.value()[0]);
         std::vector<GridPos> positions;
         for (const VertexKey& k : lb.vertices) positions.push_back(k.q);
         if (!leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces)))
@@ -64,12 +68,24 @@ StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
       }
     } else {
       const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
+      if (!leaf_models[leaf]) leaf_models[leaf] = std::make_unique<LayerModels>();
       Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                              &leaf_mesh[leaf], &leaf_models[leaf], &info.categories);
+                              &leaf_mesh[leaf], leaf_models[leaf].get(), &info.categories);
       if (!st.ok()) return st.Context(where);
+      if (e.layer == h.layer_count(leaf)) leaf_models[leaf].reset();
     }
   }
   return info;
+}
+
+}  // namespace
+
+StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size) {
+  try {
+    return Inspect(data, size);
+  } catch (const std::bad_alloc&) {
+    return Status::Error("out of memory");
+  }
 }
 
 std::string FormatInfoText(const FileInfo& info) {
