@@ -53,6 +53,8 @@ if(VDPM_BUILD_TESTS)
   # The figures README.md and docs/thesis.md quote, against what the code
   # produces now (the thesis experiment's tables, the size table).
   add_test(NAME readme_figures COMMAND ${CMAKE_SOURCE_DIR}/bench/readme_figures.sh)
+  # The screen-space criterion on screen: headless Chromium and three.js.
+  add_test(NAME render_check COMMAND ${CMAKE_SOURCE_DIR}/bench/render_check.sh)
   add_executable(bench_peer_tests openmesh_peer_test.cc)
   target_link_libraries(bench_peer_tests PRIVATE vdpm_openmesh_peer vdpm_repaired_input GTest::gtest_main)
   target_compile_definitions(bench_peer_tests PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

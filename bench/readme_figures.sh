@@ -11,6 +11,8 @@
 #   thesis_effects     its table of what each reading of the rules changes
 #   sizes              the size table, from bench/results.csv (which
 #                      bench/check_sizes.sh compares with a fresh run)
+#   screen_space       the bytes of the screen-space selections of
+#                      bench/figures.sh and bench/render_check.sh
 # usage: bench/readme_figures.sh [--update]   (after scripts/build.sh and
 # scripts/fetch-meshes.sh). Without --update, fails naming each block that
 # differs and shows the difference; with it, rewrites the blocks in place.
@@ -19,8 +21,10 @@ cd "$(dirname "$0")/.."
 update=0
 [ "${1:-}" = "--update" ] && update=1
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+cache="${VDPM_MESH_CACHE:-.cache/meshes}"
 
 bench/thesis_experiment.sh > "$work/thesis.txt"
+[ -d bench/render/node_modules/playwright-core ] || scripts/install-render-deps.sh  # node for the cameras
 
 # The paragraphs of the thesis experiment's output whose title line matches
 # (or, with -v, does not match) the pattern; fenced.
@@ -46,6 +50,19 @@ generate() {
         { v = $2
           printf "| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %.2fx | %.2fx |\n", $1, v, cell($6), cell($7),
             cell($13), cell($8), cell($9), cell($10), cell($11), cell($12), $7 / $8, $6 / $8 }' ;;
+    screen_space)
+      (
+        . bench/screen_space_selections.sh
+        echo '| mesh | file | 1 pixel | 4 pixels |'
+        echo '| --- | ---: | ---: | ---: |'
+        for name in bunny dragon; do
+          mesh="$cache/$name.obj"; [ -s "$mesh" ] || mesh="$cache/$name.ply"
+          [ -s "$mesh" ] || { echo "readme_figures: $name is not in the mesh cache" >&2; return 1; }
+          screen_space_selections "$name" "$mesh" "$work" > /dev/null
+          printf '| %s | %d | %d | %d |\n' "$name" "$(stat -c %s "$work/$name.vdpm")" "$(stat -c %s "$work/$name.p1.vdps")" \
+            "$(stat -c %s "$work/$name.p4.vdps")"
+        done
+      ) ;;
     *) echo "readme_figures: unknown generated block '$1'" >&2; return 1 ;;
   esac
 }

@@ -19,22 +19,7 @@ cache="${VDPM_MESH_CACHE:-.cache/meshes}"
 vdpm=build/examples/vdpm
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 
-# BALL: 38 slices x 21 stacks = 762 vertices, 1520 faces, as in the thesis.
-awk 'BEGIN {
-  S = 38; T = 21; pi = atan2(0, -1);
-  print "OFF"; print S * (T - 1) + 2, 2 * S * (T - 1), 0;
-  print 0, 0, 1;
-  for (i = 1; i < T; i++) for (j = 0; j < S; j++) {
-    th = pi * i / T; ph = 2 * pi * j / S;
-    printf "%.9f %.9f %.9f\n", sin(th) * cos(ph), sin(th) * sin(ph), cos(th) }
-  print 0, 0, -1;
-  south = S * (T - 1) + 1;
-  for (j = 0; j < S; j++) print 3, 0, 1 + j, 1 + (j + 1) % S;
-  for (i = 1; i + 1 < T; i++) for (j = 0; j < S; j++) {
-    a = 1 + (i - 1) * S + j; b = 1 + i * S + j; c = 1 + i * S + (j + 1) % S; d = 1 + (i - 1) * S + (j + 1) % S;
-    print 3, a, b, c; print 3, a, c, d }
-  for (j = 0; j < S; j++) print 3, 1 + (T - 2) * S + j, south, 1 + (T - 2) * S + (j + 1) % S;
-}' > "$work/ball.off"
+bench/ball.sh > "$work/ball.off"
 
 # name, mesh, K, L
 models=("COW data/cow.off 2 5" "MUSHROOM $cache/mushroom.off 2 3" "BALL $work/ball.off 3 3")
