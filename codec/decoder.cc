@@ -62,6 +62,7 @@ struct Decoder::Impl {
   std::unordered_map<size_t, std::string> rejected;
   std::vector<LeafState> leaves;
   Stats stats;
+  std::vector<std::string> warnings;  // of the last Select
   unsigned threads = 1;
   bool fallback = true;
 
@@ -461,6 +462,14 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
       if (layers != kAbsent && d.leaves[leaf].selected != layers) d.Discard(leaf);
     failures.push_back({Impl::kNoLeaf, "out of memory"});
   }
+  // Chunks worked around cost no leaf: warnings, not errors.
+  d.warnings.clear();
+  Impl::Failures lost;
+  for (auto& f : failures) {
+    if (f.first == Impl::kNoLeaf && f.second != "out of memory") d.warnings.push_back(std::move(f.second));
+    else lost.push_back(std::move(f));
+  }
+  failures = std::move(lost);
   if (failures.empty()) return Status();
   const auto& [leaf, what] = failures[0];
   const std::string first = leaf == Impl::kNoLeaf ? what : "leaf " + std::to_string(leaf) + ": " + what;
@@ -468,6 +477,7 @@ Status Decoder::SelectLeaves(const std::vector<std::pair<uint32_t, int>>& change
 }
 
 Status Decoder::SetLeaf(uint32_t leaf, int layers) { return SelectLeaves({{leaf, layers}}); }
+const std::vector<std::string>& Decoder::warnings() const { return impl_->warnings; }
 
 bool Decoder::ChunkUsable(ChunkKind kind, uint32_t node, uint32_t layer) const {
   return impl_->Available(kind, node, layer);

@@ -102,10 +102,14 @@ class Decoder {
   // Sets every leaf's layer count: kAbsent (left out), or 0 (base) up to
   // layer_count(leaf). `layers.size()` must equal leaf_count(). On error the
   // leaves that failed are left out and reported in the message; the others
-  // hold their new selection. A damaged chunk is an error even when its
-  // leaves recovered from other chunks (a merged base's children's, a
-  // leaf's ancestor's): the file breaks a MUST, and the caller hears of it.
+  // hold their new selection. A damaged chunk whose leaves recovered from
+  // other chunks (a merged base's children's, a leaf's ancestor's) is not an
+  // error, since the selection holds (spec section 13, errata E5), but the
+  // file breaks a MUST: it is listed in warnings().
   Status Select(const std::vector<int>& layers);
+  // The damaged chunks the last Select, SelectLeaves or SetLeaf worked
+  // around, one line each.
+  const std::vector<std::string>& warnings() const;
   // Changes the listed leaves (leaf, layers), each listed once; the others
   // are untouched. The work is the listed leaves' and the chunks they need,
   // whatever the file's leaf count.

@@ -285,9 +285,11 @@ TEST(HostileInput, EveryBaseIsCheckedWhereverItIsUsedServedOrCounted) {
   EXPECT_NE(info.status().message().find("disagrees with the hierarchy"), std::string::npos) << info.status().message();
   auto d = Open(off_by_one);
   ASSERT_TRUE(d);
-  Status st = d->Select(All(*d));
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("base chunk of node 0"), std::string::npos) << st.message();
+  // The leaves' own bases stand in (spec errata E5): the selection holds,
+  // and the root's rejected base is reported as a warning.
+  ASSERT_TRUE(d->Select(All(*d)).ok());
+  ASSERT_EQ(d->warnings().size(), 1u);
+  EXPECT_NE(d->warnings()[0].find("base chunk of node 0"), std::string::npos) << d->warnings()[0];
   auto off_server = Server::Open(off_by_one).value();
   auto all = off_server->TransmitAll();  // would send the root's base
   ASSERT_FALSE(all.ok());

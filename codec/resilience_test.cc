@@ -45,11 +45,12 @@ TEST(Resilience, DamageInOneChunkCostsOnlyItsLeaf) {
     const DecodedMesh out = d->Mesh();
     // A damaged merged base is replaced by its children's bases, and a full
     // selection never reads a leaf's own base: nothing is lost, but the
-    // root's damaged base (the one a full selection reads) is reported. A
-    // damaged layer costs its leaf only.
+    // root's damaged base (the one a full selection reads) is a warning. A
+    // damaged layer costs its leaf only, an error.
     const bool layer = e.kind == ChunkKind::kLayer;
     const bool read = layer || (e.kind == ChunkKind::kBase && e.node == 0);
-    EXPECT_EQ(st.ok(), !read) << ChunkKindName(e.kind) << " node " << e.node;
+    EXPECT_EQ(st.ok(), !layer) << ChunkKindName(e.kind) << " node " << e.node;
+    EXPECT_EQ(d->warnings().empty(), !(read && !layer)) << ChunkKindName(e.kind) << " node " << e.node;
     if (e.kind == ChunkKind::kBase && tree.IsLeafNode(e.node)) {
       // That leaf alone reads its own base chunk first; an ancestor's merged
       // base stands in for it (spec section 13, Damaged chunks), unless

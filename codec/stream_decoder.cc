@@ -159,6 +159,7 @@ void StreamDecoder::Refresh(const std::vector<uint32_t>& leaves) {
     }
     if (changes.empty()) return;
     Status st = decoder_->SelectLeaves(changes);
+    problems_.insert(problems_.end(), decoder_->warnings().begin(), decoder_->warnings().end());
     if (st.ok()) return;
     problems_.push_back(st.message());
     todo.clear();

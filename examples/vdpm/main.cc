@@ -221,6 +221,8 @@ int Decode(int argc, char** argv) {
   if (!selection.ok()) return Fail(selection.status().message());
   vdpm::Status st = decoder.value()->Select(selection.value());
   if (!st.ok()) return Fail(args.input + ": " + st.message());
+  for (const std::string& w : decoder.value()->warnings())
+    std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), w.c_str());
   vdpm::DecodedMesh mesh = decoder.value()->Mesh();
   VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
   if (!hash) std::printf("%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
