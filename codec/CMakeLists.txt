@@ -1,4 +1,5 @@
 add_library(vdpm_codec STATIC
+  file_io.cc
   mesh_io.cc
   mesh_repair.cc
   partition.cc
@@ -42,6 +43,7 @@ if(VDPM_BUILD_TESTS)
     transmission_test.cc
     hierarchy_test.cc
     resilience_test.cc
+    file_io_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,5 +1,7 @@
 #include "codec/byte_source.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -14,6 +16,12 @@ Status MemorySource::Read(uint64_t offset, size_t length, std::vector<uint8_t>* 
 StatusOr<std::unique_ptr<FileSource>> FileSource::Open(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return Status::Error("cannot open " + path + ": " + std::strerror(errno));
+  // A directory opens and even seeks (to a size that means nothing).
+  struct stat st;
+  if (::fstat(::fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    std::fclose(f);
+    return Status::Error("cannot read " + path + ": " + std::strerror(EISDIR));
+  }
   if (std::fseek(f, 0, SEEK_END) != 0) {
     std::fclose(f);
     return Status::Error("cannot seek in " + path);

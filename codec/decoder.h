@@ -95,8 +95,9 @@ class Decoder {
 
   // Threads for decoding leaves' layers (leaves are independent): 1 (the
   // default) decodes on the calling thread, 0 uses one per hardware thread.
-  // The result never depends on it. Chunks are always fetched from the
-  // source on the calling thread.
+  // The result never depends on it. Threads the system cannot create are
+  // done without (the calling thread works too), never an exception. Chunks
+  // are always fetched from the source on the calling thread.
   void set_threads(unsigned threads);
 
  private:

@@ -31,7 +31,8 @@ struct EncodeOptions {
   uint32_t max_layers = 8;
   SimplifyOptions simplify;
   // Threads for the per-leaf and per-node work; 0: one per hardware thread.
-  // The output is byte-identical for every thread count.
+  // The output is byte-identical for every thread count. Threads the system
+  // cannot create are done without, never an exception.
   unsigned threads = 0;
 };
 

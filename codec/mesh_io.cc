@@ -1,13 +1,11 @@
 #include "codec/mesh_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace vdpm {
@@ -90,14 +88,6 @@ bool ParseDouble(const std::string& s, double* out) {
 }
 
 }  // namespace
-
-StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error("cannot open " + path + ": " + std::strerror(errno));
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Status::Error("cannot read " + path);
-  return bytes;
-}
 
 StatusOr<Mesh> ReadMeshFile(const std::string& path) {
   auto bytes = ReadFileBytes(path);
@@ -425,25 +415,6 @@ StatusOr<Mesh> ParseStl(const std::string& bytes) {
   return mesh;
 }
 
-Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error("cannot write " + path + ": " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::Error("cannot write " + path + ": " + std::strerror(errno));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::Error("cannot write " + path + ": " + std::strerror(errno));
-  }
-  return Status();
-}
-
 Status WriteMeshFile(const std::string& path, const std::vector<float>& positions, const std::vector<uint32_t>& indices,
                      const std::vector<uint32_t>& face_leaf) {
   std::string ext = Lower(path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
@@ -480,7 +451,7 @@ Status WriteMeshFile(const std::string& path, const std::vector<float>& position
   } else {
     return Status::Error(path + ": unknown output format '" + ext + "' (expected .ply or .obj)");
   }
-  return WriteFileAtomically(path, std::vector<uint8_t>(out.begin(), out.end()));
+  return WriteOutputFile(path, std::vector<uint8_t>(out.begin(), out.end()));
 }
 
 }  // namespace vdpm

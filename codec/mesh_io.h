@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bitstream/status.h"
+#include "codec/file_io.h"
 #include "codec/mesh.h"
 
 namespace vdpm {
@@ -27,13 +28,10 @@ StatusOr<Mesh> ParseStl(const std::string& bytes);
 
 // Writes positions, triangles and a per-face leaf id. PLY: binary little
 // endian, a face property `int leaf`. OBJ: faces of each leaf under
-// `g leaf_<id>`. The file is written to a temporary name beside `path` and
-// renamed into place, so a failed write leaves nothing behind.
+// `g leaf_<id>`. Written by WriteOutputFile (file_io.h): all or nothing to
+// a new or regular file, directly to a device or FIFO, never replacing
+// anything else.
 Status WriteMeshFile(const std::string& path, const std::vector<float>& positions,
                      const std::vector<uint32_t>& indices, const std::vector<uint32_t>& face_leaf);
-
-// Writes `bytes` to `path` the same all-or-nothing way.
-Status WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
-StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path);
 
 }  // namespace vdpm

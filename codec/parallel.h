@@ -1,14 +1,19 @@
 // ParallelFor: runs fn(i) for i in [0, n) on up to `threads` threads (0: one
-// per hardware thread). Each index runs exactly once; results must go to
-// per-index slots, so the outcome never depends on the thread count.
+// per hardware thread), the calling thread among them, fewer if the system
+// cannot create them. Each index runs exactly once; results must go to
+// per-index slots, so the outcome never depends on the thread count. An
+// exception from fn stops the loop and is rethrown on the calling thread.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <numeric>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -22,12 +27,28 @@ inline void ParallelFor(size_t n, unsigned threads, const std::function<void(siz
     return;
   }
   std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // the first exception of any fn, rethrown here
+  auto work = [&] {
+    try {
       for (size_t i; (i = next.fetch_add(1)) < n;) fn(i);
-    });
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
+  };
+  // The calling thread is one of the workers. A thread the system refuses
+  // (a memory or process limit) is one fewer: the others take its share.
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  try {
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  } catch (const std::system_error&) {
+  }
+  work();
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 // ParallelFor over `order`: fn(order[i]) for every i, handed out in that order.

@@ -75,6 +75,48 @@ expect_error "plan without view" "exactly one of --view" "$vdpm" plan "$work/cow
 expect_error "zero view" "zero vector" "$vdpm" plan "$work/cow.vdpm" --view 0,0,0
 expect_error "bad mode" "--mode must be" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --mode fast -o "$work/out.vdps"
 expect_error "stream without header" "no stream header" "$vdpm" decode "$work/s2.vdps" -o "$work/out.ply"
+# Outputs (codec/file_io.h): never replace a device, FIFO, symbolic link,
+# directory or an input; write devices and FIFOs directly.
+o="$work/outputs"; mkdir "$o"
+cp "$src/data/cow.off" "$o/x.off"; ln "$o/x.off" "$o/hard.off"; cp "$work/cow.vdpm" "$o/x.vdpm"
+echo precious > "$o/target"; ln -s target "$o/link.vdpm"; mkdir "$o/dir" "$o/dir.ply"; mkfifo "$o/fifo"
+unchanged() { cmp -s "$o/x.off" "$src/data/cow.off" && cmp -s "$o/x.vdpm" "$work/cow.vdpm" && [ "$(cat "$o/target")" = precious ]; }
+expect_error "output is the input" "it is the input" "$vdpm" encode "$o/x.off" -o "$o/x.off"
+expect_error "output is a hard link of the input" "it is the input" "$vdpm" encode "$o/x.off" -o "$o/hard.off"
+expect_error "stream output is the input" "it is the input" "$vdpm" stream "$o/x.vdpm" --view 0,0,1 -o "$o/x.vdpm"
+expect_error "stream output is a --have" "it is the input" "$vdpm" stream "$o/x.vdpm" --view 0,0,1 --have "$work/s1.vdps" -o "$work/s1.vdps"
+expect_error "output is a symbolic link" "is a symbolic link" "$vdpm" encode "$o/x.off" -o "$o/link.vdpm"
+expect_error "output is a directory" "is a directory" "$vdpm" decode "$o/x.vdpm" -o "$o/dir.ply"
+expect_error "output device fails" "No space left on device" "$vdpm" stream "$o/x.vdpm" --view 0,0,1 -o /dev/full
+unchanged && [ -L "$o/link.vdpm" ] && [ -d "$o/dir.ply" ] && [ -p "$o/fifo" ] && ok || bad "an output replaced what it should not"
+"$vdpm" encode "$o/x.off" -o /dev/null >/dev/null 2>&1 && [ -c /dev/null ] && ok || bad "-o /dev/null"
+if [ "$(id -u)" = 0 ]; then  # a device node of our own: a replaced one would not be a device any more
+  mknod "$o/null" c 1 3 && "$vdpm" encode "$o/x.off" -o "$o/null" >/dev/null 2>&1 && [ -c "$o/null" ] && ok || bad "-o a device node"
+fi
+cat "$o/fifo" > "$o/from_fifo" & reader=$!
+timeout 60 "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 -o "$o/fifo" >/dev/null 2>&1 && ok || bad "-o FIFO"
+wait $reader; cmp -s "$o/from_fifo" "$work/s1.vdps" && [ -p "$o/fifo" ] && ok || bad "FIFO output differs or was replaced"
+# -o /dev/stdout: the data alone on standard output, the summary on stderr.
+"$vdpm" stream "$work/cow.vdpm" --view 0,0,1 -o /dev/stdout 2>/dev/null > "$o/stdout.vdps" && cmp -s "$o/stdout.vdps" "$work/s1.vdps" && ok || bad "-o /dev/stdout to a file"
+"$vdpm" stream "$work/cow.vdpm" --view 0,0,1 -o /dev/stdout 2>/dev/null | cmp -s - "$work/s1.vdps" && ok || bad "-o /dev/stdout to a pipe"
+ls "$o" | grep -q tmp- && bad "a temporary file left in $o" || ok
+
+# A directory as input: one line, not an uncaught exception.
+expect_error "info of a directory" "Is a directory" "$vdpm" info "$o/dir"
+expect_error "plan of a directory" "Is a directory" "$vdpm" plan "$o/dir" --view 0,0,1
+expect_error "stream of a directory" "Is a directory" "$vdpm" stream "$o/dir" --view 0,0,1 -o "$work/out.vdps"
+expect_error "encode of a directory" "Is a directory" "$vdpm" encode "$o/dir" -o "$work/out.vdpm"
+mkdir "$o/dir.off" "$o/dir.vdps"
+expect_error "encode of a directory named .off" "Is a directory" "$vdpm" encode "$o/dir.off" -o "$work/out.vdpm"
+expect_error "decode of a directory named .vdps" "Is a directory" "$vdpm" decode "$o/dir.vdps" -o "$work/out.ply"
+expect_error "decode of a directory" "Is a directory" "$vdpm" decode "$o/dir" -o "$work/out.ply"
+expect_error "--have a directory" "Is a directory" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --have "$o/dir" -o "$work/out.vdps"
+# decode --threads 1024 under a memory limit: fewer threads, not an abort.
+# (Not under AddressSanitizer: its shadow memory needs more address space than that.)
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow10.vdpm" --levels 10 >/dev/null 2>&1 && ok || bad "encode --levels 10"
+if ! grep -q __asan_init "$vdpm"; then
+  [ "$(ulimit -v 1000000; "$vdpm" decode "$work/cow10.vdpm" --hash --threads 1024)" = "$("$vdpm" decode "$work/cow10.vdpm" --hash --threads 1)" ] && ok || bad "decode --threads 1024 under ulimit -v"
+fi
 
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]

@@ -1,18 +1,23 @@
 // vdpm: encode meshes to .vdpm, decode them (any leaves, any layers), and
 // report where the bytes go. Errors: one line on stderr, exit status 1, and
-// no output file left behind.
+// no output file left behind (outputs: codec/file_io.h).
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <exception>
 #include <map>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
+#include "codec/file_io.h"
 #include "codec/inspect.h"
 #include "codec/mesh_io.h"
 #include "codec/selection.h"
@@ -34,12 +39,18 @@ const char kUsage[] =
     "      --hash prints the canonical hash of the decoded mesh (spec section 13); -o is then optional\n"
     "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
     "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
-    "      decode of streams exits 3 when packets were rejected (the mesh of the rest is written)\n";
+    "      decode of streams exits 3 when packets were rejected or leaves could not be decoded (the rest is written)\n"
+    "  -o: a new or regular file is replaced only when complete; a device or FIFO (/dev/stdout, a pipe) is\n"
+    "      written directly; a directory, symbolic link, other special file or an input file is refused\n";
 
 int Fail(const std::string& message) {
   std::fprintf(stderr, "vdpm: %s\n", message.c_str());
   return 1;
 }
+
+// Where a command prints its summary line: standard output, unless the
+// output file is standard output (-o /dev/stdout).
+std::FILE* SummaryTo(const std::string& out) { return !out.empty() && vdpm::IsStandardOutput(out) ? stderr : stdout; }
 
 // Parsed command line: one positional input, and flags with or without values.
 struct Args {
@@ -133,17 +144,20 @@ int Encode(int argc, char** argv) {
   if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
+  const std::string out = args.flags["-o"];
+  vdpm::Status writable = vdpm::CheckOutputPath(out, {args.input});
+  if (!writable.ok()) return Fail(writable.message());
   auto mesh = vdpm::ReadMeshFile(args.input);
   if (!mesh.ok()) return Fail(mesh.status().message());
   vdpm::EncodeReport report;
   auto bytes = vdpm::EncodeMesh(mesh.value(), options, &report);
   if (!bytes.ok()) return Fail(args.input + ": " + bytes.status().message());
   for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s\n", w.c_str());
-  vdpm::Status written = vdpm::WriteFileAtomically(args.flags["-o"], bytes.value());
+  vdpm::Status written = vdpm::WriteOutputFile(out, bytes.value());
   if (!written.ok()) return Fail(written.message());
-  std::printf("%s: %llu vertices, %llu faces -> %s: %zu bytes (%.2f bits/vertex)\n", args.input.c_str(),
-              (unsigned long long)report.vertices, (unsigned long long)report.faces, args.flags["-o"].c_str(),
-              bytes->size(), bytes->size() * 8.0 / report.vertices);
+  std::fprintf(SummaryTo(out), "%s: %llu vertices, %llu faces -> %s: %zu bytes (%.2f bits/vertex)\n", args.input.c_str(),
+               (unsigned long long)report.vertices, (unsigned long long)report.faces, out.c_str(), bytes->size(),
+               bytes->size() * 8.0 / report.vertices);
   return 0;
 }
 
@@ -172,6 +186,7 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
     if (path == "-") {
       uint8_t buf[1 << 16];
       for (size_t n; (n = std::fread(buf, 1, sizeof buf, stdin)) > 0;) decoder.Feed(buf, n);
+      if (std::ferror(stdin)) return Fail(std::string("cannot read standard input: ") + std::strerror(errno));
     } else {
       auto file = vdpm::ReadFileBytes(path);
       if (!file.ok()) return Fail(file.status().message());
@@ -202,6 +217,10 @@ int Decode(int argc, char** argv) {
   const std::string out = args.flags.count("-o") ? args.flags["-o"] : "";
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
   if (!out.empty() && ext != ".ply" && ext != ".obj") return Fail("-o " + out + ": output must end in .ply or .obj");
+  if (!out.empty()) {
+    vdpm::Status writable = vdpm::CheckOutputPath(out, args.inputs);
+    if (!writable.ok()) return Fail(writable.message());
+  }
   const bool streams = args.inputs.size() > 1 || args.input == "-" || EndsWith(args.input, ".vdps");
   if (streams) {
     if (args.flags.count("--select")) return Fail("--select applies to .vdpm files; a stream decodes what it carries");
@@ -219,7 +238,7 @@ int Decode(int argc, char** argv) {
   if (!st.ok()) return Fail(args.input + ": " + st.message());
   vdpm::DecodedMesh mesh = decoder.value()->Mesh();
   VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
-  if (!hash) std::printf("%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
+  if (!hash) std::fprintf(SummaryTo(out), "%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
               args.input.c_str(), mesh.vertex_count(), mesh.face_count(), out.c_str(),
               (unsigned long long)decoder.value()->stats().chunks_fetched,
               (unsigned long long)decoder.value()->stats().bytes_fetched,
@@ -430,6 +449,11 @@ int Stream(int argc, char** argv) {
   known["-o"] = true;
   if (!ParseArgs(argc, argv, known, &args, &error)) return Fail(error);
   if (!args.flags.count("-o")) return Fail("stream needs -o OUT.vdps");
+  const std::string out = args.flags["-o"];
+  std::vector<std::string> inputs = args.have;
+  inputs.push_back(args.input);
+  vdpm::Status writable = vdpm::CheckOutputPath(out, inputs);
+  if (!writable.ok()) return Fail(writable.message());
   vdpm::View view;
   vdpm::DecisionSource source;
   if (!ParseView(args, &view, &source, &error)) return Fail(error);
@@ -449,18 +473,20 @@ int Stream(int argc, char** argv) {
     have.push_back(std::move(bytes.value()));
   }
   auto state = server.value()->StateAfter(have);
-  if (!state.ok()) return Fail(state.status().message());
+  if (!state.ok()) {
+    std::string names;
+    for (const std::string& path : args.have) names += (names.empty() ? "" : ", ") + path;
+    return Fail("--have " + names + ": " + state.status().message());
+  }
   auto t = server.value()->Transmit(view, mode, source, state.value(), !args.flags.count("--no-merge"));
-  if (!t.ok()) return Fail(t.status().message());
-  vdpm::Status st = vdpm::WriteFileAtomically(args.flags["-o"], t->stream);
+  if (!t.ok()) return Fail(args.input + ": " + t.status().message());
+  vdpm::Status st = vdpm::WriteOutputFile(out, t->stream);
   if (!st.ok()) return Fail(st.message());
-  std::printf("%s: %zu bytes: %s%zu base chunks, %zu layer chunks\n", args.flags["-o"].c_str(), t->stream.size(),
-              t->plan.send_header ? "header, " : "", t->plan.base_nodes.size(), t->plan.layers.size());
+  std::fprintf(SummaryTo(out), "%s: %zu bytes: %s%zu base chunks, %zu layer chunks\n", out.c_str(), t->stream.size(),
+               t->plan.send_header ? "header, " : "", t->plan.base_nodes.size(), t->plan.layers.size());
   return 0;
 }
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     return 1;
@@ -476,4 +502,21 @@ int main(int argc, char** argv) {
     return 0;
   }
   return Fail("unknown command '" + command + "' (expected encode, decode, info, plan or stream)");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  vdpm::RemoveTemporaryFilesOnSignal();
+  // The library reports errors as Status; what still throws (the allocator,
+  // the standard library) ends here as one line, never as an abort. A
+  // temporary output file is removed by its destructor on the way.
+  try {
+    return Run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory");
+  } catch (const std::exception& e) {
+    return Fail(std::string("internal error: ") + e.what());
+  } catch (...) {
+    return Fail("internal error: unknown exception");
+  }
 }
