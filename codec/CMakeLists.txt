@@ -44,6 +44,7 @@ if(VDPM_BUILD_TESTS)
     hierarchy_test.cc
     resilience_test.cc
     file_io_test.cc
+    hostile_use_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

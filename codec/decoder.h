@@ -33,8 +33,9 @@
 
 namespace vdpm {
 
-// Output arrays: xyz per vertex, three indices per triangle (counter-
-// clockwise), and the leaf of each triangle.
+// Output arrays: xyz per vertex (finite: ReadHierarchy rejects a grid past
+// the float range), three indices per triangle (counter-clockwise), and the
+// leaf of each triangle.
 struct DecodedMesh {
   std::vector<float> positions;
   std::vector<uint32_t> indices;

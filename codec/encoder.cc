@@ -94,8 +94,10 @@ std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>&
 Status ValidateOptions(const EncodeOptions& o) {
   if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
   Tree t{o.k, o.levels};
+  // Both options make the leaf count: name both, either may be the default.
   if (o.levels > 64 || t.LevelSize(o.levels) > kMaxLeaves)
-    return Status::Error("--levels too large: k^levels must not exceed " + std::to_string(kMaxLeaves) + " leaves");
+    return Status::Error("--k " + std::to_string(o.k) + " with --levels " + std::to_string(o.levels) +
+                         ": too many leaves (k^levels must not exceed " + std::to_string(kMaxLeaves) + ")");
   if (o.qbits < kMinQbits || o.qbits > kMaxQbits) return Status::Error("--qbits must be between 1 and 23");
   if (o.simplify.max_passes > 255) return Status::Error("at most 255 simplification passes per leaf");
   if (o.max_layers < 1 || o.max_layers > kMaxLayers) return Status::Error("--layers must be between 1 and 255");
@@ -115,6 +117,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   Hierarchy h;
   h.tree = Tree{options.k, options.levels};
   h.grid = Grid::Fit(mesh.positions, options.qbits);
+  VDPM_RETURN_IF_ERROR(h.grid.CheckForEncoding());
   h.vertex_count = mesh.positions.size();
   h.face_count = mesh.triangles.size();
   std::vector<GridPos> q(mesh.positions.size());

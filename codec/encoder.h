@@ -49,9 +49,15 @@ struct EncodeReport {
 // from `base_vertices`. Returns each layer's end (exclusive round index).
 std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>& round_splits, uint32_t max_layers);
 
-// Checks options; the message names the bad option.
+// Checks options; the message names the bad option (both --k and --levels
+// when there would be too many leaves).
 Status ValidateOptions(const EncodeOptions& options);
 
+// Errors, never a file its decoder rejects: bad options, what RepairMesh
+// refuses, and coordinates the grid cannot represent (Grid::CheckForEncoding:
+// a bounding box whose side overflows a double or whose grid step underflows
+// to 0 or a denormal, or a grid reaching past FLT_MAX, the float range of
+// decoded positions).
 StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& mesh, const EncodeOptions& options, EncodeReport* report);
 
 }  // namespace vdpm

@@ -62,6 +62,7 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   if (!std::isfinite(h.grid.origin[0]) || !std::isfinite(h.grid.origin[1]) || !std::isfinite(h.grid.origin[2]) ||
       !std::isfinite(h.grid.step) || !(h.grid.step > 0))
     return Status::Error("hierarchy: grid origin or step not finite and positive");
+  VDPM_RETURN_IF_ERROR(h.grid.CheckDecodesToFloat().Context("hierarchy"));
   h.vertex_count = r.VarintAtMost(UINT32_MAX, "vertex_count");
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
   const uint32_t node_count = h.tree.node_count();

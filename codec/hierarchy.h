@@ -67,6 +67,9 @@ constexpr uint32_t kMaxRadius = 1u << 25;  // grid steps: beyond any sphere roun
 constexpr uint64_t kMinNodeRecordBytes = 9, kMinLayerRecordBytes = 2;
 
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h);
+// Validates every field as section 8 says, and rejects a grid that decodes
+// past the float range (Grid::CheckDecodesToFloat): decoded positions are
+// always finite binary32.
 StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size);
 
 // The chunks after the hierarchy chunk that `h` declares, in the directory's

@@ -1,7 +1,7 @@
 #include "codec/selection.h"
 
+#include <algorithm>
 #include <cstdlib>
-#include <sstream>
 
 namespace vdpm {
 namespace {
@@ -21,9 +21,11 @@ StatusOr<std::vector<int>> ParseSelection(const std::string& spec, const Hierarc
     for (uint32_t leaf = 0; leaf < leaves; ++leaf) layers[leaf] = spec == "all" ? int(h.layer_count(leaf)) : 0;
     return layers;
   }
-  std::stringstream in(spec);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  if (spec.empty()) return Status::Error("--select is empty (give all, base or LEAF:LAYERS,...)");
+  // Every comma separates two items: an empty one (",0:1", "0:1,") is an error.
+  for (size_t start = 0, end; start <= spec.size(); start = end + 1) {
+    end = std::min(spec.find(',', start), spec.size());
+    const std::string item = spec.substr(start, end - start);
     size_t colon = item.find(':');
     uint64_t leaf, count = 0;
     if (colon == std::string::npos || !ParseUint(item.substr(0, colon), &leaf))

@@ -1,6 +1,7 @@
 // The `--select` language of `vdpm decode`: `all` (every leaf at full
 // resolution), `base` (every leaf at its base), or a comma list of
 // LEAF:LAYERS with LAYERS a number or `full`; leaves not listed are left out.
+// An empty selection, or an empty item in the list, is an error.
 #pragma once
 
 #include <string>

@@ -27,6 +27,10 @@ TEST(Selection, ErrorsNameTheProblem) {
   EXPECT_EQ(ParseSelection("1:1,1:0", h).status().message(), "--select: leaf 1 listed twice");
   EXPECT_FALSE(ParseSelection("x", h).ok());
   EXPECT_FALSE(ParseSelection("1:-1", h).ok());
+  // --select "": an error, not an empty mesh; so is an empty item.
+  EXPECT_EQ(ParseSelection("", h).status().message(), "--select is empty (give all, base or LEAF:LAYERS,...)");
+  EXPECT_EQ(ParseSelection("0:1,", h).status().message(), "--select: '' is not LEAF:LAYERS");
+  EXPECT_EQ(ParseSelection(",0:1", h).status().message(), "--select: '' is not LEAF:LAYERS");
 }
 
 }  // namespace

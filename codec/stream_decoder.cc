@@ -122,8 +122,12 @@ void StreamDecoder::Refresh() {
   if (st.ok()) return;
   // Leaves that failed are left out by the decoder; stop retrying them.
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf)
-    if (want[leaf] != Decoder::kAbsent && decoder_->selected(leaf) == Decoder::kAbsent) damaged_[leaf] = true;
+    if (want[leaf] != Decoder::kAbsent && decoder_->selected(leaf) == Decoder::kAbsent) {
+      damaged_[leaf] = true;
+      ++leaves_failed_;
+    }
   problems_.push_back(st.message());
+  ++leaf_problem_lines_;
 }
 
 DecodedMesh StreamDecoder::Mesh() const { return decoder_ ? decoder_->Mesh() : DecodedMesh(); }

@@ -37,8 +37,13 @@ class StreamDecoder {
   // A problem that stops decoding altogether (a header packet from another
   // file), or ok.
   const Status& status() const { return fatal_; }
-  // One line per rejected packet or leaf that could not be decoded.
+  // One line per rejected packet, and one per round of leaves that could not
+  // be decoded.
   const std::vector<std::string>& problems() const { return problems_; }
+  // Packets rejected, and leaves given up on (their chunks arrived but did
+  // not decode), so far.
+  size_t packets_rejected() const { return problems_.size() - leaf_problem_lines_; }
+  size_t leaves_failed() const { return leaves_failed_; }
   bool has_header() const { return decoder_ != nullptr; }
   // The leaves received so far, each at the layers received.
   DecodedMesh Mesh() const;
@@ -57,6 +62,7 @@ class StreamDecoder {
   std::vector<uint8_t> header_payload_;
   std::vector<bool> damaged_;  // per leaf: gave up on it
   std::vector<std::string> problems_;
+  size_t leaf_problem_lines_ = 0, leaves_failed_ = 0;
   Status fatal_;
 };
 

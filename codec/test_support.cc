@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "bitstream/container.h"
 #include "codec/encoder.h"
 #include "codec/mesh_io.h"
 #include "codec/shapes.h"
@@ -65,6 +66,30 @@ std::vector<uint8_t> EncodeOrDie(const Mesh& mesh, uint32_t k, uint32_t levels, 
   auto bytes = EncodeMesh(mesh, options, &report);
   EXPECT_TRUE(bytes.ok()) << bytes.status().message();
   return bytes.ok() ? bytes.value() : std::vector<uint8_t>();
+}
+
+std::vector<uint8_t> Recrafted(const std::vector<uint8_t>& file, const std::function<void(Hierarchy&)>& edit,
+                               size_t chunk_index, const std::function<void(std::vector<uint8_t>&)>& edit_chunk) {
+  auto index = ParseContainerIndex(file.data(), file.size(), file.size());
+  EXPECT_TRUE(index.ok()) << index.status().message();
+  if (!index.ok()) return {};
+  const ChunkEntry& first = index->chunks[0];
+  auto h = ReadHierarchy(file.data() + first.offset, first.length);
+  EXPECT_TRUE(h.ok()) << h.status().message();
+  if (!h.ok() || !NameChunks(ImpliedChunks(h.value()), &index.value()).ok()) return {};
+  edit(h.value());
+  ContainerWriter w;
+  w.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h.value()));
+  for (size_t i = 1; i < index->chunks.size(); ++i) {
+    const ChunkEntry& e = index->chunks[i];
+    std::vector<uint8_t> payload(file.begin() + static_cast<std::ptrdiff_t>(e.offset),
+                                 file.begin() + static_cast<std::ptrdiff_t>(e.offset + e.length));
+    if (i == chunk_index && edit_chunk) edit_chunk(payload);
+    w.AddChunk(e.kind, e.node, e.layer, std::move(payload));
+  }
+  auto out = w.Finish();
+  EXPECT_TRUE(out.ok()) << out.status().message();
+  return out.ok() ? out.value() : std::vector<uint8_t>();
 }
 
 }  // namespace vdpm::test

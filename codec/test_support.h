@@ -3,10 +3,12 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "codec/decoder.h"
+#include "codec/hierarchy.h"
 #include "codec/mesh.h"
 
 namespace vdpm::test {
@@ -36,5 +38,14 @@ struct EdgeUse {
 EdgeUse CountEdgeUse(const DecodedMesh& mesh);
 
 std::vector<uint8_t> EncodeOrDie(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits = 12);
+
+// `file` (a valid .vdpm) with its hierarchy changed by `edit` and every
+// checksum recomputed: a crafted file that passes the integrity checks.
+// `edit` must keep the chunks the hierarchy implies; the other chunks are
+// copied unchanged, except the payload of `chunk_index` (directory order)
+// when `edit_chunk` is given.
+std::vector<uint8_t> Recrafted(const std::vector<uint8_t>& file, const std::function<void(Hierarchy&)>& edit,
+                               size_t chunk_index = 0,
+                               const std::function<void(std::vector<uint8_t>&)>& edit_chunk = nullptr);
 
 }  // namespace vdpm::test

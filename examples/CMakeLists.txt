@@ -7,7 +7,11 @@ add_executable(decode_progressively decode_progressively.cc)
 target_link_libraries(decode_progressively PRIVATE vdpm_codec)
 
 if(VDPM_BUILD_TESTS)
-  add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:vdpm> ${CMAKE_SOURCE_DIR})
+  # Crafts hostile .vdpm files with valid checksums for cli_test.sh.
+  add_executable(craft_hierarchy craft_hierarchy.cc)
+  target_link_libraries(craft_hierarchy PRIVATE vdpm_test_support)
+  add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:vdpm> ${CMAKE_SOURCE_DIR}
+                                 $<TARGET_FILE:craft_hierarchy>)
 endif()
 
 if(VDPM_BUILD_TESTS)

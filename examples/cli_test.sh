@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Command-line behaviour: round trip, selections, and that bad input gives a
 # one-line error, a non-zero exit and no output file.
-# usage: cli_test.sh PATH/TO/vdpm SOURCE_DIR
+# usage: cli_test.sh PATH/TO/vdpm SOURCE_DIR [PATH/TO/craft_hierarchy]
 set -u
-vdpm="$1"; src="$2"
+vdpm="$1"; src="$2"; craft="${3:-}"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 fails=0; passes=0
 ok()   { passes=$((passes + 1)); }
@@ -62,7 +62,8 @@ expect_error "non-manifold edge" "non-manifold edge" "$vdpm" encode "$work/nonma
 expect_error "huge header" "more than the file can hold" "$vdpm" encode "$work/huge.off" -o "$work/out.vdpm"
 expect_error "missing input" "cannot open" "$vdpm" encode "$work/none.obj" -o "$work/out.vdpm"
 expect_error "bad k" "--k must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 0
-expect_error "too many leaves" "--levels too large" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 4 --levels 9
+expect_error "too many leaves" "--k 4 with --levels 9: too many leaves" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 4 --levels 9
+expect_error "--k 64 alone blames k and the default levels" "--k 64 with --levels 3: too many leaves" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --k 64
 expect_error "bad threads" "--threads" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --threads -1
 expect_error "bad qbits" "--qbits must be" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --qbits 24
 expect_error "truncated file" "" "$vdpm" decode "$work/truncated.vdpm" -o "$work/out.ply"
@@ -75,6 +76,9 @@ expect_error "plan without view" "exactly one of --view" "$vdpm" plan "$work/cow
 expect_error "zero view" "zero vector" "$vdpm" plan "$work/cow.vdpm" --view 0,0,0
 expect_error "bad mode" "--mode must be" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --mode fast -o "$work/out.vdps"
 expect_error "stream without header" "no stream header" "$vdpm" decode "$work/s2.vdps" -o "$work/out.ply"
+expect_error "empty selection" "--select is empty" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.ply" --select ""
+grep -q "1 packets rejected, 0 leaves not decodable" <("$vdpm" decode "$work/d.vdps" -o "$work/d.ply" 2>/dev/null) && ok || bad "damaged stream: counts"
+
 # Outputs (codec/file_io.h): never replace a device, FIFO, symbolic link,
 # directory or an input; write devices and FIFOs directly.
 o="$work/outputs"; mkdir "$o"
@@ -111,11 +115,35 @@ expect_error "encode of a directory named .off" "Is a directory" "$vdpm" encode 
 expect_error "decode of a directory named .vdps" "Is a directory" "$vdpm" decode "$o/dir.vdps" -o "$work/out.ply"
 expect_error "decode of a directory" "Is a directory" "$vdpm" decode "$o/dir" -o "$work/out.ply"
 expect_error "--have a directory" "Is a directory" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --have "$o/dir" -o "$work/out.vdps"
+expect_error "plan error names the file" "$work/s1.vdps:" "$vdpm" plan "$work/s1.vdps" --view 0,0,1
+"$vdpm" encode "$src/data/cow.off" -o "$work/other.vdpm" --levels 2 >/dev/null 2>&1 && "$vdpm" stream "$work/other.vdpm" --view 0,0,1 -o "$work/other.vdps" >/dev/null && ok || bad "stream of another file"
+expect_error "--have error names the files" "--have $work/s1.vdps, $work/other.vdps: " "$vdpm" stream "$o/x.vdpm" --view 0,0,1 --have "$work/s1.vdps" --have "$work/other.vdps" -o "$work/out.vdps"
+
 # decode --threads 1024 under a memory limit: fewer threads, not an abort.
 # (Not under AddressSanitizer: its shadow memory needs more address space than that.)
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow10.vdpm" --levels 10 >/dev/null 2>&1 && ok || bad "encode --levels 10"
 if ! grep -q __asan_init "$vdpm"; then
   [ "$(ulimit -v 1000000; "$vdpm" decode "$work/cow10.vdpm" --hash --threads 1024)" = "$("$vdpm" decode "$work/cow10.vdpm" --hash --threads 1)" ] && ok || bad "decode --threads 1024 under ulimit -v"
+fi
+
+# Coordinates the grid cannot represent: an encode error naming the problem.
+tetrahedron() {  # tetrahedron FILE ORIGIN CORNER
+  printf 'OFF\n4 4 0\n%s %s %s\n%s %s %s\n%s %s %s\n%s %s %s\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n' \
+    "$2" "$2" "$2" "$3" "$2" "$2" "$2" "$3" "$2" "$2" "$2" "$3" > "$1"
+}
+tetrahedron "$work/tiny.off" 0 1e-320; tetrahedron "$work/wide.off" -1.7e308 1.7e308
+tetrahedron "$work/e100.off" 0 1e100; tetrahedron "$work/e39.off" 0 1e39
+expect_error "tetrahedron scaled by 1e-320" "its step underflows" "$vdpm" encode "$work/tiny.off" -o "$work/out.vdpm"
+expect_error "tetrahedron spanning +-1.7e308" "the grid step overflows" "$vdpm" encode "$work/wide.off" -o "$work/out.vdpm"
+expect_error "tetrahedron scaled by 1e100" "past the float range" "$vdpm" encode "$work/e100.off" -o "$work/out.vdpm"
+expect_error "tetrahedron scaled by 1e39" "past the float range" "$vdpm" encode "$work/e39.off" -o "$work/out.vdpm"
+
+# Crafted hierarchies with valid checksums.
+if [ -n "$craft" ]; then
+  "$craft" "$work/cow.vdpm" "$work/far.vdpm" origin=1e308,0,0 step=1e305 && ok || bad "craft far grid"
+  expect_error "origin 1e308 with step 1e305" "past the float range" "$vdpm" decode "$work/far.vdpm" -o "$work/out.ply"
+  "$craft" "$work/cow.vdpm" "$work/v0.vdpm" vertex_count=0 && ok || bad "craft vertex_count 0"
+  plan="$("$vdpm" plan "$work/v0.vdpm" --view 0,0,1)" && ! grep -q inf <<<"$plan" && grep -q '^gain  *- ' <<<"$plan" && ok || bad "plan with vertex_count 0: $(grep gain <<<"$plan")"
 fi
 
 echo "$passes passed, $fails failed"

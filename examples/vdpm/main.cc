@@ -200,8 +200,9 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
   vdpm::DecodedMesh mesh = decoder.Mesh();
   VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
   if (!hash)
-    std::printf("%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected)\n", args.inputs.size(),
-                mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.problems().size());
+    std::fprintf(SummaryTo(out), "%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected, %zu leaves not decodable)\n",
+                 args.inputs.size(), mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.packets_rejected(),
+                 decoder.leaves_failed());
   return decoder.problems().empty() ? 0 : 3;
 }
 
@@ -353,6 +354,15 @@ std::string Nodes(const vdpm::Hierarchy& h, const std::vector<uint32_t>& nodes, 
   return s.empty() && !json ? "none" : s;
 }
 
+// "37.5%": what receiving `part` of `whole` saves; "-" when `whole` is 0 (a
+// hierarchy may say 0 vertices).
+std::string Gain(uint64_t part, uint64_t whole) {
+  if (whole == 0) return "-";
+  char s[32];
+  std::snprintf(s, sizeof s, "%.1f%%", 100.0 * (1 - double(part) / double(whole)));
+  return s;
+}
+
 int Plan(int argc, char** argv) {
   Args args;
   std::string error;
@@ -382,21 +392,21 @@ int Plan(int argc, char** argv) {
     if (!ParseVec3("--from", args.flags["--from"], &v, &error)) return Fail(error);
     if (view.eye) from.eye = v; else from.direction = v;
     auto first = s.Transmit(from, vdpm::ViewingMode::kStatic, source, state, merge);
-    if (!first.ok()) return Fail(first.status().message());
+    if (!first.ok()) return Fail(args.input + ": " + first.status().message());
     state = first->after;
     before_bytes = first->stream.size();
   }
   const vdpm::ReceiverState before = state;
   auto t = s.Transmit(view, dynamic ? vdpm::ViewingMode::kDynamic : vdpm::ViewingMode::kStatic, source, state, merge);
-  if (!t.ok()) return Fail(t.status().message());
+  if (!t.ok()) return Fail(args.input + ": " + t.status().message());
   auto counts = s.DecodedCounts(t->after);
-  if (!counts.ok()) return Fail(counts.status().message());
+  if (!counts.ok()) return Fail(args.input + ": " + counts.status().message());
   std::vector<uint32_t> sent_layers(h.tree.leaf_count(), 0);
   for (const auto& [leaf, layer] : t->plan.layers) sent_layers[leaf] = std::max(sent_layers[leaf], layer);
   const size_t v0 = h.vertex_count, f0 = h.face_count;
   const size_t v1 = counts->first, f1 = counts->second;
   auto full = s.TransmitAll();
-  if (!full.ok()) return Fail(full.status().message());
+  if (!full.ok()) return Fail(args.input + ": " + full.status().message());
   const uint64_t bytes_full = full->stream.size();
   if (args.flags.count("--json")) {
     std::printf("{\"mode\":\"%s\",\"file_bytes\":%llu,\"bytes_full\":%llu,\"bytes_transmitted\":%zu,\"bytes_before\":%llu,"
@@ -434,8 +444,8 @@ int Plan(int argc, char** argv) {
   std::printf("received    %8zu %7zu %10llu  (%s)\n", v1, f1, (unsigned long long)(before_bytes + t->stream.size()),
               dynamic ? "both streams" : "this stream");
   if (dynamic) std::printf("added now   %8s %7s %10zu\n", "", "", t->stream.size());
-  std::printf("gain        %7.1f%% %6.1f%% %9.1f%%\n", 100.0 * (1 - double(v1) / v0), 100.0 * (1 - double(f1) / f0),
-              100.0 * (1 - double(before_bytes + t->stream.size()) / bytes_full));
+  std::printf("gain        %8s %7s %10s\n", Gain(v1, v0).c_str(), Gain(f1, f0).c_str(),
+              Gain(before_bytes + t->stream.size(), bytes_full).c_str());
   return 0;
 }
 

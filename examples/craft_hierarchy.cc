@@ -1,0 +1,42 @@
+// Test tool for cli_test.sh: a copy of a .vdpm file with fields of its
+// hierarchy changed and every checksum recomputed, so that only the
+// decoder's checks of those fields stand between the file and its output.
+//
+//   craft_hierarchy IN.vdpm OUT.vdpm [origin=X,Y,Z] [step=S] [vertex_count=N]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "codec/file_io.h"
+#include "codec/test_support.h"
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fputs("usage: craft_hierarchy IN.vdpm OUT.vdpm [origin=X,Y,Z] [step=S] [vertex_count=N]\n", stderr);
+    return 1;
+  }
+  auto file = vdpm::ReadFileBytes(argv[1]);
+  if (!file.ok()) {
+    std::fprintf(stderr, "%s\n", file.status().message().c_str());
+    return 1;
+  }
+  bool ok = true;
+  auto crafted = vdpm::test::Recrafted(file.value(), [&](vdpm::Hierarchy& h) {
+    for (int i = 3; i < argc; ++i) {
+      const std::string a = argv[i];
+      const std::string value = a.substr(a.find('=') + 1);
+      if (a.rfind("origin=", 0) == 0)
+        ok = ok && std::sscanf(value.c_str(), "%lf,%lf,%lf", &h.grid.origin[0], &h.grid.origin[1], &h.grid.origin[2]) == 3;
+      else if (a.rfind("step=", 0) == 0) h.grid.step = std::strtod(value.c_str(), nullptr);
+      else if (a.rfind("vertex_count=", 0) == 0) h.vertex_count = std::strtoull(value.c_str(), nullptr, 10);
+      else ok = false;
+    }
+  });
+  if (!ok || crafted.empty()) {
+    std::fputs("craft_hierarchy: bad field or input\n", stderr);
+    return 1;
+  }
+  vdpm::Status st = vdpm::WriteOutputFile(argv[2], crafted);
+  if (!st.ok()) std::fprintf(stderr, "%s\n", st.message().c_str());
+  return st.ok() ? 0 : 1;
+}
