@@ -78,18 +78,27 @@ class Simplifier {
       CacheNeighbors();
       for (uint32_t v0 = 0; v0 < pos_.size(); ++v0) {
         if (removed_[v0] || locked_[v0]) continue;
-        Collapse best;
-        bool found = false;
+        // The cheapest legal collapse, the first of equal cost: candidates
+        // tested in that order, the first legal one (the same collapse as
+        // testing, in neighbour order, each candidate cheaper than the best
+        // so far, which at a cone's apex tested most of them at O(valence)
+        // each).
+        const Ring ring = RingOf(v0);
+        scored_.clear();
         for (uint32_t v1 : Cached(v0)) {
-          // The cheapest legal collapse, the first of equal cost: a candidate
-          // that cannot be cheaper than the best so far needs no legality test.
-          Collapse c;
-          Score(v0, v1, &c);
-          if (found && !(c.cost < best.cost)) continue;
-          if (!Legal(&c)) continue;
-          best = c, found = true;
+          scored_.emplace_back();
+          Score(v0, v1, ring, &scored_.back());
         }
-        if (found) candidates.push_back(best);
+        order_.resize(scored_.size());
+        for (uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+        std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+          return scored_[a].cost != scored_[b].cost ? scored_[a].cost < scored_[b].cost : a < b;
+        });
+        for (uint32_t i : order_)
+          if (Legal(&scored_[i])) {
+            candidates.push_back(scored_[i]);
+            break;
+          }
       }
       if (candidates.empty()) break;
       std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
@@ -149,8 +158,11 @@ class Simplifier {
   }
   VertexRange Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
 
+  // The face with edge a -> b, looked for among the faces of whichever of a
+  // and b has fewer (the mesh is an oriented manifold: at most one face
+  // has it).
   uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
-    for (uint32_t f : vf_[a])
+    for (uint32_t f : vf_[vf_[a].size() <= vf_[b].size() ? a : b])
       for (int k = 0; k < 3; ++k)
         if (faces_[f][k] == a && faces_[f][(k + 1) % 3] == b) return f;
     return UINT32_MAX;
@@ -162,8 +174,28 @@ class Simplifier {
     return UINT32_MAX;
   }
 
-  // The collapse's cost and error, whether or not it is legal.
-  void Score(uint32_t v0, uint32_t v1, Collapse* c) const {
+  // The sum of v0's neighbours' positions and their count, once per v0 so
+  // that scoring each of its collapses is O(1), not O(valence). Grid
+  // positions are integers below 2^23, so every partial sum is exact in a
+  // double and the sum of the neighbours other than v1, ring.sum - p1, is
+  // the one summing them in any order gives.
+  struct Ring {
+    V3 sum{0, 0, 0};
+    int count = 0;
+  };
+  Ring RingOf(uint32_t v0) const {
+    Ring ring;
+    for (uint32_t w : Cached(v0)) {
+      const V3 p = ToV3(pos_[w]);
+      for (int k = 0; k < 3; ++k) ring.sum[k] += p[k];
+      ++ring.count;
+    }
+    return ring;
+  }
+
+  // The collapse's cost and error, whether or not it is legal; `ring` is
+  // RingOf(v0), which holds v1.
+  void Score(uint32_t v0, uint32_t v1, const Ring& ring, Collapse* c) const {
     c->v0 = v0;
     c->v1 = v1;
     Quadric q = quadric_[v0];
@@ -171,7 +203,7 @@ class Simplifier {
     const V3 target = ToV3(pos_[v1]);
     const double x[3] = {target[0], target[1], target[2]};
     const double quadric_error = q.Eval(x);
-    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, Cached(v0));
+    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, ring);
     // RMS distance to the planes the kept vertex now stands for.
     c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
   }
@@ -188,10 +220,14 @@ class Simplifier {
     // The split that undoes this collapse splits v1 in the faces it has now.
     if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
     // Link condition: v0 and v1 share exactly the neighbours vl and vr.
+    // Looked up from the shorter list in the longer: O(small log large) at
+    // a vertex of high valence.
     const VertexRange link0 = Cached(v0), link1 = Cached(v1);
+    const bool shorter0 = link0.end() - link0.begin() <= link1.end() - link1.begin();
+    const VertexRange few = shorter0 ? link0 : link1, many = shorter0 ? link1 : link0;
     size_t common = 0;
-    for (uint32_t w : link0)
-      if (std::binary_search(link1.begin(), link1.end(), w)) ++common;
+    for (uint32_t w : few)
+      if (std::binary_search(many.begin(), many.end(), w)) ++common;
     if (common != 2) return false;
     // No new edge between two boundary vertices: such a chord lets two
     // neighbouring leaves both cut the same corner of their joint boundary,
@@ -234,20 +270,14 @@ class Simplifier {
   }
 
   // Squared distance of v0 from the midpoint of v1 and the mean of v0's
-  // other neighbours (`link0` holds v0's neighbours): a cheap stand-in for
-  // the residual the split that restores v0 will code (spec section 11,
+  // other neighbours (`ring`: RingOf(v0), v1 among them): a cheap stand-in
+  // for the residual the split that restores v0 will code (spec section 11,
   // step 7).
-  double PredictionError2(uint32_t v0, uint32_t v1, VertexRange link0) const {
-    V3 mean{0, 0, 0};
-    int n = 0;
-    for (uint32_t w : link0) {
-      if (w == v1) continue;
-      const V3 p = ToV3(pos_[w]);
-      for (int k = 0; k < 3; ++k) mean[k] += p[k];
-      ++n;
-    }
-    if (n == 0) return 0;
+  double PredictionError2(uint32_t v0, uint32_t v1, const Ring& ring) const {
     const V3 p0 = ToV3(pos_[v0]), p1 = ToV3(pos_[v1]);
+    const int n = ring.count - 1;
+    if (n == 0) return 0;
+    const V3 mean = Sub(ring.sum, p1);
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
       const double d = p0[k] - 0.5 * (p1[k] + mean[k] / n);
@@ -279,6 +309,8 @@ class Simplifier {
   std::vector<bool> removed_, locked_;
   std::vector<Quadric> quadric_;
   std::vector<uint32_t> nb0_;
+  std::vector<Collapse> scored_;  // Run: the collapses of one vertex, and their order by cost
+  std::vector<uint32_t> order_;
   std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
 };
