@@ -208,6 +208,43 @@ class Simplifier {
     c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
   }
 
+  static bool Holds(const Triangle& t, uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+  // Whether face f of c.v0 (not one of the two the collapse removes) stays
+  // a valid face once c.v0 moves onto c.v1.
+  bool FaceStaysValid(uint32_t f, const Collapse& c) const {
+    const uint32_t v0 = c.v0, v1 = c.v1;
+    const V3 target = ToV3(pos_[v1]);
+    const Triangle& t = faces_[f];
+    // A face that would duplicate one of v1's faces (the tetrahedron case).
+    // Its other two vertices a and b would be neighbours of both v0 and v1
+    // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
+    // condition those are vl and vr alone; so only such a face can.
+    uint32_t a = UINT32_MAX, b = UINT32_MAX;
+    for (uint32_t w : t)
+      if (w != v0) (a == UINT32_MAX ? a : b) = w;
+    if ((a == c.vl && b == c.vr) || (a == c.vr && b == c.vl))
+      for (uint32_t g : vf_[v1]) {
+        const Triangle& u = faces_[g];
+        if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
+      }
+    // No flipped or degenerate face.
+    V3 p[3], q[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = ToV3(pos_[t[k]]);
+      q[k] = t[k] == v0 ? target : p[k];
+    }
+    V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
+    V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
+    // A face already of zero area on the grid may stay so: on a coarse
+    // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
+    // of a leaf's 56k vertices in its base).
+    double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
+    if (len_new == 0 && len_old > 0) return false;
+    if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
+    return true;
+  }
+
   // Whether collapsing c->v0 onto c->v1 keeps the mesh a manifold without
   // flipped faces; sets c->vl and c->vr.
   bool Legal(Collapse* c) {
@@ -235,37 +272,17 @@ class Simplifier {
     if (locked_[v1])
       for (uint32_t w : link0)
         if (w != v1 && locked_[w] && !std::binary_search(link1.begin(), link1.end(), w)) return false;
-    V3 target = ToV3(pos_[v1]);
-    for (uint32_t f : vf_[v0]) {
-      if (f == fl || f == fr) continue;
-      const Triangle& t = faces_[f];
-      // A face that would duplicate one of v1's faces (the tetrahedron case).
-      // Its other two vertices a and b would be neighbours of both v0 and v1
-      // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
-      // condition those are vl and vr alone; so only such a face can.
-      uint32_t a = UINT32_MAX, b = UINT32_MAX;
-      for (uint32_t w : t)
-        if (w != v0) (a == UINT32_MAX ? a : b) = w;
-      if ((a == c->vl && b == c->vr) || (a == c->vr && b == c->vl))
-        for (uint32_t g : vf_[v1]) {
-          const Triangle& u = faces_[g];
-          if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
-        }
-      // No flipped or degenerate face.
-      V3 p[3], q[3];
-      for (int k = 0; k < 3; ++k) {
-        p[k] = ToV3(pos_[t[k]]);
-        q[k] = t[k] == v0 ? target : p[k];
-      }
-      V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
-      V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
-      // A face already of zero area on the grid may stay so: on a coarse
-      // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
-      // of a leaf's 56k vertices in its base).
-      double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
-      if (len_new == 0 && len_old > 0) return false;
-      if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
-    }
+    // Any face that fails rejects the collapse, in whatever order the faces
+    // are tested. The two beside the removed ones (holding v0 and vl or vr)
+    // are the likeliest to fold, and at a vertex of high valence (a cone's
+    // apex, where most candidates fail there) testing them first, found
+    // from vl's and vr's short lists, saves walking v0's long one.
+    if (vf_[v0].size() > vf_[c->vl].size() + vf_[c->vr].size())
+      for (uint32_t side : {c->vl, c->vr})
+        for (uint32_t f : vf_[side])
+          if (f != fl && f != fr && Holds(faces_[f], v0) && !FaceStaysValid(f, *c)) return false;
+    for (uint32_t f : vf_[v0])
+      if (f != fl && f != fr && !FaceStaysValid(f, *c)) return false;
     return true;
   }
 
