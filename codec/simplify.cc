@@ -33,6 +33,9 @@ struct Quadric {
   }
 };
 
+// Faces each way round a long fan that Legal tests first (Simplifier::Legal).
+constexpr uint32_t kNearFaces = 8;
+
 using V3 = std::array<double, 3>;
 V3 ToV3(const GridPos& p) { return {double(p[0]), double(p[1]), double(p[2])}; }
 V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
@@ -208,7 +211,7 @@ class Simplifier {
     c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
   }
 
-  static bool Holds(const Triangle& t, uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
+  static int CornerOf(const Triangle& t, uint32_t v) { return t[0] == v ? 0 : t[1] == v ? 1 : 2; }
 
   // Whether face f of c.v0 (not one of the two the collapse removes) stays
   // a valid face once c.v0 moves onto c.v1.
@@ -273,14 +276,21 @@ class Simplifier {
       for (uint32_t w : link0)
         if (w != v1 && locked_[w] && !std::binary_search(link1.begin(), link1.end(), w)) return false;
     // Any face that fails rejects the collapse, in whatever order the faces
-    // are tested. The two beside the removed ones (holding v0 and vl or vr)
-    // are the likeliest to fold, and at a vertex of high valence (a cone's
-    // apex, where most candidates fail there) testing them first, found
-    // from vl's and vr's short lists, saves walking v0's long one.
-    if (vf_[v0].size() > vf_[c->vl].size() + vf_[c->vr].size())
-      for (uint32_t side : {c->vl, c->vr})
-        for (uint32_t f : vf_[side])
-          if (f != fl && f != fr && Holds(faces_[f], v0) && !FaceStaysValid(f, *c)) return false;
+    // are tested. Those nearest the removed pair are the likeliest to fold
+    // (at a cone's apex nearly every candidate fails there: nearly
+    // collinear ring vertices on the grid), so on a long fan they go first,
+    // walked outward from fl and fr across edges of v0, each step found in
+    // the short face list of v0's neighbour; that saves walking v0's list.
+    if (vf_[v0].size() > 4 * kNearFaces) {
+      uint32_t ccw = c->vl, cw = c->vr;  // the far ends of the fan's edges out of v0 beside fl and fr
+      for (uint32_t step = 0; step < kNearFaces; ++step) {
+        const uint32_t f = FaceWithDirectedEdge(v0, ccw), g = FaceWithDirectedEdge(cw, v0);
+        if (f == UINT32_MAX || g == UINT32_MAX || f == fr || g == fl) break;
+        if (!FaceStaysValid(f, *c) || !FaceStaysValid(g, *c)) return false;
+        ccw = faces_[f][(CornerOf(faces_[f], v0) + 2) % 3];  // f is (v0, ccw, next)
+        cw = faces_[g][(CornerOf(faces_[g], v0) + 1) % 3];   // g is (v0, next, cw)
+      }
+    }
     for (uint32_t f : vf_[v0])
       if (f != fl && f != fr && !FaceStaysValid(f, *c)) return false;
     return true;
