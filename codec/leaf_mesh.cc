@@ -24,6 +24,26 @@ void LeafMesh::PushCorner(uint32_t v, uint32_t corner) {
 }
 
 void LeafMesh::RemoveCorner(uint32_t v, uint32_t corner) {
+  // Walking v's list costs O(v's faces), quadratic over the splits undone
+  // round a vertex of high valence (the encoder undoes every layer it
+  // tries). The corner's predecessor is the corner at v of some face that
+  // also holds one of this face's other two vertices a and b, so when
+  // their lists are shorter it is looked for there; only the corner whose
+  // next is `corner` qualifies, so the list ends up the same.
+  const Triangle& t = faces_[corner / 3];
+  const uint32_t a = t[(corner % 3 + 1) % 3], b = t[(corner % 3 + 2) % 3];
+  if (head_[v] != corner && face_count_[v] > face_count_[a] + face_count_[b])
+    for (uint32_t side : {a, b})
+      for (uint32_t c = head_[side]; c != kNone; c = corner_next_[c]) {
+        const Triangle& u = faces_[c / 3];
+        const int k = u[0] == v ? 0 : u[1] == v ? 1 : u[2] == v ? 2 : -1;
+        const uint32_t at_v = 3 * (c / 3) + static_cast<uint32_t>(k);
+        if (k >= 0 && corner_next_[at_v] == corner) {
+          corner_next_[at_v] = corner_next_[corner];
+          --face_count_[v];
+          return;
+        }
+      }
   uint32_t* link = &head_[v];
   while (*link != corner) link = &corner_next_[*link];
   *link = corner_next_[corner];
