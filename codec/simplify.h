@@ -8,6 +8,14 @@
 // leaf's boundary is the same at every layer, and neighbouring leaves at any
 // mix of layers meet without cracks. No collapse creates an edge between two
 // boundary vertices, so the union of any leaves stays edge-manifold.
+//
+// Cost per pass: scoring a vertex's candidate collapses is O(valence) in
+// all (not per candidate), and they are tested for legality in cost order
+// until one is legal, each test looking first at the faces nearest the
+// removed pair; so a vertex of high valence (a cone's apex) costs about
+// O(valence log valence) where most candidates fail near the pair, as they
+// do on the grid. (A candidate that fails only far round a long fan still
+// costs O(valence).)
 #pragma once
 
 #include <cstdint>
