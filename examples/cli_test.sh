@@ -115,7 +115,6 @@ expect_error "encode of a directory named .off" "Is a directory" "$vdpm" encode 
 expect_error "decode of a directory named .vdps" "Is a directory" "$vdpm" decode "$o/dir.vdps" -o "$work/out.ply"
 expect_error "decode of a directory" "Is a directory" "$vdpm" decode "$o/dir" -o "$work/out.ply"
 expect_error "--have a directory" "Is a directory" "$vdpm" stream "$work/cow.vdpm" --view 0,0,1 --have "$o/dir" -o "$work/out.vdps"
-expect_error "plan error names the file" "$work/s1.vdps:" "$vdpm" plan "$work/s1.vdps" --view 0,0,1
 "$vdpm" encode "$src/data/cow.off" -o "$work/other.vdpm" --levels 2 >/dev/null 2>&1 && "$vdpm" stream "$work/other.vdpm" --view 0,0,1 -o "$work/other.vdps" >/dev/null && ok || bad "stream of another file"
 expect_error "--have error names the files" "--have $work/s1.vdps, $work/other.vdps: " "$vdpm" stream "$o/x.vdpm" --view 0,0,1 --have "$work/s1.vdps" --have "$work/other.vdps" -o "$work/out.vdps"
 
@@ -144,6 +143,10 @@ if [ -n "$craft" ]; then
   expect_error "origin 1e308 with step 1e305" "past the float range" "$vdpm" decode "$work/far.vdpm" -o "$work/out.ply"
   "$craft" "$work/cow.vdpm" "$work/v0.vdpm" vertex_count=0 && ok || bad "craft vertex_count 0"
   plan="$("$vdpm" plan "$work/v0.vdpm" --view 0,0,1)" && ! grep -q inf <<<"$plan" && grep -q '^gain  *- ' <<<"$plan" && ok || bad "plan with vertex_count 0: $(grep gain <<<"$plan")"
+  # A layer that fails to decode: plan's and stream's errors name the file.
+  "$craft" "$work/cow.vdpm" "$work/split.vdpm" extra_split=0 && ok || bad "craft extra split"
+  expect_error "plan error names the file" "vdpm: $work/split.vdpm: " "$vdpm" plan "$work/split.vdpm" --view 0,0,1
+  expect_error "stream error names the file" "vdpm: $work/split.vdpm: " "$vdpm" stream "$work/split.vdpm" --view 0,0,1 -o "$work/out.vdps"
 fi
 
 echo "$passes passed, $fails failed"
