@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "codec/shapes.h"
@@ -121,12 +122,28 @@ void ExpectListsMatchFaces(const LeafMesh& m) {
   }
 }
 
+// A ring of n vertices (radius 10) joined to two apexes: two vertices of
+// valence n, whose lists are far longer than their neighbours'.
+Mesh Bicone(uint32_t n) {
+  Mesh m;
+  for (uint32_t i = 0; i < n; ++i)
+    m.positions.push_back({10 * std::cos(2 * M_PI * i / n), 10 * std::sin(2 * M_PI * i / n), 0});
+  m.positions.push_back({0, 0, 10});
+  m.positions.push_back({0, 0, -10});
+  for (uint32_t i = 0; i < n; ++i) {
+    m.triangles.push_back({i, (i + 1) % n, n});
+    m.triangles.push_back({(i + 1) % n, i, n + 1});
+  }
+  return m;
+}
+
 TEST(LeafMesh, CornerListsStayConsistentThroughSplitsAndUndos) {
   // Random splits of interior vertices (closed fans, the path that keeps
   // lists in cycle order) and of open-fan vertices of a grid, interleaved
   // with undos; after each, the lists match the faces, and redoing an
-  // undone split reproduces the faces exactly.
-  for (const Mesh& shape : {shapes::UvSphere(12, 8), shapes::WavyGrid(6)}) {
+  // undone split reproduces the faces exactly. The bicone's apexes take the
+  // undo's short cut (RemoveCorner looking in the neighbours' lists).
+  for (const Mesh& shape : {shapes::UvSphere(12, 8), shapes::WavyGrid(6), Bicone(48)}) {
     LeafMesh m;
     std::vector<GridPos> p;
     for (const Vec3& v : shape.positions) p.push_back({int32_t(v[0] * 100), int32_t(v[1] * 100), int32_t(v[2] * 100)});
