@@ -90,9 +90,12 @@ want="$("$vdpm" decode "$h/ball.vdpm" --hash)"
 grep -q "not received" "$work/err" && { echo "FAIL 5: says 'not received'"; failures=$((failures + 1)); }
 # 6: MUSTs wherever a chunk is used, served or counted.
 check "6 info root_base_count.vdpm" 1 "disagrees with the hierarchy" 64 5 "exit 0" -- "$vdpm" info "$h/root_base_count.vdpm"
-check "6 decode root_base_count.vdpm" 1 "base chunk of node 0" 64 5 "exit 0, silent" -- "$vdpm" decode "$h/root_base_count.vdpm" --hash --threads 1
-check "6 stream root_base_count.vdpm" 1 "disagrees" 64 5 "sent it" -- \
+# The leaves' own bases stand in for the root's (spec errata E5): decode
+# succeeds and warns; the server never sends the root's base.
+check "6 decode root_base_count.vdpm" 0 "base chunk of node 0" 64 5 "exit 0, silent" -- "$vdpm" decode "$h/root_base_count.vdpm" --hash --threads 1
+check "6 stream root_base_count.vdpm" 0 "" 64 5 "sent it" -- \
   "$vdpm" stream "$h/root_base_count.vdpm" --view 0,0,1 -o "$work/s.vdps"
+check "6 decode of that stream" 0 "!rejected" 64 5 "base rejected" -- "$vdpm" decode "$work/s.vdps" --hash
 check "6 info leaf_base_broken.vdpm" 1 "trailing bytes" 64 5 "" -- "$vdpm" info "$h/leaf_base_broken.vdpm"
 check "6 stream --no-merge leaf_base_broken.vdpm" 1 "trailing bytes" 64 5 "sent it" -- \
   "$vdpm" stream "$h/leaf_base_broken.vdpm" --view 0,0,1 --no-merge -o "$work/s.vdps"

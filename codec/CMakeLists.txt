@@ -1,4 +1,5 @@
 add_library(vdpm_codec STATIC
+  file_io.cc
   mesh_io.cc
   mesh_repair.cc
   partition.cc
@@ -50,6 +51,8 @@ if(VDPM_BUILD_TESTS)
     hierarchy_test.cc
     resilience_test.cc
     hostile_test.cc
+    file_io_test.cc
+    hostile_use_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -53,8 +53,9 @@
 
 namespace vdpm {
 
-// Output arrays: xyz per vertex, three indices per triangle (counter-
-// clockwise), and the leaf of each triangle.
+// Output arrays: xyz per vertex (finite: ReadHierarchy rejects a grid past
+// the float range), three indices per triangle (counter-clockwise), and the
+// leaf of each triangle.
 struct DecodedMesh {
   std::vector<float> positions;
   std::vector<uint32_t> indices;
@@ -135,8 +136,9 @@ class Decoder {
 
   // Threads for decoding leaves' layers (leaves are independent): 1 (the
   // default) decodes on the calling thread, 0 uses one per hardware thread.
-  // The result never depends on it. Chunks are always fetched from the
-  // source on the calling thread.
+  // The result never depends on it. Threads the system cannot create are
+  // done without (the calling thread works too), never an exception. Chunks
+  // are always fetched from the source on the calling thread.
   void set_threads(unsigned threads);
 
   // Whether a leaf whose merged base (spec section 13) is damaged or

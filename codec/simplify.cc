@@ -33,6 +33,9 @@ struct Quadric {
   }
 };
 
+// Faces each way round a long fan that Legal tests first (Simplifier::Legal).
+constexpr uint32_t kNearFaces = 8;
+
 using V3 = std::array<double, 3>;
 V3 ToV3(const GridPos& p) { return {double(p[0]), double(p[1]), double(p[2])}; }
 V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
@@ -78,18 +81,27 @@ class Simplifier {
       CacheNeighbors();
       for (uint32_t v0 = 0; v0 < pos_.size(); ++v0) {
         if (removed_[v0] || locked_[v0]) continue;
-        Collapse best;
-        bool found = false;
+        // The cheapest legal collapse, the first of equal cost: candidates
+        // tested in that order, the first legal one (the same collapse as
+        // testing, in neighbour order, each candidate cheaper than the best
+        // so far, which at a cone's apex tested most of them at O(valence)
+        // each).
+        const Ring ring = RingOf(v0);
+        scored_.clear();
         for (uint32_t v1 : Cached(v0)) {
-          // The cheapest legal collapse, the first of equal cost: a candidate
-          // that cannot be cheaper than the best so far needs no legality test.
-          Collapse c;
-          Score(v0, v1, &c);
-          if (found && !(c.cost < best.cost)) continue;
-          if (!Legal(&c)) continue;
-          best = c, found = true;
+          scored_.emplace_back();
+          Score(v0, v1, ring, &scored_.back());
         }
-        if (found) candidates.push_back(best);
+        order_.resize(scored_.size());
+        for (uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+        std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+          return scored_[a].cost != scored_[b].cost ? scored_[a].cost < scored_[b].cost : a < b;
+        });
+        for (uint32_t i : order_)
+          if (Legal(&scored_[i])) {
+            candidates.push_back(scored_[i]);
+            break;
+          }
       }
       if (candidates.empty()) break;
       std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
@@ -149,8 +161,11 @@ class Simplifier {
   }
   VertexRange Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
 
+  // The face with edge a -> b, looked for among the faces of whichever of a
+  // and b has fewer (the mesh is an oriented manifold: at most one face
+  // has it).
   uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
-    for (uint32_t f : vf_[a])
+    for (uint32_t f : vf_[vf_[a].size() <= vf_[b].size() ? a : b])
       for (int k = 0; k < 3; ++k)
         if (faces_[f][k] == a && faces_[f][(k + 1) % 3] == b) return f;
     return UINT32_MAX;
@@ -162,8 +177,28 @@ class Simplifier {
     return UINT32_MAX;
   }
 
-  // The collapse's cost and error, whether or not it is legal.
-  void Score(uint32_t v0, uint32_t v1, Collapse* c) const {
+  // The sum of v0's neighbours' positions and their count, once per v0 so
+  // that scoring each of its collapses is O(1), not O(valence). Grid
+  // positions are integers below 2^23, so every partial sum is exact in a
+  // double and the sum of the neighbours other than v1, ring.sum - p1, is
+  // the one summing them in any order gives.
+  struct Ring {
+    V3 sum{0, 0, 0};
+    int count = 0;
+  };
+  Ring RingOf(uint32_t v0) const {
+    Ring ring;
+    for (uint32_t w : Cached(v0)) {
+      const V3 p = ToV3(pos_[w]);
+      for (int k = 0; k < 3; ++k) ring.sum[k] += p[k];
+      ++ring.count;
+    }
+    return ring;
+  }
+
+  // The collapse's cost and error, whether or not it is legal; `ring` is
+  // RingOf(v0), which holds v1.
+  void Score(uint32_t v0, uint32_t v1, const Ring& ring, Collapse* c) const {
     c->v0 = v0;
     c->v1 = v1;
     Quadric q = quadric_[v0];
@@ -171,9 +206,46 @@ class Simplifier {
     const V3 target = ToV3(pos_[v1]);
     const double x[3] = {target[0], target[1], target[2]};
     const double quadric_error = q.Eval(x);
-    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, Cached(v0));
+    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, ring);
     // RMS distance to the planes the kept vertex now stands for.
     c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
+  }
+
+  static int CornerOf(const Triangle& t, uint32_t v) { return t[0] == v ? 0 : t[1] == v ? 1 : 2; }
+
+  // Whether face f of c.v0 (not one of the two the collapse removes) stays
+  // a valid face once c.v0 moves onto c.v1.
+  bool FaceStaysValid(uint32_t f, const Collapse& c) const {
+    const uint32_t v0 = c.v0, v1 = c.v1;
+    const V3 target = ToV3(pos_[v1]);
+    const Triangle& t = faces_[f];
+    // A face that would duplicate one of v1's faces (the tetrahedron case).
+    // Its other two vertices a and b would be neighbours of both v0 and v1
+    // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
+    // condition those are vl and vr alone; so only such a face can.
+    uint32_t a = UINT32_MAX, b = UINT32_MAX;
+    for (uint32_t w : t)
+      if (w != v0) (a == UINT32_MAX ? a : b) = w;
+    if ((a == c.vl && b == c.vr) || (a == c.vr && b == c.vl))
+      for (uint32_t g : vf_[v1]) {
+        const Triangle& u = faces_[g];
+        if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
+      }
+    // No flipped or degenerate face.
+    V3 p[3], q[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = ToV3(pos_[t[k]]);
+      q[k] = t[k] == v0 ? target : p[k];
+    }
+    V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
+    V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
+    // A face already of zero area on the grid may stay so: on a coarse
+    // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
+    // of a leaf's 56k vertices in its base).
+    double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
+    if (len_new == 0 && len_old > 0) return false;
+    if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
+    return true;
   }
 
   // Whether collapsing c->v0 onto c->v1 keeps the mesh a manifold without
@@ -188,10 +260,14 @@ class Simplifier {
     // The split that undoes this collapse splits v1 in the faces it has now.
     if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
     // Link condition: v0 and v1 share exactly the neighbours vl and vr.
+    // Looked up from the shorter list in the longer: O(small log large) at
+    // a vertex of high valence.
     const VertexRange link0 = Cached(v0), link1 = Cached(v1);
+    const bool shorter0 = link0.end() - link0.begin() <= link1.end() - link1.begin();
+    const VertexRange few = shorter0 ? link0 : link1, many = shorter0 ? link1 : link0;
     size_t common = 0;
-    for (uint32_t w : link0)
-      if (std::binary_search(link1.begin(), link1.end(), w)) ++common;
+    for (uint32_t w : few)
+      if (std::binary_search(many.begin(), many.end(), w)) ++common;
     if (common != 2) return false;
     // No new edge between two boundary vertices: such a chord lets two
     // neighbouring leaves both cut the same corner of their joint boundary,
@@ -199,55 +275,36 @@ class Simplifier {
     if (locked_[v1])
       for (uint32_t w : link0)
         if (w != v1 && locked_[w] && !std::binary_search(link1.begin(), link1.end(), w)) return false;
-    V3 target = ToV3(pos_[v1]);
-    for (uint32_t f : vf_[v0]) {
-      if (f == fl || f == fr) continue;
-      const Triangle& t = faces_[f];
-      // A face that would duplicate one of v1's faces (the tetrahedron case).
-      // Its other two vertices a and b would be neighbours of both v0 and v1
-      // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
-      // condition those are vl and vr alone; so only such a face can.
-      uint32_t a = UINT32_MAX, b = UINT32_MAX;
-      for (uint32_t w : t)
-        if (w != v0) (a == UINT32_MAX ? a : b) = w;
-      if ((a == c->vl && b == c->vr) || (a == c->vr && b == c->vl))
-        for (uint32_t g : vf_[v1]) {
-          const Triangle& u = faces_[g];
-          if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
-        }
-      // No flipped or degenerate face.
-      V3 p[3], q[3];
-      for (int k = 0; k < 3; ++k) {
-        p[k] = ToV3(pos_[t[k]]);
-        q[k] = t[k] == v0 ? target : p[k];
+    // Any face that fails rejects the collapse, in whatever order the faces
+    // are tested. Those nearest the removed pair are the likeliest to fold
+    // (at a cone's apex nearly every candidate fails there: nearly
+    // collinear ring vertices on the grid), so on a long fan they go first,
+    // walked outward from fl and fr across edges of v0, each step found in
+    // the short face list of v0's neighbour; that saves walking v0's list.
+    if (vf_[v0].size() > 4 * kNearFaces) {
+      uint32_t ccw = c->vl, cw = c->vr;  // the far ends of the fan's edges out of v0 beside fl and fr
+      for (uint32_t step = 0; step < kNearFaces; ++step) {
+        const uint32_t f = FaceWithDirectedEdge(v0, ccw), g = FaceWithDirectedEdge(cw, v0);
+        if (f == UINT32_MAX || g == UINT32_MAX || f == fr || g == fl) break;
+        if (!FaceStaysValid(f, *c) || !FaceStaysValid(g, *c)) return false;
+        ccw = faces_[f][(CornerOf(faces_[f], v0) + 2) % 3];  // f is (v0, ccw, next)
+        cw = faces_[g][(CornerOf(faces_[g], v0) + 1) % 3];   // g is (v0, next, cw)
       }
-      V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
-      V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
-      // A face already of zero area on the grid may stay so: on a coarse
-      // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
-      // of a leaf's 56k vertices in its base).
-      double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
-      if (len_new == 0 && len_old > 0) return false;
-      if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
     }
+    for (uint32_t f : vf_[v0])
+      if (f != fl && f != fr && !FaceStaysValid(f, *c)) return false;
     return true;
   }
 
   // Squared distance of v0 from the midpoint of v1 and the mean of v0's
-  // other neighbours (`link0` holds v0's neighbours): a cheap stand-in for
-  // the residual the split that restores v0 will code (spec section 11,
+  // other neighbours (`ring`: RingOf(v0), v1 among them): a cheap stand-in
+  // for the residual the split that restores v0 will code (spec section 11,
   // step 7).
-  double PredictionError2(uint32_t v0, uint32_t v1, VertexRange link0) const {
-    V3 mean{0, 0, 0};
-    int n = 0;
-    for (uint32_t w : link0) {
-      if (w == v1) continue;
-      const V3 p = ToV3(pos_[w]);
-      for (int k = 0; k < 3; ++k) mean[k] += p[k];
-      ++n;
-    }
-    if (n == 0) return 0;
+  double PredictionError2(uint32_t v0, uint32_t v1, const Ring& ring) const {
     const V3 p0 = ToV3(pos_[v0]), p1 = ToV3(pos_[v1]);
+    const int n = ring.count - 1;
+    if (n == 0) return 0;
+    const V3 mean = Sub(ring.sum, p1);
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
       const double d = p0[k] - 0.5 * (p1[k] + mean[k] / n);
@@ -279,6 +336,8 @@ class Simplifier {
   std::vector<bool> removed_, locked_;
   std::vector<Quadric> quadric_;
   std::vector<uint32_t> nb0_;
+  std::vector<Collapse> scored_;  // Run: the collapses of one vertex, and their order by cost
+  std::vector<uint32_t> order_;
   std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
 };

@@ -83,8 +83,8 @@ void StreamDecoder::Apply(Packet packet) {
     auto received = std::make_unique<Received>();
     Received* r = received.get();
     auto decoder = Decoder::OpenIndexed(std::move(index.value()), hierarchy, std::move(received));
-    if (!decoder.ok()) {
-      fatal_ = decoder.status();
+    if (!decoder.ok()) {  // refused; a later good header still counts (spec section 16, errata E3)
+      problems_.push_back(what + " rejected: " + decoder.status().message());
       return;
     }
     decoder_ = std::move(decoder.value());
@@ -160,11 +160,17 @@ void StreamDecoder::Refresh(const std::vector<uint32_t>& leaves) {
     if (changes.empty()) return;
     Status st = decoder_->SelectLeaves(changes);
     problems_.insert(problems_.end(), decoder_->warnings().begin(), decoder_->warnings().end());
+    leaf_problem_lines_ += decoder_->warnings().size();
     if (st.ok()) return;
     problems_.push_back(st.message());
+    ++leaf_problem_lines_;
     todo.clear();
     for (const auto& [leaf, want] : changes)
       if (decoder_->selected(leaf) != want) todo.push_back(leaf);
+    // A leaf whose received chunks did not decode, counted once.
+    failed_.resize(decoder_->leaf_count(), false);
+    for (uint32_t leaf : todo)
+      if (!failed_[leaf]) failed_[leaf] = true, ++leaves_failed_;
   }
 }
 

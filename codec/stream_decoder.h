@@ -52,8 +52,13 @@ class StreamDecoder {
   // A problem that stops decoding altogether (a header packet from another
   // file), or ok.
   const Status& status() const { return fatal_; }
-  // One line per rejected packet or leaf that could not be decoded.
+  // One line per rejected packet, and one per round of leaves that could not
+  // be decoded.
   const std::vector<std::string>& problems() const { return problems_; }
+  // Packets rejected, and leaves whose received chunks did not decode (they
+  // keep what did, e.g. fewer layers), so far.
+  size_t packets_rejected() const { return problems_.size() - leaf_problem_lines_; }
+  size_t leaves_failed() const { return leaves_failed_; }
   bool has_header() const { return decoder_ != nullptr; }
   // The leaves received so far, each at the layers received.
   DecodedMesh Mesh() const;
@@ -77,6 +82,8 @@ class StreamDecoder {
   std::vector<Packet> held_;      // packets that came before the header
   std::vector<uint8_t> header_payload_;
   std::vector<std::string> problems_;
+  size_t leaf_problem_lines_ = 0, leaves_failed_ = 0;
+  std::vector<bool> failed_;  // per leaf: counted in leaves_failed_
   Status fatal_;
 };
 
