@@ -78,12 +78,6 @@ PacketReader::Parse PacketReader::TryParse(size_t pos, Packet* packet, size_t* e
     *problem = "malformed packet header";
     return Parse::kBad;
   }
-  // A stream header carries node 0 and layer 0, a base chunk layer 0.
-  if ((type == 1 && node != 0) || (type <= 2 && layer != 0)) {
-    *problem = "malformed packet header (type " + std::to_string(type) + " with node " + std::to_string(node) +
-               ", layer " + std::to_string(layer) + ")";
-    return Parse::kBad;
-  }
   if (r.remaining() < length + 4) return Parse::kIncomplete;
   const size_t header_size = r.position();
   r.Bytes(static_cast<size_t>(length));

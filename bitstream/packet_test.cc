@@ -59,28 +59,6 @@ TEST(Packet, DamagedPacketIsSkippedAndTheRestSurvive) {
   EXPECT_NE(problems[0].find("checksum mismatch"), std::string::npos) << problems[0];
 }
 
-// Section 16: node 0 for type 1, layer 0 for types 1 and 2. A header packet
-// with node 5, layer 6 (its own checksum valid) is rejected.
-TEST(Packet, HeaderWithNodeOrLayerIsRejected) {
-  struct Case {
-    Packet bad;
-    std::string problem;
-  };
-  for (const Case& c : {Case{{1, 5, 6, {1, 2, 3}}, "malformed packet header (type 1 with node 5, layer 6)"},
-                        Case{{1, 5, 0, {1, 2, 3}}, "malformed packet header (type 1 with node 5, layer 0)"},
-                        Case{{2, 4, 1, {1}}, "malformed packet header (type 2 with node 4, layer 1)"}}) {
-    std::vector<uint8_t> bytes;
-    WritePacket(c.bad, &bytes);
-    WritePacket({3, 9, 2, {}}, &bytes);
-    std::vector<std::string> problems;
-    auto packets = ReadAll(bytes, bytes.size(), &problems);
-    ASSERT_EQ(packets.size(), 1u);
-    EXPECT_EQ(packets[0].type, 3);
-    ASSERT_EQ(problems.size(), 1u);
-    EXPECT_EQ(problems[0].find(c.problem), 0u) << problems[0];
-  }
-}
-
 TEST(Packet, DamagedLengthDoesNotSwallowTheStream) {
   std::vector<uint8_t> bytes = ThreePackets();
   bytes[14] = 0x7F;  // the second packet's length varint now claims too much

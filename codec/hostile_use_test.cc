@@ -213,5 +213,38 @@ TEST(StreamCounts, LeafFailuresAreNotCountedAsRejectedPackets) {
   EXPECT_EQ(dec2.leaves_failed(), 0u);
 }
 
+// Section 16 (errata E3): a stream header packet whose node or layer is not
+// 0 is refused whole (the scan does not look inside it), and the good header
+// after it names the file.
+TEST(StreamRules, HeaderPacketWithNodeOrLayerIsRefused) {
+  const std::vector<uint8_t> file = test::EncodeOrDie(test::UvSphere(24, 14), 2, 1);
+  const std::vector<uint8_t> good = StreamOf(file);
+  PacketReader reader;
+  reader.Push(good.data(), good.size());
+  reader.Finish(nullptr);
+  Packet header;
+  std::string problem;
+  ASSERT_EQ(reader.Next(&header, &problem), PacketReader::Result::kPacket);
+  ASSERT_EQ(header.type, 1);
+  for (const auto& [node, layer] : {std::pair<uint32_t, uint32_t>{5, 6}, {5, 0}, {0, 1}}) {
+    Packet bad = header;
+    bad.node = node, bad.layer = layer;
+    std::vector<uint8_t> stream;
+    WritePacket(bad, &stream);
+    stream.insert(stream.end(), good.begin(), good.end());
+    StreamDecoder dec;
+    dec.Feed(stream.data(), stream.size());
+    dec.Finish();
+    ASSERT_TRUE(dec.status().ok()) << dec.status().message();
+    ASSERT_EQ(dec.problems().size(), 1u);
+    EXPECT_NE(dec.problems()[0].find("node and layer are 0"), std::string::npos) << dec.problems()[0];
+    EXPECT_EQ(dec.packets_rejected(), 1u);
+    StreamDecoder clean;
+    clean.Feed(good.data(), good.size());
+    clean.Finish();
+    EXPECT_EQ(test::CanonicalTriangles(dec.Mesh()), test::CanonicalTriangles(clean.Mesh()));
+  }
+}
+
 }  // namespace
 }  // namespace vdpm

@@ -68,6 +68,10 @@ void StreamDecoder::Apply(Packet packet) {
       return;  // a repeat of the header we have
     }
     const std::string what = Describe(packet);
+    if (packet.node != 0 || packet.layer != 0) {  // refused whole (spec section 16, errata E3)
+      problems_.push_back(what + " rejected: a stream header's node and layer are 0");
+      return;
+    }
     const std::vector<uint8_t>& p = packet.payload;
     auto index = ParseContainerIndex(p.data(), p.size(), 0);
     if (!index.ok()) {
