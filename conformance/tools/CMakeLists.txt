@@ -5,6 +5,10 @@ target_link_libraries(make_vectors PRIVATE vdpm_codec)
 if(VDPM_BUILD_TESTS)
   # Both decoders against the vectors (the frozen set and its additions); they
   # must agree on every hash.
+  set(vdpm_sanitized "")
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    set(vdpm_sanitized 1)
+  endif()
   add_test(NAME conformance_refdec COMMAND ${CMAKE_SOURCE_DIR}/conformance/run)
   add_test(NAME conformance_vdpm COMMAND ${CMAKE_SOURCE_DIR}/conformance/run vdpm)
   # The same with the fallback from damaged merged bases off: each decoder's
@@ -13,7 +17,7 @@ if(VDPM_BUILD_TESTS)
   add_test(NAME conformance_vdpm_no_fallback COMMAND ${CMAKE_SOURCE_DIR}/conformance/run --no-fallback vdpm)
   set_tests_properties(conformance_refdec conformance_vdpm conformance_refdec_no_fallback conformance_vdpm_no_fallback PROPERTIES
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} FAIL_REGULAR_EXPRESSION "FAIL"
-    ENVIRONMENT VDPM_BUILD_DIR=${CMAKE_BINARY_DIR})
+    ENVIRONMENT "VDPM_BUILD_DIR=${CMAKE_BINARY_DIR};VDPM_SANITIZED=${vdpm_sanitized}")
   # Every MUST of the spec has a row in conformance/README.md's coverage
   # table, every row's vectors exist, and no frozen vector file changed.
   add_test(NAME conformance_coverage COMMAND ${CMAKE_SOURCE_DIR}/conformance/coverage)
