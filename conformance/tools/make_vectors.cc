@@ -200,6 +200,23 @@ Bytes RawContainer(const std::vector<vdpm::ChunkEntry>& entries, const std::vect
   return out.Take();
 }
 
+// Sorts a Parts' chunks into directory order (kind, layer, node).
+Parts Sorted(const Parts& p) {
+  std::vector<size_t> order(p.index.chunks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](size_t i) {
+    const auto& e = p.index.chunks[i];
+    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  Parts sorted = p;
+  for (size_t i = 0; i < order.size(); ++i) {
+    sorted.index.chunks[i] = p.index.chunks[order[i]];
+    sorted.payloads[i] = p.payloads[order[i]];
+  }
+  return sorted;
+}
+
 size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
   for (size_t i = 0; i < p.index.chunks.size(); ++i)
     if (p.index.chunks[i].kind == kind && (layer_or_any == UINT32_MAX || p.index.chunks[i].layer == layer_or_any)) return i;
@@ -417,19 +434,7 @@ Bytes LongestLeaf(const Bytes& file) {
     p.index.chunks.push_back(e);
     p.payloads.push_back(layers[l - 1]);
   }
-  std::vector<size_t> order(p.index.chunks.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto key = [&](size_t i) {
-    const auto& e = p.index.chunks[i];
-    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
-  };
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
-  Parts sorted = p;
-  for (size_t i = 0; i < order.size(); ++i) {
-    sorted.index.chunks[i] = p.index.chunks[order[i]];
-    sorted.payloads[i] = p.payloads[order[i]];
-  }
-  return Rebuild(sorted);
+  return Rebuild(Sorted(p));
 }
 
 // `file` with every base chunk's Draco positions as quantized floats (the
@@ -535,22 +540,6 @@ void ValidStream(const std::string& name, const Bytes& stream, const std::string
   g_valid_readme << "| `" << name << "` | " << stream.size() << " | " << what << " |\n";
 }
 
-// Sorts a Parts' chunks into directory order (kind, layer, node).
-Parts Sorted(const Parts& p) {
-  std::vector<size_t> order(p.index.chunks.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto key = [&](size_t i) {
-    const auto& e = p.index.chunks[i];
-    return std::make_tuple(static_cast<int>(e.kind), e.layer, e.node);
-  };
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
-  Parts sorted = p;
-  for (size_t i = 0; i < order.size(); ++i) {
-    sorted.index.chunks[i] = p.index.chunks[order[i]];
-    sorted.payloads[i] = p.payloads[order[i]];
-  }
-  return sorted;
-}
 
 // A container whose chunk `at` holds `bytes` while the directory keeps the
 // old length and checksum (so the chunk is damaged, section 4). Same length.
