@@ -79,11 +79,10 @@ bool ReadPublished(const char* path, Published* p) {
 }
 
 struct Rules {
-  const char* name;
   bool theta_over_visible, resolution_in_splits;
 };
-constexpr Rules kProject{"project", false, false};
-constexpr Rules kThesis{"thesis", true, true};
+constexpr Rules kProject{false, false};
+constexpr Rules kThesis{true, true};
 
 vdpm::View Direction(double x, double y, double z, const Rules& r) {
   vdpm::View v;
@@ -296,7 +295,7 @@ int main(int argc, char** argv) {
   for (const Model& m : models) {
     const vdpm::Hierarchy& h = m.server->hierarchy();
     std::printf("%-9s", m.name.c_str());
-    for (const Rules r : {Rules{"", false, false}, Rules{"", true, false}, Rules{"", false, true}, Rules{"", true, true}}) {
+    for (const Rules r : {Rules{false, false}, Rules{true, false}, Rules{false, true}, Rules{true, true}}) {
       auto t = m.server->Transmit(Direction(0, 0, 1, r), vdpm::ViewingMode::kStatic, vdpm::DecisionSource::kVertexNormals,
                                   vdpm::ReceiverState::Empty(h)).value();
       std::printf(" %15.1f%%", Gain(vdpm::CountTransmittedPieces(h, t.plan, t.decisions).vertices, h.vertex_count));
