@@ -357,6 +357,12 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
   if (!std::isfinite(h.origin[0]) || !std::isfinite(h.origin[1]) || !std::isfinite(h.origin[2]) ||
       !std::isfinite(h.step) || !(h.step > 0))
     Reject("hierarchy: bad grid");
+  // Errata E11: both ends of the grid on every axis within binary32 range.
+  for (int a = 0; a < 3; ++a) {
+    const double far_end = h.origin[a] + double((1u << h.qbits) - 1) * h.step;
+    if (std::fabs(h.origin[a]) > 3.4028234663852886e38 || !(std::fabs(far_end) <= 3.4028234663852886e38))
+      Reject("hierarchy: grid past the binary32 range");
+  }
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
   const uint64_t nodes = h.shape.nodes();

@@ -460,6 +460,7 @@ Bytes WithFloatBases(const Bytes& file) {
 // ---- Additions of 2026-12-18 ------------------------------------------------
 
 constexpr const char* kAdditions = "added-2026-12-18";
+constexpr const char* kAdditionsE11 = "added-2026-12-18-e11";
 std::ostringstream g_no_fallback;
 
 std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
@@ -1407,6 +1408,21 @@ void Additions() {
 
 }  // namespace
 
+// Errata E11 (issue 14): a grid past the binary32 range, cut from the
+// frozen invalid/_source.vdpm with only the hierarchy's origin and step
+// changed (every checksum recomputed).
+void AdditionsE11() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  Parts p = Split(Frozen("invalid/_source.vdpm"));
+  p.hierarchy.grid.origin = {1e308, 0, 0};
+  p.hierarchy.grid.step = 1e305;
+  p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
+  Invalid("grid_past_float.vdpm", Rebuild(p), "past the float range",
+          "origin 1e308 and step 1e305: grid points past the largest binary32, which would decode to infinite "
+          "coordinates (section 8, errata E11)");
+}
+
 int main(int argc, char** argv) {
   if (argc != 3) Die("usage: make_vectors SOURCE_DIR OUT_DIR");
   const std::string src = argv[1];
@@ -1745,6 +1761,20 @@ int main(int argc, char** argv) {
          "decoder MUST reject these (decoding the full selection, or the streams). `expected.txt` gives each file and "
          "the text the reference CLI's error contains (empty: any error).\n\n| file | what is wrong | error |\n"
          "| --- | --- | --- |\n"
+      << g_invalid_readme.str();
+
+  // ---- additions of errata E11 (hostile input, issue 14), a set of their own
+  // since a set is written once.
+  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
+  g_set = std::string(kAdditionsE11) + "/";
+  AdditionsE11();
+  const std::string e11 = g_out + "/" + g_set;
+  std::ofstream(e11 + "valid/expected.txt") << g_valid_expected.str();  // none: the set is one invalid file
+  std::ofstream(e11 + "invalid/expected.txt") << g_invalid_expected.str();
+  std::ofstream(e11 + "invalid/README.md")
+      << "# Invalid vectors (version 1, added 2026-12-18 with errata E11)\n\nAdded beside the frozen set (spec section "
+         "19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.\n\n| file | what is wrong "
+         "| error |\n| --- | --- | --- |\n"
       << g_invalid_readme.str();
   return 0;
 }
