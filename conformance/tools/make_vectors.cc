@@ -179,16 +179,18 @@ Bytes Rebuild(const Parts& p) {
   return file.value();
 }
 
-// Writes header + directory by hand so that entries can break the rules;
-// checksums are computed, so only the rule breaks.
+// Writes header + directory by hand so that entries can break the rules
+// (a claimed count, bytes after the last entry); checksums are computed, so
+// only the rule breaks.
 Bytes RawContainer(const std::vector<vdpm::ChunkEntry>& entries, const std::vector<Bytes>& payloads,
-                   uint64_t claimed_count = UINT64_MAX) {
+                   uint64_t claimed_count = UINT64_MAX, const Bytes& after_entries = {}) {
   vdpm::ByteWriter dir;
   dir.Varint(claimed_count == UINT64_MAX ? entries.size() : claimed_count);
   for (size_t i = 0; i < entries.size(); ++i) {
     dir.Varint(entries[i].length);
     dir.U32(i < payloads.size() ? vdpm::Crc32c(payloads[i].data(), payloads[i].size()) : 0);
   }
+  dir.Bytes(after_entries);
   vdpm::ByteWriter out;
   out.Bytes(vdpm::kMagic, 4);
   out.U16(1);
@@ -874,22 +876,10 @@ void Additions() {
     // Section 4: the directory ends with its last entry.
     {
       Parts p = Split(good);
-      vdpm::ByteWriter dir;
-      dir.Varint(p.index.chunks.size());
-      for (size_t i = 0; i < p.index.chunks.size(); ++i) {
-        dir.Varint(p.payloads[i].size());
-        dir.U32(vdpm::Crc32c(p.payloads[i].data(), p.payloads[i].size()));
-      }
-      dir.U8(0);
-      vdpm::ByteWriter out;
-      out.Bytes(vdpm::kMagic, 4);
-      out.U16(1);
-      out.U16(0);
-      out.U32(static_cast<uint32_t>(dir.size()));
-      out.U32(vdpm::Crc32c(dir.bytes().data(), dir.size()));
-      out.Bytes(dir.bytes());
-      for (const Bytes& b : p.payloads) out.Bytes(b);
-      Invalid("directory_trailing_byte.vdpm", out.Take(), "trailing bytes after the last directory entry",
+      std::vector<vdpm::ChunkEntry> entries = p.index.chunks;
+      for (size_t i = 0; i < entries.size(); ++i) entries[i].length = p.payloads[i].size();
+      const Bytes trailing = RawContainer(entries, p.payloads, UINT64_MAX, Bytes{0});
+      Invalid("directory_trailing_byte.vdpm", trailing, "trailing bytes after the last directory entry",
               "one byte after the directory's last entry, inside directory_size (section 4)");
     }
     // Section 8.
