@@ -296,8 +296,19 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
   std::vector<VertexKey> point_key(np);
   for (uint32_t p = 0; p < np; ++p) {
     float v[3] = {0, 0, 0};
-    if (!pos->ConvertValue<float, 3>(pos->mapped_index(draco::PointIndex(p)), v))
+    const draco::AttributeValueIndex at = pos->mapped_index(draco::PointIndex(p));
+    if (pos->data_type() == draco::DT_BOOL) {
+      // Draco converts a bool component by loading its byte as a C++ bool,
+      // undefined for bytes other than 0 and 1 (a fuzzed chunk held 68):
+      // read here, and refuse other bytes.
+      const uint8_t* bytes = pos->GetAddress(at);
+      for (int k = 0; k < 3; ++k) {
+        if (bytes[k] > 1) return Status::Error("unreadable Draco position (a bool component neither 0 nor 1)");
+        v[k] = bytes[k];
+      }
+    } else if (!pos->ConvertValue<float, 3>(at, v)) {
       return Status::Error("unreadable Draco position");
+    }
     for (int k = 0; k < 3; ++k) {
       if (!(v[k] >= 0 && v[k] <= max_q) || v[k] != std::floor(v[k]))
         return Status::Error("base vertex position is not on the grid");

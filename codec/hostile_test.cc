@@ -9,9 +9,13 @@
 #include <malloc.h>
 
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 #include <new>
 
+#include "bitstream/byte_io.h"
+#include "codec/base_layer.h"
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/inspect.h"
@@ -323,6 +327,29 @@ TEST(HostileInput, HaveCountsOnlyWhatTheReceiverAccepted) {
   const std::string hash = StreamHash({&forged, &rest.stream}, &with_forged);
   StreamDecoder clean;
   EXPECT_EQ(hash, StreamHash({&good}, &clean));
+}
+
+// A fuzzed base chunk (fuzz_base, 2026-12-18) whose Draco POSITION
+// attribute is declared bool with a byte of 68: Draco's own conversion loads
+// it as a C++ bool, undefined behaviour UBSan reported. The chunk is now
+// refused. Input as the fuzz target takes it (conformance/fuzz/fuzz_base.cc).
+TEST(HostileInput, DracoBoolPositionOtherThanZeroOrOneIsRefused) {
+  std::ifstream in(std::string(VDPM_SOURCE_DIR) + "/conformance/fuzz/regressions/base/draco_bool_position_68",
+                   std::ios::binary);
+  ASSERT_TRUE(in);
+  const Bytes data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(data.size(), 1u);
+  const uint32_t leaf_count = 1 + (data[0] & 7);
+  const int qbits = 1 + (data[0] >> 3) % 23;
+  ByteReader header(data.data() + 1, data.size() - 1);
+  header.Varint();
+  header.Bytes(12);
+  header.Varint();
+  const uint64_t faces = header.Varint();
+  ASSERT_TRUE(header.ok());
+  auto base = DecodeBaseChunk(data.data() + 1, data.size() - 1, leaf_count, qbits, faces, nullptr);
+  ASSERT_FALSE(base.ok());
+  EXPECT_NE(base.status().message().find("bool component"), std::string::npos) << base.status().message();
 }
 
 }  // namespace

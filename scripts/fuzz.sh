@@ -39,9 +39,11 @@ for target in container stream layer base; do
   # fuzz_base under an allocation cap: Draco's allocation for what a 4 KB
   # input declares stays under 40 MB (decoder.h); more is a finding.
   limits=(-rss_limit_mb=2048)
+  # Inputs that once failed, kept in the repository, are run first.
+  regressions=""; [ -d "conformance/fuzz/regressions/$target" ] && regressions="conformance/fuzz/regressions/$target"
   [ "$target" = base ] && limits=(-rss_limit_mb=512 -malloc_limit_mb=64 -max_len=4096)
   build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 "${limits[@]}" \
-    -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" 2>&1 |
+    -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" $regressions 2>&1 |
     grep -E "^(stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" || true
   if ls .cache/fuzz/crash-$target-* >/dev/null 2>&1; then
     echo "fuzz_$target found a crash: $(ls .cache/fuzz/crash-$target-*)" >&2
