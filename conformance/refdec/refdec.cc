@@ -453,7 +453,16 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
   const double max_q = std::ldexp(1.0, h.qbits) - 1;
   for (uint32_t i = 0; i < points; ++i) {
     float v[3];
-    if (!pos->ConvertValue<float, 3>(pos->mapped_index(draco::PointIndex(i)), v)) Reject("base chunk: bad position");
+    const draco::AttributeValueIndex at = pos->mapped_index(draco::PointIndex(i));
+    if (pos->data_type() == draco::DT_BOOL) {  // section 10: bool components are 0 or 1
+      const uint8_t* b = pos->GetAddress(at);
+      for (int c = 0; c < 3; ++c) {
+        if (b[c] > 1) Reject("base chunk: bool position component neither 0 nor 1");
+        v[c] = b[c];
+      }
+    } else if (!pos->ConvertValue<float, 3>(at, v)) {
+      Reject("base chunk: bad position");
+    }
     for (int c = 0; c < 3; ++c) {
       if (!(v[c] >= 0 && v[c] <= max_q && v[c] == std::floor(v[c]))) Reject("base chunk: position off the grid");
       key[i][c] = static_cast<int64_t>(v[c]);
