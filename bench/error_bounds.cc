@@ -36,11 +36,7 @@ std::vector<Vec3> LeafCorners(const vdpm::DecodedMesh& m) {
 // points spread by area) to the surface `to`.
 double Farthest(const std::vector<Vec3>& from, const std::vector<Vec3>& to, size_t samples, std::mt19937* rng) {
   if (from.empty() || to.empty()) return 0;
-  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (const Vec3& p : to)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-9});
-  const vdpm::bench::TriangleGrid grid(to, lo, extent / std::max(8.0, std::cbrt(double(to.size() / 3)) * 2));
+  const vdpm::bench::TriangleGrid grid = vdpm::bench::TriangleGrid::Fitted(to);
   std::vector<double> area(from.size() / 3);
   double total = 0;
   for (size_t t = 0; t < area.size(); ++t) {

@@ -57,6 +57,14 @@ TriangleGrid::TriangleGrid(const std::vector<Vec3>& corners, const Vec3& lo, dou
         for (int z = a[2]; z <= b[2]; ++z) cells_[Key(x, y, z)].push_back(static_cast<uint32_t>(t));
   }
 }
+TriangleGrid TriangleGrid::Fitted(const std::vector<Vec3>& corners) {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& p : corners)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-9});
+  return TriangleGrid(corners, lo, extent / std::max(8.0, std::cbrt(double(corners.size() / 3)) * 2));
+}
+
 double TriangleGrid::Nearest2(const Vec3& p) const {
   const int c[3] = {Cell(p[0], 0), Cell(p[1], 1), Cell(p[2], 2)};
   double best = INFINITY;

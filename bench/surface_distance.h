@@ -21,6 +21,9 @@ class TriangleGrid {
   // `corners` must outlive the grid; `lo` is a corner of the region and
   // `cell` the cell size.
   TriangleGrid(const std::vector<Vec3>& corners, const Vec3& lo, double cell);
+  // Fitted to the corners' bounding box, with about two cells per triangle
+  // along each side's cube root (at least 8 across).
+  static TriangleGrid Fitted(const std::vector<Vec3>& corners);
   // Squared distance from p to the nearest triangle.
   double Nearest2(const Vec3& p) const;
 

@@ -65,13 +65,8 @@ int main(int argc, char** argv) {
   if (!d->Select(sel).ok()) return std::fprintf(stderr, "decode failed\n"), 1;
   vdpm::DecodedMesh m = d->Mesh();
   std::vector<Vec3> tri;
-  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (uint32_t i : m.indices) {
-    tri.push_back({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], tri.back()[k]), hi[k] = std::max(hi[k], tri.back()[k]);
-  }
-  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1e-9});
-  const vdpm::bench::TriangleGrid grid(tri, lo, extent / std::max(8.0, std::cbrt(double(tri.size() / 3)) * 2));
+  for (uint32_t i : m.indices) tri.push_back({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
+  const vdpm::bench::TriangleGrid grid = vdpm::bench::TriangleGrid::Fitted(tri);
 
   // The full-resolution mesh on the grid.
   auto full_decoder = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(bytes.data(), bytes.size())).value();
