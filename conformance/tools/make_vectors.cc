@@ -958,24 +958,19 @@ void Additions() {
               return chunk_of(Bytes(d.begin(), d.begin() + 24), rest);
             }),
             "malformed Draco mesh", "the base's Draco mesh cut to its first 24 bytes (its header intact): Draco does not decode it (section 10)");
-    Invalid("draco_header_version_2_1.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
-              Bytes x = d;
-              x[6] = 1;
-              return chunk_of(x, rest);
-            }),
-            "not 2.2", "the base's Draco header says version 2.1 (section 10)");
-    Invalid("draco_header_flags.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
-              Bytes x = d;
-              x[9] = 1;
-              return chunk_of(x, rest);
-            }),
-            "flags are not 0", "the base's Draco header flags are 1 (section 10)");
-    Invalid("tie_mode_2.vdpm", with_base([&](const Bytes& d, const Bytes& rest) {
-              Bytes x = rest;
-              x[0] = 2;
-              return chunk_of(d, x);
-            }),
-            "tie_mode above 1", "the base's tie_mode is 2 (section 10)");
+    // The base with one byte set: of the Draco mesh, or of what follows it.
+    auto with_byte = [&](bool in_draco, size_t at, uint8_t value) {
+      return with_base([&](const Bytes& d, const Bytes& rest) {
+        Bytes x = in_draco ? d : rest;
+        x[at] = value;
+        return in_draco ? chunk_of(x, rest) : chunk_of(d, x);
+      });
+    };
+    Invalid("draco_header_version_2_1.vdpm", with_byte(true, 6, 1), "not 2.2",
+            "the base's Draco header says version 2.1 (section 10)");
+    Invalid("draco_header_flags.vdpm", with_byte(true, 9, 1), "flags are not 0",
+            "the base's Draco header flags are 1 (section 10)");
+    Invalid("tie_mode_2.vdpm", with_byte(false, 0, 2), "tie_mode above 1", "the base's tie_mode is 2 (section 10)");
     if (with_base([&](const Bytes& d, const Bytes& rest) { return chunk_of(d, rest); }) != l0) Die("sphere_l0 rebuilt differs");
     if (Split(l0).payloads[1].back() != 0) Die("sphere_l0 has tie ranks");
     auto ranks = [&](bool extra) {
