@@ -1393,6 +1393,20 @@ void Additions() {
 
 }  // namespace
 
+// Writes a set's expected.txt files and READMEs (each an intro, then the
+// table of what the set's writers collected; no valid README when its intro
+// is empty), and empties the collections for the next set.
+void WriteSetFiles(const std::string& dir, const std::string& valid_intro, const std::string& invalid_intro) {
+  std::ofstream(dir + "valid/expected.txt") << g_valid_expected.str();
+  std::ofstream(dir + "invalid/expected.txt") << g_invalid_expected.str();
+  if (!valid_intro.empty())
+    std::ofstream(dir + "valid/README.md") << valid_intro << "\n\n| file | bytes | what it exercises |\n| --- | --- | --- |\n"
+                                           << g_valid_readme.str();
+  std::ofstream(dir + "invalid/README.md") << invalid_intro << "\n\n| file | what is wrong | error |\n| --- | --- | --- |\n"
+                                           << g_invalid_readme.str();
+  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
+}
+
 // Errata E11 (issue 14): a grid past the binary32 range, cut from the
 // frozen invalid/_source.vdpm with only the hierarchy's origin and step
 // changed (every checksum recomputed).
@@ -1710,56 +1724,36 @@ int main(int argc, char** argv) {
                         "one is rejected as a whole, errata E3) | `no stream header` |\n";
   }
 
-  std::ofstream(g_out + "/valid/expected.txt") << g_valid_expected.str();
-  std::ofstream(g_out + "/invalid/expected.txt") << g_invalid_expected.str();
-  std::ofstream(g_out + "/valid/README.md")
-      << "# Valid vectors (version 1)\n\nA decoder MUST decode these. `expected.txt` gives, per line, a file (or streams "
-         "joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for streams: what "
-         "they carry) and the canonical hash of the decoded mesh (spec section 13).\n\n| file | bytes | what it exercises |\n"
-         "| --- | --- | --- |\n"
-      << g_valid_readme.str();
-  std::ofstream(g_out + "/invalid/README.md")
-      << "# Invalid vectors (version 1)\n\nA decoder MUST reject these (decoding the full selection, or the stream). "
-         "`expected.txt` gives each file and the text the reference CLI's error contains (empty: any error). "
-         "`_source.vdpm` is the valid file the others are cut from.\n\n| file | what is wrong | error |\n| --- | --- | --- |\n"
-      << g_invalid_readme.str();
+  WriteSetFiles(g_out + "/",
+                "# Valid vectors (version 1)\n\nA decoder MUST decode these. `expected.txt` gives, per line, a file (or "
+                "streams joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for "
+                "streams: what they carry) and the canonical hash of the decoded mesh (spec section 13).",
+                "# Invalid vectors (version 1)\n\nA decoder MUST reject these (decoding the full selection, or the stream). "
+                "`expected.txt` gives each file and the text the reference CLI's error contains (empty: any error). "
+                "`_source.vdpm` is the valid file the others are cut from.");
 
   // ---- additions of 2026-12-18 (spec section 19, errata): new files beside
   // the frozen ones, closing the coverage holes of issue 18.
-  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
   g_set = std::string(kAdditions) + "/";
   g_src = src;
   Additions();
-  const std::string set = g_out + "/" + g_set;
-  std::ofstream(set + "valid/expected.txt") << g_valid_expected.str();
-  std::ofstream(set + "valid/no_fallback.txt") << g_no_fallback.str();
-  std::ofstream(set + "invalid/expected.txt") << g_invalid_expected.str();
-  std::ofstream(set + "valid/README.md")
-      << "# Valid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata); the "
-         "frozen files are unchanged. A decoder MUST decode these. `expected.txt` as in `../../valid/`, except that a "
-         "line may want `reject`: the decoder must then exit non-zero. `no_fallback.txt` gives the lines whose outcome "
-         "differs when the decoder runs without falling back from a damaged merged base to its descendants' chunks "
-         "(`conformance/run --no-fallback`).\n\n| file | bytes | what it exercises |\n| --- | --- | --- |\n"
-      << g_valid_readme.str();
-  std::ofstream(set + "invalid/README.md")
-      << "# Invalid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata). A "
-         "decoder MUST reject these (decoding the full selection, or the streams). `expected.txt` gives each file and "
-         "the text the reference CLI's error contains (empty: any error).\n\n| file | what is wrong | error |\n"
-         "| --- | --- | --- |\n"
-      << g_invalid_readme.str();
+  std::ofstream(g_out + "/" + g_set + "valid/no_fallback.txt") << g_no_fallback.str();
+  WriteSetFiles(g_out + "/" + g_set,
+                "# Valid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, errata); "
+                "the frozen files are unchanged. A decoder MUST decode these. `expected.txt` as in `../../valid/`, except "
+                "that a line may want `reject`: the decoder must then exit non-zero. `no_fallback.txt` gives the lines "
+                "whose outcome differs when the decoder runs without falling back from a damaged merged base to its "
+                "descendants' chunks (`conformance/run --no-fallback`).",
+                "# Invalid vectors (version 1, added 2026-12-18)\n\nAdded beside the frozen set (spec section 19, "
+                "errata). A decoder MUST reject these (decoding the full selection, or the streams). `expected.txt` gives "
+                "each file and the text the reference CLI's error contains (empty: any error).");
 
   // ---- additions of errata E11 (hostile input, issue 14), a set of their own
-  // since a set is written once.
-  for (auto* o : {&g_valid_readme, &g_invalid_readme, &g_valid_expected, &g_invalid_expected}) o->str("");
+  // since a set is written once; it has no valid files.
   g_set = std::string(kAdditionsE11) + "/";
   AdditionsE11();
-  const std::string e11 = g_out + "/" + g_set;
-  std::ofstream(e11 + "valid/expected.txt") << g_valid_expected.str();  // none: the set is one invalid file
-  std::ofstream(e11 + "invalid/expected.txt") << g_invalid_expected.str();
-  std::ofstream(e11 + "invalid/README.md")
-      << "# Invalid vectors (version 1, added 2026-12-18 with errata E11)\n\nAdded beside the frozen set (spec section "
-         "19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.\n\n| file | what is wrong "
-         "| error |\n| --- | --- | --- |\n"
-      << g_invalid_readme.str();
+  WriteSetFiles(g_out + "/" + g_set, "",
+                "# Invalid vectors (version 1, added 2026-12-18 with errata E11)\n\nAdded beside the frozen set (spec "
+                "section 19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.");
   return 0;
 }
