@@ -65,6 +65,7 @@ h="$work"
 # plus the fixed part.
 draco_bound=$limit_mb
 [ "$asan" = --asan ] && draco_bound=$((9 * 200000 / 1024 + 128))
+draco32_bound=$((1152 * 200000 / 1048576 + 128))
 for cmd in info decode plan stream; do
   case $cmd in
     # One decoding thread: thread stacks count against the limit on a
@@ -73,6 +74,9 @@ for cmd in info decode plan stream; do
   esac
   check "1 $cmd draco_faces_256.vdpm" 1 "" $draco_bound 60 "1.2 GB, 4-14 s, SIGABRT at 1 GB" -- \
     "$vdpm" $cmd "$h/draco_faces_256.vdpm" "${args[@]}"
+  # Version 2 allows 32 faces a byte: 1.1 KB a byte, within the limit.
+  check "1 $cmd draco_faces_32.vdpm" 1 "" $draco32_bound 60 "(version 2)" -- \
+    "$vdpm" $cmd "$h/draco_faces_32.vdpm" "${args[@]}"
   # 2: 300 KB of layer junk claiming 151 splits a byte.
   check "2 $cmd layer_claim_151.vdpm" 1 "layer" 64 5 "1.07 GB, 5 s" -- "$vdpm" $cmd "$h/layer_claim_151.vdpm" "${args[@]}"
 done

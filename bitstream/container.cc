@@ -53,6 +53,7 @@ void ContainerWriter::AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, st
 
 StatusOr<std::vector<uint8_t>> ContainerWriter::Finish() const {
   if (!order_error_.empty()) return Status::Error("internal: " + order_error_);
+  if (!IsKnownFormatVersion(version_)) return Status::Error("internal: unknown format version " + std::to_string(version_));
   ByteWriter dir;
   dir.Varint(chunks_.size());
   for (const Pending& p : chunks_) {
@@ -61,7 +62,7 @@ StatusOr<std::vector<uint8_t>> ContainerWriter::Finish() const {
   }
   ByteWriter out;
   out.Bytes(kMagic, 4);
-  out.U16(kFormatVersion);
+  out.U16(version_);
   out.U16(0);  // header_flags
   out.U32(static_cast<uint32_t>(dir.size()));
   out.U32(Crc32c(dir.bytes().data(), dir.size()));
@@ -79,9 +80,9 @@ Status ParseFileHeader(const uint8_t* data, size_t size, uint64_t* directory_siz
   uint16_t flags = r.U16();
   *directory_size = r.U32();
   *directory_checksum = r.U32();
-  if (*version != kFormatVersion)
-    return Status::Error("unsupported .vdpm version " + std::to_string(*version) + " (this decoder reads version " +
-                         std::to_string(kFormatVersion) + ")");
+  if (!IsKnownFormatVersion(*version))
+    return Status::Error("unsupported .vdpm version " + std::to_string(*version) + " (this decoder reads versions " +
+                         std::to_string(kOldestFormatVersion) + " to " + std::to_string(kLatestFormatVersion) + ")");
   if (flags != 0) return Status::Error("reserved header_flags are not zero");
   return Status();
 }

@@ -17,7 +17,11 @@
 namespace vdpm {
 
 constexpr uint8_t kMagic[4] = {'V', 'D', 'P', 'M'};
-constexpr uint16_t kFormatVersion = 1;
+// Format versions this library reads (spec section 3). Version 1 is frozen;
+// version 2 is the draft the encoder writes by default.
+constexpr uint16_t kOldestFormatVersion = 1;
+constexpr uint16_t kLatestFormatVersion = 2;
+inline bool IsKnownFormatVersion(uint16_t v) { return v >= kOldestFormatVersion && v <= kLatestFormatVersion; }
 constexpr size_t kFileHeaderSize = 16;
 
 enum class ChunkKind : uint8_t {
@@ -57,6 +61,8 @@ struct ContainerIndex {
 // the hierarchy implies: sorted by (kind, layer, node), strictly increasing.
 class ContainerWriter {
  public:
+  // `version` goes into the file header; must be a known format version.
+  explicit ContainerWriter(uint16_t version) : version_(version) {}
   void AddChunk(ChunkKind kind, uint32_t node, uint32_t layer, std::vector<uint8_t> payload);
   // The file; fails if a chunk was added out of order.
   StatusOr<std::vector<uint8_t>> Finish() const;
@@ -66,6 +72,7 @@ class ContainerWriter {
     ChunkEntry entry;
     std::vector<uint8_t> payload;
   };
+  uint16_t version_;
   std::vector<Pending> chunks_;
   std::string order_error_;
 };

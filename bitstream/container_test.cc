@@ -7,8 +7,8 @@
 namespace vdpm {
 namespace {
 
-std::vector<uint8_t> SampleFile() {
-  ContainerWriter w;
+std::vector<uint8_t> SampleFile(uint16_t version = kLatestFormatVersion) {
+  ContainerWriter w(version);
   w.AddChunk(ChunkKind::kHierarchy, 0, 0, {1, 2, 3});
   w.AddChunk(ChunkKind::kBase, 0, 0, {4, 5});
   w.AddChunk(ChunkKind::kBase, 2, 0, {6});
@@ -78,8 +78,21 @@ TEST(Container, NamingNeedsTheHierarchysChunkCount) {
   EXPECT_EQ(index->chunks[1].kind, ChunkKind::kUnnamed);  // unchanged
 }
 
+TEST(Container, ReadsEveryKnownVersionAndWritesWhatItIsGiven) {
+  for (uint16_t v = kOldestFormatVersion; v <= kLatestFormatVersion; ++v) {
+    std::vector<uint8_t> file = SampleFile(v);
+    EXPECT_EQ(file[4] | file[5] << 8, v);
+    auto index = ParseContainerIndex(file.data(), file.size(), file.size());
+    ASSERT_TRUE(index.ok()) << index.status().message();
+    EXPECT_EQ(index->version, v);
+  }
+  ContainerWriter unknown(kLatestFormatVersion + 1);
+  unknown.AddChunk(ChunkKind::kHierarchy, 0, 0, {1});
+  EXPECT_FALSE(unknown.Finish().ok());
+}
+
 TEST(Container, WriterRefusesChunksOutOfOrder) {
-  ContainerWriter w;
+  ContainerWriter w(kLatestFormatVersion);
   w.AddChunk(ChunkKind::kHierarchy, 0, 0, {1});
   w.AddChunk(ChunkKind::kLayer, 1, 1, {2});
   w.AddChunk(ChunkKind::kBase, 0, 0, {3});

@@ -81,8 +81,9 @@ StatusOr<std::vector<uint8_t>> DracoEncode(const draco::Mesh& mesh, int float_bi
 
 StatusOr<std::unique_ptr<draco::Mesh>> DracoDecode(const uint8_t* data, size_t size) {
   // Draco allocates for its declared counts with std::vector: up to about
-  // 6 KB per byte of a chunk at the format's 256 faces a byte (see
-  // kMaxBaseFacesPerDracoByte). Where the allocator refuses, that is this
+  // 34 bytes a declared face (spec section 13): about 9 KB per byte of a
+  // chunk at version 1's 256 faces a byte, 1.1 KB at version 2's 32
+  // (MaxBaseFacesPerDracoByte). Where the allocator refuses, that is this
   // chunk's error, never an exception through the decoder.
   try {
     draco::DecoderBuffer buffer;
@@ -146,7 +147,7 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
 }
 
 StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
-                                               DracoPositions positions) {
+                                               uint16_t format_version, DracoPositions positions) {
   // Learn Draco's point and face order from an encoding whose positions
   // spell vertex ids, then store the real one after checking that both
   // decode to the same order.
@@ -201,9 +202,11 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     decoded_face_leaf[f] = base.face_leaf[it->second];
   }
 
-  if (base.faces.size() > kMaxBaseFacesPerDracoByte * plain->size())
+  const uint64_t most_per_byte = MaxBaseFacesPerDracoByte(format_version);
+  if (base.faces.size() > most_per_byte * plain->size())
     return Status::Error("a base of " + std::to_string(base.faces.size()) + " faces codes in " +
-                         std::to_string(plain->size()) + " Draco bytes, beyond the format's 256 faces a byte");
+                         std::to_string(plain->size()) + " Draco bytes, beyond the format's " +
+                         std::to_string(most_per_byte) + " faces a byte");
   ByteWriter out;
   out.Varint(plain->size());
   out.Bytes(*plain);
@@ -254,7 +257,7 @@ namespace {
 // Spec section 10: the Draco header's fields up to the face count, read
 // before Draco sees the mesh, since Draco allocates for the counts it
 // declares before it reads the data that would contradict them.
-Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_faces) {
+Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_faces, uint16_t format_version) {
   ByteReader in(data, size);
   const uint8_t* magic = in.Bytes(5);
   const uint8_t major = in.U8(), minor = in.U8(), geometry = in.U8(), method = in.U8();
@@ -270,22 +273,23 @@ Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_face
     return Status::Error("Draco mesh declares " + std::to_string(faces) + " faces; the hierarchy says " +
                          std::to_string(expected_faces));
   if (encoded_vertices > 3 * faces) return Status::Error("Draco mesh declares more vertices than its faces have corners");
-  if (faces > kMaxBaseFacesPerDracoByte * size)
-    return Status::Error("Draco mesh declares more than 256 faces per byte");
+  const uint64_t most_per_byte = MaxBaseFacesPerDracoByte(format_version);
+  if (faces > most_per_byte * size)
+    return Status::Error("Draco mesh declares more than " + std::to_string(most_per_byte) + " faces per byte");
   return Status();
 }
 
 }  // namespace
 
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
-                                   uint64_t expected_faces, ByteCosts* costs) {
+                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs) {
   ByteReader in(data, size);
   size_t start = in.position();
   uint64_t draco_size = in.VarintAtMost(in.remaining(), "draco_size");
   const uint8_t* draco_bytes = in.Bytes(static_cast<size_t>(draco_size));
   if (!in.ok()) return Status::Error(in.error());
   size_t framing = in.position() - start - draco_size;
-  VDPM_RETURN_IF_ERROR(CheckDracoHeader(draco_bytes, static_cast<size_t>(draco_size), expected_faces));
+  VDPM_RETURN_IF_ERROR(CheckDracoHeader(draco_bytes, static_cast<size_t>(draco_size), expected_faces, format_version));
   auto decoded = DracoDecode(draco_bytes, static_cast<size_t>(draco_size));
   if (!decoded.ok()) return decoded.status();
   const draco::Mesh& mesh = *decoded.value();
@@ -375,7 +379,7 @@ StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node
   const Tree& tree = h.tree;
   const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
   const NodeInfo& n = h.nodes[node];
-  auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, costs);
+  auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, h.format_version, costs);
   if (!base.ok()) return base.status();
   if (base->vertices.size() != n.base_vertex_count || base->faces.size() != n.base_face_count)
     return Status::Error("disagrees with the hierarchy's counts: " + std::to_string(base->vertices.size()) + " vertices, " +

@@ -55,24 +55,27 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
 // decoders read both; the encoder writes integers, 17 bytes a chunk shorter.
 enum class DracoPositions { kInteger, kQuantizedFloat };
 
-// Encodes a base chunk payload. `leaf_count` is the number of leaves under the
-// node (1 for a leaf node: no face_leaf stream is written). Fails on a vertex
-// off the qbits grid.
-StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
-                                               DracoPositions positions = DracoPositions::kInteger);
+// The most base faces a Draco mesh may code per byte (spec section 10) in a
+// file of `format_version`. The most regular meshes Draco codes take about
+// 16 (a flat 700 x 700 grid at 12 bits). Version 1 allows 256, which lets a
+// hostile face count make Draco allocate about 9 KB per byte of the chunk
+// (34 bytes a face); version 2 allows 32, about 1.1 KB.
+constexpr uint64_t MaxBaseFacesPerDracoByte(uint16_t format_version) { return format_version >= 2 ? 32 : 256; }
 
-// The most base faces a Draco mesh may code per byte (spec section 10). The
-// most regular meshes Draco codes take about 16 (a flat 700 x 700 grid at
-// 12 bits); the bound keeps what Draco allocates for a hostile face count
-// within about 15 KB per byte of the chunk.
-constexpr uint64_t kMaxBaseFacesPerDracoByte = 256;
+// Encodes a base chunk payload for a file of `format_version`. `leaf_count`
+// is the number of leaves under the node (1 for a leaf node: no face_leaf
+// stream is written). Fails on a vertex off the qbits grid, and on a base
+// that Draco codes in fewer bytes than the version's faces-per-byte bound
+// allows (never seen: the bound is twice the densest mesh measured).
+StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t leaf_count, int qbits,
+                                               uint16_t format_version, DracoPositions positions = DracoPositions::kInteger);
 
 // Decodes and validates a base chunk payload for a node whose hierarchy
 // record declares `expected_faces` base faces: checked against the Draco
 // header and the chunk's size before Draco allocates anything. `costs`, if
 // given, receives the chunk's bytes by category.
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
-                                   uint64_t expected_faces, ByteCosts* costs);
+                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs);
 
 // Decodes node `node`'s base chunk and checks everything spec section 10
 // requires of it against the hierarchy: the Draco header, the node's vertex

@@ -344,7 +344,7 @@ StatusOr<std::unique_ptr<Decoder>> Decoder::OpenIndexedUnchecked(ContainerIndex 
   impl->fetcher = std::move(fetcher);
   VDPM_RETURN_IF_ERROR(VerifyChunk(impl->index.chunks[0], hierarchy_chunk.data(), hierarchy_chunk.size())
                            .Context("hierarchy chunk"));
-  auto hierarchy = ReadHierarchy(hierarchy_chunk.data(), hierarchy_chunk.size());
+  auto hierarchy = ReadHierarchy(hierarchy_chunk.data(), hierarchy_chunk.size(), impl->index.version);
   if (!hierarchy.ok()) return hierarchy.status();
   impl->hierarchy = std::move(hierarchy.value());
   impl->stats.chunks_fetched = 1;

@@ -92,6 +92,9 @@ std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>&
 }
 
 Status ValidateOptions(const EncodeOptions& o) {
+  if (!IsKnownFormatVersion(o.format_version))
+    return Status::Error("--format must be between " + std::to_string(kOldestFormatVersion) + " and " +
+                         std::to_string(kLatestFormatVersion));
   if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
   Tree t{o.k, o.levels};
   // Both options make the leaf count: name both, either may be the default.
@@ -115,6 +118,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   report->faces = mesh.triangles.size();
 
   Hierarchy h;
+  h.format_version = options.format_version;
   h.tree = Tree{options.k, options.levels};
   h.grid = Grid::Fit(mesh.positions, options.qbits);
   VDPM_RETURN_IF_ERROR(h.grid.CheckForEncoding());
@@ -253,7 +257,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   h.nodes.resize(node_count);
   h.leaf_layers.resize(leaf_count);
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.leaf_layers[leaf] = plans[leaf].layers;
-  ContainerWriter container;
+  ContainerWriter container(options.format_version);
   std::vector<std::vector<uint8_t>> base_payloads(node_count);
   std::vector<Status> node_status(node_count);
   // The nodes with the most base faces under them first.
@@ -285,7 +289,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     h.nodes[node].base_vertex_count = static_cast<uint32_t>(base.vertices.size());
     h.nodes[node].base_face_count = static_cast<uint32_t>(base.faces.size());
     if (base.faces.empty()) return Status();  // empty nodes have no base chunk
-    auto payload = EncodeBaseChunk(base, count, options.qbits);
+    auto payload = EncodeBaseChunk(base, count, options.qbits, options.format_version);
     if (!payload.ok()) return payload.status().Context("base of node " + std::to_string(node));
     base_payloads[node] = std::move(payload.value());
     return Status();

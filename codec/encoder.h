@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bitstream/container.h"
 #include "bitstream/status.h"
 #include "codec/mesh.h"
 #include "codec/mesh_repair.h"
@@ -22,6 +23,9 @@
 namespace vdpm {
 
 struct EncodeOptions {
+  // The format version to write (spec section 3): 2, the draft, by default;
+  // 1, the frozen release, for decoders that read only it.
+  uint16_t format_version = kLatestFormatVersion;
   uint32_t k = 2;       // children per node, 1..64
   uint32_t levels = 3;  // levels below the root; k^levels <= 65536 leaves
   int qbits = 12;       // grid bits per coordinate, 1..23

@@ -27,6 +27,7 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   w.F64(h.grid.step);
   w.Varint(h.vertex_count);
   w.Varint(h.face_count);
+  if (h.format_version >= 2) w.Varint(0);  // attribute_count: none in this draft revision
   for (const NodeInfo& n : h.nodes) {
     for (uint32_t c : n.center_q) w.Varint(c);
     w.Varint(n.radius_q);
@@ -46,9 +47,11 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   return w.Take();
 }
 
-StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
+StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t version) {
   ByteReader r(data, size);
   Hierarchy h;
+  if (!IsKnownFormatVersion(version)) return Status::Error("hierarchy: unknown format version " + std::to_string(version));
+  h.format_version = version;
   h.tree.k = static_cast<uint32_t>(r.VarintAtMost(kMaxK, "k"));
   h.tree.levels = static_cast<uint32_t>(r.VarintAtMost(64, "levels"));
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());
@@ -65,6 +68,9 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size) {
   VDPM_RETURN_IF_ERROR(h.grid.CheckDecodesToFloat().Context("hierarchy"));
   h.vertex_count = r.VarintAtMost(UINT32_MAX, "vertex_count");
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
+  // Version 2's attribute streams are not specified yet (issue 15): the
+  // draft's only valid count is 0.
+  if (version >= 2) r.VarintAtMost(0, "attribute_count");
   const uint32_t node_count = h.tree.node_count();
   // Every node record takes at least 9 bytes: bound before allocating.
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());

@@ -47,6 +47,9 @@ inline double GeometricError(const Grid& g, const LayerInfo& l) { return l.error
 uint32_t QuantizeError(const Grid& g, double error);
 
 struct Hierarchy {
+  // The file's format version (its header's, spec section 3): which fields
+  // the chunk has and how the other chunks are coded.
+  uint16_t format_version = kLatestFormatVersion;
   Tree tree;
   Grid grid;
   uint64_t vertex_count = 0;  // of the whole mesh at full resolution
@@ -66,11 +69,13 @@ constexpr int kMaxQbits = 23;  // Draco cannot carry 24-bit grid values exactly 
 constexpr uint32_t kMaxRadius = 1u << 25;  // grid steps: beyond any sphere round a 2^23 grid
 constexpr uint64_t kMinNodeRecordBytes = 9, kMinLayerRecordBytes = 2;
 
+// Writes the chunk as h.format_version codes it.
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h);
-// Validates every field as section 8 says, and rejects a grid that decodes
-// past the float range (Grid::CheckDecodesToFloat): decoded positions are
-// always finite binary32.
-StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size);
+// Reads the chunk of a file of format `version` (the header's: a known
+// version, IsKnownFormatVersion). Validates every field as section 8 says,
+// and rejects a grid that decodes past the float range
+// (Grid::CheckDecodesToFloat): decoded positions are always finite binary32.
+StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t version);
 
 // The chunks after the hierarchy chunk that `h` declares, in the directory's
 // order (spec section 4): base chunks of the nodes with base faces by node,

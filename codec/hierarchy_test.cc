@@ -29,10 +29,14 @@ Hierarchy Small() {
   return h;
 }
 
-TEST(Hierarchy, RoundTrips) {
+class EveryVersion : public ::testing::TestWithParam<uint16_t> {};
+INSTANTIATE_TEST_SUITE_P(Hierarchy, EveryVersion, ::testing::Range(kOldestFormatVersion, uint16_t(kLatestFormatVersion + 1)));
+
+TEST_P(EveryVersion, RoundTrips) {
   Hierarchy h = Small();
+  h.format_version = GetParam();
   std::vector<uint8_t> bytes = WriteHierarchy(h);
-  auto back = ReadHierarchy(bytes.data(), bytes.size());
+  auto back = ReadHierarchy(bytes.data(), bytes.size(), GetParam());
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back->tree.k, 2u);
   EXPECT_EQ(back->layer_count(0), 1u);
@@ -48,13 +52,32 @@ TEST(Hierarchy, RoundTrips) {
   EXPECT_DOUBLE_EQ(GeometricError(back->grid, back->leaf_layers[0][0]), 8 * 0.5 / 16);
   const Vec3 axis = ConeAxis(back->nodes[1]);
   EXPECT_NEAR(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2], 1.0, 1e-12);
+  EXPECT_EQ(back->format_version, GetParam());
   EXPECT_EQ(WriteHierarchy(back.value()), bytes);
 }
 
-TEST(Hierarchy, RejectsBadFields) {
-  auto message = [](const Hierarchy& h) {
+TEST(Hierarchy, Version2DeclaresNoAttributesInThisDraft) {
+  Hierarchy h = Small();
+  h.format_version = 1;
+  std::vector<uint8_t> v1 = WriteHierarchy(h);
+  h.format_version = 2;
+  std::vector<uint8_t> v2 = WriteHierarchy(h);
+  // attribute_count follows face_count (k, levels, qbits, grid, counts: 1 + 1 + 1 + 32 + 1 + 1 bytes here).
+  const size_t at = 37;
+  ASSERT_EQ(v2.size(), v1.size() + 1);
+  EXPECT_EQ(v2[at], 0);
+  v2[at] = 1;
+  auto back = ReadHierarchy(v2.data(), v2.size(), 2);
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.status().message().find("attribute_count"), std::string::npos) << back.status().message();
+  EXPECT_FALSE(ReadHierarchy(v1.data(), v1.size(), 3).ok());
+}
+
+TEST_P(EveryVersion, RejectsBadFields) {
+  auto message = [](Hierarchy h) {
+    h.format_version = GetParam();
     std::vector<uint8_t> bytes = WriteHierarchy(h);
-    auto back = ReadHierarchy(bytes.data(), bytes.size());
+    auto back = ReadHierarchy(bytes.data(), bytes.size(), GetParam());
     return back.ok() ? std::string("accepted") : back.status().message();
   };
   Hierarchy h = Small();
@@ -71,7 +94,7 @@ TEST(Hierarchy, RejectsBadFields) {
   EXPECT_NE(message(h).find("do not add up"), std::string::npos) << message(h);
 }
 
-TEST(Hierarchy, RejectsHostileShapesQuickly) {
+TEST_P(EveryVersion, RejectsHostileShapesQuickly) {
   // k = 64 with a huge level count once overflowed the leaf-count check and
   // hung the decoder (found by fuzz_stream).
   for (uint64_t levels : {uint64_t(16), uint64_t(4000000000u), uint64_t(1) << 40}) {
@@ -82,11 +105,13 @@ TEST(Hierarchy, RejectsHostileShapesQuickly) {
     for (int i = 0; i < 4; ++i) w.F64(1.0);
     w.Varint(0);
     w.Varint(0);
-    auto h = ReadHierarchy(w.bytes().data(), w.size());
+    auto h = ReadHierarchy(w.bytes().data(), w.size(), GetParam());
     EXPECT_FALSE(h.ok()) << levels;
   }
-  std::vector<uint8_t> truncated = WriteHierarchy(Small());
-  for (size_t n = 0; n < truncated.size(); ++n) EXPECT_FALSE(ReadHierarchy(truncated.data(), n).ok()) << n;
+  Hierarchy small = Small();
+  small.format_version = GetParam();
+  std::vector<uint8_t> truncated = WriteHierarchy(small);
+  for (size_t n = 0; n < truncated.size(); ++n) EXPECT_FALSE(ReadHierarchy(truncated.data(), n, GetParam()).ok()) << n;
 }
 
 }  // namespace

@@ -28,8 +28,10 @@ T Must(StatusOr<T> v, const char* what) {
   return std::move(v.value());
 }
 
-Bytes Encode(const Mesh& mesh, uint32_t k, uint32_t levels, uint32_t layers) {
+Bytes Encode(const Mesh& mesh, uint32_t k, uint32_t levels, uint32_t layers,
+             uint16_t format_version = kLatestFormatVersion) {
   EncodeOptions o;
+  o.format_version = format_version;
   o.k = k;
   o.levels = levels;
   o.max_layers = layers;
@@ -52,13 +54,13 @@ Parts Split(const Bytes& file) {
   for (const ChunkEntry& e : p.index.chunks)
     p.payloads.emplace_back(file.begin() + static_cast<std::ptrdiff_t>(e.offset),
                             file.begin() + static_cast<std::ptrdiff_t>(e.offset + e.length));
-  p.hierarchy = Must(ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()), "hierarchy");
+  p.hierarchy = Must(ReadHierarchy(p.payloads[0].data(), p.payloads[0].size(), p.index.version), "hierarchy");
   if (!NameChunks(ImpliedChunks(p.hierarchy), &p.index).ok()) Die("directory and hierarchy disagree");
   return p;
 }
 
 Bytes Rebuild(const Parts& p) {
-  ContainerWriter w;
+  ContainerWriter w(p.hierarchy.format_version);
   w.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(p.hierarchy));
   for (size_t i = 1; i < p.index.chunks.size(); ++i)
     w.AddChunk(p.index.chunks[i].kind, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]);
@@ -81,8 +83,8 @@ void Filter(Parts* p, Keep keep) {
 
 // A one-leaf file (the root is the leaf) with its layers dropped: the base
 // alone.
-Parts OneLeafBaseOnly() {
-  Parts p = Split(Encode(shapes::UvSphere(16, 9), 2, 0, 1));
+Parts OneLeafBaseOnly(uint16_t format_version = kLatestFormatVersion) {
+  Parts p = Split(Encode(shapes::UvSphere(16, 9), 2, 0, 1, format_version));
   Filter(&p, [](const ChunkEntry& e) { return e.kind == ChunkKind::kBase; });
   Hierarchy& h = p.hierarchy;
   h.leaf_layers[0].resize(1);
@@ -108,9 +110,9 @@ std::vector<Packet> PacketsOf(const Bytes& stream) {
 
 }  // namespace
 
-Bytes DracoFaceClaim(size_t draco_bytes) {
-  Parts p = OneLeafBaseOnly();
-  const uint64_t faces = kMaxBaseFacesPerDracoByte * draco_bytes, vertices = faces / 2 + 2;
+Bytes DracoFaceClaim(size_t draco_bytes, uint16_t format_version) {
+  Parts p = OneLeafBaseOnly(format_version);
+  const uint64_t faces = MaxBaseFacesPerDracoByte(p.hierarchy.format_version) * draco_bytes, vertices = faces / 2 + 2;
   // Draco's header as the real chunk has it (magic, version, geometry,
   // method, flags, traversal type: 12 bytes), then the counts.
   ByteReader in(p.payloads[1]);

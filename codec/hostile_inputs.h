@@ -16,11 +16,11 @@ namespace vdpm::hostile {
 
 using Bytes = std::vector<uint8_t>;
 
-// Finding 1: a one-leaf file whose base chunk holds `draco_bytes` bytes of
-// Draco data declaring 256 faces per byte (the most spec section 10
-// allows), Draco's symbol count set to match, the rest zeros; the
-// hierarchy agrees with the claim.
-Bytes DracoFaceClaim(size_t draco_bytes);
+// Finding 1: a one-leaf file of `format_version` whose base chunk holds
+// `draco_bytes` bytes of Draco data declaring the most faces per byte spec
+// section 10 allows (version 1: 256, version 2: 32), Draco's symbol count
+// set to match, the rest zeros; the hierarchy agrees with the claim.
+Bytes DracoFaceClaim(size_t draco_bytes, uint16_t format_version);
 
 // Finding 2: a one-leaf file whose single layer chunk is `layer_bytes`
 // bytes of junk and whose hierarchy record claims 151 vertex splits per

@@ -16,6 +16,7 @@
 
 #include "bitstream/byte_io.h"
 #include "codec/base_layer.h"
+#include "codec/test_support.h"
 #include "codec/canonical.h"
 #include "codec/decoder.h"
 #include "codec/inspect.h"
@@ -110,7 +111,7 @@ std::string StreamHash(const std::vector<const Bytes*>& streams, StreamDecoder* 
 // declares, the chunk fails with an error; nothing escapes (it was
 // std::bad_alloc out of Decoder::Select: SIGABRT under a memory limit).
 TEST(HostileInput, DracoFaceClaimUnderAnAllocationCapIsAnError) {
-  const Bytes file = hostile::DracoFaceClaim(200000);  // Draco wants 1.2 GB
+  const Bytes file = hostile::DracoFaceClaim(200000, 1);  // Draco wants 1.2 GB
   auto d = Open(file);
   ASSERT_TRUE(d);
   Status st;
@@ -127,16 +128,37 @@ TEST(HostileInput, DracoFaceClaimUnderAnAllocationCapIsAnError) {
 }
 
 // Finding 1, the bound decoder.h states for a chunk Draco rejects: 9 KB
-// per byte of the base chunk at the format's 256 faces a byte (Draco's
+// per byte of the base chunk at version 1's 256 faces a byte (Draco's
 // corner table and traversal arrays, 34 bytes per declared face, allocated
-// before it reads the data), and no more.
+// before it reads the data), 1.1 KB at version 2's 32, and no more.
 TEST(HostileInput, DracoFaceClaimStaysWithinTheStatedConstant) {
-  const Bytes file = hostile::DracoFaceClaim(20000);
-  auto d = Open(file);
+  for (uint16_t version : {1, 2}) {
+    const Bytes file = hostile::DracoFaceClaim(20000, version);
+    auto d = Open(file);
+    ASSERT_TRUE(d);
+    HeapWatch watch;
+    EXPECT_FALSE(d->Select(All(*d)).ok());
+    const size_t per_byte = version == 1 ? 9 * 1024 : 1152;
+    EXPECT_LE(watch.peak(), per_byte * file.size() + (1 << 20)) << "version " << version << ": " << watch.peak();
+  }
+}
+
+// Version 2's bound is 32 faces a Draco byte: version 1's claim of 256 a
+// byte, rewritten as a version-2 file, is refused before Draco sees it.
+TEST(HostileInput, Version2RefusesMoreThan32FacesPerDracoByte) {
+  const Bytes v1 = hostile::DracoFaceClaim(1000, 1);
+  const Bytes v2 = test::Recrafted(v1, [](Hierarchy& h) { h.format_version = 2; });
+  ASSERT_FALSE(v2.empty());
+  EXPECT_EQ(v2[4], 2);
+  auto d = Open(v2);
   ASSERT_TRUE(d);
-  HeapWatch watch;
-  EXPECT_FALSE(d->Select(All(*d)).ok());
-  EXPECT_LE(watch.peak(), 9 * 1024 * file.size() + (1 << 20)) << watch.peak();
+  Status st = d->Select(All(*d));
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("more than 32 faces per byte"), std::string::npos) << st.message();
+  auto d1 = Open(v1);
+  ASSERT_TRUE(d1);
+  Status st1 = d1->Select(All(*d1));
+  EXPECT_EQ(st1.message().find("faces per byte"), std::string::npos) << st1.message();
 }
 
 // Finding 2: a layer claiming 151 splits per byte of junk allocated for the
@@ -347,7 +369,7 @@ TEST(HostileInput, DracoBoolPositionOtherThanZeroOrOneIsRefused) {
   header.Varint();
   const uint64_t faces = header.Varint();
   ASSERT_TRUE(header.ok());
-  auto base = DecodeBaseChunk(data.data() + 1, data.size() - 1, leaf_count, qbits, faces, nullptr);
+  auto base = DecodeBaseChunk(data.data() + 1, data.size() - 1, leaf_count, qbits, faces, 1, nullptr);
   ASSERT_FALSE(base.ok());
   EXPECT_NE(base.status().message().find("bool component"), std::string::npos) << base.status().message();
 }

@@ -26,7 +26,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   info.index = std::move(index.value());
   const ChunkEntry& hc = info.index.chunks[0];
   VDPM_RETURN_IF_ERROR(VerifyChunk(hc, data + hc.offset, hc.length).Context("hierarchy chunk"));
-  auto hierarchy = ReadHierarchy(data + hc.offset, hc.length);
+  auto hierarchy = ReadHierarchy(data + hc.offset, hc.length, info.index.version);
   if (!hierarchy.ok()) return hierarchy.status();
   info.hierarchy = std::move(hierarchy.value());
   const Hierarchy& h = info.hierarchy;

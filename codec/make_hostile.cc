@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
       ok = ok && Write(dir + "/base_" + std::to_string(i++), seed);
     }
     h::Bytes claim = {11 << 3};
-    const h::Bytes file = h::DracoFaceClaim(512);
+    const h::Bytes file = h::DracoFaceClaim(512, 1);
     const auto chunks = h::BaseChunks(file);
     claim.insert(claim.end(), chunks[0].second.begin(), chunks[0].second.end());
     ok = ok && Write(dir + "/base_claim", claim);
@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   const h::Bytes ball = h::Ball(2);
   const h::FileAndStream many = h::ManyLeavesRepeatedPacket(35, 3, 1000);  // 42875 leaves
   const h::Bytes ball_stream = h::FullStream(ball);
-  const bool ok = Write(dir + "/draco_faces_256.vdpm", h::DracoFaceClaim(200000)) &&
+  const bool ok = Write(dir + "/draco_faces_256.vdpm", h::DracoFaceClaim(200000, 1)) &&
+                  Write(dir + "/draco_faces_32.vdpm", h::DracoFaceClaim(200000, 2)) &&
                   Write(dir + "/layer_claim_151.vdpm", h::LayerSplitClaim(300000)) &&
                   Write(dir + "/many_leaves.vdpm", many.file) && Write(dir + "/many_leaves_repeats.vdps", many.stream) &&
                   Write(dir + "/resync_bait_1m.vdps", h::ResyncBait(ball, 1 << 20)) &&

@@ -74,11 +74,11 @@ std::vector<uint8_t> Recrafted(const std::vector<uint8_t>& file, const std::func
   EXPECT_TRUE(index.ok()) << index.status().message();
   if (!index.ok()) return {};
   const ChunkEntry& first = index->chunks[0];
-  auto h = ReadHierarchy(file.data() + first.offset, first.length);
+  auto h = ReadHierarchy(file.data() + first.offset, first.length, index->version);
   EXPECT_TRUE(h.ok()) << h.status().message();
   if (!h.ok() || !NameChunks(ImpliedChunks(h.value()), &index.value()).ok()) return {};
   edit(h.value());
-  ContainerWriter w;
+  ContainerWriter w(h->format_version);
   w.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h.value()));
   for (size_t i = 1; i < index->chunks.size(); ++i) {
     const ChunkEntry& e = index->chunks[i];

@@ -31,6 +31,12 @@ groups="$(grep -c '^g leaf_' "$work/part.obj")"; [ "$groups" = 2 ] && ok || bad 
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow1.vdpm" --k 2 --levels 3 --qbits 11 --threads 1 2>/dev/null && ok || bad "encode --threads 1"
 cmp -s "$work/cow.vdpm" "$work/cow1.vdpm" && ok || bad "encode --threads 1 differs from the default"
 [ "$("$vdpm" decode "$work/cow.vdpm" --hash --threads 1)" = "$("$vdpm" decode "$work/cow.vdpm" --hash --threads 2)" ] && ok || bad "decode --threads 1 and 2 differ"
+# --format: version 2 by default, version 1 on request; both decode to the same mesh.
+"$vdpm" info "$work/cow.vdpm" | grep -q '^vdpm version 2:' && ok || bad "default encoding is not version 2"
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow_v1.vdpm" --k 2 --levels 3 --qbits 11 --format 1 2>/dev/null && ok || bad "encode --format 1"
+"$vdpm" info "$work/cow_v1.vdpm" | grep -q '^vdpm version 1:' && ok || bad "--format 1 did not write version 1"
+[ "$("$vdpm" decode "$work/cow_v1.vdpm" --hash)" = "$("$vdpm" decode "$work/cow.vdpm" --hash)" ] && ok || bad "versions 1 and 2 decode differently"
+expect_error "encode --format 3" "--format" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --format 3
 size="$(stat -c %s "$work/cow.vdpm")"
 sum="$("$vdpm" info "$work/cow.vdpm" --json | sed 's/.*"categories":{\([^}]*\)}.*/\1/' | tr ',' '\n' | awk -F: '{s += $2} END {print s}')"
 [ "$sum" = "$size" ] && ok || bad "categories add to $sum, file is $size"

@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   in.Bytes(12);
   in.Varint();
   const uint64_t faces = in.Varint();
-  auto base = vdpm::DecodeBaseChunk(data + 1, size - 1, leaf_count, qbits, in.ok() ? faces : 0, nullptr);
+  auto base = vdpm::DecodeBaseChunk(data + 1, size - 1, leaf_count, qbits, in.ok() ? faces : 0, 1, nullptr);
   if (base.ok()) {
     // A decoded base splits into its leaves without fault.
     std::vector<vdpm::LeafBase> leaves = vdpm::SplitBaseByLeaf(base.value(), leaf_count);

@@ -62,6 +62,7 @@ void Write(const std::string& path, const Bytes& bytes) {
 
 Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers) {
   vdpm::EncodeOptions o;
+  o.format_version = 1;  // these are version 1's vectors
   o.k = k;
   o.levels = levels;
   o.qbits = qbits;
@@ -164,14 +165,14 @@ Parts Split(const Bytes& file) {
   Parts p;
   p.index = vdpm::ParseContainerIndex(file.data(), file.size(), file.size()).value();
   for (const auto& e : p.index.chunks) p.payloads.emplace_back(file.begin() + e.offset, file.begin() + e.offset + e.length);
-  p.hierarchy = vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).value();
+  p.hierarchy = vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size(), p.index.version).value();
   if (!vdpm::NameChunks(vdpm::ImpliedChunks(p.hierarchy), &p.index).ok()) Die("directory and hierarchy disagree");
   return p;
 }
 
 // Rebuilds a container (fresh checksums) from parts, optionally changed.
 Bytes Rebuild(const Parts& p) {
-  vdpm::ContainerWriter w;
+  vdpm::ContainerWriter w(p.index.version);
   for (size_t i = 0; i < p.index.chunks.size(); ++i)
     w.AddChunk(p.index.chunks[i].kind, p.index.chunks[i].node, p.index.chunks[i].layer, p.payloads[i]);
   auto file = w.Finish();
@@ -367,7 +368,7 @@ Bytes LongestLeaf(const Bytes& file) {
     if (e.node != leaf_node) continue;
     if (e.kind == vdpm::ChunkKind::kBase) {
       auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), 1, qbits,
-                                        p.hierarchy.nodes[e.node].base_face_count, nullptr).value();
+                                        p.hierarchy.nodes[e.node].base_face_count, 1, nullptr).value();
       vdpm::LeafBase lb = std::move(vdpm::SplitBaseByLeaf(base, 1)[0]);
       std::vector<vdpm::GridPos> q;
       for (const auto& k : lb.vertices) q.push_back(k.q);
@@ -450,9 +451,9 @@ Bytes WithFloatBases(const Bytes& file) {
     if (e.kind != vdpm::ChunkKind::kBase) continue;
     const uint32_t leaves = tree.LeavesUnder(e.node);
     auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), leaves, qbits,
-                                      p.hierarchy.nodes[e.node].base_face_count, nullptr);
+                                      p.hierarchy.nodes[e.node].base_face_count, 1, nullptr);
     if (!base.ok()) Die(base.status().message());
-    auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, vdpm::DracoPositions::kQuantizedFloat);
+    auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, 1, vdpm::DracoPositions::kQuantizedFloat);
     if (!bytes.ok()) Die(bytes.status().message());
     p.payloads[i] = bytes.value();
   }
@@ -566,7 +567,7 @@ Bytes WithRoundingTie(const Bytes& file) {
     const auto& e = p.index.chunks[i];
     if (e.kind != vdpm::ChunkKind::kBase) continue;
     auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), p.hierarchy.tree.LeavesUnder(e.node),
-                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, nullptr);
+                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, 1, nullptr);
     if (!base.ok()) Die(base.status().message());
     for (const auto& k : base->vertices) xs.push_back(k.q[0]);
   }
@@ -950,7 +951,7 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       return vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, p.hierarchy.grid.bits,
-                                   p.hierarchy.nodes[0].base_face_count, nullptr)
+                                   p.hierarchy.nodes[0].base_face_count, 1, nullptr)
           .value()
           .vertices.size();
     }();
@@ -1045,9 +1046,9 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+                                        p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
       base.vertices.back().q[0] = 4096;  // one step past the 12-bit grid
-      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13);
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13, 1);
       if (!bytes.ok()) Die(bytes.status().message());
       p.payloads[at] = bytes.value();
       Invalid("base_position_off_grid.vdpm", Rebuild(p), "not on the grid",
@@ -1060,7 +1061,7 @@ void Additions() {
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       if (p.index.chunks[at].node != 0) Die("first base is not the root's");
       const Bytes& chunk = p.payloads[at];
-      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, nullptr).value();
+      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
       vdpm::ByteReader r(chunk.data(), chunk.size());
       r.Bytes(static_cast<size_t>(r.Varint()));
       if (r.U8() != 0) Die("_source root has tie ranks");
@@ -1107,7 +1108,7 @@ void Additions() {
       const size_t base_at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX) + 1;  // leaf 0's own base follows the root's
       if (p.index.chunks[base_at].node != leaf_node) Die("no base of leaf 0");
       auto leaf_base = vdpm::DecodeBaseChunk(p.payloads[base_at].data(), p.payloads[base_at].size(), 1, 12,
-                                             p.hierarchy.nodes[leaf_node].base_face_count, nullptr).value();
+                                             p.hierarchy.nodes[leaf_node].base_face_count, 1, nullptr).value();
       vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
       vdpm::LeafMesh m;
       std::vector<vdpm::GridPos> q;
@@ -1185,10 +1186,10 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                        p.hierarchy.nodes[0].base_face_count, nullptr).value();
+                                        p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
       const vdpm::Triangle t = base.faces[0];
       base.vertices[t[1]].q = base.vertices[t[0]].q;
-      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12);
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, 1);
       if (bytes.ok()) {
         p.payloads[at] = bytes.value();
         p.hierarchy.nodes[0].base_vertex_count -= 1;
@@ -1220,7 +1221,7 @@ void Additions() {
         cone.faces.push_back({1, r0, r1});
       }
       cone.face_leaf.assign(cone.faces.size(), 0);
-      auto base = vdpm::EncodeBaseChunk(cone, 1, 23);
+      auto base = vdpm::EncodeBaseChunk(cone, 1, 23, 1);
       if (!base.ok()) Die("cone: " + base.status().message());
       Parts p = Split(l0);
       vdpm::Hierarchy& h = p.hierarchy;
@@ -1337,7 +1338,7 @@ void Additions() {
     p.hierarchy.vertex_count = static_cast<uint32_t>(p.hierarchy.vertex_count + delta);
     p.hierarchy.face_count = static_cast<uint32_t>(p.hierarchy.face_count + 2 * delta);
     p.payloads[0] = vdpm::WriteHierarchy(p.hierarchy);
-    if (!vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size()).ok()) Die("layer_split_claim_huge: hierarchy");
+    if (!vdpm::ReadHierarchy(p.payloads[0].data(), p.payloads[0].size(), p.hierarchy.format_version).ok()) Die("layer_split_claim_huge: hierarchy");
     Invalid("layer_split_claim_huge.vdpm", Rebuild(p), "too short for its split count",
             "leaf 0's layer 1 adds " + std::to_string(added) + " vertices in a chunk of " + std::to_string(n) +
                 " bytes, above 160 * (" + std::to_string(n) + " + 4), the hierarchy otherwise consistent: rejected "
@@ -1580,7 +1581,7 @@ int main(int argc, char** argv) {
     if (base_at == parts.index.chunks.size()) Die("no leaf base");
     const auto& base_entry = parts.index.chunks[base_at];
     auto leaf_base = vdpm::DecodeBaseChunk(good.data() + base_entry.offset, base_entry.length, 1, 12,
-                                           parts.hierarchy.nodes[leaf_node].base_face_count, nullptr).value();
+                                           parts.hierarchy.nodes[leaf_node].base_face_count, 1, nullptr).value();
     vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
     vdpm::LeafMesh m;
     std::vector<vdpm::GridPos> q;
@@ -1666,7 +1667,7 @@ int main(int argc, char** argv) {
     Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
     const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
     auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                      p.hierarchy.nodes[0].base_face_count, nullptr).value();
+                                      p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
     const vdpm::Triangle first = base.faces[0];
     bool flipped = false;
     for (size_t f = 1; f < base.faces.size() && !flipped; ++f) {
@@ -1675,7 +1676,7 @@ int main(int argc, char** argv) {
         if (t[c] == first[1] && t[(c + 1) % 3] == first[0]) std::swap(t[c], t[(c + 1) % 3]), flipped = true;
     }
     if (!flipped) Die("no face shares the first face's first edge");
-    auto bytes = vdpm::EncodeBaseChunk(base, 1, 12);
+    auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, 1);
     if (!bytes.ok()) Die(bytes.status().message());
     p.payloads[at] = bytes.value();
     Invalid("base_directed_edge_twice.vdpm", Rebuild(p), "directed edge in two faces",

@@ -28,8 +28,9 @@ namespace {
 
 const char kUsage[] =
     "usage:\n"
-    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N]\n"
+    "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N] [--format V]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
+    "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
     "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
@@ -121,7 +122,8 @@ int Encode(int argc, char** argv) {
   Args args;
   std::string error;
   if (!ParseArgs(argc, argv,
-                 {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true}},
+                 {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true},
+                  {"--format", true}},
                  &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
@@ -142,6 +144,11 @@ int Encode(int argc, char** argv) {
   if (args.flags.count("--layers")) {
     if (!ParseCount("--layers", args.flags["--layers"], 1, vdpm::kMaxLayers, &v, &error)) return Fail(error);
     options.max_layers = static_cast<uint32_t>(v);
+  }
+  if (args.flags.count("--format")) {
+    if (!ParseCount("--format", args.flags["--format"], vdpm::kOldestFormatVersion, vdpm::kLatestFormatVersion, &v, &error))
+      return Fail(error);
+    options.format_version = static_cast<uint16_t>(v);
   }
   if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
