@@ -10,11 +10,13 @@
 # today's tools would write the same files; after an intended change to the
 # encoder they will not, which is harmless (the frozen files remain valid
 # files of their version). A format change is a new version: it raises
-# kFormatVersion and gets its own directory, keeping the old ones.
+# kLatestFormatVersion and gets its own directory, keeping the old ones; a
+# draft version's directory is rewritten whole on every run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh >/dev/null
-version="$(sed -n 's/^constexpr uint16_t kFormatVersion = \([0-9]*\);.*/\1/p' bitstream/container.h)"
+latest="$(sed -n 's/^constexpr uint16_t kLatestFormatVersion = \([0-9]*\);.*/\1/p' bitstream/container.h)"
+for version in $(seq 1 "$latest"); do
 dir="conformance/vectors/v$version"
 if [ -e "$dir/FROZEN" ]; then
   # A frozen version's files are never rewritten. make_vectors writes every
@@ -24,7 +26,7 @@ if [ -e "$dir/FROZEN" ]; then
   # written once, so its expected.txt always matches its files).
   scratch="$(mktemp -d)"
   mkdir -p "$scratch/valid" "$scratch/invalid"
-  build/conformance/tools/make_vectors . "$scratch"
+  build/conformance/tools/make_vectors . "$scratch" "$version"
   for set in "valid invalid" $(cd "$scratch" && ls -d added-* 2>/dev/null); do
     present=1
     for d in $set; do [ -e "$dir/$d" ] || present=0; done
@@ -38,9 +40,11 @@ if [ -e "$dir/FROZEN" ]; then
       echo "$dir/{${set// /,}}: new set of vectors added beside the frozen ones"
     fi
   done
-  exit 0
+  continue
 fi
+# A draft version's vectors are written whole, every time.
 rm -rf "$dir/valid" "$dir/invalid"
 mkdir -p "$dir/valid" "$dir/invalid"
-build/conformance/tools/make_vectors . "$dir"
+build/conformance/tools/make_vectors . "$dir" "$version"
 echo "vectors written to $dir: $(wc -l < "$dir/valid/expected.txt") valid hashes, $(wc -l < "$dir/invalid/expected.txt") invalid vectors"
+done

@@ -2,7 +2,10 @@
 // path included. The first byte picks the node's leaf count (1 to 8) and the
 // grid bits; the face count the hierarchy would declare is taken from the
 // chunk's own Draco header, so that mutations reach Draco itself rather than
-// stopping at the hierarchy comparison. Run with an allocation cap
+// stopping at the hierarchy comparison. Each input is decoded as a chunk of
+// a version-1 file and of a version-2 file (they differ in the faces-per-
+// byte bound only); what version 2 accepts, version 1 must accept alike.
+// Run with an allocation cap
 // (scripts/fuzz.sh: -malloc_limit_mb): Draco may allocate about 9 KB per
 // byte of a chunk for what its header declares (decoder.h), so a 4 KB input
 // stays under 40 MB, and anything above the cap is a finding.
@@ -23,7 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   in.Bytes(12);
   in.Varint();
   const uint64_t faces = in.Varint();
-  auto base = vdpm::DecodeBaseChunk(data + 1, size - 1, leaf_count, qbits, in.ok() ? faces : 0, 1, nullptr);
+  const uint64_t declared = in.ok() ? faces : 0;
+  auto base = vdpm::DecodeBaseChunk(data + 1, size - 1, leaf_count, qbits, declared, 1, nullptr);
+  auto base_v2 = vdpm::DecodeBaseChunk(data + 1, size - 1, leaf_count, qbits, declared, 2, nullptr);
+  if (base_v2.ok() && (!base.ok() || base_v2->faces != base->faces)) __builtin_trap();
   if (base.ok()) {
     // A decoded base splits into its leaves without fault.
     std::vector<vdpm::LeafBase> leaves = vdpm::SplitBaseByLeaf(base.value(), leaf_count);

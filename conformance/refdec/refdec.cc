@@ -1,5 +1,7 @@
 // refdec: a reference decoder for .vdpm files and .vdps streams, written from
-// spec/vdpm-format.md section by section and sharing no code with the
+// spec/vdpm-format.md (version 1) and spec/vdpm-format-v2.md (version 2, a
+// draft specified by difference; its amendments are marked "v2") section by
+// section and sharing no code with the
 // production decoder (codec/, bitstream/). It uses Draco only where the spec
 // does: for base meshes (section 10) and symbol streams (section 5.1).
 //
@@ -260,6 +262,7 @@ struct Entry {
 };
 
 struct Index {
+  uint16_t version;  // 1 or 2 (section 3)
   std::vector<Entry> entries;
   uint64_t end;  // header + directory + every chunk
 };
@@ -268,7 +271,8 @@ Index ReadIndex(const uint8_t* p, size_t n, bool whole_file) {
   Reader h(p, n, "file header");
   const uint8_t* magic = h.take(4);
   if (std::memcmp(magic, "VDPM", 4) != 0) Reject("bad magic");
-  if (h.u16() != 1) Reject("unsupported version");
+  const uint16_t version = h.u16();
+  if (version != 1 && version != 2) Reject("unsupported version");
   if (h.u16() != 0) Reject("nonzero header_flags");
   const uint32_t directory_size = h.u32();
   const uint32_t directory_checksum = h.u32();
@@ -278,6 +282,7 @@ Index ReadIndex(const uint8_t* p, size_t n, bool whole_file) {
   Reader d(dir, directory_size, "directory");
   const uint64_t count = d.varint(1, directory_size / 5, "chunk_count");
   Index index;
+  index.version = version;
   uint64_t offset = 16 + directory_size;
   for (uint64_t i = 0; i < count; ++i) {
     Entry e;
@@ -332,6 +337,7 @@ struct Layer {
 };
 
 struct Hier {
+  uint16_t version;
   Shape shape;
   int qbits;
   double origin[3], step;
@@ -339,9 +345,10 @@ struct Hier {
   std::vector<std::vector<Layer>> layers;           // per leaf, [0] base
 };
 
-Hier ReadHierarchy(const uint8_t* p, size_t n) {
+Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   Reader r(p, n, "hierarchy");
   Hier h;
+  h.version = version;
   h.shape.k = r.varint(1, 64, "k");
   h.shape.levels = r.varint(0, 64, "levels");
   // k^levels <= 65536, computed without overflow.
@@ -365,6 +372,7 @@ Hier ReadHierarchy(const uint8_t* p, size_t n) {
   }
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
+  if (version >= 2) r.varint(0, 0, "attribute_count");  // v2 section 8: 0 in draft revision 1
   const uint64_t nodes = h.shape.nodes();
   // Node records: center, radius, cone_axis, cone_cos, base_vertex_count.
   if (nodes * 9 > r.left()) Reject("hierarchy: truncated node records");
@@ -438,7 +446,8 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     const uint64_t vertices = d.varint(), faces = d.varint();
     if (faces != h.base_faces[node]) Reject("base chunk: Draco face count differs from the hierarchy's");
     if (vertices > 3 * faces) Reject("base chunk: Draco vertex count above 3 per face");
-    if (faces > 256 * draco_size) Reject("base chunk: more than 256 faces per Draco byte");
+    const uint64_t per_byte = h.version >= 2 ? 32 : 256;  // v2 section 10
+    if (faces > per_byte * draco_size) Reject("base chunk: too many faces per Draco byte");
   }
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(draco_bytes), draco_size);
@@ -798,7 +807,7 @@ struct Source {
 Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
   Source s;
   s.index = index;
-  s.h = ReadHierarchy(hierarchy, length);
+  s.h = ReadHierarchy(hierarchy, length, index.version);
   // Section 4: the entries after the first are, in order, the base chunks
   // of the nodes with base faces by node, then the layer chunks by layer
   // and, within a layer, by leaf node.

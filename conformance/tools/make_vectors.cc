@@ -43,6 +43,8 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 std::string g_out;
+// The format version whose vectors are written (make_vectors' third argument).
+uint16_t g_version = 1;
 std::ostringstream g_valid_readme, g_invalid_readme, g_valid_expected, g_invalid_expected;
 
 void Die(const std::string& why) {
@@ -62,7 +64,7 @@ void Write(const std::string& path, const Bytes& bytes) {
 
 Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers) {
   vdpm::EncodeOptions o;
-  o.format_version = 1;  // these are version 1's vectors
+  o.format_version = g_version;
   o.k = k;
   o.levels = levels;
   o.qbits = qbits;
@@ -194,7 +196,7 @@ Bytes RawContainer(const std::vector<vdpm::ChunkEntry>& entries, const std::vect
   dir.Bytes(after_entries);
   vdpm::ByteWriter out;
   out.Bytes(vdpm::kMagic, 4);
-  out.U16(1);
+  out.U16(g_version);
   out.U16(0);
   out.U32(static_cast<uint32_t>(dir.size()));
   out.U32(vdpm::Crc32c(dir.bytes().data(), dir.size()));
@@ -368,7 +370,7 @@ Bytes LongestLeaf(const Bytes& file) {
     if (e.node != leaf_node) continue;
     if (e.kind == vdpm::ChunkKind::kBase) {
       auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), 1, qbits,
-                                        p.hierarchy.nodes[e.node].base_face_count, 1, nullptr).value();
+                                        p.hierarchy.nodes[e.node].base_face_count, g_version, nullptr).value();
       vdpm::LeafBase lb = std::move(vdpm::SplitBaseByLeaf(base, 1)[0]);
       std::vector<vdpm::GridPos> q;
       for (const auto& k : lb.vertices) q.push_back(k.q);
@@ -451,9 +453,9 @@ Bytes WithFloatBases(const Bytes& file) {
     if (e.kind != vdpm::ChunkKind::kBase) continue;
     const uint32_t leaves = tree.LeavesUnder(e.node);
     auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), leaves, qbits,
-                                      p.hierarchy.nodes[e.node].base_face_count, 1, nullptr);
+                                      p.hierarchy.nodes[e.node].base_face_count, g_version, nullptr);
     if (!base.ok()) Die(base.status().message());
-    auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, 1, vdpm::DracoPositions::kQuantizedFloat);
+    auto bytes = vdpm::EncodeBaseChunk(base.value(), leaves, qbits, g_version, vdpm::DracoPositions::kQuantizedFloat);
     if (!bytes.ok()) Die(bytes.status().message());
     p.payloads[i] = bytes.value();
   }
@@ -567,7 +569,7 @@ Bytes WithRoundingTie(const Bytes& file) {
     const auto& e = p.index.chunks[i];
     if (e.kind != vdpm::ChunkKind::kBase) continue;
     auto base = vdpm::DecodeBaseChunk(p.payloads[i].data(), p.payloads[i].size(), p.hierarchy.tree.LeavesUnder(e.node),
-                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, 1, nullptr);
+                                      p.hierarchy.grid.bits, p.hierarchy.nodes[e.node].base_face_count, g_version, nullptr);
     if (!base.ok()) Die(base.status().message());
     for (const auto& k : base->vertices) xs.push_back(k.q[0]);
   }
@@ -605,8 +607,10 @@ std::string g_src;
 
 // A frozen v1 vector, read from the source tree: the additions are cut from
 // the frozen files (which every decoder decodes), not from today's encoder.
+// For a later version (a draft, written whole each time) the same cuts are
+// made from the files of its main set, written before the additions.
 Bytes Frozen(const std::string& path) {
-  std::ifstream in(g_src + "/conformance/vectors/v1/" + path, std::ios::binary);
+  std::ifstream in(g_version == 1 ? g_src + "/conformance/vectors/v1/" + path : g_out + "/" + path, std::ios::binary);
   if (!in) Die("cannot read the frozen vector " + path);
   return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
@@ -951,7 +955,7 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       return vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, p.hierarchy.grid.bits,
-                                   p.hierarchy.nodes[0].base_face_count, 1, nullptr)
+                                   p.hierarchy.nodes[0].base_face_count, g_version, nullptr)
           .value()
           .vertices.size();
     }();
@@ -1046,9 +1050,9 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                        p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
+                                        p.hierarchy.nodes[0].base_face_count, g_version, nullptr).value();
       base.vertices.back().q[0] = 4096;  // one step past the 12-bit grid
-      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13, 1);
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 13, g_version);
       if (!bytes.ok()) Die(bytes.status().message());
       p.payloads[at] = bytes.value();
       Invalid("base_position_off_grid.vdpm", Rebuild(p), "not on the grid",
@@ -1061,7 +1065,7 @@ void Additions() {
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       if (p.index.chunks[at].node != 0) Die("first base is not the root's");
       const Bytes& chunk = p.payloads[at];
-      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
+      auto base = vdpm::DecodeBaseChunk(chunk.data(), chunk.size(), 2, 12, p.hierarchy.nodes[0].base_face_count, g_version, nullptr).value();
       vdpm::ByteReader r(chunk.data(), chunk.size());
       r.Bytes(static_cast<size_t>(r.Varint()));
       if (r.U8() != 0) Die("_source root has tie ranks");
@@ -1108,7 +1112,7 @@ void Additions() {
       const size_t base_at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX) + 1;  // leaf 0's own base follows the root's
       if (p.index.chunks[base_at].node != leaf_node) Die("no base of leaf 0");
       auto leaf_base = vdpm::DecodeBaseChunk(p.payloads[base_at].data(), p.payloads[base_at].size(), 1, 12,
-                                             p.hierarchy.nodes[leaf_node].base_face_count, 1, nullptr).value();
+                                             p.hierarchy.nodes[leaf_node].base_face_count, g_version, nullptr).value();
       vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
       vdpm::LeafMesh m;
       std::vector<vdpm::GridPos> q;
@@ -1186,10 +1190,10 @@ void Additions() {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
       auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                        p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
+                                        p.hierarchy.nodes[0].base_face_count, g_version, nullptr).value();
       const vdpm::Triangle t = base.faces[0];
       base.vertices[t[1]].q = base.vertices[t[0]].q;
-      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, 1);
+      auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, g_version);
       if (bytes.ok()) {
         p.payloads[at] = bytes.value();
         p.hierarchy.nodes[0].base_vertex_count -= 1;
@@ -1221,7 +1225,7 @@ void Additions() {
         cone.faces.push_back({1, r0, r1});
       }
       cone.face_leaf.assign(cone.faces.size(), 0);
-      auto base = vdpm::EncodeBaseChunk(cone, 1, 23, 1);
+      auto base = vdpm::EncodeBaseChunk(cone, 1, 23, g_version);
       if (!base.ok()) Die("cone: " + base.status().message());
       Parts p = Split(l0);
       vdpm::Hierarchy& h = p.hierarchy;
@@ -1424,9 +1428,12 @@ void AdditionsE11() {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 3) Die("usage: make_vectors SOURCE_DIR OUT_DIR");
+  if (argc != 3 && argc != 4) Die("usage: make_vectors SOURCE_DIR OUT_DIR [FORMAT_VERSION]");
   const std::string src = argv[1];
   g_out = argv[2];
+  if (argc == 4) g_version = static_cast<uint16_t>(std::atoi(argv[3]));
+  if (!vdpm::IsKnownFormatVersion(g_version)) Die("unknown format version");
+  const std::string version = std::to_string(g_version);
   auto cow = vdpm::ReadMeshFile(src + "/data/cow.off");
   if (!cow.ok()) Die(cow.status().message());
   const vdpm::Mesh tetra = vdpm::shapes::Tetrahedron();
@@ -1465,7 +1472,14 @@ int main(int argc, char** argv) {
   Parts parts = Split(good);
   const auto& hc = parts.index.chunks[0];
   Invalid("bad_magic.vdpm", with([](Bytes& b) { b[0] = 'X'; }), "bad magic", "first byte of the magic changed");
-  Invalid("version_2.vdpm", with([](Bytes& b) { b[4] = 2; }), "unsupported .vdpm version 2", "version field 2");
+  {
+    // One past this version (version 1's set has version_2.vdpm; a decoder of
+    // version 2 rejects that file elsewhere: conformance/message-overrides.txt).
+    const std::string next = std::to_string(g_version + 1);
+    Invalid("version_" + next + ".vdpm", with([](Bytes& b) { b[4] = static_cast<uint8_t>(g_version + 1); }),
+            "unsupported .vdpm version " + next, "version field " + next);
+  }
+
   Invalid("header_flags.vdpm", with([](Bytes& b) { b[6] = 1; }), "header_flags", "reserved header_flags set");
   Invalid("truncated_header.vdpm", Bytes(good.begin(), good.begin() + 10), "too short", "file ends inside the header");
   Invalid("truncated_directory.vdpm", Bytes(good.begin(), good.begin() + 16 + parts.index.directory_size / 2),
@@ -1510,6 +1524,21 @@ int main(int argc, char** argv) {
     p.payloads[0] = w.Take();
     return Rebuild(p);
   };
+  if (g_version >= 2) {
+    // attribute_count follows face_count (version 2, section 8).
+    Parts p = parts;
+    vdpm::ByteWriter head;
+    head.Varint(p.hierarchy.tree.k);
+    head.Varint(p.hierarchy.tree.levels);
+    head.U8(static_cast<uint8_t>(p.hierarchy.grid.bits));
+    for (int i = 0; i < 4; ++i) head.F64(0);
+    head.Varint(p.hierarchy.vertex_count);
+    head.Varint(p.hierarchy.face_count);
+    if (p.payloads[0][head.size()] != 0) Die("attribute_count is not where version 2 puts it");
+    p.payloads[0][head.size()] = 1;
+    Invalid("attribute_count_1.vdpm", Rebuild(p), "attribute_count",
+            "the hierarchy's attribute_count is 1 (version 2, draft revision 1: only 0 is valid)");
+  }
   Invalid("k_zero.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(0); w.Varint(1); }), "k out of range", "k = 0");
   Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");
   Invalid("too_many_leaves.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(64); w.Varint(16); w.U8(12); }),
@@ -1581,7 +1610,7 @@ int main(int argc, char** argv) {
     if (base_at == parts.index.chunks.size()) Die("no leaf base");
     const auto& base_entry = parts.index.chunks[base_at];
     auto leaf_base = vdpm::DecodeBaseChunk(good.data() + base_entry.offset, base_entry.length, 1, 12,
-                                           parts.hierarchy.nodes[leaf_node].base_face_count, 1, nullptr).value();
+                                           parts.hierarchy.nodes[leaf_node].base_face_count, g_version, nullptr).value();
     vdpm::LeafBase lb = vdpm::SplitBaseByLeaf(leaf_base, 1)[0];
     vdpm::LeafMesh m;
     std::vector<vdpm::GridPos> q;
@@ -1667,7 +1696,7 @@ int main(int argc, char** argv) {
     Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
     const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
     auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, 12,
-                                      p.hierarchy.nodes[0].base_face_count, 1, nullptr).value();
+                                      p.hierarchy.nodes[0].base_face_count, g_version, nullptr).value();
     const vdpm::Triangle first = base.faces[0];
     bool flipped = false;
     for (size_t f = 1; f < base.faces.size() && !flipped; ++f) {
@@ -1676,7 +1705,7 @@ int main(int argc, char** argv) {
         if (t[c] == first[1] && t[(c + 1) % 3] == first[0]) std::swap(t[c], t[(c + 1) % 3]), flipped = true;
     }
     if (!flipped) Die("no face shares the first face's first edge");
-    auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, 1);
+    auto bytes = vdpm::EncodeBaseChunk(base, 1, 12, g_version);
     if (!bytes.ok()) Die(bytes.status().message());
     p.payloads[at] = bytes.value();
     Invalid("base_directed_edge_twice.vdpm", Rebuild(p), "directed edge in two faces",
@@ -1698,18 +1727,56 @@ int main(int argc, char** argv) {
     const size_t faces_at = draco_at + 12 + header.position();
     header.Varint();                                                          // num_faces
     const size_t faces_end = draco_at + 12 + header.position();
-    vdpm::ByteWriter huge;
-    huge.Varint(uint64_t(1) << 30);
-    Bytes draco(chunk.begin() + draco_at, chunk.begin() + faces_at);
-    draco.insert(draco.end(), huge.bytes().begin(), huge.bytes().end());
-    draco.insert(draco.end(), chunk.begin() + faces_end, chunk.begin() + draco_at + draco_size);
-    vdpm::ByteWriter w;
-    w.Varint(draco.size());
-    w.Bytes(draco);
-    w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
-    p.payloads[at] = w.Take();
+    // The chunk with the Draco header's num_faces set to `faces`; `*size` its Draco bytes.
+    auto with_faces = [&](uint64_t faces, uint64_t* size) {
+      vdpm::ByteWriter count;
+      count.Varint(faces);
+      Bytes draco(chunk.begin() + draco_at, chunk.begin() + faces_at);
+      draco.insert(draco.end(), count.bytes().begin(), count.bytes().end());
+      draco.insert(draco.end(), chunk.begin() + faces_end, chunk.begin() + draco_at + draco_size);
+      vdpm::ByteWriter w;
+      w.Varint(draco.size());
+      w.Bytes(draco);
+      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      *size = draco.size();
+      return w.Take();
+    };
+    const Bytes original = chunk;
+    uint64_t size = 0;
+    p.payloads[at] = with_faces(uint64_t(1) << 30, &size);
     Invalid("draco_faces_huge.vdpm", Rebuild(p), "the hierarchy says",
             "a one-leaf file whose base Draco header claims 2^30 faces where the hierarchy says 4: rejected before Draco allocates for them");
+    if (g_version >= 2) {
+      // Version 2 allows 32 faces a Draco byte (section 10): a claim of one
+      // face more, with the hierarchy agreeing (the leaf's layers dropped).
+      p.payloads[at] = original;
+      uint64_t faces = 32 * draco_size + 1;
+      for (int i = 0; i < 3; ++i) {
+        with_faces(faces, &size);
+        faces = 32 * size + 1;
+      }
+      Bytes claim = with_faces(faces, &size);
+      if (faces != 32 * size + 1) Die("draco_faces_33: the size did not settle");
+      Parts q;
+      q.hierarchy = p.hierarchy;
+      auto& layers = q.hierarchy.leaf_layers[0];
+      layers.resize(1);
+      layers[0].face_count = static_cast<uint32_t>(faces);
+      layers[0].error_q = 0;
+      q.hierarchy.nodes[q.hierarchy.tree.LeafNode(0)].base_face_count = layers[0].face_count;
+      q.hierarchy.face_count = faces;
+      q.hierarchy.vertex_count = layers[0].vertex_count;
+      for (size_t i = 0; i < p.index.chunks.size(); ++i)
+        if (p.index.chunks[i].kind != vdpm::ChunkKind::kLayer) {
+          q.index.chunks.push_back(p.index.chunks[i]);
+          q.payloads.push_back(i == at ? claim : p.payloads[i]);
+        }
+      q.index.version = p.index.version;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("draco_faces_33_per_byte.vdpm", Rebuild(q), "more than 32 faces per byte",
+              "a one-leaf file whose base Draco header claims one face more than 32 a Draco byte, the hierarchy agreeing: "
+              "rejected before Draco allocates for them (version 2, section 10)");
+    }
   }
   // A stream that does not start with a header packet.
   {
@@ -1725,6 +1792,24 @@ int main(int argc, char** argv) {
                         "one is rejected as a whole, errata E3) | `no stream header` |\n";
   }
 
+  if (g_version >= 2) {
+    // A draft version's vectors are one set: the additions' cuts go in with
+    // the rest (Frozen reads them from this set).
+    g_src = src;
+    Additions();
+    AdditionsE11();
+    std::ofstream(g_out + "/valid/no_fallback.txt") << g_no_fallback.str();
+    WriteSetFiles(g_out + "/",
+                  "# Valid vectors (version " + version + ", draft)\n\nRewritten with each draft revision "
+                  "(spec/vdpm-format-v2.md). A decoder MUST decode these. `expected.txt` gives, per line, a file (or "
+                  "streams joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for "
+                  "streams: what they carry) and the canonical hash of the decoded mesh (spec section 13); a line may "
+                  "want `reject`. `no_fallback.txt` gives the lines whose outcome differs without fallback.",
+                  "# Invalid vectors (version " + version + ", draft)\n\nA decoder MUST reject these (decoding the full "
+                  "selection, or the streams). `expected.txt` gives each file and the text the reference CLI's error "
+                  "contains (empty: any error). `_source.vdpm` is the valid file most others are cut from.");
+    return 0;
+  }
   WriteSetFiles(g_out + "/",
                 "# Valid vectors (version 1)\n\nA decoder MUST decode these. `expected.txt` gives, per line, a file (or "
                 "streams joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for "
