@@ -23,6 +23,7 @@ const char* ChunkKindName(ChunkKind kind) {
     case ChunkKind::kHierarchy: return "hierarchy";
     case ChunkKind::kBase: return "base";
     case ChunkKind::kLayer: return "layer";
+    case ChunkKind::kVertexMap: return "vertex map";
     case ChunkKind::kUnnamed: return "unnamed";
   }
   return "unknown";

@@ -29,6 +29,7 @@ enum class ChunkKind : uint8_t {
   kHierarchy = 1,  // node 0, layer 0; exactly one, first
   kBase = 2,       // node = the node whose merged base layer it holds, layer 0
   kLayer = 3,      // node = a leaf node, layer = 1..layer_count
+  kVertexMap = 4,  // node 0, layer 0; version 2, only when the hierarchy says so
 };
 const char* ChunkKindName(ChunkKind kind);
 

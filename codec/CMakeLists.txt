@@ -19,6 +19,7 @@ add_library(vdpm_codec STATIC
   stream_decoder.cc
   server.cc
   canonical.cc
+  vertex_map.cc
   shapes.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
@@ -53,6 +54,7 @@ if(VDPM_BUILD_TESTS)
     hostile_test.cc
     file_io_test.cc
     hostile_use_test.cc
+    vertex_map_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -33,6 +33,7 @@ constexpr const char* kBaseFaceLeaf = "base_face_leaf";    // leaf of each face 
 constexpr const char* kEnhancementConnectivity = "enhancement_connectivity";
 constexpr const char* kEnhancementGeometry = "enhancement_geometry";
 constexpr const char* kFraming = "framing";  // length fields inside chunks
+constexpr const char* kVertexMap = "vertex_map";  // the optional vertex map chunk (version 2)
 }  // namespace cost
 
 }  // namespace vdpm

@@ -10,6 +10,7 @@
 #include "codec/layer_coding.h"
 #include "codec/leaf_mesh.h"
 #include "codec/parallel.h"
+#include "codec/vertex_map.h"
 
 namespace vdpm {
 namespace {
@@ -65,6 +66,7 @@ struct Decoder::Impl {
   std::vector<std::string> warnings;  // of the last Select
   unsigned threads = 1;
   bool fallback = true;
+  std::unique_ptr<VertexMap> vertex_map;  // once LoadVertexMap succeeded
 
   const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
     auto it = chunk_of.find({static_cast<int>(kind), node, layer});
@@ -487,6 +489,23 @@ const ChunkEntry* Decoder::FindChunk(ChunkKind kind, uint32_t node, uint32_t lay
 }
 bool Decoder::BaseAvailable(uint32_t leaf) const { return impl_->BaseAvailable(leaf); }
 
+Status Decoder::LoadVertexMap() {
+  Impl& d = *impl_;
+  if (d.vertex_map) return Status();
+  if (!d.hierarchy.vertex_map) return Status::Error("the file has no vertex map (encode with --vertex-map, format 2)");
+  auto bytes = d.Fetch(ChunkKind::kVertexMap, 0, 0);
+  if (!bytes.ok()) return bytes.status();
+  auto map = DecodeVertexMap(d.hierarchy, bytes->data(), bytes->size());
+  if (!map.ok()) {
+    d.Reject(ChunkKind::kVertexMap, 0, 0, map.status().message());
+    return map.status();
+  }
+  d.vertex_map = std::make_unique<VertexMap>(std::move(map.value()));
+  return Status();
+}
+
+bool Decoder::has_vertex_map() const { return impl_->vertex_map != nullptr; }
+
 DecodedMesh Decoder::Mesh() const {
   const Impl& d = *impl_;
   DecodedMesh out;
@@ -510,12 +529,16 @@ DecodedMesh Decoder::Mesh() const {
   shared.reserve(base_vertices);
   std::vector<uint32_t> remap;
   const Grid& grid = d.hierarchy.grid;
-  auto emit = [&](const GridPos& q) {
+  const VertexMap* map = d.vertex_map.get();
+  if (map) out.input_vertex.resize(vertices);
+  uint32_t leaf = 0;  // the leaf being written, for the vertex map
+  auto emit = [&](const GridPos& q, uint32_t local_id) {
     const Vec3 p = grid.Dequantize(q);
     for (double c : p) *position_out++ = static_cast<float>(c);
+    if (map) out.input_vertex[emitted] = map->InputVertex(leaf, local_id);
     return emitted++;
   };
-  for (uint32_t leaf = 0; leaf < d.leaves.size(); ++leaf) {
+  for (; leaf < d.leaves.size(); ++leaf) {
     const LeafState& s = d.leaves[leaf];
     if (s.selected == kAbsent) continue;
     const auto& positions = s.mesh.positions();
@@ -523,16 +546,17 @@ DecodedMesh Decoder::Mesh() const {
     const uint32_t base_count = static_cast<uint32_t>(std::min(s.base_keys.size(), positions.size()));
     for (uint32_t v = 0; v < base_count; ++v) {
       auto [it, inserted] = shared.emplace(s.base_keys[v], 0);
-      if (inserted) it->second = emit(positions[v]);
+      if (inserted) it->second = emit(positions[v], v);
       remap[v] = it->second;
     }
-    for (uint32_t v = base_count; v < positions.size(); ++v) remap[v] = emit(positions[v]);
+    for (uint32_t v = base_count; v < positions.size(); ++v) remap[v] = emit(positions[v], v);
     for (const Triangle& t : s.mesh.faces()) {
       for (uint32_t v : t) *index_out++ = remap[v];
       *leaf_out++ = leaf;
     }
   }
   out.positions.resize(3 * size_t(emitted));
+  if (map) out.input_vertex.resize(emitted);
   return out;
 }
 

@@ -60,6 +60,9 @@ struct DecodedMesh {
   std::vector<float> positions;
   std::vector<uint32_t> indices;
   std::vector<uint32_t> face_leaf;
+  // With Decoder::LoadVertexMap done: the input vertex each output vertex
+  // came from (the encoder's input, before repair); empty otherwise.
+  std::vector<uint32_t> input_vertex;
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }
 };
@@ -131,6 +134,13 @@ class Decoder {
   // The selected leaves as one mesh. Vertices shared by leaves (joint
   // boundaries) appear once, so any selection is crack-free.
   DecodedMesh Mesh() const;
+
+  // Fetches and validates the file's vertex map chunk (vertex_map.h), after
+  // which Mesh() fills DecodedMesh::input_vertex for any selection. Fails
+  // when the file has none (version 1, or encoded without --vertex-map), or
+  // when the chunk is damaged or invalid.
+  Status LoadVertexMap();
+  bool has_vertex_map() const;
 
   const Stats& stats() const;
 

@@ -11,6 +11,7 @@
 #include "codec/layer_coding.h"
 #include "codec/parallel.h"
 #include "codec/partition.h"
+#include "codec/vertex_map.h"
 
 namespace vdpm {
 namespace {
@@ -22,6 +23,7 @@ struct LeafPlan {
   std::vector<Triangle> base_faces_global;
   std::vector<std::vector<uint8_t>> layer_payloads;  // layer 1..R
   std::vector<LayerInfo> layers;                      // [0] base .. [R]
+  std::vector<uint32_t> global_of_local;              // full-resolution local id -> global vertex id
 };
 
 void FillNodeGeometry(const Mesh& mesh, const Grid& grid, const std::vector<uint32_t>& faces, NodeInfo* node) {
@@ -92,6 +94,7 @@ std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>&
 }
 
 Status ValidateOptions(const EncodeOptions& o) {
+  if (o.vertex_map && o.format_version < 2) return Status::Error("--vertex-map needs --format 2 or later");
   if (!IsKnownFormatVersion(o.format_version))
     return Status::Error("--format must be between " + std::to_string(kOldestFormatVersion) + " and " +
                          std::to_string(kLatestFormatVersion));
@@ -110,7 +113,8 @@ Status ValidateOptions(const EncodeOptions& o) {
 StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions& options, EncodeReport* report) {
   *report = EncodeReport();
   VDPM_RETURN_IF_ERROR(ValidateOptions(options));
-  auto repaired = RepairMesh(input, &report->repair);
+  std::vector<uint32_t> source_vertex;  // repaired vertex -> input vertex, for the vertex map
+  auto repaired = RepairMesh(input, &report->repair, &source_vertex);
   if (!repaired.ok()) return repaired.status();
   const Mesh& mesh = repaired.value();
   report->warnings = report->repair.warnings();
@@ -246,6 +250,13 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     }
     if (state.faces().size() != leaf_faces[leaf].size())
       return Status::Error("internal: leaf " + std::to_string(leaf) + " does not refine back to full resolution");
+    if (options.vertex_map) {
+      plan.global_of_local.assign(state.vertex_count(), UINT32_MAX);
+      for (size_t input_id = 0; input_id < local.size(); ++input_id)
+        if (local[input_id] < plan.global_of_local.size()) plan.global_of_local[local[input_id]] = plan.vertices[input_id];
+      for (uint32_t g : plan.global_of_local)
+        if (g == UINT32_MAX) return Status::Error("internal: leaf " + std::to_string(leaf) + " has a vertex of no input vertex");
+    }
     return Status();
   }(); });
   for (const Status& st : leaf_status) VDPM_RETURN_IF_ERROR(st);
@@ -295,11 +306,20 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     return Status();
   }(); });
   for (const Status& st : node_status) VDPM_RETURN_IF_ERROR(st);
+  std::vector<uint8_t> vertex_map;
+  if (options.vertex_map) {
+    h.vertex_map = true;
+    std::vector<uint32_t> entries;
+    for (const LeafPlan& plan : plans)
+      for (uint32_t g : plan.global_of_local) entries.push_back(source_vertex[g]);
+    vertex_map = EncodeVertexMap(static_cast<uint32_t>(input.positions.size()), entries);
+  }
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
   for (const ChunkId& id : ImpliedChunks(h)) {
     std::vector<uint8_t>& payload =
-        id.kind == ChunkKind::kBase ? base_payloads[id.node]
-                                    : plans[id.node - h.tree.first_leaf_node()].layer_payloads[id.layer - 1];
+        id.kind == ChunkKind::kVertexMap ? vertex_map
+        : id.kind == ChunkKind::kBase    ? base_payloads[id.node]
+                                         : plans[id.node - h.tree.first_leaf_node()].layer_payloads[id.layer - 1];
     container.AddChunk(id.kind, id.node, id.layer, std::move(payload));
   }
   return container.Finish();

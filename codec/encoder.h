@@ -26,6 +26,10 @@ struct EncodeOptions {
   // The format version to write (spec section 3): 2, the draft, by default;
   // 1, the frozen release, for decoders that read only it.
   uint16_t format_version = kLatestFormatVersion;
+  // Version 2: add a vertex map chunk (vertex_map.h) naming the input vertex
+  // of every decoded vertex. Costs about log2(input vertices) bits a vertex
+  // in the file, a directory entry in a transmission.
+  bool vertex_map = false;
   uint32_t k = 2;       // children per node, 1..64
   uint32_t levels = 3;  // levels below the root; k^levels <= 65536 leaves
   int qbits = 12;       // grid bits per coordinate, 1..23

@@ -27,7 +27,10 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   w.F64(h.grid.step);
   w.Varint(h.vertex_count);
   w.Varint(h.face_count);
-  if (h.format_version >= 2) w.Varint(0);  // attribute_count: none in this draft revision
+  if (h.format_version >= 2) {
+    w.Varint(0);  // attribute_count: none in this draft revision
+    w.U8(h.vertex_map ? 1 : 0);
+  }
   for (const NodeInfo& n : h.nodes) {
     for (uint32_t c : n.center_q) w.Varint(c);
     w.Varint(n.radius_q);
@@ -70,7 +73,12 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
   // Version 2's attribute streams are not specified yet (issue 15): the
   // draft's only valid count is 0.
-  if (version >= 2) r.VarintAtMost(0, "attribute_count");
+  if (version >= 2) {
+    r.VarintAtMost(0, "attribute_count");
+    const uint8_t vertex_map = r.U8();
+    if (r.ok() && vertex_map > 1) r.Fail("vertex_map flag above 1");
+    h.vertex_map = vertex_map == 1;
+  }
   const uint32_t node_count = h.tree.node_count();
   // Every node record takes at least 9 bytes: bound before allocating.
   if (!r.ok()) return Status::Error("hierarchy: " + r.error());
@@ -153,6 +161,7 @@ std::vector<ChunkId> ImpliedChunks(const Hierarchy& h) {
   for (uint32_t l = 1; l <= most_layers; ++l)
     for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
       if (l <= h.layer_count(leaf)) ids.push_back({ChunkKind::kLayer, h.tree.LeafNode(leaf), l});
+  if (h.vertex_map) ids.push_back({ChunkKind::kVertexMap, 0, 0});
   return ids;
 }
 

@@ -56,6 +56,8 @@ struct Hierarchy {
   uint64_t face_count = 0;
   std::vector<NodeInfo> nodes;                   // node_count, breadth first
   std::vector<std::vector<LayerInfo>> leaf_layers;  // per leaf: [0] base .. [layer_count]
+  // Version 2: the file has a vertex map chunk (vertex_map.h), the last one.
+  bool vertex_map = false;
 
   uint32_t layer_count(uint32_t leaf) const { return static_cast<uint32_t>(leaf_layers[leaf].size() - 1); }
 };
@@ -79,7 +81,8 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
 
 // The chunks after the hierarchy chunk that `h` declares, in the directory's
 // order (spec section 4): base chunks of the nodes with base faces by node,
-// then layer chunks by layer and, within a layer, by leaf node.
+// then layer chunks by layer and, within a layer, by leaf node, then the
+// vertex map chunk if h.vertex_map (version 2).
 std::vector<ChunkId> ImpliedChunks(const Hierarchy& h);
 
 }  // namespace vdpm

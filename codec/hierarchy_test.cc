@@ -62,15 +62,35 @@ TEST(Hierarchy, Version2DeclaresNoAttributesInThisDraft) {
   std::vector<uint8_t> v1 = WriteHierarchy(h);
   h.format_version = 2;
   std::vector<uint8_t> v2 = WriteHierarchy(h);
-  // attribute_count follows face_count (k, levels, qbits, grid, counts: 1 + 1 + 1 + 32 + 1 + 1 bytes here).
+  // attribute_count follows face_count (k, levels, qbits, grid, counts: 1 + 1 + 1 + 32 + 1 + 1 bytes here),
+  // then the vertex_map flag.
   const size_t at = 37;
-  ASSERT_EQ(v2.size(), v1.size() + 1);
+  ASSERT_EQ(v2.size(), v1.size() + 2);
+  EXPECT_EQ(v2[at + 1], 0);
   EXPECT_EQ(v2[at], 0);
   v2[at] = 1;
   auto back = ReadHierarchy(v2.data(), v2.size(), 2);
   ASSERT_FALSE(back.ok());
   EXPECT_NE(back.status().message().find("attribute_count"), std::string::npos) << back.status().message();
   EXPECT_FALSE(ReadHierarchy(v1.data(), v1.size(), 3).ok());
+}
+
+TEST(Hierarchy, Version2VertexMapFlagNamesTheLastChunk) {
+  Hierarchy h = Small();
+  h.format_version = 2;
+  h.vertex_map = true;
+  std::vector<uint8_t> bytes = WriteHierarchy(h);
+  auto back = ReadHierarchy(bytes.data(), bytes.size(), 2);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_TRUE(back->vertex_map);
+  const std::vector<ChunkId> ids = ImpliedChunks(back.value());
+  ASSERT_FALSE(ids.empty());
+  EXPECT_EQ(ids.back().kind, ChunkKind::kVertexMap);
+  EXPECT_EQ(ImpliedChunks(Small()).size() + 1, ids.size());
+  bytes[38] = 2;
+  auto bad = ReadHierarchy(bytes.data(), bytes.size(), 2);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("vertex_map"), std::string::npos) << bad.status().message();
 }
 
 TEST_P(EveryVersion, RejectsBadFields) {

@@ -8,6 +8,7 @@
 #include "codec/base_layer.h"
 #include "codec/layer_coding.h"
 #include "codec/leaf_mesh.h"
+#include "codec/vertex_map.h"
 
 namespace vdpm {
 namespace {
@@ -52,6 +53,13 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
     const std::string where = std::string(ChunkKindName(e.kind)) + " chunk of node " + std::to_string(e.node) +
                               (e.kind == ChunkKind::kLayer ? " layer " + std::to_string(e.layer) : "");
     VDPM_RETURN_IF_ERROR(VerifyChunk(e, data + e.offset, e.length).Context(where));
+    if (e.kind == ChunkKind::kVertexMap) {
+      // Not part of any transmission: no view needs it.
+      auto map = DecodeVertexMap(h, data + e.offset, e.length);
+      if (!map.ok()) return map.status().Context(where);
+      info.categories.Add(cost::kVertexMap, e.length);
+      continue;
+    }
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.kind == ChunkKind::kBase) {
       // Every check the decoder makes of a base chunk (the hierarchy's

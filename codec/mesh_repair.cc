@@ -27,7 +27,7 @@ std::vector<std::string> RepairReport::warnings() const {
   return w;
 }
 
-StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
+StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex) {
   *report = RepairReport();
   if (input.triangles.empty()) return Status::Error("empty mesh: no faces");
   // Face sides are numbered 3f + k in 32 bits.
@@ -152,6 +152,7 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
   for (uint32_t f = 0; f < faces.size(); ++f)
     for (uint32_t v : faces[f]) vertex_faces[v].push_back(f);
   std::vector<Vec3> positions;
+  std::vector<uint32_t> source;  // input vertex of each vertex of `positions`
   std::vector<uint32_t> new_index(n, UINT32_MAX);
   // Vertices keep their input order; extra fans' copies are appended after.
   // Corners of split vertices are remapped once every fan is known.
@@ -160,6 +161,7 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
     if (!vertex_faces[v].empty()) {
       new_index[v] = static_cast<uint32_t>(positions.size());
       positions.push_back(input.positions[v]);
+      source.push_back(v);
     }
   std::vector<int> fan(faces.size(), -1);  // face -> fan id round the vertex in hand; reset after it
   std::vector<uint32_t> stack;
@@ -194,6 +196,7 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
       for (int i = 1; i < fans; ++i) {
         copy[i] = static_cast<uint32_t>(positions.size());
         positions.push_back(input.positions[v]);
+        source.push_back(v);
       }
       for (uint32_t f : vf)
         for (int k = 0; k < 3; ++k)
@@ -205,6 +208,7 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report) {
     for (int k = 0; k < 3; ++k)
       faces[f][k] = corner_index[3 * f + k] != UINT32_MAX ? corner_index[3 * f + k] : new_index[faces[f][k]];
 
+  if (source_vertex) *source_vertex = std::move(source);
   Mesh out;
   out.positions = std::move(positions);
   out.triangles = std::move(faces);

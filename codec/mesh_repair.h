@@ -28,6 +28,9 @@ struct RepairReport {
   std::vector<std::string> warnings() const;
 };
 
-StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report);
+// `source_vertex`, if given, receives for each vertex of the result the
+// input vertex it comes from (a welded group's first vertex in input order;
+// every copy of a split pinched vertex names the same input vertex).
+StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex = nullptr);
 
 }  // namespace vdpm

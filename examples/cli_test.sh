@@ -37,6 +37,12 @@ cmp -s "$work/cow.vdpm" "$work/cow1.vdpm" && ok || bad "encode --threads 1 diffe
 "$vdpm" info "$work/cow_v1.vdpm" | grep -q '^vdpm version 1:' && ok || bad "--format 1 did not write version 1"
 [ "$("$vdpm" decode "$work/cow_v1.vdpm" --hash)" = "$("$vdpm" decode "$work/cow.vdpm" --hash)" ] && ok || bad "versions 1 and 2 decode differently"
 expect_error "encode --format 3" "--format" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --format 3
+# --vertex-map: one input index per output vertex (codec/vertex_map_test.cc checks the positions).
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow_map.vdpm" --vertex-map 2>/dev/null && ok || bad "encode --vertex-map"
+"$vdpm" decode "$work/cow_map.vdpm" -o "$work/map_full.obj" --vertex-map "$work/map.txt" >/dev/null && ok || bad "decode --vertex-map"
+[ "$(wc -l < "$work/map.txt")" = "$(grep -c '^v ' "$work/map_full.obj")" ] && ok || bad "vertex map lines differ from the output's vertices"
+expect_error "decode --vertex-map without a map" "no vertex map" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.ply" --vertex-map "$work/out.vdpm"
+expect_error "encode --vertex-map --format 1" "--vertex-map needs" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --vertex-map --format 1
 size="$(stat -c %s "$work/cow.vdpm")"
 sum="$("$vdpm" info "$work/cow.vdpm" --json | sed 's/.*"categories":{\([^}]*\)}.*/\1/' | tr ',' '\n' | awk -F: '{s += $2} END {print s}')"
 [ "$sum" = "$size" ] && ok || bad "categories add to $sum, file is $size"

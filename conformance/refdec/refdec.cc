@@ -338,6 +338,7 @@ struct Layer {
 
 struct Hier {
   uint16_t version;
+  bool vertex_map = false;  // v2: a vertex map chunk ends the directory
   Shape shape;
   int qbits;
   double origin[3], step;
@@ -372,7 +373,12 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   }
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
-  if (version >= 2) r.varint(0, 0, "attribute_count");  // v2 section 8: 0 in draft revision 1
+  if (version >= 2) {  // v2 section 8
+    r.varint(0, 0, "attribute_count");
+    const uint8_t vertex_map = r.u8();
+    if (vertex_map > 1) Reject("hierarchy: vertex_map above 1");
+    h.vertex_map = vertex_map == 1;
+  }
   const uint64_t nodes = h.shape.nodes();
   // Node records: center, radius, cone_axis, cone_cos, base_vertex_count.
   if (nodes * 9 > r.left()) Reject("hierarchy: truncated node records");
@@ -819,6 +825,9 @@ Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
   for (uint64_t l = 1; l <= most_layers; ++l)
     for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf)
       if (l < s.h.layers[leaf].size()) names.push_back({3, s.h.shape.leaf_node(leaf), l});
+  // v2: the vertex map chunk, last. A decoder that outputs no vertex map need
+  // not read it (v2, "Vertex map chunk"); this one does not.
+  if (s.h.vertex_map) names.push_back({4, 0, 0});
   if (names.size() + 1 != s.index.entries.size()) Reject("directory: chunk_count differs from the chunks the hierarchy declares");
   for (size_t i = 0; i < names.size(); ++i)
     std::tie(s.index.entries[i + 1].kind, s.index.entries[i + 1].node, s.index.entries[i + 1].layer) = names[i];

@@ -62,9 +62,10 @@ void Write(const std::string& path, const Bytes& bytes) {
   if (!out) Die("cannot write " + path);
 }
 
-Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers) {
+Bytes Encode(const vdpm::Mesh& mesh, uint32_t k, uint32_t levels, int qbits, uint32_t layers, bool vertex_map = false) {
   vdpm::EncodeOptions o;
   o.format_version = g_version;
+  o.vertex_map = vertex_map;
   o.k = k;
   o.levels = levels;
   o.qbits = qbits;
@@ -1457,6 +1458,10 @@ int main(int argc, char** argv) {
   Valid("cow_k2_l2_float_bases.vdpm", WithFloatBases(Encode(cow.value(), 2, 2, 12, 8)),
         "cow, K=2, L=2, base positions as Draco floats with explicit quantization (as encoders before 2026-12-16 wrote them)");
   ValidStreams("cow_k2_l3", cow_k2_l3, "cow_k2_l3.vdpm");
+  if (g_version >= 2)
+    Valid("cow_k2_l3_vertex_map.vdpm", Encode(cow.value(), 2, 3, 12, 8, true),
+          "the defaults with a vertex map chunk (version 2, section 20): the last chunk, which a decoder that outputs no "
+          "map need not read; the meshes are those of cow_k2_l3.vdpm");
   Valid("layers_255_rounds_255.vdpm", LongestLeaf(Encode(vdpm::shapes::UvSphere(48, 30), 2, 1, 12, 8)),
         "written from the spec's syntax: leaf 0 with the most layers a leaf may have (255), layers 1-254 of one split each, "
         "layer 255 of the most rounds a layer may have (255), one split each");
@@ -1537,7 +1542,11 @@ int main(int argc, char** argv) {
     if (p.payloads[0][head.size()] != 0) Die("attribute_count is not where version 2 puts it");
     p.payloads[0][head.size()] = 1;
     Invalid("attribute_count_1.vdpm", Rebuild(p), "attribute_count",
-            "the hierarchy's attribute_count is 1 (version 2, draft revision 1: only 0 is valid)");
+            "the hierarchy's attribute_count is 1 (version 2, draft revision 2: only 0 is valid)");
+    p = parts;
+    if (p.payloads[0][head.size() + 1] != 0) Die("vertex_map is not where version 2 puts it");
+    p.payloads[0][head.size() + 1] = 2;
+    Invalid("vertex_map_2.vdpm", Rebuild(p), "vertex_map", "the hierarchy's vertex_map flag is 2 (version 2: 0 or 1)");
   }
   Invalid("k_zero.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(0); w.Varint(1); }), "k out of range", "k = 0");
   Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");

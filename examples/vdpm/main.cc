@@ -29,9 +29,13 @@ namespace {
 const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N] [--format V]\n"
+    "              [--vertex-map]\n"
     "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
     "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
+    "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
+    "              [--vertex-map MAP.txt]\n"
+    "      --vertex-map: write the input vertex index of each output vertex, one per line (files encoded with it)\n"
     "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
@@ -123,7 +127,7 @@ int Encode(int argc, char** argv) {
   std::string error;
   if (!ParseArgs(argc, argv,
                  {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true},
-                  {"--format", true}},
+                  {"--format", true}, {"--vertex-map", false}},
                  &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
@@ -150,6 +154,7 @@ int Encode(int argc, char** argv) {
       return Fail(error);
     options.format_version = static_cast<uint16_t>(v);
   }
+  options.vertex_map = args.flags.count("--vertex-map") > 0;
   if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
@@ -218,7 +223,9 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
 int Decode(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}, {"--no-fallback", false}}, &args, &error, true))
+  if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}, {"--no-fallback", false},
+                  {"--vertex-map", true}},
+                 &args, &error, true))
     return Fail(error);
   unsigned threads = 0;
   if (!ParseThreads(args, &threads, &error)) return Fail(error);
@@ -231,10 +238,17 @@ int Decode(int argc, char** argv) {
     vdpm::Status writable = vdpm::CheckOutputPath(out, args.inputs);
     if (!writable.ok()) return Fail(writable.message());
   }
+  const std::string map_out = args.flags.count("--vertex-map") ? args.flags["--vertex-map"] : "";
+  if (!map_out.empty()) {
+    if (map_out == out) return Fail("--vertex-map and -o name the same file");
+    vdpm::Status writable = vdpm::CheckOutputPath(map_out, args.inputs);
+    if (!writable.ok()) return Fail(writable.message());
+  }
   const bool streams = args.inputs.size() > 1 || args.input == "-" || EndsWith(args.input, ".vdps");
   if (streams) {
     if (args.flags.count("--select")) return Fail("--select applies to .vdpm files; a stream decodes what it carries");
     if (args.flags.count("--no-fallback")) return Fail("--no-fallback applies to .vdpm files");
+    if (!map_out.empty()) return Fail("--vertex-map applies to .vdpm files (streams do not carry the vertex map)");
     return DecodeStreams(args, out, hash);
   }
   auto source = vdpm::FileSource::Open(args.input);
@@ -250,8 +264,18 @@ int Decode(int argc, char** argv) {
   if (!st.ok()) return Fail(args.input + ": " + st.message());
   for (const std::string& w : decoder.value()->warnings())
     std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), w.c_str());
+  if (!map_out.empty()) {
+    vdpm::Status loaded = decoder.value()->LoadVertexMap();
+    if (!loaded.ok()) return Fail(args.input + ": " + loaded.message());
+  }
   vdpm::DecodedMesh mesh = decoder.value()->Mesh();
   VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
+  if (!map_out.empty()) {
+    std::string text;
+    for (uint32_t v : mesh.input_vertex) text += std::to_string(v) + "\n";
+    vdpm::Status written = vdpm::WriteOutputFile(map_out, std::vector<uint8_t>(text.begin(), text.end()));
+    if (!written.ok()) return Fail(written.message());
+  }
   if (!hash) std::fprintf(SummaryTo(out), "%s: %zu vertices, %zu faces -> %s (%llu chunks, %llu bytes read, %llu vertex splits)\n",
               args.input.c_str(), mesh.vertex_count(), mesh.face_count(), out.c_str(),
               (unsigned long long)decoder.value()->stats().chunks_fetched,
