@@ -42,6 +42,10 @@ target_link_libraries(error_bounds PRIVATE vdpm_surface_distance)
 add_executable(view_quality view_quality.cc)
 target_link_libraries(view_quality PRIVATE vdpm_surface_distance)
 
+# Decisions from the hierarchy (cones, visibility data) against the vertices'.
+add_executable(hierarchy_decisions hierarchy_decisions.cc)
+target_link_libraries(hierarchy_decisions PRIVATE vdpm_codec)
+
 if(VDPM_BUILD_TESTS)
   # The thesis experiment runs in CI on the small models (MUSHROOM comes from
   # the mesh cache that scripts/test.sh fills).

@@ -15,6 +15,7 @@ add_library(vdpm_codec STATIC
   inspect.cc
   selection.cc
   view.cc
+  node_visibility.cc
   transmission.cc
   stream_decoder.cc
   server.cc
@@ -53,6 +54,7 @@ if(VDPM_BUILD_TESTS)
     hostile_test.cc
     file_io_test.cc
     hostile_use_test.cc
+    node_visibility_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

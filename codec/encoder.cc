@@ -11,6 +11,7 @@
 #include "codec/layer_coding.h"
 #include "codec/parallel.h"
 #include "codec/partition.h"
+#include "codec/view.h"
 
 namespace vdpm {
 namespace {
@@ -291,6 +292,18 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     return Status();
   }(); });
   for (const Status& st : node_status) VDPM_RETURN_IF_ERROR(st);
+  // The leaves' normal distributions from the positions a decoder rebuilds
+  // (format v1's hierarchy chunk does not carry them).
+  {
+    DecodedMesh full;
+    for (const Vec3& p : on_grid.positions)
+      for (double c : p) full.positions.push_back(static_cast<float>(c));
+    for (const Triangle& t : mesh.triangles) full.indices.insert(full.indices.end(), t.begin(), t.end());
+    full.face_leaf = partition.face_leaf;
+    h.visibility_resolution = kDefaultVisibilityResolution;
+    const std::vector<NodeVisibility> vis = ComputeLeafVisibility(LeafVertexNormals(full, leaf_count), h.visibility_resolution);
+    for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.nodes[h.tree.LeafNode(leaf)].visibility = vis[leaf];
+  }
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
   for (const ChunkId& id : ImpliedChunks(h)) {
     std::vector<uint8_t>& payload =
@@ -298,6 +311,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
                                     : plans[id.node - h.tree.first_leaf_node()].layer_payloads[id.layer - 1];
     container.AddChunk(id.kind, id.node, id.layer, std::move(payload));
   }
+  report->hierarchy = std::move(h);
   return container.Finish();
 }
 

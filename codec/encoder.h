@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bitstream/status.h"
+#include "codec/hierarchy.h"
 #include "codec/mesh.h"
 #include "codec/mesh_repair.h"
 #include "codec/simplify.h"
@@ -42,6 +43,9 @@ struct EncodeReport {
   uint64_t vertices = 0, faces = 0;  // after repair
   // Everything the user should hear about: repairs, empty leaves.
   std::vector<std::string> warnings;
+  // The hierarchy as encoded, with what format v1 does not store (the
+  // leaves' visibility data), for a caller that decides from it.
+  Hierarchy hierarchy;
 };
 
 // Groups rounds (in decoding order, `round_splits` vertex splits each) into at

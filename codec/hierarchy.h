@@ -10,6 +10,7 @@
 #include "bitstream/container.h"
 #include "bitstream/status.h"
 #include "codec/grid.h"
+#include "codec/node_visibility.h"
 #include "codec/tree.h"
 
 namespace vdpm {
@@ -27,6 +28,10 @@ struct NodeInfo {
   int8_t cone_cos_q = -127;
   uint32_t base_vertex_count = 0;  // of the node's merged base
   uint32_t base_face_count = 0;    // derived: a leaf's layer 0, an inner node's children's sum
+  // Leaf nodes, when Hierarchy::visibility_resolution is not 0: the normal
+  // distribution decisions use (codec/node_visibility.h). Format v1 does
+  // not store it (WriteHierarchy leaves it out, ReadHierarchy leaves it empty).
+  NodeVisibility visibility;
 };
 
 struct LayerInfo {
@@ -53,6 +58,9 @@ struct Hierarchy {
   uint64_t face_count = 0;
   std::vector<NodeInfo> nodes;                   // node_count, breadth first
   std::vector<std::vector<LayerInfo>> leaf_layers;  // per leaf: [0] base .. [layer_count]
+  // 0: no visibility data (a v1 file); else the octahedral cells per side
+  // of every leaf node's NodeInfo::visibility.
+  uint32_t visibility_resolution = 0;
 
   uint32_t layer_count(uint32_t leaf) const { return static_cast<uint32_t>(leaf_layers[leaf].size() - 1); }
 };

@@ -190,6 +190,20 @@ std::vector<LeafDecision> DecideFromHierarchy(const Hierarchy& h, const View& vi
     // The smallest angle any normal in the cone makes with any view vector.
     const double nearest = std::max(0.0, axis_angle - half - spread);
     LeafDecision& d = out[leaf];
+    if (h.visibility_resolution && !node.visibility.empty()) {
+      // The leaf's normal distribution stands for its vertices (node_visibility.h).
+      const NodeVisibility& vis = node.visibility;
+      const uint32_t n = h.visibility_resolution;
+      d.cos_theta = mode == ViewingMode::kDynamic
+                        ? EstimatedLargestCos(vis, n, v)
+                        : std::cos(EstimatedMeanAngle(vis, n, v, view.theta_over_visible));
+      d.visible = d.cos_theta > 0;
+      // Screen space: the face cells and the cone both bound the face
+      // normals, so a leaf with a face facing the eye passes both tests.
+      if (view.eye && view.fov_degrees) d.visible = MayFaceEye(vis, n, centre, radius, *view.eye) && std::cos(nearest) > 0;
+      SetResolution(h, leaf, view, d.visible ? std::max(d.cos_theta, 0.0) : 0.0, &d);
+      continue;
+    }
     // Static: the axis stands for the mean normal; dynamic: the nearest normal.
     d.cos_theta = mode == ViewingMode::kStatic ? std::cos(axis_angle) : std::cos(nearest);
     d.visible = std::cos(nearest) > 0;
