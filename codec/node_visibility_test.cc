@@ -183,12 +183,14 @@ TEST(NodeVisibility, ScreenSpaceVisibilityIsConservative) {
       hidden_by_hierarchy += !from_hierarchy[leaf].visible;
     }
   }
-  // Not vacuous: leaves face away, and the bound finds part of them (the
-  // sphere's radius makes it loose this close; measured 172 of 703).
+  // Not vacuous: leaves face away, and the bounds find part of them (the
+  // sphere's radius makes them loose this close; measured: 280 of 703, the
+  // cells alone 172, the cone alone 253).
   std::printf("hidden leaves: %d by the faces, %d by the cells, %d by the cones\n", hidden_by_vertices,
               hidden_by_hierarchy, hidden_by_cones);
   EXPECT_GT(hidden_by_vertices, 200);
   EXPECT_GT(hidden_by_hierarchy, hidden_by_vertices / 5);
+  EXPECT_GE(hidden_by_hierarchy, hidden_by_cones) << "the cells only add to the cone's test";
 }
 
 TEST(NodeVisibility, CosinesFollowTheVertices) {
