@@ -12,6 +12,7 @@
 #include "codec/parallel.h"
 #include "codec/partition.h"
 #include "codec/vertex_map.h"
+#include "codec/view.h"
 
 namespace vdpm {
 namespace {
@@ -314,6 +315,18 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
       for (uint32_t g : plan.global_of_local) entries.push_back(source_vertex[g]);
     vertex_map = EncodeVertexMap(static_cast<uint32_t>(input.positions.size()), entries);
   }
+  // Version 2: the leaves' normal distributions (node_visibility.h), from the
+  // positions a decoder rebuilds.
+  if (options.format_version >= 2) {
+    DecodedMesh full;
+    for (const Vec3& p : on_grid.positions)
+      for (double c : p) full.positions.push_back(static_cast<float>(c));
+    for (const Triangle& t : mesh.triangles) full.indices.insert(full.indices.end(), t.begin(), t.end());
+    full.face_leaf = partition.face_leaf;
+    h.visibility_resolution = kDefaultVisibilityResolution;
+    const std::vector<NodeVisibility> vis = ComputeLeafVisibility(LeafVertexNormals(full, leaf_count), h.visibility_resolution);
+    for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.nodes[h.tree.LeafNode(leaf)].visibility = vis[leaf];
+  }
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
   for (const ChunkId& id : ImpliedChunks(h)) {
     std::vector<uint8_t>& payload =
@@ -322,6 +335,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
                                          : plans[id.node - h.tree.first_leaf_node()].layer_payloads[id.layer - 1];
     container.AddChunk(id.kind, id.node, id.layer, std::move(payload));
   }
+  report->hierarchy = std::move(h);
   return container.Finish();
 }
 

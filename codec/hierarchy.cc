@@ -47,6 +47,12 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
       w.Varint(layers[l].error_q);
     }
   }
+  if (h.format_version >= 2) {
+    w.U8(static_cast<uint8_t>(h.visibility_resolution));
+    if (h.visibility_resolution > 0)
+      for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+        WriteNodeVisibility(h.nodes[h.tree.LeafNode(leaf)].visibility, h.visibility_resolution, &w);
+  }
   return w.Take();
 }
 
@@ -135,6 +141,16 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
     }
     if (!r.ok()) break;
     full_faces += layers.back().face_count;
+  }
+  if (r.ok() && version >= 2) {
+    // Version 2: the leaves' visibility data (node_visibility.h).
+    h.visibility_resolution = r.U8();
+    if (r.ok() && h.visibility_resolution > 0) {
+      Status valid = CheckVisibilityResolution(h.visibility_resolution);
+      if (!valid.ok()) return valid.Context("hierarchy");
+      for (uint32_t leaf = 0; leaf < leaves && r.ok(); ++leaf)
+        h.nodes[h.tree.LeafNode(leaf)].visibility = ReadNodeVisibility(&r, h.visibility_resolution);
+    }
   }
   if (r.ok() && !r.at_end()) r.Fail("trailing bytes");
   if (r.ok() && full_faces != h.face_count) r.Fail("leaf face counts do not add up to face_count");

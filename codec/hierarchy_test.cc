@@ -65,7 +65,7 @@ TEST(Hierarchy, Version2DeclaresNoAttributesInThisDraft) {
   // attribute_count follows face_count (k, levels, qbits, grid, counts: 1 + 1 + 1 + 32 + 1 + 1 bytes here),
   // then the vertex_map flag.
   const size_t at = 37;
-  ASSERT_EQ(v2.size(), v1.size() + 2);
+  ASSERT_EQ(v2.size(), v1.size() + 3);  // and visibility_resolution 0 after the leaf records
   EXPECT_EQ(v2[at + 1], 0);
   EXPECT_EQ(v2[at], 0);
   v2[at] = 1;

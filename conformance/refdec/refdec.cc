@@ -416,6 +416,31 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
     total += ls.back().faces;
     h.layers.push_back(ls);
   }
+  if (version >= 2) {
+    // v2 section 8 and 21: visibility_resolution, then one record per leaf:
+    // a vertex cell mask and a face cell mask of ceil(N^2 / 8) bytes each,
+    // then a weight 1 .. 255 per set vertex cell. Only checked: deciding
+    // from it is no decoder's business.
+    const uint8_t n = r.u8();
+    if (n % 2 != 0 || n > 16) Reject("hierarchy: visibility_resolution odd or above 16");
+    if (n > 0) {
+      const uint64_t cells = uint64_t(n) * n, mask_bytes = (cells + 7) / 8;
+      for (uint64_t leaf = 0; leaf < h.shape.leaves(); ++leaf) {
+        uint64_t set[2] = {0, 0};
+        for (int m = 0; m < 2; ++m) {
+          const uint8_t* mask = r.take(mask_bytes);
+          for (uint64_t bit = 0; bit < 8 * mask_bytes; ++bit)
+            if (mask[bit / 8] >> (bit % 8) & 1) {
+              if (bit >= cells) Reject("hierarchy: visibility mask bit past the cells");
+              ++set[m];
+            }
+        }
+        if ((set[0] == 0) != (set[1] == 0)) Reject("hierarchy: visibility vertex cells without face cells or the reverse");
+        for (uint64_t i = 0; i < set[0]; ++i)
+          if (r.u8() == 0) Reject("hierarchy: visibility weight 0");
+      }
+    }
+  }
   if (!r.done()) Reject("hierarchy: trailing bytes");
   if (total != face_count) Reject("hierarchy: face counts do not add up");
   // An inner node's base faces are its children's (children come later).

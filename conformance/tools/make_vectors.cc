@@ -1547,6 +1547,17 @@ int main(int argc, char** argv) {
     if (p.payloads[0][head.size() + 1] != 0) Die("vertex_map is not where version 2 puts it");
     p.payloads[0][head.size() + 1] = 2;
     Invalid("vertex_map_2.vdpm", Rebuild(p), "vertex_map", "the hierarchy's vertex_map flag is 2 (version 2: 0 or 1)");
+    // The visibility data ends the chunk (version 2, sections 8 and 21).
+    vdpm::Hierarchy none = parts.hierarchy;
+    none.visibility_resolution = 0;
+    const size_t resolution_at = vdpm::WriteHierarchy(none).size() - 1;
+    if (parts.payloads[0][resolution_at] != 8) Die("visibility_resolution is not where version 2 puts it");
+    p = parts;
+    p.payloads[0][resolution_at] = 7;
+    Invalid("visibility_resolution_7.vdpm", Rebuild(p), "", "the hierarchy's visibility_resolution is 7 (even numbers only)");
+    p = parts;
+    p.payloads[0].back() = 0;  // the last leaf's last vertex cell weight
+    Invalid("visibility_weight_0.vdpm", Rebuild(p), "weight 0", "the last leaf's last visibility weight is 0 (range 1 .. 255)");
   }
   Invalid("k_zero.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(0); w.Varint(1); }), "k out of range", "k = 0");
   Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");
