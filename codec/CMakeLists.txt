@@ -9,6 +9,7 @@ add_library(vdpm_codec STATIC
   base_layer.cc
   layer_coding.cc
   hierarchy.cc
+  error_bounds.cc
   encoder.cc
   byte_source.cc
   decoder.cc
@@ -53,6 +54,7 @@ if(VDPM_BUILD_TESTS)
     hostile_test.cc
     file_io_test.cc
     hostile_use_test.cc
+    error_bounds_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

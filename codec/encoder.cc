@@ -4,9 +4,11 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "bitstream/container.h"
 #include "codec/base_layer.h"
+#include "codec/error_bounds.h"
 #include "codec/hierarchy.h"
 #include "codec/layer_coding.h"
 #include "codec/parallel.h"
@@ -219,6 +221,23 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
       return QuantizeError(h.grid, e * step);
     };
     plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(0)});
+    // Error bounds of each resolution against the full one (leaf-input ids).
+    std::optional<LeafErrorBounds> bounds;
+    if (options.compute_error_bounds) {
+      std::vector<GridPos> full_positions;
+      for (uint32_t v : plan.vertices) full_positions.push_back(q[v]);
+      std::vector<Triangle> full_faces;
+      for (uint32_t f : leaf_faces[leaf]) {
+        Triangle t;
+        for (int k = 0; k < 3; ++k)
+          t[k] = static_cast<uint32_t>(std::lower_bound(plan.vertices.begin(), plan.vertices.end(), mesh.triangles[f][k]) -
+                                       plan.vertices.begin());
+        full_faces.push_back(t);
+      }
+      bounds.emplace(full_positions, full_faces);
+      if (layer_end.empty()) bounds->AddFullResolution();
+      else bounds->AddResolution(state.positions(), state.faces());
+    }
     size_t round = 0;
     LayerModels models;  // carried from layer to layer of the leaf (spec section 11)
     for (size_t end : layer_end) {
@@ -239,6 +258,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
       if (!payload.ok()) return payload.status().Context("leaf " + std::to_string(leaf));
       plan.layer_payloads.push_back(std::move(payload.value()));
       plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(end)});
+      if (bounds && end != layer_end.back()) bounds->AddResolution(state.positions(), state.faces());
+      else if (bounds) bounds->AddFullResolution();
+    }
+    if (bounds) {
+      const std::vector<uint32_t> bound_q = bounds->Quantized();
+      for (size_t l = 0; l < plan.layers.size(); ++l) plan.layers[l].error_bound_q = bound_q[l];
     }
     if (state.faces().size() != leaf_faces[leaf].size())
       return Status::Error("internal: leaf " + std::to_string(leaf) + " does not refine back to full resolution");
@@ -253,6 +278,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   h.nodes.resize(node_count);
   h.leaf_layers.resize(leaf_count);
   for (uint32_t leaf = 0; leaf < leaf_count; ++leaf) h.leaf_layers[leaf] = plans[leaf].layers;
+  report->leaf_layers = h.leaf_layers;
   ContainerWriter container;
   std::vector<std::vector<uint8_t>> base_payloads(node_count);
   std::vector<Status> node_status(node_count);

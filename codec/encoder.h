@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bitstream/status.h"
+#include "codec/hierarchy.h"
 #include "codec/mesh.h"
 #include "codec/mesh_repair.h"
 #include "codec/simplify.h"
@@ -34,6 +35,10 @@ struct EncodeOptions {
   // The output is byte-identical for every thread count. Threads the system
   // cannot create are done without, never an exception.
   unsigned threads = 0;
+  // Fill LayerInfo::error_bound_q (codec/error_bounds.h): a bound, per leaf
+  // and layer, on the distance to the leaf's full-resolution surface.
+  // Format v1 does not store it: the file's bytes are the same either way.
+  bool compute_error_bounds = true;
 };
 
 struct EncodeReport {
@@ -42,6 +47,9 @@ struct EncodeReport {
   uint64_t vertices = 0, faces = 0;  // after repair
   // Everything the user should hear about: repairs, empty leaves.
   std::vector<std::string> warnings;
+  // Per leaf, the hierarchy's layer records as the encoder made them
+  // ([0] base .. [layer_count]), error_bound_q included.
+  std::vector<std::vector<LayerInfo>> leaf_layers;
 };
 
 // Groups rounds (in decoding order, `round_splits` vertex splits each) into at

@@ -33,6 +33,14 @@ struct LayerInfo {
   uint32_t vertex_count = 0;  // of the leaf with this many layers applied
   uint32_t face_count = 0;    // derived: two per vertex split
   uint32_t error_q = 0;       // geometric error in 1/16ths of a grid step; 0 at full resolution
+  // Error bound (issue 16; spec/drafts/error-bounds.md), in 1/16ths of a
+  // grid step, rounded up: the two-sided Hausdorff distance between the
+  // leaf's surface with this many layers and its full-resolution surface is
+  // at most error_bound_q * step / 16. Non-increasing over the layers, 0 at
+  // full resolution. Filled by the encoder (EncodeOptions::
+  // compute_error_bounds); format v1 does not store it (WriteHierarchy
+  // ignores it, ReadHierarchy leaves it 0).
+  uint32_t error_bound_q = 0;
 };
 
 constexpr double kErrorUnitsPerStep = 16;
@@ -43,6 +51,7 @@ inline double SphereRadius(const Grid& g, const NodeInfo& n) { return n.radius_q
 Vec3 ConeAxis(const NodeInfo& n);  // unit length
 inline double ConeCos(const NodeInfo& n) { return n.cone_cos_q / 127.0; }
 inline double GeometricError(const Grid& g, const LayerInfo& l) { return l.error_q * g.step / kErrorUnitsPerStep; }
+inline double ErrorBound(const Grid& g, const LayerInfo& l) { return l.error_bound_q * g.step / kErrorUnitsPerStep; }
 // The error_q that codes `error` model units (rounded to nearest).
 uint32_t QuantizeError(const Grid& g, double error);
 
