@@ -172,14 +172,57 @@ bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
 
 namespace {
 
-// A triangle of one surface (part of a face) with what is known of the
-// distance of its points to the other surface.
+// The largest, over a triangle, of min over t of sum_i lambda_i a[t][i]
+// (lambda the barycentric coordinates): the lower envelope of k linear
+// functions is concave and piecewise linear, so its maximum is at a corner,
+// where two functions meet on a side, or where three meet inside; all are
+// tried.
+double EnvelopeMax(const double (*a)[3], int k) {
+  auto at = [&](const double l[3]) {
+    double v = INFINITY;
+    for (int t = 0; t < k; ++t) v = std::min(v, a[t][0] * l[0] + a[t][1] * l[1] + a[t][2] * l[2]);
+    return v;
+  };
+  double best = 0;
+  for (int i = 0; i < 3; ++i) {
+    double l[3] = {0, 0, 0};
+    l[i] = 1;
+    best = std::max(best, at(l));
+  }
+  for (int s = 0; s < k; ++s)
+    for (int t = s + 1; t < k; ++t) {
+      const double g[3] = {a[s][0] - a[t][0], a[s][1] - a[t][1], a[s][2] - a[t][2]};
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        if (!(g[i] * g[j] < 0)) continue;
+        double l[3] = {0, 0, 0};
+        const double u = g[i] / (g[i] - g[j]);
+        l[i] = 1 - u, l[j] = u;
+        best = std::max(best, at(l));
+      }
+      for (int r = t + 1; r < k; ++r) {
+        const Vec3 h{a[s][0] - a[r][0], a[s][1] - a[r][1], a[s][2] - a[r][2]};
+        Vec3 l = Cross({g[0], g[1], g[2]}, h);
+        const double sum = l[0] + l[1] + l[2];
+        if (!(std::abs(sum) > 0)) continue;
+        for (double& x : l) x /= sum;
+        if (l[0] < 0 || l[1] < 0 || l[2] < 0) continue;
+        best = std::max(best, at(l.data()));
+      }
+    }
+  return best;
+}
+
+// A triangle of one surface (part of a face) with candidate faces of the
+// other surface and the distances of its corners to each: the corners'
+// distances to the other surface are at most the smallest of these.
 struct Piece {
-  double upper;     // no point of the triangle is farther than this
+  static constexpr int kMaxCandidates = 4;
+  double upper;        // no point of the triangle is farther than this
   Vec3 p[3];
-  double d[3];      // exact distances of the corners
-  uint32_t near[3];  // their nearest faces
-  uint32_t best;    // the candidate face that gave `upper` by convexity (or UINT32_MAX)
+  uint32_t face[kMaxCandidates];
+  double a[kMaxCandidates][3];  // a[t][i]: distance from p[i] to face[t]
+  uint32_t count;
   uint32_t direction;  // 0: a's piece measured to b, 1: b's to a
   bool operator<(const Piece& o) const { return upper < o.upper; }
 };
@@ -189,92 +232,103 @@ class Refiner {
   Refiner(const TriangleBvh* to[2], const HausdorffOptions& options) : to_{to[0], to[1]}, options_(options) {}
 
   double tolerance() const { return std::max(options_.relative_tolerance * lower_, options_.absolute_tolerance); }
+  // A piece is settled once its bound is at most this.
+  double settle() const { return std::max(lower_ + tolerance(), options_.floor); }
   void SeeDistance(double d) { lower_ = std::max(lower_, d); }
   double lower() const { return lower_; }
 
-  // Completes `piece` (corners, their distances and nearest faces, the
-  // direction set) with its bound, then settles it or queues it.
-  void Add(Piece piece, uint32_t parent_best) {
-    const TriangleBvh& to = *to_[piece.direction];
-    double upper = std::max({piece.d[0], piece.d[1], piece.d[2]}) + CoveringRadius(piece.p[0], piece.p[1], piece.p[2]);
-    piece.best = UINT32_MAX;
-    uint32_t candidates[5] = {piece.near[0], piece.near[1], piece.near[2], parent_best, UINT32_MAX};
-    auto try_candidates = [&](int count) {
-      for (int i = 0; i < count; ++i) {
-        const uint32_t f = candidates[i];
-        if (f == UINT32_MAX || f == piece.best || (i > 0 && std::find(candidates, candidates + i, f) != candidates + i))
-          continue;
-        double worst2 = 0;
-        for (int k = 0; k < 3 && worst2 < upper * upper; ++k) worst2 = std::max(worst2, to.FaceDistance2(piece.p[k], f));
-        if (worst2 < upper * upper) upper = std::sqrt(worst2), piece.best = f;
+  // Adds face f to the piece's candidates (if new), replacing, when they
+  // are as many as they may be, the one farthest from the corners.
+  void AddCandidate(Piece* piece, uint32_t f) const {
+    if (f == UINT32_MAX || std::find(piece->face, piece->face + piece->count, f) != piece->face + piece->count) return;
+    uint32_t slot = piece->count;
+    if (slot == Piece::kMaxCandidates) {
+      double worst = -1;
+      for (uint32_t t = 0; t < piece->count; ++t) {
+        const double sum = piece->a[t][0] + piece->a[t][1] + piece->a[t][2];
+        if (sum > worst) worst = sum, slot = t;
       }
-    };
-    try_candidates(4);
-    if (upper > lower_ + tolerance()) {
-      // The centroid's nearest face is the likeliest to hold the whole piece.
-      const TriangleBvh::Hit hit =
-          to.Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.best != UINT32_MAX ? piece.best : piece.near[0]);
-      SeeDistance(std::sqrt(hit.distance2));
-      candidates[4] = hit.face;
-      try_candidates(5);
+    } else {
+      ++piece->count;
     }
-    piece.upper = upper;
-    if (upper <= lower_ + tolerance())
-      settled_ = std::max(settled_, upper);
-    else
-      queue_.push(piece);
+    piece->face[slot] = f;
+    for (int i = 0; i < 3; ++i) piece->a[slot][i] = std::sqrt(to_[piece->direction]->FaceDistance2(piece->p[i], f));
   }
 
-  // Splits the worst pieces until every bound is within the tolerance of
-  // the largest distance seen. Returns the bound.
+  // Bounds `piece` (corners, candidates and their distances, direction
+  // set), then settles it or keeps it for refinement.
+  void Add(Piece piece) {
+    double corner[3] = {INFINITY, INFINITY, INFINITY};
+    for (uint32_t t = 0; t < piece.count; ++t)
+      for (int i = 0; i < 3; ++i) corner[i] = std::min(corner[i], piece.a[t][i]);
+    // Lipschitz, from the corners' distances (bounded by the candidates').
+    double upper = std::max({corner[0], corner[1], corner[2]}) + CoveringRadius(piece.p[0], piece.p[1], piece.p[2]);
+    // Convexity: each candidate's distance is below its interpolation.
+    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    if (upper > settle()) {
+      // The centroid, measured exactly: a distance attained, and its nearest
+      // face, the likeliest to hold the middle, as a candidate.
+      const TriangleBvh::Hit hit =
+          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[0]);
+      SeeDistance(std::sqrt(hit.distance2));
+      AddCandidate(&piece, hit.face);
+      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    }
+    piece.upper = upper;
+    if (upper <= settle())
+      settled_ = std::max(settled_, upper);
+    else
+      pending_.push(piece);
+  }
+
+  // Splits pieces, the largest bound first, until every bound is within the tolerance
+  // of the largest distance seen, or the split budget is spent. Returns the
+  // bound.
   double Finish() {
     size_t splits = 0;
-    while (!queue_.empty()) {
-      const Piece& top = queue_.top();
-      if (top.upper <= lower_ + tolerance() || splits >= options_.max_refinements) {
-        settled_ = std::max(settled_, top.upper);  // the largest left
+    while (!pending_.empty()) {
+      const Piece piece = pending_.top();
+      if (piece.upper <= settle() || splits >= options_.max_refinements) {
+        settled_ = std::max(settled_, piece.upper);  // the largest left
         break;
       }
-      const Piece piece = top;
-      queue_.pop();
+      pending_.pop();
       ++splits;
       Split(piece);
     }
-    return std::max(lower_, settled_);
+    return std::max({lower_, settled_, options_.floor});
   }
 
  private:
+  // Into four at the sides' midpoints; the children keep the candidates.
   void Split(const Piece& piece) {
     const TriangleBvh& to = *to_[piece.direction];
     Vec3 m[3];
-    double dm[3];
-    uint32_t nm[3];
+    double am[Piece::kMaxCandidates][3];  // am[t][k]: midpoint k's distance to candidate t
     for (int k = 0; k < 3; ++k) {  // m[k]: midpoint of side p[k] p[k+1]
       m[k] = Mid(piece.p[k], piece.p[(k + 1) % 3]);
-      const TriangleBvh::Hit hit = to.Nearest(m[k], piece.near[k]);
-      dm[k] = std::sqrt(hit.distance2);
-      nm[k] = hit.face;
-      SeeDistance(dm[k]);
+      for (uint32_t t = 0; t < piece.count; ++t) am[t][k] = std::sqrt(to.FaceDistance2(m[k], piece.face[t]));
     }
-    auto child = [&](const Vec3& a, double da, uint32_t na, const Vec3& b, double db, uint32_t nb, const Vec3& c,
-                     double dc, uint32_t nc) {
+    // Corners of each child: 0..2 the piece's corners, 3..5 the midpoints.
+    static constexpr int kChildren[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
+    for (const auto& corners : kChildren) {
       Piece q;
-      q.p[0] = a, q.p[1] = b, q.p[2] = c;
-      q.d[0] = da, q.d[1] = db, q.d[2] = dc;
-      q.near[0] = na, q.near[1] = nb, q.near[2] = nc;
       q.direction = piece.direction;
-      Add(q, piece.best);
-    };
-    child(piece.p[0], piece.d[0], piece.near[0], m[0], dm[0], nm[0], m[2], dm[2], nm[2]);
-    child(m[0], dm[0], nm[0], piece.p[1], piece.d[1], piece.near[1], m[1], dm[1], nm[1]);
-    child(m[2], dm[2], nm[2], m[1], dm[1], nm[1], piece.p[2], piece.d[2], piece.near[2]);
-    child(m[0], dm[0], nm[0], m[1], dm[1], nm[1], m[2], dm[2], nm[2]);
+      q.count = piece.count;
+      std::copy(piece.face, piece.face + piece.count, q.face);
+      for (int i = 0; i < 3; ++i) {
+        const int c = corners[i];
+        q.p[i] = c < 3 ? piece.p[c] : m[c - 3];
+        for (uint32_t t = 0; t < piece.count; ++t) q.a[t][i] = c < 3 ? piece.a[t][c] : am[t][c - 3];
+      }
+      Add(q);
+    }
   }
 
   const TriangleBvh* to_[2];
   HausdorffOptions options_;
   double lower_ = 0, settled_ = 0;
-  std::priority_queue<Piece> queue_;
+  std::priority_queue<Piece> pending_;  // the largest bound on top
 };
 
 }  // namespace
@@ -317,14 +371,11 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
     const auto& P = from[dir]->positions;
     for (uint32_t f : open[dir]) {
       Piece piece;
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t v = from[dir]->faces[f][k];
-        piece.p[k] = P[v];
-        piece.d[k] = std::sqrt(corner[dir][v].distance2);
-        piece.near[k] = corner[dir][v].face;
-      }
       piece.direction = dir;
-      refiner.Add(piece, UINT32_MAX);
+      piece.count = 0;
+      for (int k = 0; k < 3; ++k) piece.p[k] = P[from[dir]->faces[f][k]];
+      for (int k = 0; k < 3; ++k) refiner.AddCandidate(&piece, corner[dir][from[dir]->faces[f][k]].face);
+      refiner.Add(piece);
     }
   }
   const double upper = refiner.Finish();
@@ -358,18 +409,23 @@ LeafErrorBounds::LeafErrorBounds(const std::vector<GridPos>& full_positions, con
                                  const HausdorffOptions& options)
     : full_(GridSurface(full_positions, full_faces)), full_index_(full_), options_(options) {}
 
-double LeafErrorBounds::AddResolution(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces) {
-  bounds_.push_back(HausdorffDistanceBounds(GridSurface(positions, faces), full_index_, options_).upper);
-  return bounds_.back();
+void LeafErrorBounds::AddResolution(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces) {
+  resolutions_.push_back(GridSurface(positions, faces));
 }
 
-void LeafErrorBounds::AddFullResolution() { bounds_.push_back(0); }
+void LeafErrorBounds::AddFullResolution() { resolutions_.emplace_back(); full_added_ = true; }
 
 std::vector<uint32_t> LeafErrorBounds::Quantized() const {
-  std::vector<uint32_t> out(bounds_.size());
+  // Finest first: a resolution's bound need not be refined below the next
+  // finer one's, which the non-increasing sequence takes anyway.
+  std::vector<uint32_t> out(resolutions_.size());
   double later = 0;
-  for (size_t i = bounds_.size(); i-- > 0;) {
-    later = std::max(later, bounds_[i]);
+  for (size_t i = resolutions_.size(); i-- > 0;) {
+    if (!(full_added_ && i + 1 == resolutions_.size())) {
+      HausdorffOptions options = options_;
+      options.floor = std::max(options.floor, later);
+      later = std::max(later, HausdorffDistanceBounds(resolutions_[i], full_index_, options).upper);
+    }
     out[i] = QuantizeErrorBoundUp(later);
   }
   return out;

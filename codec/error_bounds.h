@@ -87,6 +87,10 @@ struct HausdorffOptions {
   // Splits at most; past it the bound is what the remaining faces' bounds
   // give (still a bound, only looser).
   size_t max_refinements = size_t{1} << 20;
+  // The caller takes the largest of the result and `floor` anyway: pieces
+  // whose bound is at most floor are not refined, and the upper bound
+  // returned is at least floor.
+  double floor = 0;
 };
 
 struct HausdorffBounds {
@@ -117,22 +121,25 @@ class LeafErrorBounds {
                   const HausdorffOptions& options = {});
   LeafErrorBounds(const LeafErrorBounds&) = delete;  // full_index_ refers to full_
   LeafErrorBounds& operator=(const LeafErrorBounds&) = delete;
-  // The next resolution's surface (base first). Returns its bound (INFINITY
-  // when exactly one of it and the full resolution has no faces).
-  double AddResolution(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces);
-  // The full resolution, last: bound 0, nothing computed.
+  // The next resolution's surface (base first), kept until Quantized().
+  void AddResolution(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces);
+  // The full resolution, last: bound 0, nothing kept or computed.
   void AddFullResolution();
-  // The error_bound_q of each resolution added, in order: QuantizeErrorBoundUp
-  // of the largest bound of that resolution and every later one. Each is
-  // still a bound of its own resolution (at least that resolution's bound),
-  // and the sequence is non-increasing, 0 at the full resolution.
+  // Computes, finest first, each resolution's bound and returns the
+  // error_bound_q of each resolution added, in order: QuantizeErrorBoundUp of
+  // the largest bound of that resolution and every later one (so a
+  // resolution is refined only down to the next finer one's bound). Each is
+  // a bound of its own resolution, the sequence is non-increasing, 0 at the
+  // full resolution; UINT32_MAX (from INFINITY) when exactly one of a
+  // resolution and the full one has no faces.
   std::vector<uint32_t> Quantized() const;
 
  private:
   TriangleSurface full_;
   TriangleBvh full_index_;
   HausdorffOptions options_;
-  std::vector<double> bounds_;
+  std::vector<TriangleSurface> resolutions_;
+  bool full_added_ = false;
 };
 
 // The Vec3 surface of grid points (exact: coordinates below 2^24).
