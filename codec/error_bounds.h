@@ -15,12 +15,14 @@
 //        points lies from its nearest corner: the circumradius when no
 //        angle is obtuse, else half the longest side);
 //      - convexity: the distance to one face t of the other surface is
-//        convex, so over the triangle it peaks at a corner; the surface's
-//        distance is at most min over candidate faces t of max_i d(v_i, t)
-//        (candidates: the nearest faces of the corners and of the centroid);
-//  * faces whose bound exceeds the largest distance measured so far (a
-//    lower bound of the Hausdorff distance) by more than the tolerance are
-//    split into four, largest bound first, until none does.
+//        convex, so on the triangle it is below the linear interpolation of
+//        its corner values; the surface's distance is below the lower
+//        envelope of these interpolations over a few candidate faces (the
+//        nearest faces of the corners and of the centroid, and those of the
+//        piece it was split from), whose maximum is computed exactly;
+//  * faces whose bound exceeds the largest distance measured exactly so far
+//    (a lower bound of the Hausdorff distance) by more than the tolerance
+//    are split into four, largest bound first, until none does.
 // The result is deterministic: it depends only on the two surfaces (their
 // positions and face lists, in order) and the options.
 #pragma once
