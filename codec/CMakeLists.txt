@@ -9,6 +9,7 @@ add_library(vdpm_codec STATIC
   base_layer.cc
   layer_coding.cc
   hierarchy.cc
+  error_bounds.cc
   encoder.cc
   byte_source.cc
   decoder.cc
@@ -57,6 +58,7 @@ if(VDPM_BUILD_TESTS)
     hostile_use_test.cc
     vertex_map_test.cc
     node_visibility_test.cc
+    error_bounds_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -43,6 +43,12 @@ struct EncodeOptions {
   // The output is byte-identical for every thread count. Threads the system
   // cannot create are done without, never an exception.
   unsigned threads = 0;
+  // Version 1 only: also fill LayerInfo::error_bound_q (codec/error_bounds.h),
+  // a bound per leaf and layer on the distance to the leaf's full-resolution
+  // surface, which version 1 does not store (the bytes are the same either
+  // way), to compare with its estimates. Version 2 always computes the
+  // bounds: its errors are them.
+  bool compute_error_bounds = false;
 };
 
 struct EncodeReport {
@@ -52,7 +58,7 @@ struct EncodeReport {
   // Everything the user should hear about: repairs, empty leaves.
   std::vector<std::string> warnings;
   // The hierarchy as encoded, with what format v1 does not store (the
-  // leaves' visibility data), for a caller that decides from it.
+  // leaves' visibility data) and each layer's error_bound_q, for a caller that decides from it.
   Hierarchy hierarchy;
 };
 

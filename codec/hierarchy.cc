@@ -143,6 +143,18 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
     full_faces += layers.back().face_count;
   }
   if (r.ok() && version >= 2) {
+    // Version 2: errors are bounds, non-increasing to 0 at full resolution.
+    for (uint32_t leaf = 0; leaf < leaves; ++leaf) {
+      auto& layers = h.leaf_layers[leaf];
+      for (size_t l = 0; l < layers.size(); ++l) {
+        layers[l].error_bound_q = layers[l].error_q;
+        if (l > 0 && layers[l].error_q > layers[l - 1].error_q)
+          return Status::Error("hierarchy: leaf " + std::to_string(leaf) + " layer " + std::to_string(l) +
+                               "'s error bound exceeds the coarser one");
+      }
+      if (layers.back().error_q != 0)
+        return Status::Error("hierarchy: leaf " + std::to_string(leaf) + "'s error bound at full resolution is not 0");
+    }
     // Version 2: the leaves' visibility data (node_visibility.h).
     h.visibility_resolution = r.U8();
     if (r.ok() && h.visibility_resolution > 0) {

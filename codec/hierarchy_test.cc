@@ -93,6 +93,23 @@ TEST(Hierarchy, Version2VertexMapFlagNamesTheLastChunk) {
   EXPECT_NE(bad.status().message().find("vertex_map"), std::string::npos) << bad.status().message();
 }
 
+TEST(Hierarchy, Version2ErrorsAreBoundsNonIncreasingToZero) {
+  auto message = [](uint16_t version, Hierarchy h) {
+    h.format_version = version;
+    std::vector<uint8_t> bytes = WriteHierarchy(h);
+    auto back = ReadHierarchy(bytes.data(), bytes.size(), version);
+    return back.ok() ? std::string("accepted") : back.status().message();
+  };
+  Hierarchy rising = Small();
+  rising.leaf_layers[0][1].error_q = 9;  // above the base's 8
+  EXPECT_NE(message(2, rising).find("exceeds the coarser"), std::string::npos) << message(2, rising);
+  EXPECT_EQ(message(1, rising), "accepted");  // version 1's estimates carry no such rule
+  Hierarchy unfinished = Small();
+  unfinished.leaf_layers[1][0].error_q = 3;  // leaf 1 has no layers: its base is its full resolution
+  EXPECT_NE(message(2, unfinished).find("not 0"), std::string::npos) << message(2, unfinished);
+  EXPECT_EQ(message(2, Small()), "accepted");
+}
+
 TEST_P(EveryVersion, RejectsBadFields) {
   auto message = [](Hierarchy h) {
     h.format_version = GetParam();

@@ -402,14 +402,18 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
     std::vector<Layer> ls(1);
     ls[0].vertices = h.base_vertices[h.shape.leaf_node(leaf)];
     ls[0].faces = r.varint(0, 0xFFFFFFFFu, "base face_count");
-    r.varint(0, 0xFFFFFFFFu, "geometric_error");
+    uint64_t error = r.varint(0, 0xFFFFFFFFu, "geometric_error");
     for (uint64_t l = 1; l <= count; ++l) {
       const uint64_t added = r.varint(1, 0xFFFFFFFFu, "added_vertices");
-      r.varint(0, 0xFFFFFFFFu, "geometric_error");
+      const uint64_t finer = r.varint(0, 0xFFFFFFFFu, "geometric_error");
+      // v2 section 8: errors are bounds, non-increasing to 0.
+      if (version >= 2 && finer > error) Reject("hierarchy: an error bound above the coarser one");
+      error = finer;
       Layer x{ls.back().vertices + added, ls.back().faces + 2 * added};
       if (x.vertices > 0xFFFFFFFFu || x.faces > 0xFFFFFFFFu) Reject("hierarchy: layer counts too large");
       ls.push_back(x);
     }
+    if (version >= 2 && error != 0) Reject("hierarchy: error bound at full resolution not 0");
     // Errata 2026-12-18 (E8): an empty leaf has no base vertices and no layers.
     if (ls[0].faces == 0 && (count > 0 || ls[0].vertices > 0)) Reject("hierarchy: an empty leaf with layers or base vertices");
     h.base_faces[h.shape.leaf_node(leaf)] = ls[0].faces;

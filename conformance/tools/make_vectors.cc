@@ -1558,6 +1558,20 @@ int main(int argc, char** argv) {
     p = parts;
     p.payloads[0].back() = 0;  // the last leaf's last vertex cell weight
     Invalid("visibility_weight_0.vdpm", Rebuild(p), "weight 0", "the last leaf's last visibility weight is 0 (range 1 .. 255)");
+    // Errors are bounds (version 2, section 8): non-increasing, 0 at full resolution.
+    {
+      Parts q = parts;
+      auto& L = q.hierarchy.leaf_layers[0];
+      L[1].error_q = L[0].error_q + 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("error_bound_rising.vdpm", Rebuild(q), "exceeds the coarser",
+              "leaf 0's layer 1 error bound is one above its base's (version 2: bounds never increase)");
+      q = parts;
+      q.hierarchy.leaf_layers[0].back().error_q = 1;
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("error_bound_full_not_0.vdpm", Rebuild(q), "not 0",
+              "leaf 0's error bound at full resolution is 1 (version 2: 0)");
+    }
   }
   Invalid("k_zero.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(0); w.Varint(1); }), "k out of range", "k = 0");
   Invalid("k_65.vdpm", with_hierarchy_bytes([](vdpm::ByteWriter& w) { w.Varint(65); w.Varint(1); }), "k out of range", "k = 65");
