@@ -1,6 +1,7 @@
 add_library(vdpm_codec STATIC
   file_io.cc
   mesh_io.cc
+  gltf_io.cc
   mesh_repair.cc
   partition.cc
   simplify.cc
@@ -24,6 +25,14 @@ add_library(vdpm_codec STATIC
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)
 target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco Threads::Threads)
+# glTF (gltf_io.cc): tinygltf for the container and JSON (Debian's
+# libtinygltf-dev, a shared library built without Draco), nlohmann::json
+# (tinygltf's own JSON library) to patch EXT_meshopt_compression's fallback
+# buffers, meshoptimizer to decode EXT_meshopt_compression.
+find_package(TinyGLTF CONFIG REQUIRED)          # TinyGLTF::TinyGLTF
+find_package(nlohmann_json CONFIG REQUIRED)     # nlohmann_json::nlohmann_json
+find_package(meshoptimizer CONFIG REQUIRED)     # meshoptimizer::meshoptimizer
+target_link_libraries(vdpm_codec PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 
 # Issue 14's hostile inputs, generated with valid checksums (not part of the
 # library): for the tests, bench/hostile_check.sh and the fuzz seeds.
@@ -38,6 +47,7 @@ if(VDPM_BUILD_TESTS)
   target_compile_definitions(vdpm_test_support PUBLIC VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_executable(codec_tests
     mesh_io_test.cc
+    gltf_io_test.cc
     mesh_repair_test.cc
     partition_test.cc
     leaf_mesh_test.cc

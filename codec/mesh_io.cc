@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <sstream>
+
+#include "codec/gltf_io.h"
 
 namespace vdpm {
 namespace {
@@ -16,16 +19,38 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// Appends polygon `poly` as a fan of triangles after checking its indices.
-Status AddPolygon(const std::vector<int64_t>& poly, size_t vertex_count, Mesh* mesh, const std::string& where) {
+// Per-corner ids of one polygon for an attribute OBJ or PLY indexes per
+// corner (texture coordinates, normals), checked against `value_count`.
+struct CornerIds {
+  const char* what;  // "texture coordinate", "normal"
+  std::vector<int64_t> ids;
+};
+
+// Appends polygon `poly` as a fan of triangles after checking its indices,
+// and the fan's corners of each `corner_ids` (each as long as `poly`, or
+// empty) to the matching `corner_out`.
+Status AddPolygon(const std::vector<int64_t>& poly, size_t vertex_count, Mesh* mesh, const std::string& where,
+                  const std::vector<std::pair<const CornerIds*, size_t>>& corner_ids = {},
+                  const std::vector<std::vector<uint32_t>*>& corner_out = {}) {
   if (poly.size() < 3) return Status::Error(where + ": face with " + std::to_string(poly.size()) + " vertices");
   for (int64_t i : poly)
     if (i < 0 || static_cast<uint64_t>(i) >= vertex_count)
       return Status::Error(where + ": vertex index " + std::to_string(i) + " out of range (" +
                            std::to_string(vertex_count) + " vertices)");
-  for (size_t k = 1; k + 1 < poly.size(); ++k)
+  for (const auto& [ids, count] : corner_ids)
+    for (int64_t i : ids->ids)
+      if (i < 0 || static_cast<uint64_t>(i) >= count)
+        return Status::Error(where + ": " + ids->what + " index " + std::to_string(i) + " out of range (" +
+                             std::to_string(count) + " " + ids->what + "s)");
+  for (size_t k = 1; k + 1 < poly.size(); ++k) {
     mesh->triangles.push_back({static_cast<uint32_t>(poly[0]), static_cast<uint32_t>(poly[k]),
                                static_cast<uint32_t>(poly[k + 1])});
+    for (size_t a = 0; a < corner_ids.size(); ++a) {
+      const std::vector<int64_t>& ids = corner_ids[a].first->ids;
+      if (ids.empty()) continue;
+      for (size_t c : {size_t{0}, k, k + 1}) corner_out[a]->push_back(static_cast<uint32_t>(ids[c]));
+    }
+  }
   return Status();
 }
 
@@ -33,6 +58,26 @@ Status CheckFinite(const Vec3& p, const std::string& where) {
   for (double c : p)
     if (!std::isfinite(c)) return Status::Error(where + ": coordinate is NaN or infinite");
   return Status();
+}
+
+// The first place an attribute value is NaN or infinite: such an attribute
+// is dropped with a warning (DropNonFinite), the geometry kept.
+struct NonFinite {
+  std::string where;  // empty: every value finite
+  void Check(const float* v, int n, const std::string& at) {
+    if (!where.empty()) return;
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(v[i])) {
+        where = at;
+        return;
+      }
+  }
+};
+
+void DropNonFinite(MeshAttribute* a, const NonFinite& bad, const char* what, ReadReport* report) {
+  if (bad.where.empty() || !a->present()) return;
+  if (report) report->warnings.push_back(std::string(what) + " dropped: " + bad.where + " has a NaN or infinite one");
+  *a = MeshAttribute();
 }
 
 // Whitespace tokenizer over a text file that skips '#' comments (OFF).
@@ -87,29 +132,78 @@ bool ParseDouble(const std::string& s, double* out) {
   return *end == '\0';
 }
 
+// OBJ indices are 1-based; negative ones count back from the last element.
+bool ResolveObjIndex(const std::string& text, size_t defined, int64_t* out) {
+  int64_t i;
+  if (!ParseInt(text, &i) || i == 0) return false;
+  *out = i > 0 ? i - 1 : static_cast<int64_t>(defined) + i;
+  return true;
+}
+
+void Warn(ReadReport* report, const std::string& message) {
+  if (report) report->warnings.push_back(message);
+}
+
+// Drops a per-corner attribute that only some faces gave (with a warning):
+// `faces_with` of `faces` triangles came with it.
+void KeepIfComplete(MeshAttribute* a, size_t faces_with, size_t faces, const char* what, ReadReport* report) {
+  if (faces_with == faces) return;
+  if (faces_with > 0)
+    Warn(report, std::string(what) + " dropped: only " + std::to_string(faces_with) + " of " + std::to_string(faces) +
+                     " triangles have them");
+  *a = MeshAttribute();
+}
+
 }  // namespace
 
-StatusOr<Mesh> ReadMeshFile(const std::string& path) {
+std::string LowerExtension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return Lower(path.substr(dot));
+}
+
+StatusOr<Mesh> ReadMeshFile(const std::string& path, ReadReport* report) {
+  std::string ext = LowerExtension(path);
+  if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl" && ext != ".gltf" && ext != ".glb") {
+    auto bytes = ReadFileBytes(path);  // a missing file or a directory says so first
+    if (!bytes.ok()) return bytes.status();
+    return Status::Error(path + ": unknown mesh format '" + ext + "' (expected .obj, .off, .ply, .stl, .gltf or .glb)");
+  }
   auto bytes = ReadFileBytes(path);
   if (!bytes.ok()) return bytes.status();
   std::string data(bytes->begin(), bytes->end());
-  std::string ext = Lower(path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
   StatusOr<Mesh> mesh = Status::Error("");
-  if (ext == ".obj") mesh = ParseObj(data);
+  if (ext == ".obj") mesh = ParseObj(data, report);
   else if (ext == ".off") mesh = ParseOff(data);
-  else if (ext == ".ply") mesh = ParsePly(data);
+  else if (ext == ".ply") mesh = ParsePly(data, report);
   else if (ext == ".stl") mesh = ParseStl(data);
-  else return Status::Error(path + ": unknown mesh format '" + ext + "' (expected .obj, .off, .ply or .stl)");
+  else {
+    const size_t slash = path.find_last_of('/');
+    mesh = ParseGltf(data, slash == std::string::npos ? "." : path.substr(0, slash), report);
+  }
   if (!mesh.ok()) return mesh.status().Context(path);
   return mesh;
 }
 
-StatusOr<Mesh> ParseObj(const std::string& text) {
+StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
   Mesh mesh;
   std::istringstream in(text);
   std::string line;
   int line_number = 0;
   std::vector<int64_t> poly;
+  CornerIds poly_vt{"texture coordinate", {}}, poly_vn{"normal", {}};
+  std::vector<float> vertex_colors;
+  size_t colored_vertices = 0;
+  size_t texcoord_count = 0, normal_count = 0;
+  size_t faces_with_vt = 0, faces_with_vn = 0;  // triangles
+  mesh.texcoords.components = 2;
+  mesh.normals.components = 3;
+  std::map<std::string, uint32_t> material_ids;
+  int64_t material = -1;  // -1: before the first usemtl
+  bool any_usemtl = false;
+  std::vector<int64_t> face_material;
+  NonFinite bad_color, bad_texcoord, bad_normal;
   while (std::getline(in, line)) {
     ++line_number;
     std::string where = "line " + std::to_string(line_number);
@@ -117,30 +211,119 @@ StatusOr<Mesh> ParseObj(const std::string& text) {
     std::string tag;
     if (!(ls >> tag) || tag[0] == '#') continue;
     if (tag == "v") {
-      Vec3 p;
-      std::string t[3];
-      if (!(ls >> t[0] >> t[1] >> t[2]) || !ParseDouble(t[0], &p[0]) || !ParseDouble(t[1], &p[1]) ||
-          !ParseDouble(t[2], &p[2]))
-        return Status::Error(where + ": malformed vertex");
+      double c[7];
+      int n = 0;
+      std::string t;
+      while (n < 7 && ls >> t) {
+        if (!ParseDouble(t, &c[n])) return Status::Error(where + ": malformed vertex");
+        ++n;
+      }
+      if (n < 3 || n == 5 || n == 7) return Status::Error(where + ": malformed vertex");
+      Vec3 p{c[0], c[1], c[2]};
       VDPM_RETURN_IF_ERROR(CheckFinite(p, where));
       mesh.positions.push_back(p);
+      if (n == 6) {  // x y z r g b; 4 values are x y z w
+        float rgb[3] = {static_cast<float>(c[3]), static_cast<float>(c[4]), static_cast<float>(c[5])};
+        bad_color.Check(rgb, 3, where);
+        if (colored_vertices != mesh.positions.size() - 1)
+          return Status::Error(where + ": vertex with a colour after " +
+                               std::to_string(mesh.positions.size() - 1 - colored_vertices) + " without");
+        vertex_colors.insert(vertex_colors.end(), rgb, rgb + 3);
+        ++colored_vertices;
+      } else if (colored_vertices > 0) {
+        return Status::Error(where + ": vertex without a colour after " + std::to_string(colored_vertices) + " with");
+      }
+    } else if (tag == "vt") {
+      double uv[2] = {0, 0};
+      std::string t[2];
+      if (!(ls >> t[0]) || !ParseDouble(t[0], &uv[0]) || ((ls >> t[1]) && !ParseDouble(t[1], &uv[1])))
+        return Status::Error(where + ": malformed texture coordinate");
+      float f[2] = {static_cast<float>(uv[0]), static_cast<float>(uv[1])};
+      bad_texcoord.Check(f, 2, where);
+      mesh.texcoords.values.insert(mesh.texcoords.values.end(), f, f + 2);
+      ++texcoord_count;
+    } else if (tag == "vn") {
+      double n[3];
+      std::string t[3];
+      if (!(ls >> t[0] >> t[1] >> t[2]) || !ParseDouble(t[0], &n[0]) || !ParseDouble(t[1], &n[1]) ||
+          !ParseDouble(t[2], &n[2]))
+        return Status::Error(where + ": malformed normal");
+      float f[3] = {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])};
+      bad_normal.Check(f, 3, where);
+      mesh.normals.values.insert(mesh.normals.values.end(), f, f + 3);
+      ++normal_count;
+    } else if (tag == "usemtl") {
+      std::string name;
+      std::getline(ls >> std::ws, name);
+      while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+      auto it = material_ids.emplace(name, static_cast<uint32_t>(material_ids.size())).first;
+      material = it->second;
+      any_usemtl = true;
     } else if (tag == "f") {
       poly.clear();
+      poly_vt.ids.clear();
+      poly_vn.ids.clear();
       std::string ref;
+      int corners_with_vt = 0, corners_with_vn = 0, corners = 0;
       while (ls >> ref) {
+        ++corners;
+        const size_t s1 = ref.find('/');
         int64_t i;
-        if (!ParseInt(ref.substr(0, ref.find('/')), &i) || i == 0)
+        if (!ResolveObjIndex(ref.substr(0, s1), mesh.positions.size(), &i))
           return Status::Error(where + ": malformed face index '" + ref + "'");
-        // OBJ indices are 1-based; negative ones count back from the last vertex.
-        poly.push_back(i > 0 ? i - 1 : static_cast<int64_t>(mesh.positions.size()) + i);
+        poly.push_back(i);
+        if (s1 == std::string::npos) continue;
+        const size_t s2 = ref.find('/', s1 + 1);
+        const std::string vt = ref.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
+        if (!vt.empty()) {
+          if (!ResolveObjIndex(vt, texcoord_count, &i)) return Status::Error(where + ": malformed face index '" + ref + "'");
+          poly_vt.ids.push_back(i);
+          ++corners_with_vt;
+        }
+        if (s2 != std::string::npos) {
+          if (!ResolveObjIndex(ref.substr(s2 + 1), normal_count, &i))
+            return Status::Error(where + ": malformed face index '" + ref + "'");
+          poly_vn.ids.push_back(i);
+          ++corners_with_vn;
+        }
       }
-      VDPM_RETURN_IF_ERROR(AddPolygon(poly, mesh.positions.size(), &mesh, where));
+      if ((corners_with_vt != 0 && corners_with_vt != corners) || (corners_with_vn != 0 && corners_with_vn != corners))
+        return Status::Error(where + ": face gives texture coordinates or normals for some corners only");
+      const size_t before = mesh.triangles.size();
+      VDPM_RETURN_IF_ERROR(AddPolygon(poly, mesh.positions.size(), &mesh, where,
+                                      {{&poly_vt, texcoord_count}, {&poly_vn, normal_count}},
+                                      {&mesh.texcoords.corners, &mesh.normals.corners}));
+      const size_t added = mesh.triangles.size() - before;
+      // A face without vt among faces with it: pad its corners so the
+      // indices stay aligned; KeepIfComplete then drops the attribute.
+      if (corners_with_vt) faces_with_vt += added;
+      else mesh.texcoords.corners.resize(3 * mesh.triangles.size(), 0);
+      if (corners_with_vn) faces_with_vn += added;
+      else mesh.normals.corners.resize(3 * mesh.triangles.size(), 0);
+      face_material.insert(face_material.end(), added, material);
     }
-    // Other statements (vt, vn, g, o, s, usemtl, ...) carry nothing the codec keeps.
+    // Other statements (g, o, s, mtllib, l, p, ...) carry nothing a Mesh keeps.
+  }
+  KeepIfComplete(&mesh.texcoords, faces_with_vt, mesh.triangles.size(), "texture coordinates", report);
+  KeepIfComplete(&mesh.normals, faces_with_vn, mesh.triangles.size(), "normals", report);
+  if (colored_vertices) {
+    mesh.colors.components = 3;
+    mesh.colors.values = std::move(vertex_colors);
+  }
+  DropNonFinite(&mesh.colors, bad_color, "colours", report);
+  DropNonFinite(&mesh.texcoords, bad_texcoord, "texture coordinates", report);
+  DropNonFinite(&mesh.normals, bad_normal, "normals", report);
+  if (any_usemtl && !mesh.triangles.empty()) {
+    mesh.materials.resize(material_ids.size());
+    for (const auto& [name, id] : material_ids) mesh.materials[id].name = name;
+    const bool unnamed = std::count(face_material.begin(), face_material.end(), -1) > 0;
+    if (unnamed) mesh.materials.emplace_back();
+    mesh.face_material.reserve(face_material.size());
+    for (int64_t m : face_material)
+      mesh.face_material.push_back(m < 0 ? static_cast<uint32_t>(mesh.materials.size() - 1) : static_cast<uint32_t>(m));
   }
   return mesh;
 }
-
 StatusOr<Mesh> ParseOff(const std::string& text) {
   Tokens tok(text);
   std::string t;
@@ -263,7 +446,42 @@ class PlyValueReader {
 
 }  // namespace
 
-StatusOr<Mesh> ParsePly(const std::string& bytes) {
+namespace {
+
+// The value of a PLY colour component in 0..1: integers are divided by their
+// type's maximum (uchar 255, ushort 65535), floats taken as they are.
+double ColorScale(PlyType t) {
+  switch (t) {
+    case PlyType::kInt8: case PlyType::kUint8: return 1.0 / 255;
+    case PlyType::kInt16: case PlyType::kUint16: return 1.0 / 65535;
+    case PlyType::kInt32: case PlyType::kUint32: return 1.0 / 255;
+    default: return 1.0;
+  }
+}
+
+// The index of the property named one of `names` in `e`, or -1.
+int FindProperty(const PlyElement& e, std::initializer_list<const char*> names, bool list = false) {
+  for (const char* n : names)
+    for (size_t i = 0; i < e.properties.size(); ++i)
+      if (e.properties[i].name == n && e.properties[i].is_list == list) return static_cast<int>(i);
+  return -1;
+}
+
+// Roles of properties: all of `idx` found, none, or an error naming the
+// missing ones.
+Status AllOrNone(const int* idx, int n, const char* const* names, const std::string& what) {
+  int found = 0;
+  for (int i = 0; i < n; ++i) found += idx[i] >= 0;
+  if (found == 0 || found == n) return Status();
+  std::string missing;
+  for (int i = 0; i < n; ++i)
+    if (idx[i] < 0) missing += std::string(missing.empty() ? "" : ", ") + names[i];
+  return Status::Error("PLY vertex has part of its " + what + " (lacks " + missing + ")");
+}
+
+}  // namespace
+
+StatusOr<Mesh> ParsePly(const std::string& bytes, ReadReport* report) {
   if (bytes.compare(0, 3, "ply") != 0) return Status::Error("missing 'ply' magic");
   size_t header_end = bytes.find("end_header");
   if (header_end == std::string::npos) return Status::Error("PLY header has no end_header");
@@ -319,24 +537,53 @@ StatusOr<Mesh> ParsePly(const std::string& bytes) {
                            " records, more than the file can hold");
 
   Mesh mesh;
+  NonFinite bad_color, bad_texcoord, bad_normal;
   PlyValueReader reader(bytes, body, format);
   std::vector<int64_t> poly;
+  std::vector<double> face_uv;  // the texcoord list of the face in hand
   for (const PlyElement& e : elements) {
-    bool is_vertex = e.name == "vertex", is_face = e.name == "face";
-    int xyz[3] = {-1, -1, -1};
-    int list = -1;
-    for (size_t i = 0; i < e.properties.size(); ++i) {
-      const std::string& n = e.properties[i].name;
-      if (n == "x") xyz[0] = static_cast<int>(i);
-      if (n == "y") xyz[1] = static_cast<int>(i);
-      if (n == "z") xyz[2] = static_cast<int>(i);
-      if (e.properties[i].is_list && (n == "vertex_indices" || n == "vertex_index")) list = static_cast<int>(i);
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    // Vertex roles: 0-2 position, 3-5 normal, 6-9 colour, 10-11 texture coordinates.
+    static const char* const kRoleNames[12] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue", "alpha", "u", "v"};
+    int role_of[12];
+    std::fill(role_of, role_of + 12, -1);
+    int list = -1, texcoord_list = -1, material_property = -1;
+    if (is_vertex) {
+      role_of[0] = FindProperty(e, {"x"});
+      role_of[1] = FindProperty(e, {"y"});
+      role_of[2] = FindProperty(e, {"z"});
+      role_of[3] = FindProperty(e, {"nx"});
+      role_of[4] = FindProperty(e, {"ny"});
+      role_of[5] = FindProperty(e, {"nz"});
+      role_of[6] = FindProperty(e, {"red", "diffuse_red", "r"});
+      role_of[7] = FindProperty(e, {"green", "diffuse_green", "g"});
+      role_of[8] = FindProperty(e, {"blue", "diffuse_blue", "b"});
+      role_of[9] = FindProperty(e, {"alpha", "diffuse_alpha", "a"});
+      role_of[10] = FindProperty(e, {"s", "u", "texture_u", "texture_s"});
+      role_of[11] = FindProperty(e, {"t", "v", "texture_v", "texture_t"});
+      if (role_of[0] < 0 || role_of[1] < 0 || role_of[2] < 0) return Status::Error("PLY vertex element lacks x, y or z");
+      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 3, 3, kRoleNames + 3, "normal"));
+      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 6, 3, kRoleNames + 6, "colour"));
+      if (role_of[9] >= 0 && role_of[6] < 0) return Status::Error("PLY vertex has alpha but no red, green and blue");
+      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 10, 2, kRoleNames + 10, "texture coordinates"));
+      mesh.positions.reserve(e.count);
+      if (role_of[3] >= 0) mesh.normals.components = 3, mesh.normals.values.reserve(3 * e.count);
+      if (role_of[6] >= 0) mesh.colors.components = role_of[9] >= 0 ? 4 : 3, mesh.colors.values.reserve(mesh.colors.components * e.count);
+      if (role_of[10] >= 0) mesh.texcoords.components = 2, mesh.texcoords.values.reserve(2 * e.count);
     }
-    if (is_vertex && (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0)) return Status::Error("PLY vertex element lacks x, y or z");
-    if (is_face && list < 0) return Status::Error("PLY face element lacks vertex_indices");
-    if (is_vertex) mesh.positions.reserve(e.count);
+    if (is_face) {
+      list = FindProperty(e, {"vertex_indices", "vertex_index"}, true);
+      if (list < 0) return Status::Error("PLY face element lacks vertex_indices");
+      texcoord_list = FindProperty(e, {"texcoord"}, true);
+      material_property = FindProperty(e, {"material", "material_index"});
+    }
+    std::vector<int> role(e.properties.size(), -1);
+    for (int r = 0; r < 12; ++r)
+      if (role_of[r] >= 0) role[role_of[r]] = r;
+    std::vector<float> face_texcoords;  // per-corner values, in corner order
     for (uint64_t r = 0; r < e.count; ++r) {
-      Vec3 p{0, 0, 0};
+      double value[12] = {0};
+      double material = 0;
       std::string where = "PLY " + e.name + " " + std::to_string(r);
       for (size_t i = 0; i < e.properties.size(); ++i) {
         const PlyProperty& prop = e.properties[i];
@@ -345,24 +592,77 @@ StatusOr<Mesh> ParsePly(const std::string& bytes) {
           double count;
           if (!reader.Read(prop.count_type, &count) || count < 0 || count > 1000000)
             return Status::Error(where + ": malformed list");
-          if (static_cast<int>(i) == list) poly.assign(static_cast<size_t>(count), 0);
+          const bool is_list = static_cast<int>(i) == list, is_uv = static_cast<int>(i) == texcoord_list;
+          if (is_list) poly.assign(static_cast<size_t>(count), 0);
+          if (is_uv) face_uv.assign(static_cast<size_t>(count), 0);
           for (size_t k = 0; k < static_cast<size_t>(count); ++k) {
             if (!reader.Read(prop.type, &v)) return Status::Error(where + ": truncated");
-            if (static_cast<int>(i) == list) poly[k] = static_cast<int64_t>(v);
+            if (is_list) poly[k] = static_cast<int64_t>(v);
+            if (is_uv) face_uv[k] = v;
           }
         } else {
           if (!reader.Read(prop.type, &v)) return Status::Error(where + ": truncated");
-          for (int k = 0; k < 3; ++k)
-            if (static_cast<int>(i) == xyz[k]) p[k] = v;
+          if (role[i] >= 0) value[role[i]] = role[i] >= 6 && role[i] <= 9 ? v * ColorScale(prop.type) : v;
+          if (static_cast<int>(i) == material_property) material = v;
         }
       }
       if (is_vertex) {
+        Vec3 p{value[0], value[1], value[2]};
         VDPM_RETURN_IF_ERROR(CheckFinite(p, where));
         mesh.positions.push_back(p);
+        auto add = [&](MeshAttribute* a, int first, NonFinite* bad) {
+          if (!a->components) return;
+          float f[4];
+          for (int k = 0; k < a->components; ++k) f[k] = static_cast<float>(value[first + k]);
+          bad->Check(f, a->components, where);
+          a->values.insert(a->values.end(), f, f + a->components);
+        };
+        add(&mesh.normals, 3, &bad_normal);
+        add(&mesh.colors, 6, &bad_color);
+        add(&mesh.texcoords, 10, &bad_texcoord);
       }
-      if (is_face) VDPM_RETURN_IF_ERROR(AddPolygon(poly, mesh.positions.size(), &mesh, where));
+      if (is_face) {
+        CornerIds uv_ids{"texture coordinate", {}};
+        if (texcoord_list >= 0) {
+          if (face_uv.size() != 2 * poly.size())
+            return Status::Error(where + ": texcoord list of " + std::to_string(face_uv.size()) + " values for " +
+                                 std::to_string(poly.size()) + " corners (2 per corner)");
+          for (size_t k = 0; k < poly.size(); ++k) {
+            float f[2] = {static_cast<float>(face_uv[2 * k]), static_cast<float>(face_uv[2 * k + 1])};
+            bad_texcoord.Check(f, 2, where);
+            uv_ids.ids.push_back(static_cast<int64_t>(face_texcoords.size() / 2));
+            face_texcoords.insert(face_texcoords.end(), f, f + 2);
+          }
+        }
+        std::vector<uint32_t> corners;
+        const size_t before = mesh.triangles.size();
+        VDPM_RETURN_IF_ERROR(AddPolygon(poly, mesh.positions.size(), &mesh, where,
+                                        {{&uv_ids, face_texcoords.size() / 2}}, {&corners}));
+        if (material_property >= 0) {
+          // Material ids name materials 0..max; bounded so that a stray
+          // value cannot make a huge material list.
+          if (!(material >= 0 && material < 65536) || material != std::floor(material))
+            return Status::Error(where + ": material " + std::to_string(material) + " is not an index from 0 to 65535");
+          mesh.face_material.insert(mesh.face_material.end(), mesh.triangles.size() - before, static_cast<uint32_t>(material));
+          if (mesh.materials.size() <= material) mesh.materials.resize(static_cast<size_t>(material) + 1);
+        }
+        if (texcoord_list >= 0) mesh.texcoords.corners.insert(mesh.texcoords.corners.end(), corners.begin(), corners.end());
+      }
+    }
+    if (is_face && texcoord_list >= 0) {
+      if (mesh.texcoords.present() && !mesh.texcoords.per_corner())
+        Warn(report, "per-vertex texture coordinates dropped for the faces' texcoord lists");
+      mesh.texcoords.components = 2;
+      mesh.texcoords.values = std::move(face_texcoords);
+      if (mesh.texcoords.values.empty()) mesh.texcoords = MeshAttribute();
     }
   }
+  DropNonFinite(&mesh.colors, bad_color, "colours", report);
+  DropNonFinite(&mesh.texcoords, bad_texcoord, "texture coordinates", report);
+  DropNonFinite(&mesh.normals, bad_normal, "normals", report);
+  // A file whose vertex element comes after its faces is checked by
+  // AddPolygon (no vertices yet); attributes are per vertex here by
+  // construction, per corner only from texcoord lists.
   return mesh;
 }
 
@@ -415,43 +715,291 @@ StatusOr<Mesh> ParseStl(const std::string& bytes) {
   return mesh;
 }
 
+Status ValidateMesh(const Mesh& mesh) {
+  const size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
+  for (size_t f = 0; f < nf; ++f)
+    for (uint32_t v : mesh.triangles[f])
+      if (v >= nv)
+        return Status::Error("triangle " + std::to_string(f) + ": vertex index " + std::to_string(v) + " out of range (" +
+                             std::to_string(nv) + " vertices)");
+  for (size_t v = 0; v < nv; ++v) VDPM_RETURN_IF_ERROR(CheckFinite(mesh.positions[v], "vertex " + std::to_string(v)));
+  struct Named {
+    const MeshAttribute* a;
+    const char* name;
+    int min_components, max_components;
+  };
+  for (const Named& n : {Named{&mesh.normals, "normals", 3, 3}, Named{&mesh.colors, "colours", 3, 4},
+                         Named{&mesh.texcoords, "texture coordinates", 2, 2}}) {
+    const MeshAttribute& a = *n.a;
+    if (!a.present()) {
+      if (!a.corners.empty()) return Status::Error(std::string(n.name) + ": corner indices without values");
+      continue;
+    }
+    if (a.components < n.min_components || a.components > n.max_components)
+      return Status::Error(std::string(n.name) + ": " + std::to_string(a.components) + " components");
+    if (a.values.size() % a.components)
+      return Status::Error(std::string(n.name) + ": " + std::to_string(a.values.size()) + " floats, not a multiple of " +
+                           std::to_string(a.components));
+    for (size_t i = 0; i < a.values.size(); ++i)
+      if (!std::isfinite(a.values[i])) return Status::Error(std::string(n.name) + ": value " + std::to_string(i / a.components) + " is NaN or infinite");
+    if (!a.per_corner()) {
+      if (a.value_count() != nv)
+        return Status::Error(std::string(n.name) + ": " + std::to_string(a.value_count()) + " values for " +
+                             std::to_string(nv) + " vertices");
+      continue;
+    }
+    if (a.corners.size() != 3 * nf)
+      return Status::Error(std::string(n.name) + ": " + std::to_string(a.corners.size()) + " corner indices for " +
+                           std::to_string(nf) + " triangles (3 each)");
+    for (size_t c = 0; c < a.corners.size(); ++c)
+      if (a.corners[c] >= a.value_count())
+        return Status::Error(std::string(n.name) + ": corner " + std::to_string(c) + " index " + std::to_string(a.corners[c]) +
+                             " out of range (" + std::to_string(a.value_count()) + " values)");
+  }
+  if (!mesh.face_material.empty()) {
+    if (mesh.face_material.size() != nf)
+      return Status::Error("material indices: " + std::to_string(mesh.face_material.size()) + " for " + std::to_string(nf) + " triangles");
+    for (size_t f = 0; f < nf; ++f)
+      if (mesh.face_material[f] >= mesh.materials.size())
+        return Status::Error("triangle " + std::to_string(f) + ": material " + std::to_string(mesh.face_material[f]) +
+                             " out of range (" + std::to_string(mesh.materials.size()) + " materials)");
+  }
+  for (size_t m = 0; m < mesh.materials.size(); ++m) {
+    const int t = mesh.materials[m].base_color_texture;
+    if (t < -1 || t >= static_cast<int>(mesh.textures.size()))
+      return Status::Error("material " + std::to_string(m) + ": texture " + std::to_string(t) + " out of range (" +
+                           std::to_string(mesh.textures.size()) + " textures)");
+  }
+  return Status();
+}
+
+std::vector<std::string> AttributeNames(const Mesh& mesh) {
+  std::vector<std::string> names;
+  auto where = [](const MeshAttribute& a) { return std::string(a.per_corner() ? "per corner" : "per vertex"); };
+  if (mesh.normals.present()) names.push_back("normals (" + where(mesh.normals) + ")");
+  if (mesh.colors.present())
+    names.push_back(std::string("colours (") + (mesh.colors.components == 4 ? "RGBA" : "RGB") + ", " + where(mesh.colors) + ")");
+  if (mesh.texcoords.present()) names.push_back("texture coordinates (" + where(mesh.texcoords) + ")");
+  if (!mesh.face_material.empty())
+    names.push_back("material indices (" + std::to_string(mesh.materials.size()) + " materials" +
+                    (mesh.textures.empty() ? "" : ", " + std::to_string(mesh.textures.size()) + " textures") + ")");
+  return names;
+}
+
+SplitVertices SplitWedges(const Mesh& mesh, bool split_normals, bool split_colors, bool split_texcoords) {
+  const MeshAttribute* attrs[3] = {&mesh.normals, &mesh.colors, &mesh.texcoords};
+  const bool split[3] = {split_normals && mesh.normals.per_corner(), split_colors && mesh.colors.per_corner(),
+                         split_texcoords && mesh.texcoords.per_corner()};
+  const size_t n = mesh.positions.size();
+  SplitVertices out;
+  out.source.resize(n);
+  for (uint32_t v = 0; v < n; ++v) out.source[v] = v;
+  constexpr uint32_t kUnset = UINT32_MAX;
+  // The value indices of each output vertex, for the split attributes.
+  std::vector<std::array<uint32_t, 3>> keys(n, {kUnset, kUnset, kUnset});
+  std::vector<std::vector<uint32_t>> extra(n);  // further output vertices of a vertex
+  out.triangles.resize(mesh.triangles.size());
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.triangles[f][k];
+      std::array<uint32_t, 3> key{0, 0, 0};
+      for (int a = 0; a < 3; ++a)
+        if (split[a]) key[a] = attrs[a]->corners[3 * f + k];
+      uint32_t id = kUnset;
+      if (keys[v][0] == kUnset || keys[v] == key) {
+        keys[v] = key;
+        id = v;
+      } else {
+        for (uint32_t e : extra[v])
+          if (keys[e] == key) id = e;
+        if (id == kUnset) {
+          id = static_cast<uint32_t>(out.source.size());
+          out.source.push_back(v);
+          keys.push_back(key);
+          extra[v].push_back(id);
+        }
+      }
+      out.triangles[f][k] = id;
+    }
+  uint32_t* value_of[3] = {nullptr, nullptr, nullptr};
+  std::vector<uint32_t>* lists[3] = {&out.normal, &out.color, &out.texcoord};
+  for (int a = 0; a < 3; ++a) {
+    if (!attrs[a]->present()) continue;
+    lists[a]->resize(out.source.size());
+    value_of[a] = lists[a]->data();
+    for (size_t o = 0; o < out.source.size(); ++o)
+      // Split attributes: the wedge's value (0 for a vertex no face uses);
+      // per-vertex ones: the vertex's; per-corner ones not split: unused.
+      value_of[a][o] = split[a] ? (keys[o][a] == kUnset ? 0 : keys[o][a]) : attrs[a]->per_corner() ? 0 : out.source[o];
+  }
+  return out;
+}
+
+namespace {
+
+// Faces in the order the writers emit them: by leaf (stable), or as they are.
+std::vector<size_t> FaceOrder(size_t nf, const std::vector<uint32_t>& face_leaf) {
+  std::vector<size_t> order(nf);
+  for (size_t f = 0; f < nf; ++f) order[f] = f;
+  if (!face_leaf.empty())
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return face_leaf[a] < face_leaf[b]; });
+  return order;
+}
+
+// Whether every colour value is k / 255 for an integer k in 0..255, as
+// float (so that uchar keeps it exactly).
+bool ColorsAreBytes(const MeshAttribute& colors) {
+  for (float c : colors.values) {
+    const float scaled = std::round(c * 255.0f);
+    if (!(scaled >= 0 && scaled <= 255) || static_cast<float>(scaled / 255.0f) != c) return false;
+  }
+  return true;
+}
+
+template <typename T>
+void Append(std::string* out, T value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+std::string FormatPly(const Mesh& mesh, const std::vector<uint32_t>& face_leaf) {
+  const SplitVertices sv = SplitWedges(mesh, true, true, false);
+  const size_t nv = sv.source.size(), nf = mesh.triangles.size();
+  const bool normals = mesh.normals.present(), colors = mesh.colors.present(), texcoords = mesh.texcoords.present();
+  const bool wedge_uv = mesh.texcoords.per_corner();
+  const bool color_bytes = colors && ColorsAreBytes(mesh.colors);
+  const bool alpha = colors && mesh.colors.components == 4;
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by vdpm\nelement vertex " + std::to_string(nv) +
+                    "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
+  if (colors) {
+    const std::string type = color_bytes ? "uchar" : "float";
+    out += "property " + type + " red\nproperty " + type + " green\nproperty " + type + " blue\n";
+    if (alpha) out += "property " + type + " alpha\n";
+  }
+  if (texcoords && !wedge_uv) out += "property float s\nproperty float t\n";
+  out += "element face " + std::to_string(nf) + "\nproperty list uchar int vertex_indices\n";
+  if (wedge_uv) out += "property list uchar float texcoord\n";
+  if (!mesh.face_material.empty()) out += "property int material\n";
+  if (!face_leaf.empty()) out += "property int leaf\n";
+  out += "end_header\n";
+  for (size_t o = 0; o < nv; ++o) {
+    for (double c : mesh.positions[sv.source[o]]) Append(&out, static_cast<float>(c));
+    if (normals)
+      for (int k = 0; k < 3; ++k) Append(&out, mesh.normals.Value(sv.normal[o])[k]);
+    if (colors)
+      for (int k = 0; k < mesh.colors.components; ++k) {
+        const float c = mesh.colors.Value(sv.color[o])[k];
+        if (color_bytes) out.push_back(static_cast<char>(static_cast<uint8_t>(std::round(c * 255.0f))));
+        else Append(&out, c);
+      }
+    if (texcoords && !wedge_uv)
+      for (int k = 0; k < 2; ++k) Append(&out, mesh.texcoords.Value(sv.texcoord[o])[k]);
+  }
+  for (size_t f = 0; f < nf; ++f) {
+    out.push_back(3);
+    for (int k = 0; k < 3; ++k) Append(&out, static_cast<int32_t>(sv.triangles[f][k]));
+    if (wedge_uv) {
+      out.push_back(6);
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 2; ++c) Append(&out, mesh.texcoords.Value(mesh.texcoords.corners[3 * f + k])[c]);
+    }
+    if (!mesh.face_material.empty()) Append(&out, static_cast<int32_t>(mesh.face_material[f]));
+    if (!face_leaf.empty()) Append(&out, static_cast<int32_t>(face_leaf[f]));
+  }
+  return out;
+}
+
+// A coordinate in OBJ text: 9 significant digits for a float (what the
+// decoder gives, read back exactly), 17 for any other double.
+void PutNumber(std::ostringstream& s, double v) {
+  s.precision(static_cast<double>(static_cast<float>(v)) == v ? 9 : 17);
+  s << v;
+}
+
+std::string FormatObj(const Mesh& mesh, const std::vector<uint32_t>& face_leaf) {
+  const SplitVertices sv = SplitWedges(mesh, false, true, false);
+  const size_t nv = sv.source.size(), nf = mesh.triangles.size();
+  std::ostringstream s;
+  s << "# written by vdpm\n";
+  for (size_t o = 0; o < nv; ++o) {
+    const Vec3& p = mesh.positions[sv.source[o]];
+    s << "v ";
+    PutNumber(s, p[0]);
+    s << ' ';
+    PutNumber(s, p[1]);
+    s << ' ';
+    PutNumber(s, p[2]);
+    if (mesh.colors.present())
+      for (int k = 0; k < 3; ++k) {
+        s << ' ';
+        PutNumber(s, mesh.colors.Value(sv.color[o])[k]);
+      }
+    s << '\n';
+  }
+  for (const auto& [a, tag, n] : {std::make_tuple(&mesh.texcoords, "vt", 2), std::make_tuple(&mesh.normals, "vn", 3)})
+    for (size_t i = 0; i < a->value_count(); ++i) {
+      s << tag;
+      for (int k = 0; k < n; ++k) {
+        s << ' ';
+        PutNumber(s, a->Value(static_cast<uint32_t>(i))[k]);
+      }
+      s << '\n';
+    }
+  int64_t group = -1, material = -1;
+  const bool vt = mesh.texcoords.present(), vn = mesh.normals.present();
+  for (size_t f : FaceOrder(nf, face_leaf)) {
+    if (!face_leaf.empty() && face_leaf[f] != group) {
+      group = face_leaf[f];
+      s << "g leaf_" << group << '\n';
+      material = -1;
+    }
+    if (!mesh.face_material.empty() && mesh.face_material[f] != material) {
+      material = mesh.face_material[f];
+      s << "usemtl " << mesh.materials[material].name << '\n';
+    }
+    s << 'f';
+    for (int k = 0; k < 3; ++k) {
+      s << ' ' << sv.triangles[f][k] + 1;
+      if (vt || vn) s << '/';
+      if (vt) s << mesh.texcoords.ValueIndex(mesh.triangles, f, k) + 1;
+      if (vn) s << '/' << mesh.normals.ValueIndex(mesh.triangles, f, k) + 1;
+    }
+    s << '\n';
+  }
+  return s.str();
+}
+
+}  // namespace
+
+StatusOr<std::string> FormatMesh(const std::string& extension, const Mesh& mesh, const std::vector<uint32_t>& face_leaf) {
+  VDPM_RETURN_IF_ERROR(ValidateMesh(mesh));
+  if (!face_leaf.empty() && face_leaf.size() != mesh.triangles.size())
+    return Status::Error(std::to_string(face_leaf.size()) + " leaf ids for " + std::to_string(mesh.triangles.size()) + " triangles");
+  if (extension == ".ply") return FormatPly(mesh, face_leaf);
+  if (extension == ".obj") return FormatObj(mesh, face_leaf);
+  if (extension == ".glb") return FormatGlb(mesh, face_leaf);
+  return Status::Error("unknown output format '" + extension + "' (expected .ply, .obj or .glb)");
+}
+
+Status WriteMesh(const std::string& path, const Mesh& mesh, const std::vector<uint32_t>& face_leaf) {
+  const std::string ext = LowerExtension(path);
+  if (ext != ".ply" && ext != ".obj" && ext != ".glb")
+    return Status::Error(path + ": unknown output format '" + ext + "' (expected .ply, .obj or .glb)");
+  auto bytes = FormatMesh(ext, mesh, face_leaf);
+  if (!bytes.ok()) return bytes.status().Context(path);
+  return WriteOutputFile(path, std::vector<uint8_t>(bytes->begin(), bytes->end()));
+}
+
 Status WriteMeshFile(const std::string& path, const std::vector<float>& positions, const std::vector<uint32_t>& indices,
                      const std::vector<uint32_t>& face_leaf) {
-  std::string ext = Lower(path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
-  size_t nv = positions.size() / 3, nf = indices.size() / 3;
-  std::string out;
-  if (ext == ".ply") {
-    out = "ply\nformat binary_little_endian 1.0\ncomment written by vdpm\nelement vertex " + std::to_string(nv) +
-          "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(nf) +
-          "\nproperty list uchar int vertex_indices\nproperty int leaf\nend_header\n";
-    out.append(reinterpret_cast<const char*>(positions.data()), positions.size() * sizeof(float));
-    for (size_t f = 0; f < nf; ++f) {
-      out.push_back(3);
-      out.append(reinterpret_cast<const char*>(&indices[3 * f]), 12);
-      int32_t leaf = static_cast<int32_t>(face_leaf[f]);
-      out.append(reinterpret_cast<const char*>(&leaf), 4);
-    }
-  } else if (ext == ".obj") {
-    std::ostringstream s;
-    s.precision(9);
-    s << "# written by vdpm\n";
-    for (size_t v = 0; v < nv; ++v) s << "v " << positions[3 * v] << ' ' << positions[3 * v + 1] << ' ' << positions[3 * v + 2] << '\n';
-    std::vector<size_t> order(nf);
-    for (size_t f = 0; f < nf; ++f) order[f] = f;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return face_leaf[a] < face_leaf[b]; });
-    int64_t group = -1;
-    for (size_t f : order) {
-      if (face_leaf[f] != group) {
-        group = face_leaf[f];
-        s << "g leaf_" << group << '\n';
-      }
-      s << "f " << indices[3 * f] + 1 << ' ' << indices[3 * f + 1] + 1 << ' ' << indices[3 * f + 2] + 1 << '\n';
-    }
-    out = s.str();
-  } else {
-    return Status::Error(path + ": unknown output format '" + ext + "' (expected .ply or .obj)");
-  }
-  return WriteOutputFile(path, std::vector<uint8_t>(out.begin(), out.end()));
+  Mesh mesh;
+  mesh.positions.resize(positions.size() / 3);
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    mesh.positions[v] = {positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]};
+  mesh.triangles.resize(indices.size() / 3);
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    mesh.triangles[f] = {indices[3 * f], indices[3 * f + 1], indices[3 * f + 2]};
+  return WriteMesh(path, mesh, face_leaf);
 }
 
 }  // namespace vdpm

@@ -2,6 +2,10 @@
 add_executable(vdpm vdpm/main.cc)
 target_link_libraries(vdpm PRIVATE vdpm_codec)
 
+# Mesh files with attributes in and out, without the codec (gltf_test.sh).
+add_executable(mesh_convert mesh_convert.cc)
+target_link_libraries(mesh_convert PRIVATE vdpm_codec)
+
 # A minimal program embedding the decoder: one leaf at a time, incrementally.
 add_executable(decode_progressively decode_progressively.cc)
 target_link_libraries(decode_progressively PRIVATE vdpm_codec)

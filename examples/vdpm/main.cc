@@ -29,14 +29,16 @@ namespace {
 const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N]\n"
-    "      INPUT: .obj .off .ply .stl; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
+    "      INPUT: .obj .off .ply .stl .gltf .glb; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
+    "      format v1 codes positions and faces: each attribute of the input (normals, colours, texture\n"
+    "      coordinates, materials) is named in a warning on stderr as dropped\n"
+    "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
     "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
     "  vdpm plan IN.vdpm VIEW [--from X,Y,Z] [--no-merge] [--json]\n"
     "  vdpm stream IN.vdpm VIEW [--mode static|dynamic] [--have PREVIOUS.vdps]... [--no-merge] -o OUT.vdps\n"
-    "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj [--hash]   ('-' reads standard input)\n"
+    "  vdpm decode S1.vdps [S2.vdps ...] -o OUT.ply|OUT.obj|OUT.glb [--hash]   ('-' reads standard input)\n"
     "      --hash prints the canonical hash of the decoded mesh (spec section 13); -o is then optional\n"
     "      VIEW: --view X,Y,Z (direction toward the viewer) | --eye X,Y,Z (camera position)\n"
     "            [--fov DEG --viewport WxH --pixel-error P --target X,Y,Z] [--decision vertices|hierarchy]\n"
@@ -149,11 +151,18 @@ int Encode(int argc, char** argv) {
   const std::string out = args.flags["-o"];
   vdpm::Status writable = vdpm::CheckOutputPath(out, {args.input});
   if (!writable.ok()) return Fail(writable.message());
-  auto mesh = vdpm::ReadMeshFile(args.input);
+  vdpm::ReadReport read_report;
+  auto mesh = vdpm::ReadMeshFile(args.input, &read_report);
   if (!mesh.ok()) return Fail(mesh.status().message());
   vdpm::EncodeReport report;
   auto bytes = vdpm::EncodeMesh(mesh.value(), options, &report);
   if (!bytes.ok()) return Fail(args.input + ": " + bytes.status().message());
+  // Printed once the encode succeeded, so that an error stays one line.
+  for (const std::string& n : read_report.notes) std::fprintf(stderr, "vdpm: note: %s: %s\n", args.input.c_str(), n.c_str());
+  for (const std::string& w : read_report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), w.c_str());
+  for (const std::string& a : vdpm::AttributeNames(mesh.value()))
+    std::fprintf(stderr, "vdpm: warning: %s: %s dropped: format v1 codes positions and faces only\n", args.input.c_str(),
+                 a.c_str());
   for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s\n", w.c_str());
   vdpm::Status written = vdpm::WriteOutputFile(out, bytes.value());
   if (!written.ok()) return Fail(written.message());
@@ -216,10 +225,11 @@ int Decode(int argc, char** argv) {
   unsigned threads = 0;
   if (!ParseThreads(args, &threads, &error)) return Fail(error);
   const bool hash = args.flags.count("--hash") > 0;
-  if (!args.flags.count("-o") && !hash) return Fail("decode needs -o OUT.ply or -o OUT.obj (or --hash)");
+  if (!args.flags.count("-o") && !hash) return Fail("decode needs -o OUT.ply, OUT.obj or OUT.glb (or --hash)");
   const std::string out = args.flags.count("-o") ? args.flags["-o"] : "";
   const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
-  if (!out.empty() && ext != ".ply" && ext != ".obj") return Fail("-o " + out + ": output must end in .ply or .obj");
+  if (!out.empty() && ext != ".ply" && ext != ".obj" && ext != ".glb")
+    return Fail("-o " + out + ": output must end in .ply, .obj or .glb");
   if (!out.empty()) {
     vdpm::Status writable = vdpm::CheckOutputPath(out, args.inputs);
     if (!writable.ok()) return Fail(writable.message());
