@@ -64,7 +64,8 @@ if(VDPM_BUILD_TESTS)
     file_io_test.cc
     hostile_use_test.cc
   )
-  target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main)
+  target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main
+                                            nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
   gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   # Issue 14's hostile inputs through every CLI command, each under a memory
