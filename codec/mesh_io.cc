@@ -287,8 +287,10 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
           ++corners_with_vn;
         }
       }
-      if ((corners_with_vt != 0 && corners_with_vt != corners) || (corners_with_vn != 0 && corners_with_vn != corners))
-        return Status::Error(where + ": face gives texture coordinates or normals for some corners only");
+      // A face giving vt or vn for some corners only counts as a face
+      // without them (so the attribute is dropped, with a warning).
+      if (corners_with_vt != corners) corners_with_vt = 0, poly_vt.ids.clear();
+      if (corners_with_vn != corners) corners_with_vn = 0, poly_vn.ids.clear();
       const size_t before = mesh.triangles.size();
       VDPM_RETURN_IF_ERROR(AddPolygon(poly, mesh.positions.size(), &mesh, where,
                                       {{&poly_vt, texcoord_count}, {&poly_vn, normal_count}},
@@ -467,16 +469,17 @@ int FindProperty(const PlyElement& e, std::initializer_list<const char*> names, 
   return -1;
 }
 
-// Roles of properties: all of `idx` found, none, or an error naming the
-// missing ones.
-Status AllOrNone(const int* idx, int n, const char* const* names, const std::string& what) {
+// Roles of properties: all of `idx` found, or none; a partial set (red
+// without green and blue) is left out with a warning naming what lacks.
+void AllOrNone(int* idx, int n, const char* const* names, const std::string& what, ReadReport* report) {
   int found = 0;
   for (int i = 0; i < n; ++i) found += idx[i] >= 0;
-  if (found == 0 || found == n) return Status();
+  if (found == 0 || found == n) return;
   std::string missing;
   for (int i = 0; i < n; ++i)
     if (idx[i] < 0) missing += std::string(missing.empty() ? "" : ", ") + names[i];
-  return Status::Error("PLY vertex has part of its " + what + " (lacks " + missing + ")");
+  Warn(report, "PLY vertex " + what + " left out: it lacks " + missing);
+  std::fill(idx, idx + n, -1);
 }
 
 }  // namespace
@@ -562,10 +565,10 @@ StatusOr<Mesh> ParsePly(const std::string& bytes, ReadReport* report) {
       role_of[10] = FindProperty(e, {"s", "u", "texture_u", "texture_s"});
       role_of[11] = FindProperty(e, {"t", "v", "texture_v", "texture_t"});
       if (role_of[0] < 0 || role_of[1] < 0 || role_of[2] < 0) return Status::Error("PLY vertex element lacks x, y or z");
-      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 3, 3, kRoleNames + 3, "normal"));
-      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 6, 3, kRoleNames + 6, "colour"));
-      if (role_of[9] >= 0 && role_of[6] < 0) return Status::Error("PLY vertex has alpha but no red, green and blue");
-      VDPM_RETURN_IF_ERROR(AllOrNone(role_of + 10, 2, kRoleNames + 10, "texture coordinates"));
+      AllOrNone(role_of + 3, 3, kRoleNames + 3, "normal", report);
+      AllOrNone(role_of + 6, 3, kRoleNames + 6, "colour", report);
+      if (role_of[6] < 0) role_of[9] = -1;  // alpha alone is no colour
+      AllOrNone(role_of + 10, 2, kRoleNames + 10, "texture coordinates", report);
       mesh.positions.reserve(e.count);
       if (role_of[3] >= 0) mesh.normals.components = 3, mesh.normals.values.reserve(3 * e.count);
       if (role_of[6] >= 0) mesh.colors.components = role_of[9] >= 0 ? 4 : 3, mesh.colors.values.reserve(mesh.colors.components * e.count);

@@ -25,8 +25,9 @@
 //    (materials unnamed, 0 to 65535).
 //  * OFF: positions and faces (colours and normals skipped). STL: none.
 //  * glTF: see codec/gltf_io.h.
-// An attribute that only part of the mesh carries (some OBJ faces with `vt`,
-// others without) is dropped with a warning in ReadReport, never invented.
+// An attribute that only part of the mesh carries (some OBJ faces or corners
+// with `vt`, others without; a PLY colour of red alone) is dropped with a
+// warning in ReadReport, never invented.
 #pragma once
 
 #include <string>
