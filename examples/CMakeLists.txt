@@ -22,3 +22,9 @@ if(VDPM_BUILD_TESTS)
   add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:vdpm>)
   set_tests_properties(bad_input_corpus PROPERTIES WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
+
+if(VDPM_BUILD_TESTS)
+  # glTF out through the Khronos validator, attribute warnings, glTF inputs.
+  add_test(NAME gltf_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_test.sh $<TARGET_FILE:vdpm> $<TARGET_FILE:mesh_convert>
+                                  ${CMAKE_SOURCE_DIR})
+endif()

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs what the renderer (bench/render/) needs: Debian's chromium, and
 # three.js and playwright-core from npm into bench/render/node_modules
-# (versions pinned by its package-lock.json; no install scripts run).
+# (versions pinned by its package-lock.json; no install scripts run); and
+# the Khronos glTF validator (npm gltf-validator, pinned by
+# examples/gltf_validator/package-lock.json) for examples/gltf_test.sh.
 # Installs only what is missing; safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +19,7 @@ if ! command -v npm >/dev/null; then
 fi
 if [ ! -d bench/render/node_modules/three ] || [ ! -d bench/render/node_modules/playwright-core ]; then
   (cd bench/render && npm ci --ignore-scripts --no-audit --no-fund --silent)
+fi
+if [ ! -d examples/gltf_validator/node_modules/gltf-validator ]; then
+  (cd examples/gltf_validator && npm ci --ignore-scripts --no-audit --no-fund --silent)
 fi

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Attributes through the command line and glTF out: every .glb written here
+# (vdpm decode -o x.glb, mesh_convert of real meshes with normals, colours,
+# texture coordinates and materials, of glTF inputs, of gltfpack's
+# EXT_meshopt_compression output) must pass the Khronos glTF validator with
+# no error; vdpm encode names each attribute it drops; bad glTF inputs give
+# one error line.
+# usage: gltf_test.sh PATH/TO/vdpm PATH/TO/mesh_convert SOURCE_DIR
+set -u
+vdpm="$1"; convert="$2"; src="$3"
+validator="$src/examples/gltf_validator"
+[ -d "$validator/node_modules/gltf-validator" ] || { echo "FAIL: no glTF validator (run scripts/install-render-deps.sh)"; exit 1; }
+corpus="${VDPM_MESH_CACHE:-$src/.cache/meshes}/assimp"
+[ -d "$corpus" ] || { echo "FAIL: no corpus at $corpus (run scripts/fetch-meshes.sh)"; exit 1; }
+command -v gltfpack >/dev/null || { echo "FAIL: no gltfpack (run scripts/install-deps.sh)"; exit 1; }
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+fails=0; passes=0
+ok()  { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# decode -o x.glb: one primitive per leaf.
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow.vdpm" --k 2 --levels 3 >/dev/null 2>&1 && ok || bad "encode cow"
+"$vdpm" decode "$work/cow.vdpm" -o "$work/cow_full.glb" >/dev/null && ok || bad "decode -o glb"
+"$vdpm" decode "$work/cow.vdpm" -o "$work/cow_part.glb" --select 0:full,3:1 >/dev/null && ok || bad "decode subset -o glb"
+leaves="$(grep -ao '"leaf":[0-9]*' "$work/cow_full.glb" | sort -u | wc -l)"
+[ "$leaves" = 8 ] && ok || bad "cow_full.glb has $leaves leaf primitives, want 8"
+# The glb decodes back to the same triangles as the PLY.
+"$vdpm" decode "$work/cow.vdpm" -o "$work/cow_full.ply" >/dev/null
+a="$("$convert" "$work/cow_full.glb" "$work/a.obj" 2>/dev/null | sed 's/ -> .*//; s/^[^:]*: //')"
+b="$("$convert" "$work/cow_full.ply" "$work/b.obj" 2>/dev/null | sed 's/ -> .*//; s/^[^:]*: //')"
+[ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "cow glb reads back as '$a', ply as '$b'"
+
+# Real meshes with attributes (assimp's test models) to .glb, and back.
+for f in PLY_Wuson.ply OBJ_spider.obj OBJ_cube_with_vertexcolors.obj OBJ_cube_usemtl.obj PLY_float-color.ply PLY_cube_uv.ply; do
+  "$convert" "$corpus/$f" "$work/${f%.*}.glb" > "$work/${f%.*}.txt" 2>&1 && ok || bad "convert $f: $(cat "$work/${f%.*}.txt")"
+done
+grep -q "normals (per vertex), texture coordinates (per vertex)" "$work/PLY_Wuson.txt" && ok || bad "Wuson: $(cat "$work/PLY_Wuson.txt")"
+grep -q "normals (per corner), texture coordinates (per corner), material indices (4 materials)" "$work/OBJ_spider.txt" && ok || bad "spider: $(cat "$work/OBJ_spider.txt")"
+grep -q "colours (RGB, per vertex)" "$work/OBJ_cube_with_vertexcolors.txt" && ok || bad "coloured cube: $(cat "$work/OBJ_cube_with_vertexcolors.txt")"
+"$convert" "$work/OBJ_spider.glb" "$work/spider_again.glb" > "$work/again.txt" 2>&1 && ok || bad "glb to glb"
+grep -q "974 vertices, 1368 triangles, normals (per vertex), texture coordinates (per vertex), material indices (4 materials)" "$work/again.txt" && ok || bad "spider glb reads back as: $(cat "$work/again.txt")"
+# EXT_meshopt_compression and KHR_mesh_quantization, as gltfpack writes them.
+gltfpack -i "$work/PLY_Wuson.glb" -o "$work/wuson_meshopt.glb" -cc >/dev/null 2>&1 && ok || bad "gltfpack"
+"$convert" "$work/wuson_meshopt.glb" "$work/wuson_meshopt.ply" > "$work/mo.txt" 2>&1 && grep -q "11184 vertices, 3732 triangles, normals" "$work/mo.txt" && ok || bad "meshopt input: $(cat "$work/mo.txt")"
+
+# Validate every .glb written above.
+report="$(cd "$validator" && node validate.mjs "$work"/*.glb)"; rc=$?
+[ $rc -eq 0 ] && ok || bad "validator: $report"
+echo "$report" | sed 's|^.*/||'
+
+# encode names each attribute it drops; a glTF input says what it merged.
+"$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode spider: $(cat "$work/enc.err")"
+for a in "normals (per corner)" "texture coordinates (per corner)" "material indices (4 materials)"; do
+  grep -qF "vdpm: warning: $corpus/OBJ_spider.obj: $a dropped: format v1 codes positions and faces only" "$work/enc.err" && ok || bad "no warning for $a: $(cat "$work/enc.err")"
+done
+"$vdpm" encode "$corpus/OBJ_cube_with_vertexcolors.obj" -o "$work/cube.vdpm" >/dev/null 2>"$work/enc.err"
+grep -qF "colours (RGB, per vertex) dropped" "$work/enc.err" && ok || bad "no colour warning: $(cat "$work/enc.err")"
+"$vdpm" encode "$work/PLY_Wuson.glb" -o "$work/wuson.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode glb: $(cat "$work/enc.err")"
+grep -qF "vdpm: note: $work/PLY_Wuson.glb: glTF: one mesh instance, 1 triangle primitive(s)" "$work/enc.err" && ok || bad "no glTF note: $(cat "$work/enc.err")"
+"$vdpm" encode "$src/data/cow.off" -o "$work/cow2.vdpm" >/dev/null 2>"$work/enc.err"; grep -q "dropped" "$work/enc.err" && bad "warning for a mesh without attributes" || ok
+
+# Bad glTF: one error line, no output.
+expect_error() {
+  local what="$1" needle="$2"; shift 2
+  rm -f "$work/out.vdpm"
+  local err; err="$("$@" 2>&1 >/dev/null)"; local rc=$?
+  [ $rc -ne 0 ] || { bad "$what: exit 0"; return; }
+  [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || { bad "$what: not one line: $err"; return; }
+  case "$err" in *"$needle"*) ;; *) bad "$what: '$err' lacks '$needle'"; return;; esac
+  [ ! -e "$work/out.vdpm" ] && ok || bad "$what: left a file"
+}
+head -c 200 "$work/PLY_Wuson.glb" > "$work/truncated.glb"
+printf '{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":3,"componentType":5126,"count":3,"type":"VEC3"}]}' > "$work/noview.gltf"
+printf '{"asset":{"version":"2.0"}' > "$work/broken.gltf"
+expect_error "truncated glb" "glTF: " "$vdpm" encode "$work/truncated.glb" -o "$work/out.vdpm"
+expect_error "missing bufferView" "glTF: " "$vdpm" encode "$work/noview.gltf" -o "$work/out.vdpm"
+expect_error "broken JSON" "glTF: " "$vdpm" encode "$work/broken.gltf" -o "$work/out.vdpm"
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]
