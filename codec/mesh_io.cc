@@ -218,11 +218,11 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
         if (!ParseDouble(t, &c[n])) return Status::Error(where + ": malformed vertex");
         ++n;
       }
-      if (n < 3 || n == 5 || n == 7) return Status::Error(where + ": malformed vertex");
+      if (n < 3) return Status::Error(where + ": malformed vertex");
       Vec3 p{c[0], c[1], c[2]};
       VDPM_RETURN_IF_ERROR(CheckFinite(p, where));
       mesh.positions.push_back(p);
-      if (n == 6) {  // x y z r g b; 4 values are x y z w
+      if (n == 6) {  // x y z r g b; other counts (x y z w, ...): positions only, as before
         float rgb[3] = {static_cast<float>(c[3]), static_cast<float>(c[4]), static_cast<float>(c[5])};
         bad_color.Check(rgb, 3, where);
         if (colored_vertices != mesh.positions.size() - 1)
