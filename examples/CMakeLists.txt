@@ -2,6 +2,10 @@
 add_executable(vdpm vdpm/main.cc)
 target_link_libraries(vdpm PRIVATE vdpm_codec)
 
+# Mesh files with attributes in and out, without the codec (gltf_test.sh).
+add_executable(mesh_convert mesh_convert.cc)
+target_link_libraries(mesh_convert PRIVATE vdpm_codec)
+
 # A minimal program embedding the decoder: one leaf at a time, incrementally.
 add_executable(decode_progressively decode_progressively.cc)
 target_link_libraries(decode_progressively PRIVATE vdpm_codec)
@@ -17,4 +21,10 @@ endif()
 if(VDPM_BUILD_TESTS)
   add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:vdpm>)
   set_tests_properties(bad_input_corpus PROPERTIES WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()
+
+if(VDPM_BUILD_TESTS)
+  # glTF out through the Khronos validator, attribute warnings, glTF inputs.
+  add_test(NAME gltf_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_test.sh $<TARGET_FILE:vdpm> $<TARGET_FILE:mesh_convert>
+                                  ${CMAKE_SOURCE_DIR})
 endif()
