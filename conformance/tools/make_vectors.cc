@@ -1542,7 +1542,7 @@ int main(int argc, char** argv) {
     if (p.payloads[0][head.size()] != 0) Die("attribute_count is not where version 2 puts it");
     p.payloads[0][head.size()] = 1;
     Invalid("attribute_count_1.vdpm", Rebuild(p), "attribute_count",
-            "the hierarchy's attribute_count is 1 (version 2, draft revision 2: only 0 is valid)");
+            "the hierarchy's attribute_count is 1 (version 2, draft: only 0 is valid)");
     p = parts;
     if (p.payloads[0][head.size() + 1] != 0) Die("vertex_map is not where version 2 puts it");
     p.payloads[0][head.size() + 1] = 2;
@@ -1558,6 +1558,35 @@ int main(int argc, char** argv) {
     p = parts;
     p.payloads[0].back() = 0;  // the last leaf's last vertex cell weight
     Invalid("visibility_weight_0.vdpm", Rebuild(p), "weight 0", "the last leaf's last visibility weight is 0 (range 1 .. 255)");
+    {
+      Parts q = parts;
+      vdpm::NodeVisibility& last = q.hierarchy.nodes[q.hierarchy.tree.LeafNode(q.hierarchy.tree.leaf_count() - 1)].visibility;
+      if (last.face_cells.empty()) Die("the last leaf has no visibility data");
+      last.vertex_cells.clear();
+      last.vertex_weights.clear();
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      Invalid("visibility_face_cells_only.vdpm", Rebuild(q), "without",
+              "the last leaf's visibility record has face cells but no vertex cells (section 21: both or neither)");
+      q = parts;
+      q.payloads[0].pop_back();
+      Invalid("visibility_truncated.vdpm", Rebuild(q), "",
+              "the hierarchy chunk ends one byte into the last leaf's visibility record (its last weight missing)");
+      // N = 6: 36 cells in 5 mask bytes, so bits 36 .. 39 are padding.
+      q = parts;
+      q.hierarchy.visibility_resolution = 6;
+      for (uint32_t leaf = 0; leaf < q.hierarchy.tree.leaf_count(); ++leaf) {
+        vdpm::NodeVisibility& v = q.hierarchy.nodes[q.hierarchy.tree.LeafNode(leaf)].visibility;
+        v = vdpm::NodeVisibility();
+        if (q.hierarchy.leaf_layers[leaf][0].face_count > 0) v = {{0}, {255}, {0}};
+      }
+      q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+      vdpm::Hierarchy none6 = q.hierarchy;
+      none6.visibility_resolution = 0;
+      const size_t first_record = vdpm::WriteHierarchy(none6).size();
+      q.payloads[0][first_record + 4] |= 0x20;  // vertex mask bit 37
+      Invalid("visibility_bit_past_cells.vdpm", Rebuild(q), "past",
+              "visibility_resolution 6 (36 cells, 5 mask bytes) with the first leaf's vertex mask bit 37 set");
+    }
     // Errors are bounds (version 2, section 8): non-increasing, 0 at full resolution.
     {
       Parts q = parts;
@@ -1612,8 +1641,10 @@ int main(int argc, char** argv) {
           }),
           "",
           "leaf 0's layer records are (1499999987, 0), (0, 0), (0, 0): layers 2 and 3 add no vertex, so a decoder rejects "
-          "the hierarchy (section 8) and never reaches the allocation guard of section 11 that the name suggests; "
-          "`added-2026-12-18/invalid/layer_split_claim_huge.vdpm` tests that guard");
+          "the hierarchy (section 8) and never reaches the allocation guard of section 11 that the name suggests; " +
+              std::string(g_version == 1 ? "`added-2026-12-18/invalid/layer_split_claim_huge.vdpm`"
+                                         : "`layer_split_claim_huge.vdpm`") +
+              " tests that guard");
   // Vertex splits written by hand against leaf 0's base (spec sections 11, 12).
   {
     const uint32_t base_vertices = parts.hierarchy.leaf_layers[0][0].vertex_count;
