@@ -572,6 +572,32 @@ StatusOr<Mesh> ParseGltf(const std::string& input, const std::string& base_dir, 
 
 namespace {
 
+// glTF's JSON is UTF-8; a name read from OBJ or PLY bytes need not be (the
+// JSON writer throws on it: found by fuzz_mesh_read). Bytes that do not form
+// a valid UTF-8 sequence (RFC 3629) become '?'.
+std::string ValidUtf8(const std::string& in) {
+  std::string out;
+  const auto* s = reinterpret_cast<const unsigned char*>(in.data());
+  const size_t n = in.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    size_t len = c < 0x80 ? 1 : (c >= 0xC2 && c <= 0xDF) ? 2 : (c >= 0xE0 && c <= 0xEF) ? 3 : (c >= 0xF0 && c <= 0xF4) ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    for (size_t k = 1; ok && k < len; ++k) ok = (s[i + k] & 0xC0) == 0x80;
+    if (ok && len == 3) ok = !(c == 0xE0 && s[i + 1] < 0xA0) && !(c == 0xED && s[i + 1] >= 0xA0);  // overlong, surrogates
+    if (ok && len == 4) ok = !(c == 0xF0 && s[i + 1] < 0x90) && !(c == 0xF4 && s[i + 1] >= 0x90);  // overlong, past U+10FFFF
+    if (ok && len == 1 && c < 0x20) ok = false;  // control characters: not in a name
+    if (ok) {
+      out.append(in, i, len);
+      i += len;
+    } else {
+      out.push_back('?');
+      ++i;
+    }
+  }
+  return out;
+}
+
 // Appends `data` to the buffer as a new view (4-byte aligned); returns its index.
 int AddView(tinygltf::Model* model, const void* data, size_t size, int target) {
   std::vector<unsigned char>& buffer = model->buffers[0].data;
@@ -662,7 +688,7 @@ StatusOr<std::string> FormatGlb(const Mesh& mesh, const std::vector<uint32_t>& f
       }
     for (const Material& m : mesh.materials) {
       tinygltf::Material gm;
-      gm.name = m.name;
+      gm.name = ValidUtf8(m.name);
       gm.pbrMetallicRoughness.baseColorFactor.assign(m.base_color.begin(), m.base_color.end());
       gm.pbrMetallicRoughness.metallicFactor = m.metallic;
       gm.pbrMetallicRoughness.roughnessFactor = m.roughness;
@@ -719,7 +745,11 @@ StatusOr<std::string> FormatGlb(const Mesh& mesh, const std::vector<uint32_t>& f
   if (model.buffers[0].data.empty()) model.buffers.clear();
   std::ostringstream out;
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&model, out, false, true)) return Status::Error("glTF: tinygltf could not write the .glb");
+  try {
+    if (!writer.WriteGltfSceneToStream(&model, out, false, true)) return Status::Error("glTF: tinygltf could not write the .glb");
+  } catch (const std::exception& e) {
+    return Status::Error(std::string("glTF: tinygltf could not write the .glb: ") + e.what());
+  }
   return out.str();
 }
 

@@ -74,6 +74,20 @@ Mesh SeamQuad() {
   return m;
 }
 
+// Found by fuzz_mesh_read: an OBJ material name that is not UTF-8 made the
+// JSON writer throw through FormatGlb. It is written with '?' for the bad bytes.
+TEST(GltfIo, MaterialNamesThatAreNotUtf8AreWrittenSafely) {
+  auto m = ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\xff\xc3" "(b\xc3\xa9\nf 1 2 3\n");
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->materials.size(), 1u);
+  auto glb = FormatGlb(m.value(), {});
+  ASSERT_TRUE(glb.ok()) << glb.status().message();
+  auto back = ParseGltf(glb.value(), "");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  ASSERT_EQ(back->materials.size(), 1u);
+  EXPECT_EQ(back->materials[0].name, "a?" "?(b\xc3\xa9");  // the valid e-acute kept
+}
+
 TEST(GltfIo, GlbRoundTripKeepsEveryAttributeSeamsMaterialsAndLeaves) {
   const Mesh m = SeamQuad();
   auto glb = FormatGlb(m, {3, 5});

@@ -147,7 +147,9 @@ void Warn(ReadReport* report, const std::string& message) {
 // Drops a per-corner attribute that only some faces gave (with a warning):
 // `faces_with` of `faces` triangles came with it.
 void KeepIfComplete(MeshAttribute* a, size_t faces_with, size_t faces, const char* what, ReadReport* report) {
-  if (faces_with == faces) return;
+  // Without faces there are no corners to index the values (found by
+  // fuzz_mesh_read: vt lines and no face kept 4 values for 3 vertices).
+  if (faces_with == faces && faces > 0) return;
   if (faces_with > 0)
     Warn(report, std::string(what) + " dropped: only " + std::to_string(faces_with) + " of " + std::to_string(faces) +
                      " triangles have them");
@@ -509,6 +511,11 @@ StatusOr<Mesh> ParsePly(const std::string& bytes, ReadReport* report) {
       long long count = -1;
       if (!(ls >> e.name >> count) || count < 0) return Status::Error("malformed PLY element line");
       e.count = static_cast<uint64_t>(count);
+      // A second vertex or face element would append to the first's arrays
+      // without its attributes (found by fuzz_mesh_read): refused.
+      if (e.name == "vertex" || e.name == "face")
+        for (const PlyElement& earlier : elements)
+          if (earlier.name == e.name) return Status::Error("PLY header declares element '" + e.name + "' twice");
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty()) return Status::Error("PLY property before any element");

@@ -17,6 +17,26 @@ TEST(MeshIo, ObjTriangulatesPolygonsAndResolvesNegativeIndices) {
   EXPECT_EQ(m->triangles[2], (Triangle{0, 2, 3}));
 }
 
+// Found by fuzz_mesh_read: texture coordinates and normals with no face to
+// index them were kept, giving a mesh ValidateMesh rejects.
+TEST(MeshIo, ObjAttributesWithoutFacesAreNotKept) {
+  auto m = ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvn 0 0 1\n");
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  EXPECT_TRUE(m->triangles.empty());
+  EXPECT_FALSE(m->texcoords.present());
+  EXPECT_FALSE(m->normals.present());
+  EXPECT_TRUE(ValidateMesh(m.value()).ok()) << ValidateMesh(m.value()).message();
+}
+
+// Found by fuzz_mesh_read: a second vertex element appended positions
+// without the first's colours, giving a mesh ValidateMesh rejects.
+TEST(MeshIo, PlyRefusesAnElementDeclaredTwice) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  auto m = ParsePly(head + "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n");
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.status().message().find("'vertex' twice"), std::string::npos) << m.status().message();
+}
+
 TEST(MeshIo, ObjErrorsNameTheLine) {
   EXPECT_EQ(ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").status().message(),
             "line 4: vertex index 3 out of range (3 vertices)");

@@ -10,11 +10,11 @@ seconds="${FUZZ_SECONDS:-20}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDPM_BUILD_FUZZERS=ON \
   -DVDPM_BUILD_TESTS=OFF -DVDPM_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION" >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target vdpm make_hostile fuzz_container fuzz_stream fuzz_layer fuzz_base >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target vdpm make_hostile fuzz_container fuzz_stream fuzz_layer fuzz_base fuzz_mesh_read >/dev/null
 
 # Seeds from the bundled cow, written by the fuzz build's own tool.
 seeds=.cache/fuzz/seeds
-mkdir -p "$seeds/container" "$seeds/stream" "$seeds/layer" "$seeds/base"
+mkdir -p "$seeds/container" "$seeds/stream" "$seeds/layer" "$seeds/base" "$seeds/mesh_read"
 vdpm=build-fuzz/examples/vdpm
 printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n' > "$seeds/tetra.off"
 "$vdpm" encode "$seeds/tetra.off" -o "$seeds/container/tetra.vdpm" --k 2 --levels 1 >/dev/null 2>&1
@@ -33,8 +33,20 @@ printf '\201\060\200\000' > "$seeds/layer/one_split_open"
 # Base seeds: the BALL's base chunks and one declaring 256 faces a byte
 # (codec/hostile_inputs.h), each after fuzz_base's leaf count and grid byte.
 build-fuzz/codec/make_hostile --base-seeds "$seeds/base"
+# Mesh reader seeds: the first byte picks the reader (0 OBJ, 1 OFF, 2 PLY,
+# 3 STL, 4 glTF); small files of each, one with attributes, and a .glb the
+# fuzz build writes.
+seed_mesh() { { printf "\\$(printf %03o "$1")"; cat "$2"; } > "$seeds/mesh_read/$3"; }
+seed_mesh 1 "$seeds/tetra.off" tetra_off
+printf 'v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\nusemtl a\nf 1/1/1 2/2/1 3/3/1\n' > "$seeds/tri.obj"
+seed_mesh 0 "$seeds/tri.obj" tri_obj
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n' > "$seeds/tri.ply"
+seed_mesh 2 "$seeds/tri.ply" tri_ply
+printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' > "$seeds/tri.stl"
+seed_mesh 3 "$seeds/tri.stl" tri_stl
+"$vdpm" decode "$seeds/container/tetra.vdpm" -o "$seeds/tetra.glb" >/dev/null 2>&1 && seed_mesh 4 "$seeds/tetra.glb" tetra_glb
 
-for target in container stream layer base; do
+for target in container stream layer base mesh_read; do
   corpus=".cache/fuzz/$target"
   mkdir -p "$corpus"
   echo "fuzz_$target: ${seconds}s"
