@@ -57,6 +57,9 @@ if(VDPM_BUILD_TESTS)
   # The figures README.md and docs/thesis.md quote, against what the code
   # produces now (the thesis experiment's tables, the size table).
   add_test(NAME readme_figures COMMAND ${CMAKE_SOURCE_DIR}/bench/readme_figures.sh)
+  # Format 2's errors are bounds (issue 16): on the bundled cow, no layer's
+  # bound is below the sampled distance (error_bounds fails on an undershoot).
+  add_test(NAME error_bounds_hold COMMAND error_bounds --strict cow=${CMAKE_SOURCE_DIR}/data/cow.off)
   # The screen-space criterion on screen: headless Chromium and three.js.
   add_test(NAME render_check COMMAND ${CMAKE_SOURCE_DIR}/bench/render_check.sh)
   add_executable(bench_peer_tests openmesh_peer_test.cc)
