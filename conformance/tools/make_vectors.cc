@@ -230,6 +230,34 @@ size_t EntryIndex(const Parts& p, vdpm::ChunkKind kind, uint32_t layer_or_any) {
   return 0;
 }
 
+// A base chunk's Draco mesh and the fields after it (spec section 10).
+struct BaseChunkParts {
+  Bytes draco, rest;
+};
+BaseChunkParts SplitBaseChunk(const Bytes& chunk) {
+  vdpm::ByteReader r(chunk.data(), chunk.size());
+  const uint64_t draco_size = r.Varint();
+  const size_t draco_at = r.position();
+  return {Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size),
+          Bytes(chunk.begin() + draco_at + draco_size, chunk.end())};
+}
+Bytes JoinBaseChunk(const Bytes& draco, const Bytes& rest) {
+  vdpm::ByteWriter w;
+  w.Varint(draco.size());
+  w.Bytes(draco);
+  w.Bytes(rest);
+  return w.Take();
+}
+// `file` (one base chunk, as a one-leaf file has) with that chunk replaced by
+// what `change` makes of its Draco mesh and the fields after it.
+Bytes WithOnlyBase(const Bytes& file, const std::function<Bytes(const Bytes& draco, const Bytes& rest)>& change) {
+  Parts p = Split(file);
+  const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+  const BaseChunkParts parts = SplitBaseChunk(p.payloads[at]);
+  p.payloads[at] = change(parts.draco, parts.rest);
+  return Rebuild(p);
+}
+
 // One vertex split of a hand-written layer: vs, the raw vl_rank, the wedge
 // (not its coded offset) and the residual per axis (before the residual
 // frame of section 11, step 7).
@@ -935,23 +963,9 @@ void Additions() {
     // Section 10, on the one-chunk valid/sphere_l0.vdpm (no other chunk holds
     // its base).
     auto with_base = [&](std::function<Bytes(const Bytes& draco, const Bytes& rest)> change) {
-      Parts p = Split(l0);
-      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
-      const Bytes& chunk = p.payloads[at];
-      vdpm::ByteReader r(chunk.data(), chunk.size());
-      const uint64_t draco_size = r.Varint();
-      const size_t draco_at = r.position();
-      p.payloads[at] = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size),
-                              Bytes(chunk.begin() + draco_at + draco_size, chunk.end()));
-      return Rebuild(p);
+      return WithOnlyBase(l0, change);
     };
-    auto chunk_of = [](const Bytes& draco, const Bytes& rest) {
-      vdpm::ByteWriter w;
-      w.Varint(draco.size());
-      w.Bytes(draco);
-      w.Bytes(rest);
-      return w.Take();
-    };
+    const auto chunk_of = JoinBaseChunk;
     const size_t l0_points = [&] {
       Parts p = Split(l0);
       const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
@@ -1151,20 +1165,11 @@ void Additions() {
   {
     const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
     auto with_draco = [&](std::function<void(Bytes&)> change) {
-      Parts p = Split(l0);
-      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
-      const Bytes& chunk = p.payloads[at];
-      vdpm::ByteReader r(chunk.data(), chunk.size());
-      const uint64_t draco_size = r.Varint();
-      const size_t draco_at = r.position();
-      Bytes draco(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size);
-      change(draco);
-      vdpm::ByteWriter w;
-      w.Varint(draco.size());
-      w.Bytes(draco);
-      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
-      p.payloads[at] = w.Take();
-      return Rebuild(p);
+      return WithOnlyBase(l0, [&](const Bytes& draco, const Bytes& rest) {
+        Bytes changed = draco;
+        change(changed);
+        return JoinBaseChunk(changed, rest);
+      });
     };
     Invalid("draco_header_magic.vdpm", with_draco([](Bytes& d) { d[0] = 'X'; }), "does not hold a Draco mesh",
             "the base's Draco magic is `XRACO` (section 10)");
@@ -1278,19 +1283,7 @@ void Additions() {
   {
     const Bytes l0 = Frozen("valid/sphere_l0.vdpm");
     auto with_draco = [&](std::function<Bytes(const Bytes&)> change) {
-      Parts p = Split(l0);
-      const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
-      const Bytes& chunk = p.payloads[at];
-      vdpm::ByteReader r(chunk.data(), chunk.size());
-      const uint64_t draco_size = r.Varint();
-      const size_t draco_at = r.position();
-      const Bytes draco = change(Bytes(chunk.begin() + draco_at, chunk.begin() + draco_at + draco_size));
-      vdpm::ByteWriter w;
-      w.Varint(draco.size());
-      w.Bytes(draco);
-      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
-      p.payloads[at] = w.Take();
-      return Rebuild(p);
+      return WithOnlyBase(l0, [&](const Bytes& draco, const Bytes& rest) { return JoinBaseChunk(change(draco), rest); });
     };
     Valid("base_draco_padding.vdpm", with_draco([](const Bytes& d) {
             Bytes out = d;
@@ -1783,30 +1776,24 @@ int main(int argc, char** argv) {
   {
     Parts p = Split(Encode(vdpm::shapes::UvSphere(16, 9), 2, 0, 12, 8));
     const size_t at = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
-    const Bytes& chunk = p.payloads[at];
-    vdpm::ByteReader r(chunk.data(), chunk.size());
-    const uint64_t draco_size = r.Varint();
-    const size_t draco_at = r.position();
-    vdpm::ByteReader header(chunk.data() + draco_at + 12, draco_size - 12);  // 11-byte header, traversal type
-    header.Varint();                                                          // num_encoded_vertices
-    const size_t faces_at = draco_at + 12 + header.position();
-    header.Varint();                                                          // num_faces
-    const size_t faces_end = draco_at + 12 + header.position();
+    const Bytes original = p.payloads[at];
+    const BaseChunkParts base = SplitBaseChunk(original);
+    const uint64_t draco_size = base.draco.size();
+    vdpm::ByteReader header(base.draco.data() + 12, draco_size - 12);  // 11-byte header, traversal type
+    header.Varint();                                                    // num_encoded_vertices
+    const size_t faces_at = 12 + header.position();
+    header.Varint();  // num_faces
+    const size_t faces_end = 12 + header.position();
     // The chunk with the Draco header's num_faces set to `faces`; `*size` its Draco bytes.
     auto with_faces = [&](uint64_t faces, uint64_t* size) {
       vdpm::ByteWriter count;
       count.Varint(faces);
-      Bytes draco(chunk.begin() + draco_at, chunk.begin() + faces_at);
+      Bytes draco(base.draco.begin(), base.draco.begin() + faces_at);
       draco.insert(draco.end(), count.bytes().begin(), count.bytes().end());
-      draco.insert(draco.end(), chunk.begin() + faces_end, chunk.begin() + draco_at + draco_size);
-      vdpm::ByteWriter w;
-      w.Varint(draco.size());
-      w.Bytes(draco);
-      w.Bytes(chunk.data() + draco_at + draco_size, chunk.size() - draco_at - draco_size);
+      draco.insert(draco.end(), base.draco.begin() + faces_end, base.draco.end());
       *size = draco.size();
-      return w.Take();
+      return JoinBaseChunk(draco, base.rest);
     };
-    const Bytes original = chunk;
     uint64_t size = 0;
     p.payloads[at] = with_faces(uint64_t(1) << 30, &size);
     Invalid("draco_faces_huge.vdpm", Rebuild(p), "the hierarchy says",
