@@ -9,11 +9,11 @@
 //
 // NAME=FILE.vdpm checks the file's stored errors (error_q). Prints:
 //   NAME layers_checked undershoots max_measured_over_stored median_stored_over_measured
-// NAME=MESH (.obj .off .ply .stl) encodes the mesh (defaults, one thread)
-// twice, without and with EncodeOptions::compute_error_bounds, checks that
-// the bytes are the same, and checks both the estimates (error_q) and the
-// bounds (error_bound_q, which format v1 does not store) against the
-// decoded leaves. Prints:
+// NAME=MESH (.obj .off .ply .stl) encodes the mesh as format 1 (defaults,
+// one thread) twice, without and with EncodeOptions::compute_error_bounds,
+// checks that the bytes are the same, and checks both the estimates
+// (error_q) and the bounds (error_bound_q, which format 1 does not store
+// and format 2 stores as its errors) against the decoded leaves. Prints:
 //   NAME layers_checked estimate_undershoots bound_undershoots
 //        bound_over_measured_median bound_over_measured_max
 //        estimate_over_measured_median encode_s encode_with_bounds_s

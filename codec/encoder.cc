@@ -97,10 +97,10 @@ std::vector<size_t> GroupRounds(size_t base_vertices, const std::vector<size_t>&
 }
 
 Status ValidateOptions(const EncodeOptions& o) {
-  if (o.vertex_map && o.format_version < 2) return Status::Error("--vertex-map needs --format 2 or later");
   if (!IsKnownFormatVersion(o.format_version))
     return Status::Error("--format must be between " + std::to_string(kOldestFormatVersion) + " and " +
                          std::to_string(kLatestFormatVersion));
+  if (o.vertex_map && o.format_version < 2) return Status::Error("--vertex-map needs --format 2 or later");
   if (o.k < 1 || o.k > kMaxK) return Status::Error("--k must be between 1 and " + std::to_string(kMaxK));
   Tree t{o.k, o.levels};
   // Both options make the leaf count: name both, either may be the default.
