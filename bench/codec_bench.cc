@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <map>
 
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/server.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
+#include "codec/view/server.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 #include "meshopt_peer.h"

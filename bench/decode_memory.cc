@@ -16,8 +16,8 @@
 #include <memory>
 #include <new>
 
-#include "codec/decoder.h"
-#include "codec/encoder.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 #include "repaired_input.h"

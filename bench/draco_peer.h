@@ -5,6 +5,6 @@
 
 #include <vector>
 
-#include "codec/mesh.h"
+#include "codec/io/mesh.h"
 
 std::vector<char> DracoEncodeMesh(const vdpm::Mesh& mesh, int level, int qbits);

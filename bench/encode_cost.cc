@@ -19,7 +19,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "codec/encoder.h"
+#include "codec/coding/encoder.h"
 #include "draco_peer.h"
 #include "openmesh_peer.h"
 #include "repaired_input.h"

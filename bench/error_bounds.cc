@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/file_io.h"
-#include "codec/mesh_io.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
+#include "codec/io/file_io.h"
+#include "codec/io/mesh_io.h"
 #include "surface_distance.h"
 
 namespace {

@@ -2,7 +2,7 @@
 // 16): for each mesh (encoded with the default options) and view, the bytes
 // `vdpm plan` would send when deciding from the full-resolution vertices,
 // from the hierarchy's normal cones (format v1), and from the leaves'
-// visibility data (codec/node_visibility.h) at several octahedral
+// visibility data (codec/partition/node_visibility.h) at several octahedral
 // resolutions, with the ratio to the per-vertex bytes and the leaves whose
 // layer count differs. Views: static 0,0,1; dynamic 0.5,0,0.866 after the
 // static 0,0,1 (the bytes of the second stream, each source deciding both);
@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "codec/byte_source.h"
-#include "codec/encoder.h"
-#include "codec/mesh_io.h"
-#include "codec/server.h"
+#include "codec/io/byte_source.h"
+#include "codec/coding/encoder.h"
+#include "codec/io/mesh_io.h"
+#include "codec/view/server.h"
 
 namespace {
 

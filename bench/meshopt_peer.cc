@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "codec/grid.h"
+#include "codec/coding/grid.h"
 #include "zstd_bytes.h"
 
 namespace {

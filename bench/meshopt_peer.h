@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/mesh.h"
+#include "codec/io/mesh.h"
 
 struct MeshoptFile {
   uint32_t vertex_count = 0, index_count = 0;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "bitstream/status.h"
-#include "codec/mesh.h"
+#include "codec/io/mesh.h"
 
 // The .pm bytes of `mesh` (float positions, as the input has them).
 vdpm::StatusOr<std::vector<uint8_t>> OpenMeshEncodePm(const vdpm::Mesh& mesh);

@@ -19,11 +19,11 @@
 #include <unordered_map>
 #include <vector>
 
-#include "codec/decoder.h"
-#include "codec/encoder.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
 #include "bitstream/packet.h"
-#include "codec/server.h"
-#include "codec/stream_decoder.h"
+#include "codec/view/server.h"
+#include "codec/decoding/stream_decoder.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
 #include "openmesh_peer.h"

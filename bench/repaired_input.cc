@@ -1,7 +1,7 @@
 #include "repaired_input.h"
 
-#include "codec/mesh_io.h"
-#include "codec/mesh_repair.h"
+#include "codec/io/mesh_io.h"
+#include "codec/io/mesh_repair.h"
 
 vdpm::StatusOr<vdpm::Mesh> ReadRepairedMesh(const std::string& path) {
   auto input = vdpm::ReadMeshFile(path);

@@ -6,6 +6,6 @@
 #include <string>
 
 #include "bitstream/status.h"
-#include "codec/mesh.h"
+#include "codec/io/mesh.h"
 
 vdpm::StatusOr<vdpm::Mesh> ReadRepairedMesh(const std::string& path);

@@ -7,7 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "codec/mesh.h"
+#include "codec/io/mesh.h"
 
 namespace vdpm::bench {
 

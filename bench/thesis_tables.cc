@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/mesh_io.h"
-#include "codec/server.h"
+#include "codec/io/mesh_io.h"
+#include "codec/view/server.h"
 
 namespace {
 

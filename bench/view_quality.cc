@@ -16,9 +16,9 @@
 #include <cstdlib>
 #include <random>
 
-#include "codec/mesh_io.h"
-#include "codec/mesh_repair.h"
-#include "codec/server.h"
+#include "codec/io/mesh_io.h"
+#include "codec/io/mesh_repair.h"
+#include "codec/view/server.h"
 #include "surface_distance.h"
 
 namespace {

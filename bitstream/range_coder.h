@@ -3,7 +3,7 @@
 // probabilities (adapting on a schedule), plus the three integer codes built
 // on it that the format uses. The models live with the caller, which says
 // where they start (a layer chunk's carry on from the leaf's previous layer,
-// codec/layer_coding.h).
+// codec/coding/layer_coding.h).
 //
 // RangeDecoder never reads outside its buffer: past the end it reads zero
 // bytes (the encoder leaves trailing zeros out), and beyond the first

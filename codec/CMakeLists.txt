@@ -1,34 +1,43 @@
+# One room per stage of the pipeline; tests sit next to the code they test.
 add_library(vdpm_codec STATIC
-  file_io.cc
-  mesh_io.cc
-  gltf_io.cc
-  mesh_repair.cc
-  partition.cc
-  simplify.cc
-  leaf_mesh.cc
-  residual_frame.cc
-  base_layer.cc
-  layer_coding.cc
-  hierarchy.cc
-  error_bounds.cc
-  encoder.cc
-  byte_source.cc
-  decoder.cc
-  inspect.cc
-  selection.cc
-  view.cc
-  node_visibility.cc
-  transmission.cc
-  stream_decoder.cc
-  server.cc
-  canonical.cc
-  vertex_map.cc
-  shapes.cc
+  # io/: mesh files in and out (OBJ, OFF, PLY, STL, glTF), repair, safe
+  # output files, byte sources, the thesis's test shapes
+  io/file_io.cc
+  io/byte_source.cc
+  io/mesh_io.cc
+  io/gltf_io.cc
+  io/mesh_repair.cc
+  io/shapes.cc
+  # partition/: the hierarchy's partitioning, per-leaf simplification, and
+  # what the encoder measures about each node (error bounds, visibility)
+  partition/partition.cc
+  partition/simplify.cc
+  partition/error_bounds.cc
+  partition/node_visibility.cc
+  # coding/: the bitstream's chunks (hierarchy, base, layers, vertex map)
+  # and the encoder that writes them
+  coding/leaf_mesh.cc
+  coding/residual_frame.cc
+  coding/base_layer.cc
+  coding/layer_coding.cc
+  coding/hierarchy.cc
+  coding/vertex_map.cc
+  coding/encoder.cc
+  # decoding/: files and streams back into meshes, inspection, canonical form
+  decoding/decoder.cc
+  decoding/stream_decoder.cc
+  decoding/inspect.cc
+  decoding/canonical.cc
+  # view/: view-dependent decisions, selections, transmission and serving
+  view/view.cc
+  view/selection.cc
+  view/transmission.cc
+  view/server.cc
 )
 target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)
 target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco Threads::Threads)
-# glTF (gltf_io.cc): tinygltf for the container and JSON (Debian's
+# glTF (io/gltf_io.cc): tinygltf for the container and JSON (Debian's
 # libtinygltf-dev, a shared library built without Draco), nlohmann::json
 # (tinygltf's own JSON library) to patch EXT_meshopt_compression's fallback
 # buffers, meshoptimizer to decode EXT_meshopt_compression.
@@ -39,36 +48,36 @@ target_link_libraries(vdpm_codec PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohm
 
 # Issue 14's hostile inputs, generated with valid checksums (not part of the
 # library): for the tests, bench/hostile_check.sh and the fuzz seeds.
-add_library(vdpm_hostile_inputs STATIC hostile_inputs.cc)
+add_library(vdpm_hostile_inputs STATIC testing/hostile_inputs.cc)
 target_link_libraries(vdpm_hostile_inputs PUBLIC vdpm_codec)
-add_executable(make_hostile make_hostile.cc)
+add_executable(make_hostile testing/make_hostile.cc)
 target_link_libraries(make_hostile PRIVATE vdpm_hostile_inputs)
 
 if(VDPM_BUILD_TESTS)
-  add_library(vdpm_test_support STATIC test_support.cc)
+  add_library(vdpm_test_support STATIC testing/test_support.cc)
   target_link_libraries(vdpm_test_support PUBLIC vdpm_codec GTest::gtest)
   target_compile_definitions(vdpm_test_support PUBLIC VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_executable(codec_tests
-    mesh_io_test.cc
-    gltf_io_test.cc
-    mesh_repair_test.cc
-    partition_test.cc
-    leaf_mesh_test.cc
-    layer_coding_test.cc
-    residual_frame_test.cc
-    simplify_test.cc
-    codec_test.cc
-    decoder_test.cc
-    selection_test.cc
-    transmission_test.cc
-    hierarchy_test.cc
-    resilience_test.cc
-    hostile_test.cc
-    file_io_test.cc
-    hostile_use_test.cc
-    vertex_map_test.cc
-    node_visibility_test.cc
-    error_bounds_test.cc
+    io/mesh_io_test.cc
+    io/gltf_io_test.cc
+    io/mesh_repair_test.cc
+    partition/partition_test.cc
+    coding/leaf_mesh_test.cc
+    coding/layer_coding_test.cc
+    coding/residual_frame_test.cc
+    partition/simplify_test.cc
+    coding/codec_test.cc
+    decoding/decoder_test.cc
+    view/selection_test.cc
+    view/transmission_test.cc
+    coding/hierarchy_test.cc
+    decoding/resilience_test.cc
+    testing/hostile_test.cc
+    io/file_io_test.cc
+    testing/hostile_use_test.cc
+    coding/vertex_map_test.cc
+    partition/node_visibility_test.cc
+    partition/error_bounds_test.cc
   )
   target_link_libraries(codec_tests PRIVATE vdpm_test_support vdpm_hostile_inputs GTest::gtest_main
                                             nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)

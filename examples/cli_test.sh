@@ -37,7 +37,7 @@ cmp -s "$work/cow.vdpm" "$work/cow1.vdpm" && ok || bad "encode --threads 1 diffe
 "$vdpm" info "$work/cow_v1.vdpm" | grep -q '^vdpm version 1:' && ok || bad "--format 1 did not write version 1"
 [ "$("$vdpm" decode "$work/cow_v1.vdpm" --hash)" = "$("$vdpm" decode "$work/cow.vdpm" --hash)" ] && ok || bad "versions 1 and 2 decode differently"
 expect_error "encode --format 3" "--format" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --format 3
-# --vertex-map: one input index per output vertex (codec/vertex_map_test.cc checks the positions).
+# --vertex-map: one input index per output vertex (codec/coding/vertex_map_test.cc checks the positions).
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow_map.vdpm" --vertex-map 2>/dev/null && ok || bad "encode --vertex-map"
 "$vdpm" decode "$work/cow_map.vdpm" -o "$work/map_full.obj" --vertex-map "$work/map.txt" >/dev/null && ok || bad "decode --vertex-map"
 [ "$(wc -l < "$work/map.txt")" = "$(grep -c '^v ' "$work/map_full.obj")" ] && ok || bad "vertex map lines differ from the output's vertices"
@@ -91,7 +91,7 @@ expect_error "stream without header" "no stream header" "$vdpm" decode "$work/s2
 expect_error "empty selection" "--select is empty" "$vdpm" decode "$work/cow.vdpm" -o "$work/out.ply" --select ""
 grep -q "1 packets rejected, 0 leaves not decodable" <("$vdpm" decode "$work/d.vdps" -o "$work/d.ply" 2>/dev/null) && ok || bad "damaged stream: counts"
 
-# Outputs (codec/file_io.h): never replace a device, FIFO, symbolic link,
+# Outputs (codec/io/file_io.h): never replace a device, FIFO, symbolic link,
 # directory or an input; write devices and FIFOs directly.
 o="$work/outputs"; mkdir "$o"
 cp "$src/data/cow.off" "$o/x.off"; ln "$o/x.off" "$o/hard.off"; cp "$work/cow.vdpm" "$o/x.vdpm"

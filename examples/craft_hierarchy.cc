@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "codec/file_io.h"
-#include "codec/test_support.h"
+#include "codec/io/file_io.h"
+#include "codec/testing/test_support.h"
 
 int main(int argc, char** argv) {
   if (argc < 3) {

@@ -3,7 +3,7 @@
 // usage: decode_progressively IN.vdpm
 #include <cstdio>
 
-#include "codec/decoder.h"
+#include "codec/decoding/decoder.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "codec/mesh_io.h"
+#include "codec/io/mesh_io.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

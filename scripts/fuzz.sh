@@ -31,7 +31,7 @@ printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3
 printf '\001\060\200\000' > "$seeds/layer/one_split"
 printf '\201\060\200\000' > "$seeds/layer/one_split_open"
 # Base seeds: the BALL's base chunks and one declaring 256 faces a byte
-# (codec/hostile_inputs.h), each after fuzz_base's leaf count and grid byte.
+# (codec/testing/hostile_inputs.h), each after fuzz_base's leaf count and grid byte.
 build-fuzz/codec/make_hostile --base-seeds "$seeds/base"
 # Mesh reader seeds: the first byte picks the reader (0 OBJ, 1 OFF, 2 PLY,
 # 3 STL, 4 glTF); small files of each, one with attributes, and a .glb the

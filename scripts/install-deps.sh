@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(g++ make cmake libdraco-dev draco libopenmesh-dev libzstd-dev libgtest-dev libbenchmark-dev libmeshoptimizer-dev
-  libtinygltf-dev nlohmann-json3-dev  # glTF in and out (codec/gltf_io.cc)
+  libtinygltf-dev nlohmann-json3-dev  # glTF in and out (codec/io/gltf_io.cc)
   gltfpack  # EXT_meshopt_compression test inputs (examples/gltf_test.sh)
   clang libclang-rt-14-dev)  # clang: sanitizer and fuzzing builds
 missing=()

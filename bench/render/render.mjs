@@ -30,7 +30,7 @@ import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 
-// Our own PLY output (codec/mesh_io.cc): binary little endian, vertices of
+// Our own PLY output (codec/io/mesh_io.cc): binary little endian, vertices of
 // three floats, faces as a uchar count 3, three ints, then an int leaf.
 function readPly(file) {
   const buf = fs.readFileSync(file);

@@ -13,7 +13,7 @@
 #include <cstdint>
 
 #include "bitstream/byte_io.h"
-#include "codec/base_layer.h"
+#include "codec/coding/base_layer.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "codec/decoder.h"
-#include "codec/inspect.h"
+#include "codec/decoding/decoder.h"
+#include "codec/decoding/inspect.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   (void)vdpm::InspectFile(data, size);

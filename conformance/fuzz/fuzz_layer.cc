@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "codec/layer_coding.h"
-#include "codec/leaf_mesh.h"
+#include "codec/coding/layer_coding.h"
+#include "codec/coding/leaf_mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <string>
 
-#include "codec/gltf_io.h"
-#include "codec/mesh_io.h"
+#include "codec/io/gltf_io.h"
+#include "codec/io/mesh_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

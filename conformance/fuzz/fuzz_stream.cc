@@ -2,7 +2,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "codec/stream_decoder.h"
+#include "codec/decoding/stream_decoder.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   vdpm::StreamDecoder dec;

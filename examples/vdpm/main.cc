@@ -1,6 +1,6 @@
 // vdpm: encode meshes to .vdpm, decode them (any leaves, any layers), and
 // report where the bytes go. Errors: one line on stderr, exit status 1, and
-// no output file left behind (outputs: codec/file_io.h).
+// no output file left behind (outputs: codec/io/file_io.h).
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -14,15 +14,15 @@
 #include <string>
 #include <vector>
 
-#include "codec/canonical.h"
-#include "codec/decoder.h"
-#include "codec/encoder.h"
-#include "codec/file_io.h"
-#include "codec/inspect.h"
-#include "codec/mesh_io.h"
-#include "codec/selection.h"
-#include "codec/server.h"
-#include "codec/stream_decoder.h"
+#include "codec/decoding/canonical.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
+#include "codec/io/file_io.h"
+#include "codec/decoding/inspect.h"
+#include "codec/io/mesh_io.h"
+#include "codec/view/selection.h"
+#include "codec/view/server.h"
+#include "codec/decoding/stream_decoder.h"
 
 namespace {
 
@@ -381,7 +381,7 @@ bool ParseView(Args& args, vdpm::View* view, vdpm::DecisionSource* source, std::
   }
   view->visible_full = args.flags.count("--visible-full") > 0;
   // --thesis: the thesis's text where the default rules read it otherwise
-  // (codec/view.h, docs/thesis.md); the two options it sets can be given alone.
+  // (codec/view/view.h, docs/thesis.md); the two options it sets can be given alone.
   const bool thesis = args.flags.count("--thesis") > 0;
   view->theta_over_visible = view->resolution_in_splits = thesis;
   if (args.flags.count("--theta-over")) {

@@ -1,0 +1,196 @@
+#include "codec/coding/hierarchy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bitstream/byte_io.h"
+
+namespace vdpm {
+
+Vec3 ConeAxis(const NodeInfo& n) {
+  const double x = n.cone_axis_q[0], y = n.cone_axis_q[1], z = n.cone_axis_q[2];
+  const double len = std::sqrt(x * x + y * y + z * z);  // > 0: ReadHierarchy rejects a zero axis
+  return {x / len, y / len, z / len};
+}
+
+uint32_t QuantizeError(const Grid& g, double error) {
+  const double q = std::floor(error / g.step * kErrorUnitsPerStep + 0.5);
+  return q <= 0 ? 0 : q >= double(UINT32_MAX) ? UINT32_MAX : static_cast<uint32_t>(q);
+}
+
+std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
+  ByteWriter w;
+  w.Varint(h.tree.k);
+  w.Varint(h.tree.levels);
+  w.U8(static_cast<uint8_t>(h.grid.bits));
+  for (double c : h.grid.origin) w.F64(c);
+  w.F64(h.grid.step);
+  w.Varint(h.vertex_count);
+  w.Varint(h.face_count);
+  if (h.format_version >= 2) {
+    w.Varint(0);  // attribute_count: none in this draft revision
+    w.U8(h.vertex_map ? 1 : 0);
+  }
+  for (const NodeInfo& n : h.nodes) {
+    for (uint32_t c : n.center_q) w.Varint(c);
+    w.Varint(n.radius_q);
+    for (int8_t c : n.cone_axis_q) w.U8(static_cast<uint8_t>(c));
+    w.U8(static_cast<uint8_t>(n.cone_cos_q));
+    w.Varint(n.base_vertex_count);
+  }
+  for (const auto& layers : h.leaf_layers) {
+    w.Varint(layers.size() - 1);
+    w.Varint(layers[0].face_count);
+    w.Varint(layers[0].error_q);
+    for (size_t l = 1; l < layers.size(); ++l) {
+      w.Varint(layers[l].vertex_count - layers[l - 1].vertex_count);
+      w.Varint(layers[l].error_q);
+    }
+  }
+  if (h.format_version >= 2) {
+    w.U8(static_cast<uint8_t>(h.visibility_resolution));
+    if (h.visibility_resolution > 0)
+      for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+        WriteNodeVisibility(h.nodes[h.tree.LeafNode(leaf)].visibility, h.visibility_resolution, &w);
+  }
+  return w.Take();
+}
+
+StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t version) {
+  ByteReader r(data, size);
+  Hierarchy h;
+  if (!IsKnownFormatVersion(version)) return Status::Error("hierarchy: unknown format version " + std::to_string(version));
+  h.format_version = version;
+  h.tree.k = static_cast<uint32_t>(r.VarintAtMost(kMaxK, "k"));
+  h.tree.levels = static_cast<uint32_t>(r.VarintAtMost(64, "levels"));
+  if (!r.ok()) return Status::Error("hierarchy: " + r.error());
+  if (h.tree.k < 1 || h.tree.k > kMaxK) return Status::Error("hierarchy: k out of range (1.." + std::to_string(kMaxK) + ")");
+  if (h.tree.LevelSize(h.tree.levels) > kMaxLeaves)
+    return Status::Error("hierarchy: more than " + std::to_string(kMaxLeaves) + " leaves or levels out of range");
+  h.grid.bits = r.U8();
+  for (double& c : h.grid.origin) c = r.F64();
+  h.grid.step = r.F64();
+  if (h.grid.bits < kMinQbits || h.grid.bits > kMaxQbits) return Status::Error("hierarchy: qbits out of range (1..23)");
+  if (!std::isfinite(h.grid.origin[0]) || !std::isfinite(h.grid.origin[1]) || !std::isfinite(h.grid.origin[2]) ||
+      !std::isfinite(h.grid.step) || !(h.grid.step > 0))
+    return Status::Error("hierarchy: grid origin or step not finite and positive");
+  VDPM_RETURN_IF_ERROR(h.grid.CheckDecodesToFloat().Context("hierarchy"));
+  h.vertex_count = r.VarintAtMost(UINT32_MAX, "vertex_count");
+  h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
+  // Version 2's attribute streams are not specified yet (issue 15): the
+  // draft's only valid count is 0.
+  if (version >= 2) {
+    r.VarintAtMost(0, "attribute_count");
+    const uint8_t vertex_map = r.U8();
+    if (r.ok() && vertex_map > 1) r.Fail("vertex_map flag above 1");
+    h.vertex_map = vertex_map == 1;
+  }
+  const uint32_t node_count = h.tree.node_count();
+  // Every node record takes at least 9 bytes: bound before allocating.
+  if (!r.ok()) return Status::Error("hierarchy: " + r.error());
+  if (uint64_t(node_count) * kMinNodeRecordBytes > r.remaining()) return Status::Error("hierarchy: truncated node records");
+  h.nodes.resize(node_count);
+  for (NodeInfo& n : h.nodes) {
+    for (uint32_t& c : n.center_q) c = static_cast<uint32_t>(r.VarintAtMost(uint32_t(h.grid.max_value()), "sphere center"));
+    n.radius_q = static_cast<uint32_t>(r.VarintAtMost(kMaxRadius, "sphere radius"));
+    bool in_range = true, zero = true;
+    for (int8_t& c : n.cone_axis_q) {
+      c = static_cast<int8_t>(r.U8());
+      in_range = in_range && c != -128;
+      zero = zero && c == 0;
+    }
+    n.cone_cos_q = static_cast<int8_t>(r.U8());
+    n.base_vertex_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base_vertex_count"));
+    if (r.ok() && (!in_range || zero || n.cone_cos_q == -128)) r.Fail("normal cone axis zero or a value -128");
+  }
+  const uint32_t leaves = h.tree.leaf_count();
+  h.leaf_layers.resize(leaves);
+  uint64_t full_faces = 0;
+  for (uint32_t leaf = 0; leaf < leaves && r.ok(); ++leaf) {
+    uint64_t count = r.VarintAtMost(kMaxLayers, "layer_count");
+    if (!r.ok()) break;
+    // Each layer record takes at least 2 bytes: bound before allocating.
+    if (count * kMinLayerRecordBytes > r.remaining()) {
+      r.Fail("truncated layer records");
+      break;
+    }
+    auto& layers = h.leaf_layers[leaf];
+    layers.resize(count + 1);
+    NodeInfo& node = h.nodes[h.tree.LeafNode(leaf)];
+    layers[0].vertex_count = node.base_vertex_count;
+    layers[0].face_count = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "base face_count"));
+    layers[0].error_q = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "geometric_error"));
+    node.base_face_count = layers[0].face_count;
+    // An empty leaf (no base faces) has no base vertices and no layers.
+    if (layers[0].face_count == 0 && (count > 0 || layers[0].vertex_count > 0)) {
+      r.Fail("leaf " + std::to_string(leaf) + " is empty but has layers or base vertices");
+      break;
+    }
+    for (uint64_t l = 1; l <= count && r.ok(); ++l) {
+      const LayerInfo& prev = layers[l - 1];
+      const uint64_t added = r.VarintAtMost(UINT32_MAX, "added_vertices");
+      layers[l].error_q = static_cast<uint32_t>(r.VarintAtMost(UINT32_MAX, "geometric_error"));
+      if (!r.ok()) break;
+      // Each vertex split adds one vertex and two faces; a layer adds at
+      // least one (its rounds are nonempty).
+      const uint64_t vertices = prev.vertex_count + added, faces = prev.face_count + 2 * added;
+      if (added == 0 || vertices > UINT32_MAX || faces > UINT32_MAX)
+        r.Fail("leaf " + std::to_string(leaf) + " layer " + std::to_string(l) + " added_vertices out of range");
+      layers[l].vertex_count = static_cast<uint32_t>(vertices);
+      layers[l].face_count = static_cast<uint32_t>(faces);
+    }
+    if (!r.ok()) break;
+    full_faces += layers.back().face_count;
+  }
+  if (r.ok() && version >= 2) {
+    // Version 2: errors are bounds, non-increasing to 0 at full resolution.
+    for (uint32_t leaf = 0; leaf < leaves; ++leaf) {
+      auto& layers = h.leaf_layers[leaf];
+      for (size_t l = 0; l < layers.size(); ++l) {
+        layers[l].error_bound_q = layers[l].error_q;
+        if (l > 0 && layers[l].error_q > layers[l - 1].error_q)
+          return Status::Error("hierarchy: leaf " + std::to_string(leaf) + " layer " + std::to_string(l) +
+                               "'s error bound exceeds the coarser one");
+      }
+      if (layers.back().error_q != 0)
+        return Status::Error("hierarchy: leaf " + std::to_string(leaf) + "'s error bound at full resolution is not 0");
+    }
+    // Version 2: the leaves' visibility data (node_visibility.h).
+    h.visibility_resolution = r.U8();
+    if (r.ok() && h.visibility_resolution > 0) {
+      Status valid = CheckVisibilityResolution(h.visibility_resolution);
+      if (!valid.ok()) return valid.Context("hierarchy");
+      for (uint32_t leaf = 0; leaf < leaves && r.ok(); ++leaf)
+        h.nodes[h.tree.LeafNode(leaf)].visibility = ReadNodeVisibility(&r, h.visibility_resolution);
+    }
+  }
+  if (r.ok() && !r.at_end()) r.Fail("trailing bytes");
+  if (r.ok() && full_faces != h.face_count) r.Fail("leaf face counts do not add up to face_count");
+  if (!r.ok()) return Status::Error("hierarchy: " + r.error());
+  // Inner nodes' base face counts, bottom up.
+  for (uint32_t n = h.tree.first_leaf_node(); n-- > 0;) {
+    uint64_t sum = 0;
+    for (uint32_t c = 0; c < h.tree.k; ++c) sum += h.nodes[h.tree.Child(n, c)].base_face_count;
+    if (sum > UINT32_MAX) return Status::Error("hierarchy: node " + std::to_string(n) + " base face count too large");
+    h.nodes[n].base_face_count = static_cast<uint32_t>(sum);
+  }
+  for (uint32_t n = 0; n < node_count; ++n)
+    if (h.nodes[n].base_face_count == 0 && h.nodes[n].base_vertex_count > 0)
+      return Status::Error("hierarchy: node " + std::to_string(n) + " has base vertices but no base faces");
+  return h;
+}
+
+std::vector<ChunkId> ImpliedChunks(const Hierarchy& h) {
+  std::vector<ChunkId> ids;
+  for (uint32_t n = 0; n < h.tree.node_count(); ++n)
+    if (h.nodes[n].base_face_count > 0) ids.push_back({ChunkKind::kBase, n, 0});
+  uint32_t most_layers = 0;
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) most_layers = std::max(most_layers, h.layer_count(leaf));
+  for (uint32_t l = 1; l <= most_layers; ++l)
+    for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+      if (l <= h.layer_count(leaf)) ids.push_back({ChunkKind::kLayer, h.tree.LeafNode(leaf), l});
+  if (h.vertex_map) ids.push_back({ChunkKind::kVertexMap, 0, 0});
+  return ids;
+}
+
+}  // namespace vdpm

@@ -1,0 +1,82 @@
+// Enhancement layers (spec/vdpm-format.md section 11): one layer of a leaf
+// is a sequence of rounds; a round is a set of independent vertex splits
+// applied in ascending order of the split vertex's local id, no two of whose
+// split vertices are neighbours. Coded as one range-coded piece: the chunk's
+// position predictor, then per vertex a split flag (none for the neighbours
+// of a vertex that split earlier in the round; rounds and the layer end
+// where the hierarchy's vertex count says), and per split the wedge size
+// (as an offset from half of vs's face count), vl by its geometric rank
+// among vs's neighbours, and the new vertex's position as a residual from
+// the predictor's weighting of vs, the vertex across the new ring and the
+// rest of the ring, coded in the ring's frame (codec/coding/residual_frame.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bitstream/range_coder.h"
+#include "bitstream/status.h"
+#include "codec/coding/costs.h"
+#include "codec/coding/leaf_mesh.h"
+
+namespace vdpm {
+
+// The encoder's description of one split: which vertex splits, and the
+// vertices of the two faces it re-creates, in local ids.
+struct PlannedSplit {
+  uint32_t vs = 0, vl = 0, vr = 0;
+  GridPos position{0, 0, 0};
+};
+
+// The adaptive models of a leaf's layer chunks (spec section 11). Layer 1
+// starts with them all at one half; each later layer starts where the
+// leaf's previous layer left them (its statistics are the best prior there
+// is, and layer l needs layer l - 1 decoded anyway): the cow's file -2.1%.
+struct LayerModels {
+  // Split flags by a context both sides know before the flag: base border
+  // vertices (locked in the encoder, they rarely split), then interior
+  // vertices by face count.
+  static constexpr int kFlagContexts = 7;
+  BitModel flag[kFlagContexts];
+  // vl_rank by the bit length of the neighbour count, as a tree up to
+  // TreeModel::kMaxTreeBits bits (longer ones are coded directly).
+  TreeModel vl[TreeModel::kMaxTreeBits + 1];
+  // The wedge by the split vertex's face count (spec: wedge class).
+  static constexpr int kWedgeClasses = 4;
+  SIntModel wedge[kWedgeClasses];
+  // The residual in the ring's frame: two components along the surface
+  // (alike, so one model), one across it.
+  SIntModel tangent, normal;
+};
+
+// Encodes one layer of `rounds` with whichever predictor gives the shortest
+// chunk, and applies it to `mesh` (the state the decoder will have before
+// this layer). `models` holds the state the leaf's previous layer left
+// (fresh for layer 1) and is left as this layer leaves it. Each round must
+// be nonempty with distinct vs, no two of them neighbours in `mesh` as the
+// round starts. Fails if a split is not possible on `mesh` or breaks that
+// rule.
+StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
+                                           LayerModels* models);
+
+// The most vertex splits a layer chunk of `size` bytes may hold (spec
+// section 13, Limits); DecodeLayer rejects a layer that the hierarchy says
+// adds more vertices.
+constexpr uint64_t kMaxSplitsPerLayerByte = 160;
+inline uint64_t MaxSplitsInLayerChunk(size_t size) { return kMaxSplitsPerLayerByte * (uint64_t(size) + kRangeTailBytes); }
+
+// The most faces a split vertex may lie in (spec section 11, step 4): it
+// keeps every vl score (a sum of squared grid distances, each below 2^48)
+// below 2^63.
+constexpr uint32_t kMaxSplitFaces = 32768;
+
+// Decodes one layer against `mesh` and applies it (mesh->UndoLastSplit()
+// undoes its splits one by one, mesh->LastSplit() describes each). The layer
+// must bring the leaf to `expected_vertex_count` vertices (the hierarchy's
+// figure). `models` as for EncodeLayer: the state the leaf's previous layer
+// left, updated. On error `mesh` holds the splits applied before the bad
+// one and `models` is spent; the caller undoes or discards both.
+Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
+                   LayerModels* models, ByteCosts* costs);
+
+}  // namespace vdpm

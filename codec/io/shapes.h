@@ -1,0 +1,19 @@
+// Procedural meshes for tests, conformance vectors and benchmarks.
+#pragma once
+
+#include "codec/io/mesh.h"
+
+namespace vdpm::shapes {
+
+// A UV sphere of unit radius: `slices` around, `stacks` from pole to pole.
+// 38 x 21 has the vertex and face counts of the thesis's BALL (762 and 1520), our
+// stand-in for it: the thesis does not give its BALL's shape beyond them.
+Mesh UvSphere(int slices, int stacks);
+// A wavy (n+1) x (n+1) grid of vertices near z = 0: an open surface.
+Mesh WavyGrid(int n);
+// `b` moved by `dx` along x, appended to `a`: a mesh of several components.
+Mesh Join(Mesh a, const Mesh& b, double dx);
+// A tetrahedron: four faces.
+Mesh Tetrahedron();
+
+}  // namespace vdpm::shapes

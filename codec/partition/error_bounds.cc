@@ -1,0 +1,434 @@
+#include "codec/partition/error_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+
+namespace vdpm {
+namespace {
+
+Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Vec3 Mid(const Vec3& a, const Vec3& b) { return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}; }
+Vec3 Centroid(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
+}
+
+double PointSegment2(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = Sub(b, a), ap = Sub(p, a);
+  const double len2 = Dot(ab, ab);
+  double t = len2 > 0 ? Dot(ap, ab) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const Vec3 d{ap[0] - t * ab[0], ap[1] - t * ab[1], ap[2] - t * ab[2]};
+  return Dot(d, d);
+}
+
+// The farthest any point of triangle abc lies from its nearest corner: the
+// circumradius when no angle is obtuse, else half the longest side (the
+// corners' Voronoi cells then meet the longest side within half of it).
+double CoveringRadius(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double ea = Dot(Sub(b, c), Sub(b, c)), eb = Dot(Sub(c, a), Sub(c, a)), ec = Dot(Sub(a, b), Sub(a, b));
+  const double longest = std::max({ea, eb, ec});
+  if (2 * longest >= ea + eb + ec) return std::sqrt(longest) / 2;  // longest^2 >= sum of the other two
+  const Vec3 n = Cross(Sub(b, a), Sub(c, a));
+  const double twice_area = std::sqrt(Dot(n, n));
+  if (!(twice_area > 0)) return std::sqrt(longest) / 2;
+  return std::sqrt(ea * eb * ec) / (2 * twice_area);
+}
+
+double BoxDistance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = p[k] < lo[k] ? lo[k] - p[k] : p[k] > hi[k] ? p[k] - hi[k] : 0;
+    d2 += d * d;
+  }
+  return d2;
+}
+
+std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
+  std::array<Vec3, 3> key{a, b, c};
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+}  // namespace
+
+double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Voronoi regions of the triangle's corners, edges and face, in turn.
+  const Vec3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
+  const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return Dot(ap, ap);
+  const Vec3 bp = Sub(p, b);
+  const double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return Dot(bp, bp);
+  const Vec3 cp = Sub(p, c);
+  const double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return Dot(cp, cp);
+  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return PointSegment2(p, a, b);
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return PointSegment2(p, a, c);
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return PointSegment2(p, b, c);
+  const double denom = va + vb + vc;
+  if (!(denom > 0))  // degenerate: the nearest of its sides
+    return std::min({PointSegment2(p, a, b), PointSegment2(p, b, c), PointSegment2(p, a, c)});
+  const double v = vb / denom, w = vc / denom;
+  const Vec3 q{ap[0] - ab[0] * v - ac[0] * w, ap[1] - ab[1] * v - ac[1] * w, ap[2] - ab[2] * v - ac[2] * w};
+  return Dot(q, q);
+}
+
+TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
+  const auto& P = surface.positions;
+  const auto& F = surface.faces;
+  order_.resize(F.size());
+  std::iota(order_.begin(), order_.end(), 0u);
+  keys_.reserve(F.size());
+  for (const Triangle& t : F) keys_.push_back(SortedCorners(P[t[0]], P[t[1]], P[t[2]]));
+  std::sort(keys_.begin(), keys_.end());
+  if (F.empty()) return;
+  std::vector<Vec3> centre(F.size());
+  for (size_t f = 0; f < F.size(); ++f) centre[f] = Centroid(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
+  // Top-down: split each node's faces at the median centroid along the box's
+  // longest side (ties by face index, so the tree is the same everywhere).
+  nodes_.reserve(F.size() / 2 + 2);
+  nodes_.push_back({{0, 0, 0}, {0, 0, 0}, 0, static_cast<uint32_t>(F.size())});
+  std::vector<uint32_t> pending{0};
+  constexpr uint32_t kLeafFaces = 4;
+  while (!pending.empty()) {
+    const uint32_t n = pending.back();
+    pending.pop_back();
+    const uint32_t first = nodes_[n].first, count = nodes_[n].count;
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t i = first; i < first + count; ++i)
+      for (uint32_t v : F[order_[i]])
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], P[v][k]), hi[k] = std::max(hi[k], P[v][k]);
+    nodes_[n].lo = lo;
+    nodes_[n].hi = hi;
+    if (count <= kLeafFaces) continue;
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    const uint32_t half = count / 2;
+    std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+                     [&](uint32_t x, uint32_t y) {
+                       return centre[x][axis] != centre[y][axis] ? centre[x][axis] < centre[y][axis] : x < y;
+                     });
+    const uint32_t left = static_cast<uint32_t>(nodes_.size());
+    nodes_.push_back({lo, hi, first, half});
+    nodes_.push_back({lo, hi, first + half, count - half});
+    nodes_[n].first = left;
+    nodes_[n].count = 0;
+    pending.push_back(left);
+    pending.push_back(left + 1);
+  }
+}
+
+double TriangleBvh::FaceDistance2(const Vec3& p, uint32_t face) const {
+  const Triangle& t = surface_.faces[face];
+  const auto& P = surface_.positions;
+  return PointTriangleDistance2(p, P[t[0]], P[t[1]], P[t[2]]);
+}
+
+TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
+  Hit best{INFINITY, UINT32_MAX};
+  if (nodes_.empty()) return best;
+  if (hint < surface_.faces.size()) best = {FaceDistance2(p, hint), hint};
+  // Depth first, the nearer child first; a node no nearer than the best
+  // face so far is skipped.
+  uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (BoxDistance2(p, node.lo, node.hi) >= best.distance2) continue;
+    if (node.count > 0) {
+      for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const uint32_t f = order_[i];
+        const double d2 = FaceDistance2(p, f);
+        if (d2 < best.distance2) best = {d2, f};
+      }
+      continue;
+    }
+    const double dl = BoxDistance2(p, nodes_[node.first].lo, nodes_[node.first].hi);
+    const double dr = BoxDistance2(p, nodes_[node.first + 1].lo, nodes_[node.first + 1].hi);
+    // The depth is about log2(faces / 4) + 1, far below the stack's size.
+    if (dl <= dr) {
+      stack[top++] = node.first + 1;
+      stack[top++] = node.first;
+    } else {
+      stack[top++] = node.first;
+      stack[top++] = node.first + 1;
+    }
+  }
+  return best;
+}
+
+bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
+  return std::binary_search(keys_.begin(), keys_.end(), SortedCorners(a, b, c));
+}
+
+namespace {
+
+// The largest, over a triangle, of min over t of sum_i lambda_i a[t][i]
+// (lambda the barycentric coordinates): the lower envelope of k linear
+// functions is concave and piecewise linear, so its maximum is at a corner,
+// where two functions meet on a side, or where three meet inside; all are
+// tried.
+double EnvelopeMax(const double (*a)[3], int k) {
+  auto at = [&](const double l[3]) {
+    double v = INFINITY;
+    for (int t = 0; t < k; ++t) v = std::min(v, a[t][0] * l[0] + a[t][1] * l[1] + a[t][2] * l[2]);
+    return v;
+  };
+  double best = 0;
+  for (int i = 0; i < 3; ++i) {
+    double l[3] = {0, 0, 0};
+    l[i] = 1;
+    best = std::max(best, at(l));
+  }
+  for (int s = 0; s < k; ++s)
+    for (int t = s + 1; t < k; ++t) {
+      const double g[3] = {a[s][0] - a[t][0], a[s][1] - a[t][1], a[s][2] - a[t][2]};
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        if (!(g[i] * g[j] < 0)) continue;
+        double l[3] = {0, 0, 0};
+        const double u = g[i] / (g[i] - g[j]);
+        l[i] = 1 - u, l[j] = u;
+        best = std::max(best, at(l));
+      }
+      for (int r = t + 1; r < k; ++r) {
+        const Vec3 h{a[s][0] - a[r][0], a[s][1] - a[r][1], a[s][2] - a[r][2]};
+        Vec3 l = Cross({g[0], g[1], g[2]}, h);
+        const double sum = l[0] + l[1] + l[2];
+        if (!(std::abs(sum) > 0)) continue;
+        for (double& x : l) x /= sum;
+        if (l[0] < 0 || l[1] < 0 || l[2] < 0) continue;
+        best = std::max(best, at(l.data()));
+      }
+    }
+  return best;
+}
+
+// A triangle of one surface (part of a face) with candidate faces of the
+// other surface and the distances of its corners to each: the corners'
+// distances to the other surface are at most the smallest of these.
+struct Piece {
+  static constexpr int kMaxCandidates = 4;
+  double upper;        // no point of the triangle is farther than this
+  Vec3 p[3];
+  uint32_t face[kMaxCandidates];
+  double a[kMaxCandidates][3];  // a[t][i]: distance from p[i] to face[t]
+  uint32_t count;
+  uint32_t direction;  // 0: a's piece measured to b, 1: b's to a
+  bool operator<(const Piece& o) const { return upper < o.upper; }
+};
+
+class Refiner {
+ public:
+  Refiner(const TriangleBvh* to[2], const HausdorffOptions& options) : to_{to[0], to[1]}, options_(options) {}
+
+  double tolerance() const { return std::max(options_.relative_tolerance * lower_, options_.absolute_tolerance); }
+  // A piece is settled once its bound is at most this.
+  double settle() const { return std::max(lower_ + tolerance(), options_.floor); }
+  void SeeDistance(double d) { lower_ = std::max(lower_, d); }
+  double lower() const { return lower_; }
+
+  // Adds face f to the piece's candidates (if new), replacing, when they
+  // are as many as they may be, the one farthest from the corners.
+  void AddCandidate(Piece* piece, uint32_t f) const {
+    if (f == UINT32_MAX || std::find(piece->face, piece->face + piece->count, f) != piece->face + piece->count) return;
+    uint32_t slot = piece->count;
+    if (slot == Piece::kMaxCandidates) {
+      double worst = -1;
+      for (uint32_t t = 0; t < piece->count; ++t) {
+        const double sum = piece->a[t][0] + piece->a[t][1] + piece->a[t][2];
+        if (sum > worst) worst = sum, slot = t;
+      }
+    } else {
+      ++piece->count;
+    }
+    piece->face[slot] = f;
+    for (int i = 0; i < 3; ++i) piece->a[slot][i] = std::sqrt(to_[piece->direction]->FaceDistance2(piece->p[i], f));
+  }
+
+  // Bounds `piece` (corners, candidates and their distances, direction
+  // set), then settles it or keeps it for refinement.
+  void Add(Piece piece) {
+    double corner[3] = {INFINITY, INFINITY, INFINITY};
+    for (uint32_t t = 0; t < piece.count; ++t)
+      for (int i = 0; i < 3; ++i) corner[i] = std::min(corner[i], piece.a[t][i]);
+    // Lipschitz, from the corners' distances (bounded by the candidates').
+    double upper = std::max({corner[0], corner[1], corner[2]}) + CoveringRadius(piece.p[0], piece.p[1], piece.p[2]);
+    // Convexity: each candidate's distance is below its interpolation.
+    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    if (upper > settle()) {
+      // The centroid, measured exactly: a distance attained, and its nearest
+      // face, the likeliest to hold the middle, as a candidate.
+      const TriangleBvh::Hit hit =
+          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[0]);
+      SeeDistance(std::sqrt(hit.distance2));
+      AddCandidate(&piece, hit.face);
+      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    }
+    piece.upper = upper;
+    if (upper <= settle())
+      settled_ = std::max(settled_, upper);
+    else
+      pending_.push(piece);
+  }
+
+  // Splits pieces, the largest bound first, until every bound is within the tolerance
+  // of the largest distance seen, or the split budget is spent. Returns the
+  // bound.
+  double Finish() {
+    size_t splits = 0;
+    while (!pending_.empty()) {
+      const Piece piece = pending_.top();
+      if (piece.upper <= settle() || splits >= options_.max_refinements) {
+        settled_ = std::max(settled_, piece.upper);  // the largest left
+        break;
+      }
+      pending_.pop();
+      ++splits;
+      Split(piece);
+    }
+    return std::max({lower_, settled_, options_.floor});
+  }
+
+ private:
+  // Into four at the sides' midpoints; the children keep the candidates.
+  void Split(const Piece& piece) {
+    const TriangleBvh& to = *to_[piece.direction];
+    Vec3 m[3];
+    double am[Piece::kMaxCandidates][3];  // am[t][k]: midpoint k's distance to candidate t
+    for (int k = 0; k < 3; ++k) {  // m[k]: midpoint of side p[k] p[k+1]
+      m[k] = Mid(piece.p[k], piece.p[(k + 1) % 3]);
+      for (uint32_t t = 0; t < piece.count; ++t) am[t][k] = std::sqrt(to.FaceDistance2(m[k], piece.face[t]));
+    }
+    // Corners of each child: 0..2 the piece's corners, 3..5 the midpoints.
+    static constexpr int kChildren[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
+    for (const auto& corners : kChildren) {
+      Piece q;
+      q.direction = piece.direction;
+      q.count = piece.count;
+      std::copy(piece.face, piece.face + piece.count, q.face);
+      for (int i = 0; i < 3; ++i) {
+        const int c = corners[i];
+        q.p[i] = c < 3 ? piece.p[c] : m[c - 3];
+        for (uint32_t t = 0; t < piece.count; ++t) q.a[t][i] = c < 3 ? piece.a[t][c] : am[t][c - 3];
+      }
+      Add(q);
+    }
+  }
+
+  const TriangleBvh* to_[2];
+  HausdorffOptions options_;
+  double lower_ = 0, settled_ = 0;
+  std::priority_queue<Piece> pending_;  // the largest bound on top
+};
+
+}  // namespace
+
+HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const TriangleBvh& b_index,
+                                        const HausdorffOptions& options) {
+  const TriangleSurface& b = b_index.surface();
+  if (a.faces.empty() || b.faces.empty())
+    return a.faces.empty() && b.faces.empty() ? HausdorffBounds{0, 0} : HausdorffBounds{0, INFINITY};
+  const TriangleBvh a_index(a);
+  const TriangleSurface* from[2] = {&a, &b};
+  const TriangleBvh* to[2] = {&b_index, &a_index};
+  // Faces of one surface that are faces of the other lie on it: skipped.
+  std::vector<std::vector<uint32_t>> open(2);
+  for (int dir = 0; dir < 2; ++dir) {
+    const auto& P = from[dir]->positions;
+    for (uint32_t f = 0; f < from[dir]->faces.size(); ++f) {
+      const Triangle& t = from[dir]->faces[f];
+      if (!to[dir]->HasFace(P[t[0]], P[t[1]], P[t[2]])) open[dir].push_back(f);
+    }
+  }
+  if (open[0].empty() && open[1].empty()) return {0, 0};
+  // Exact distances of the open faces' corners first: the largest is the
+  // first lower bound, against which faces are settled.
+  std::vector<std::vector<TriangleBvh::Hit>> corner(2);
+  Refiner refiner(to, options);
+  for (int dir = 0; dir < 2; ++dir) {
+    const auto& P = from[dir]->positions;
+    corner[dir].assign(P.size(), {-1, UINT32_MAX});
+    uint32_t hint = UINT32_MAX;
+    for (uint32_t f : open[dir])
+      for (uint32_t v : from[dir]->faces[f]) {
+        if (corner[dir][v].distance2 >= 0) continue;
+        corner[dir][v] = to[dir]->Nearest(P[v], hint);
+        hint = corner[dir][v].face;
+        refiner.SeeDistance(std::sqrt(corner[dir][v].distance2));
+      }
+  }
+  for (uint32_t dir = 0; dir < 2; ++dir) {
+    const auto& P = from[dir]->positions;
+    for (uint32_t f : open[dir]) {
+      Piece piece;
+      piece.direction = dir;
+      piece.count = 0;
+      for (int k = 0; k < 3; ++k) piece.p[k] = P[from[dir]->faces[f][k]];
+      for (int k = 0; k < 3; ++k) refiner.AddCandidate(&piece, corner[dir][from[dir]->faces[f][k]].face);
+      refiner.Add(piece);
+    }
+  }
+  const double upper = refiner.Finish();
+  return {refiner.lower(), upper};
+}
+
+HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const TriangleSurface& b,
+                                        const HausdorffOptions& options) {
+  const TriangleBvh b_index(b);
+  return HausdorffDistanceBounds(a, b_index, options);
+}
+
+uint32_t QuantizeErrorBoundUp(double grid_steps) {
+  if (grid_steps == 0) return 0;
+  // The margin covers the rounding of the distances (coordinates below 2^24,
+  // squared sums exact to about 2^-52 of their size).
+  const double units = grid_steps * 16 * (1 + 1e-9) + 1e-6;
+  if (!(units < 4294967295.0)) return UINT32_MAX;
+  return static_cast<uint32_t>(std::ceil(units));
+}
+
+TriangleSurface GridSurface(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces) {
+  TriangleSurface s;
+  s.positions.reserve(positions.size());
+  for (const GridPos& q : positions) s.positions.push_back({double(q[0]), double(q[1]), double(q[2])});
+  s.faces = faces;
+  return s;
+}
+
+LeafErrorBounds::LeafErrorBounds(const std::vector<GridPos>& full_positions, const std::vector<Triangle>& full_faces,
+                                 const HausdorffOptions& options)
+    : full_(GridSurface(full_positions, full_faces)), full_index_(full_), options_(options) {}
+
+void LeafErrorBounds::AddResolution(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces) {
+  resolutions_.push_back(GridSurface(positions, faces));
+}
+
+void LeafErrorBounds::AddFullResolution() { resolutions_.emplace_back(); full_added_ = true; }
+
+std::vector<uint32_t> LeafErrorBounds::Quantized() const {
+  // Finest first: a resolution's bound need not be refined below the next
+  // finer one's, which the non-increasing sequence takes anyway.
+  std::vector<uint32_t> out(resolutions_.size());
+  double later = 0;
+  for (size_t i = resolutions_.size(); i-- > 0;) {
+    if (!(full_added_ && i + 1 == resolutions_.size())) {
+      HausdorffOptions options = options_;
+      options.floor = std::max(options.floor, later);
+      later = std::max(later, HausdorffDistanceBounds(resolutions_[i], full_index_, options).upper);
+    }
+    out[i] = QuantizeErrorBoundUp(later);
+  }
+  return out;
+}
+
+}  // namespace vdpm

@@ -1,0 +1,253 @@
+#include "codec/partition/node_visibility.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "codec/io/byte_source.h"
+#include "codec/decoding/decoder.h"
+#include "codec/coding/encoder.h"
+#include "codec/testing/test_support.h"
+#include "codec/view/view.h"
+
+namespace vdpm {
+namespace {
+
+Vec3 RandomDirection(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  Vec3 d{g(rng), g(rng), g(rng)};
+  const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  return {d[0] / n, d[1] / n, d[2] / n};
+}
+double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+TEST(NodeVisibility, CellsCoverTheSphere) {
+  std::mt19937 rng(7);
+  for (uint32_t n : {2u, 4u, 8u, 16u}) {
+    ASSERT_TRUE(CheckVisibilityResolution(n).ok());
+    for (uint32_t c = 0; c < n * n; ++c) EXPECT_EQ(OctahedralCell(CellCentre(c, n), n), c) << "resolution " << n << " cell " << c;
+    std::vector<int> hits(n * n, 0);
+    for (int i = 0; i < 20000; ++i) {
+      const uint32_t c = OctahedralCell(RandomDirection(rng), n);
+      ASSERT_LT(c, n * n);
+      ++hits[c];
+    }
+    for (uint32_t c = 0; c < n * n; ++c) EXPECT_GT(hits[c], 0) << "resolution " << n << " cell " << c;
+  }
+  for (uint32_t bad : {0u, 1u, 3u, 18u}) EXPECT_FALSE(CheckVisibilityResolution(bad).ok()) << bad;
+}
+
+// CellCos is the largest dot over the cell: never below a direction of the
+// cell (the bound), and reached by one (sampled, so within the samples' spacing).
+TEST(NodeVisibility, CellCosIsTheCellsLargestDot) {
+  std::mt19937 rng(11);
+  for (uint32_t n : {2u, 6u, 8u}) {
+    std::vector<std::vector<Vec3>> in_cell(n * n);
+    for (int i = 0; i < 100000; ++i) {
+      const Vec3 d = RandomDirection(rng);
+      in_cell[OctahedralCell(d, n)].push_back(d);
+    }
+    for (const Vec3& pole : {Vec3{0, 0, 1}, Vec3{0, 0, -1}, Vec3{1, 0, 0}, Vec3{0, -1, 0}})
+      in_cell[OctahedralCell(pole, n)].push_back(pole);
+    for (int i = 0; i < 40; ++i) {
+      const Vec3 v = RandomDirection(rng);
+      for (uint32_t c = 0; c < n * n; ++c) {
+        double sampled = -1;
+        for (const Vec3& d : in_cell[c]) sampled = std::max(sampled, Dot(d, v));
+        const double bound = CellCos(c, n, v);
+        EXPECT_GE(bound, sampled - 1e-12) << "resolution " << n << " cell " << c;
+        EXPECT_LE(bound, sampled + 0.04) << "resolution " << n << " cell " << c;
+      }
+      EXPECT_EQ(CellCos(OctahedralCell(v, n), n, v), 1);
+    }
+  }
+}
+
+std::vector<LeafVertices> CowLeaves(Hierarchy* h, uint32_t levels = 3) {
+  EncodeReport report;
+  EncodeOptions options;
+  options.levels = levels;
+  auto file = EncodeMesh(test::Cow(), options, &report);
+  EXPECT_TRUE(file.ok());
+  *h = report.hierarchy;
+  auto decoder = Decoder::Open(std::make_unique<MemorySource>(file->data(), file->size()));
+  EXPECT_TRUE(decoder.ok());
+  std::vector<int> full(h->tree.leaf_count());
+  for (uint32_t leaf = 0; leaf < full.size(); ++leaf) full[leaf] = h->layer_count(leaf);
+  EXPECT_TRUE((*decoder)->Select(full).ok());
+  return LeafVertexNormals((*decoder)->Mesh(), h->tree.leaf_count());
+}
+
+TEST(NodeVisibility, EncoderFillsTheDataOfTheDecodedMesh) {
+  Hierarchy h;
+  const std::vector<LeafVertices> leaves = CowLeaves(&h);
+  ASSERT_EQ(h.visibility_resolution, kDefaultVisibilityResolution);
+  const std::vector<NodeVisibility> recomputed = ComputeLeafVisibility(leaves, h.visibility_resolution);
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+    const NodeVisibility& stored = h.nodes[h.tree.LeafNode(leaf)].visibility;
+    EXPECT_FALSE(stored.empty());
+    EXPECT_TRUE(stored == recomputed[leaf]) << "leaf " << leaf;
+    EXPECT_EQ(stored.vertex_cells.size(), stored.vertex_weights.size());
+    EXPECT_EQ(*std::max_element(stored.vertex_weights.begin(), stored.vertex_weights.end()), 255);
+  }
+}
+
+TEST(NodeVisibility, V1HierarchyStaysWithoutIt) {
+  Hierarchy h;
+  CowLeaves(&h);
+  h.format_version = 1;
+  Hierarchy without = h;
+  without.visibility_resolution = 0;
+  for (NodeInfo& n : without.nodes) n.visibility = NodeVisibility();
+  EXPECT_EQ(WriteHierarchy(h), WriteHierarchy(without));
+  const std::vector<uint8_t> bytes = WriteHierarchy(h);
+  auto read = ReadHierarchy(bytes.data(), bytes.size(), 1);
+  ASSERT_TRUE(read.ok());
+  EXPECT_EQ(read->visibility_resolution, 0u);
+}
+
+TEST(NodeVisibility, Version2HierarchyCarriesIt) {
+  Hierarchy h;
+  CowLeaves(&h);
+  ASSERT_EQ(h.format_version, 2);
+  ASSERT_GT(h.visibility_resolution, 0u);
+  const std::vector<uint8_t> bytes = WriteHierarchy(h);
+  auto read = ReadHierarchy(bytes.data(), bytes.size(), 2);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  EXPECT_EQ(read->visibility_resolution, h.visibility_resolution);
+  for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
+    EXPECT_EQ(read->nodes[h.tree.LeafNode(leaf)].visibility, h.nodes[h.tree.LeafNode(leaf)].visibility) << leaf;
+  // An odd resolution is refused (the byte after the leaf records).
+  Hierarchy odd = h;
+  odd.visibility_resolution = 0;
+  const size_t at = WriteHierarchy(odd).size() - 1;
+  std::vector<uint8_t> bad = bytes;
+  bad[at] = 7;
+  EXPECT_FALSE(ReadHierarchy(bad.data(), bad.size(), 2).ok());
+  for (size_t n = at; n < bytes.size(); ++n) EXPECT_FALSE(ReadHierarchy(bytes.data(), n, 2).ok()) << n;
+}
+
+TEST(NodeVisibility, RecordsRoundTrip) {
+  Hierarchy h;
+  const std::vector<LeafVertices> leaves = CowLeaves(&h);
+  for (uint32_t n : {2u, 6u, 8u, 16u}) {
+    const std::vector<NodeVisibility> data = ComputeLeafVisibility(leaves, n);
+    ByteWriter w;
+    for (const NodeVisibility& d : data) WriteNodeVisibility(d, n, &w);
+    ByteReader r(w.bytes());
+    for (const NodeVisibility& d : data) EXPECT_TRUE(ReadNodeVisibility(&r, n) == d) << "resolution " << n;
+    EXPECT_TRUE(r.ok()) << r.error();
+    EXPECT_TRUE(r.at_end());
+  }
+  // An empty leaf: two empty masks.
+  ByteWriter w;
+  WriteNodeVisibility(NodeVisibility(), 8, &w);
+  EXPECT_EQ(w.size(), 16u);
+  ByteReader r(w.bytes());
+  EXPECT_TRUE(ReadNodeVisibility(&r, 8).empty());
+  EXPECT_TRUE(r.ok());
+}
+
+// `bytes` read as one record of resolution 6 (36 cells: 5 mask bytes each).
+std::string ReadError(const std::vector<uint8_t>& bytes) {
+  ByteReader r(bytes);
+  NodeVisibility v = ReadNodeVisibility(&r, 6);
+  EXPECT_TRUE(r.ok() || v.empty());
+  return r.ok() ? "" : r.error();
+}
+
+TEST(NodeVisibility, BadRecordsAreRejected) {
+  // Vertex cell 3, face cells 3 and 4, weight 9: valid.
+  const std::vector<uint8_t> good = {0x08, 0, 0, 0, 0, 0x18, 0, 0, 0, 0, 9};
+  EXPECT_EQ(ReadError(good), "");
+  auto with = [&](size_t at, uint8_t value) {
+    std::vector<uint8_t> b = good;
+    b[at] = value;
+    return b;
+  };
+  EXPECT_NE(ReadError(with(10, 0)).find("weight 0"), std::string::npos);
+  EXPECT_NE(ReadError(with(4, 0x10)).find("past the 36 cells"), std::string::npos);  // bit 36
+  EXPECT_NE(ReadError(with(9, 0x80)).find("past the 36 cells"), std::string::npos);  // bit 39 of the face mask
+  EXPECT_NE(ReadError(with(5, 0)).find("vertex cells without face cells"), std::string::npos);
+  EXPECT_NE(ReadError({0, 0, 0, 0, 0, 0x18, 0, 0, 0, 0}).find("face cells without vertex cells"), std::string::npos);
+  // Truncated: every prefix fails, none reads past its end.
+  for (size_t n = 0; n < good.size(); ++n) {
+    std::vector<uint8_t> cut(good.begin(), good.begin() + n);
+    EXPECT_NE(ReadError(cut), "") << n << " bytes";
+  }
+}
+
+TEST(NodeVisibility, ScreenSpaceVisibilityIsConservative) {
+  Hierarchy h;
+  const std::vector<LeafVertices> leaves = CowLeaves(&h, 6);  // 64 leaves: some face away
+  const Vec3 centre = SphereCenter(h.grid, h.nodes[0]);
+  const double radius = SphereRadius(h.grid, h.nodes[0]);
+  std::mt19937 rng(3);
+  Hierarchy cones_only = h;
+  cones_only.visibility_resolution = 0;
+  int hidden_by_vertices = 0, hidden_by_hierarchy = 0, hidden_by_cones = 0;
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 d = RandomDirection(rng);
+    const double at = std::uniform_real_distribution<double>(1.2, 4)(rng) * radius;
+    View view;
+    view.eye = Vec3{centre[0] + at * d[0], centre[1] + at * d[1], centre[2] + at * d[2]};
+    view.fov_degrees = 170;  // the whole mesh in the frustum: the test is the faces'
+    const auto from_vertices = DecideFromVertices(leaves, h, view, ViewingMode::kStatic);
+    const auto from_hierarchy = DecideFromHierarchy(h, view, ViewingMode::kStatic);
+    const auto from_cones = DecideFromHierarchy(cones_only, view, ViewingMode::kStatic);
+    for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+      hidden_by_cones += !from_cones[leaf].visible;
+      if (from_vertices[leaf].visible) {
+        EXPECT_TRUE(from_hierarchy[leaf].visible) << "view " << i << " leaf " << leaf;
+      }
+      hidden_by_vertices += !from_vertices[leaf].visible;
+      hidden_by_hierarchy += !from_hierarchy[leaf].visible;
+    }
+  }
+  // Not vacuous: leaves face away, and the bounds find part of them (the
+  // sphere's radius makes them loose this close; measured: 280 of 703, the
+  // cells alone 172, the cone alone 253).
+  std::printf("hidden leaves: %d by the faces, %d by the cells, %d by the cones\n", hidden_by_vertices,
+              hidden_by_hierarchy, hidden_by_cones);
+  EXPECT_GT(hidden_by_vertices, 200);
+  EXPECT_GT(hidden_by_hierarchy, hidden_by_vertices / 5);
+  EXPECT_GE(hidden_by_hierarchy, hidden_by_cones) << "the cells only add to the cone's test";
+}
+
+TEST(NodeVisibility, CosinesFollowTheVertices) {
+  Hierarchy h;
+  const std::vector<LeafVertices> leaves = CowLeaves(&h);
+  Hierarchy cones_only = h;
+  cones_only.visibility_resolution = 0;
+  std::mt19937 rng(5);
+  double static_error = 0, cone_static_error = 0;
+  int samples = 0;
+  for (int i = 0; i < 200; ++i) {
+    View view;
+    view.direction = RandomDirection(rng);
+    const auto exact = DecideFromVertices(leaves, h, view, ViewingMode::kStatic);
+    const auto data = DecideFromHierarchy(h, view, ViewingMode::kStatic);
+    const auto cones = DecideFromHierarchy(cones_only, view, ViewingMode::kStatic);
+    const auto exact_dynamic = DecideFromVertices(leaves, h, view, ViewingMode::kDynamic);
+    const auto data_dynamic = DecideFromHierarchy(h, view, ViewingMode::kDynamic);
+    for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
+      static_error += std::fabs(data[leaf].cos_theta - exact[leaf].cos_theta);
+      cone_static_error += std::fabs(cones[leaf].cos_theta - exact[leaf].cos_theta);
+      ++samples;
+      // Dynamic: the cells bound the nearest normal, so never fewer layers.
+      EXPECT_GE(data_dynamic[leaf].cos_theta, exact_dynamic[leaf].cos_theta - 1e-9) << "view " << i << " leaf " << leaf;
+      EXPECT_GE(data_dynamic[leaf].layers, exact_dynamic[leaf].layers);
+      if (exact_dynamic[leaf].visible) {
+        EXPECT_TRUE(data_dynamic[leaf].visible);
+      }
+    }
+  }
+  // Measured on the cow at resolution 8: a mean error of 0.010 (the cones': 0.12).
+  EXPECT_LT(static_error / samples, 0.02);
+  EXPECT_GT(cone_static_error, 4 * static_error) << "the cones alone should do worse";
+}
+
+}  // namespace
+}  // namespace vdpm

@@ -1,0 +1,352 @@
+#include "codec/partition/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "codec/coding/layer_coding.h"
+
+namespace vdpm {
+namespace {
+
+struct Quadric {
+  double a[10] = {0};  // symmetric 4x4: xx xy xz xw yy yz yw zz zw ww
+  double weight = 0;   // total area of the planes
+  void AddPlane(double nx, double ny, double nz, double d, double w) {
+    double p[4] = {nx, ny, nz, d};
+    int i = 0;
+    for (int r = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c) a[i++] += w * p[r] * p[c];
+    weight += w;
+  }
+  void Add(const Quadric& o) {
+    for (int i = 0; i < 10; ++i) a[i] += o.a[i];
+    weight += o.weight;
+  }
+  double Eval(const double x[3]) const {
+    double v[4] = {x[0], x[1], x[2], 1};
+    double s = 0;
+    int i = 0;
+    for (int r = 0; r < 4; ++r)
+      for (int c = r; c < 4; ++c) s += (r == c ? 1 : 2) * a[i++] * v[r] * v[c];
+    return std::max(s, 0.0);
+  }
+};
+
+// Faces each way round a long fan that Legal tests first (Simplifier::Legal).
+constexpr uint32_t kNearFaces = 8;
+
+using V3 = std::array<double, 3>;
+V3 ToV3(const GridPos& p) { return {double(p[0]), double(p[1]), double(p[2])}; }
+V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 Cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+class Simplifier {
+ public:
+  Simplifier(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces)
+      : pos_(positions), faces_(faces), alive_(faces.size(), true), vf_(positions.size()),
+        removed_(positions.size(), false), locked_(positions.size(), false), quadric_(positions.size()) {
+    for (uint32_t f = 0; f < faces_.size(); ++f)
+      for (uint32_t v : faces_[f]) vf_[v].push_back(f);
+    // Boundary (and hence locked) vertices: those on an edge with one face.
+    std::unordered_map<uint64_t, int> edge_count;
+    for (const Triangle& t : faces_)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t a = t[k], b = t[(k + 1) % 3];
+        ++edge_count[(uint64_t(std::min(a, b)) << 32) | std::max(a, b)];
+      }
+    for (const auto& [key, count] : edge_count)
+      if (count == 1) locked_[key >> 32] = locked_[key & 0xFFFFFFFFu] = true;
+    for (const Triangle& t : faces_) {
+      V3 p0 = ToV3(pos_[t[0]]), p1 = ToV3(pos_[t[1]]), p2 = ToV3(pos_[t[2]]);
+      V3 n = Cross(Sub(p1, p0), Sub(p2, p0));
+      double len = std::sqrt(Dot(n, n));
+      if (len == 0) continue;
+      Quadric q;
+      q.AddPlane(n[0] / len, n[1] / len, n[2] / len, -Dot(n, p0) / len, len / 2);
+      for (uint32_t v : t) quadric_[v].Add(q);
+    }
+  }
+
+  SimplifiedLeaf Run(const SimplifyOptions& options) {
+    rate_weight_ = options.rate_weight;
+    SimplifiedLeaf out;
+    std::vector<Collapse> candidates;
+    std::vector<uint32_t> touched(pos_.size(), 0);
+    for (uint32_t pass = 1; pass <= options.max_passes; ++pass) {
+      candidates.clear();
+      CacheNeighbors();
+      for (uint32_t v0 = 0; v0 < pos_.size(); ++v0) {
+        if (removed_[v0] || locked_[v0]) continue;
+        // The cheapest legal collapse, the first of equal cost: candidates
+        // tested in that order, the first legal one (the same collapse as
+        // testing, in neighbour order, each candidate cheaper than the best
+        // so far, which at a cone's apex tested most of them at O(valence)
+        // each).
+        const Ring ring = RingOf(v0);
+        scored_.clear();
+        for (uint32_t v1 : Cached(v0)) {
+          scored_.emplace_back();
+          Score(v0, v1, ring, &scored_.back());
+        }
+        order_.resize(scored_.size());
+        for (uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+        std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+          return scored_[a].cost != scored_[b].cost ? scored_[a].cost < scored_[b].cost : a < b;
+        });
+        for (uint32_t i : order_)
+          if (Legal(&scored_[i])) {
+            candidates.push_back(scored_[i]);
+            break;
+          }
+      }
+      if (candidates.empty()) break;
+      std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
+        return a.cost != b.cost ? a.cost < b.cost : a.v0 < b.v0;
+      });
+      size_t considered = std::max<size_t>(1, static_cast<size_t>(candidates.size() * options.pass_fraction));
+      std::vector<Collapse> accepted;
+      for (size_t i = 0; i < considered; ++i) {
+        const Collapse& c = candidates[i];
+        // Independence: a collapse changes only the faces around v0. After
+        // it, v1 and v1's new ring (which holds v0's old ring) are marked. A
+        // later collapse of the pass whose v0 and v1 are both unmarked has
+        // faces disjoint from every earlier one and a v1 whose ring is
+        // unchanged: its legality, found before the pass, still holds. The
+        // pass's vertex splits then move disjoint wedges, and no two of
+        // their split vertices are neighbours in the coarser mesh, which is
+        // what lets a layer chunk skip the flags of a split vertex's
+        // neighbours (spec section 11).
+        if (touched[c.v0] == pass || touched[c.v1] == pass) continue;
+        Apply(c);
+        Neighbors(c.v1, &nb0_);
+        touched[c.v0] = touched[c.v1] = pass;
+        for (uint32_t w : nb0_) touched[w] = pass;
+        accepted.push_back(c);
+      }
+      out.passes.push_back(std::move(accepted));
+    }
+    for (uint32_t f = 0; f < faces_.size(); ++f)
+      if (alive_[f]) out.base_faces.push_back(faces_[f]);
+    out.removed = removed_;
+    return out;
+  }
+
+ private:
+  void Neighbors(uint32_t v, std::vector<uint32_t>* out) const {
+    out->clear();
+    for (uint32_t f : vf_[v])
+      for (uint32_t w : faces_[f])
+        if (w != v) out->push_back(w);
+    std::sort(out->begin(), out->end());
+    out->erase(std::unique(out->begin(), out->end()), out->end());
+  }
+
+  // Sorted distinct neighbours of every vertex as a pass starts: the mesh
+  // does not change while the pass scores its candidates, and each list is
+  // asked for once per neighbour.
+  void CacheNeighbors() {
+    cached_start_.assign(pos_.size() + 1, 0);
+    cached_.clear();
+    for (uint32_t v = 0; v < pos_.size(); ++v) {
+      if (!removed_[v]) {
+        Neighbors(v, &nb0_);
+        cached_.insert(cached_.end(), nb0_.begin(), nb0_.end());
+      }
+      cached_start_[v + 1] = static_cast<uint32_t>(cached_.size());
+    }
+  }
+  VertexRange Cached(uint32_t v) const { return {cached_.data() + cached_start_[v], cached_.data() + cached_start_[v + 1]}; }
+
+  // The face with edge a -> b, looked for among the faces of whichever of a
+  // and b has fewer (the mesh is an oriented manifold: at most one face
+  // has it).
+  uint32_t FaceWithDirectedEdge(uint32_t a, uint32_t b) const {
+    for (uint32_t f : vf_[vf_[a].size() <= vf_[b].size() ? a : b])
+      for (int k = 0; k < 3; ++k)
+        if (faces_[f][k] == a && faces_[f][(k + 1) % 3] == b) return f;
+    return UINT32_MAX;
+  }
+
+  static uint32_t Third(const Triangle& t, uint32_t a, uint32_t b) {
+    for (uint32_t v : t)
+      if (v != a && v != b) return v;
+    return UINT32_MAX;
+  }
+
+  // The sum of v0's neighbours' positions and their count, once per v0 so
+  // that scoring each of its collapses is O(1), not O(valence). Grid
+  // positions are integers below 2^23, so every partial sum is exact in a
+  // double and the sum of the neighbours other than v1, ring.sum - p1, is
+  // the one summing them in any order gives.
+  struct Ring {
+    V3 sum{0, 0, 0};
+    int count = 0;
+  };
+  Ring RingOf(uint32_t v0) const {
+    Ring ring;
+    for (uint32_t w : Cached(v0)) {
+      const V3 p = ToV3(pos_[w]);
+      for (int k = 0; k < 3; ++k) ring.sum[k] += p[k];
+      ++ring.count;
+    }
+    return ring;
+  }
+
+  // The collapse's cost and error, whether or not it is legal; `ring` is
+  // RingOf(v0), which holds v1.
+  void Score(uint32_t v0, uint32_t v1, const Ring& ring, Collapse* c) const {
+    c->v0 = v0;
+    c->v1 = v1;
+    Quadric q = quadric_[v0];
+    q.Add(quadric_[v1]);
+    const V3 target = ToV3(pos_[v1]);
+    const double x[3] = {target[0], target[1], target[2]};
+    const double quadric_error = q.Eval(x);
+    c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, ring);
+    // RMS distance to the planes the kept vertex now stands for.
+    c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
+  }
+
+  static int CornerOf(const Triangle& t, uint32_t v) { return t[0] == v ? 0 : t[1] == v ? 1 : 2; }
+
+  // Whether face f of c.v0 (not one of the two the collapse removes) stays
+  // a valid face once c.v0 moves onto c.v1.
+  bool FaceStaysValid(uint32_t f, const Collapse& c) const {
+    const uint32_t v0 = c.v0, v1 = c.v1;
+    const V3 target = ToV3(pos_[v1]);
+    const Triangle& t = faces_[f];
+    // A face that would duplicate one of v1's faces (the tetrahedron case).
+    // Its other two vertices a and b would be neighbours of both v0 and v1
+    // (neither is v1: only fl and fr hold the edge v0 v1), and by the link
+    // condition those are vl and vr alone; so only such a face can.
+    uint32_t a = UINT32_MAX, b = UINT32_MAX;
+    for (uint32_t w : t)
+      if (w != v0) (a == UINT32_MAX ? a : b) = w;
+    if ((a == c.vl && b == c.vr) || (a == c.vr && b == c.vl))
+      for (uint32_t g : vf_[v1]) {
+        const Triangle& u = faces_[g];
+        if ((u[0] == a || u[1] == a || u[2] == a) && (u[0] == b || u[1] == b || u[2] == b)) return false;
+      }
+    // No flipped or degenerate face.
+    V3 p[3], q[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = ToV3(pos_[t[k]]);
+      q[k] = t[k] == v0 ? target : p[k];
+    }
+    V3 n_old = Cross(Sub(p[1], p[0]), Sub(p[2], p[0]));
+    V3 n_new = Cross(Sub(q[1], q[0]), Sub(q[2], q[0]));
+    // A face already of zero area on the grid may stay so: on a coarse
+    // grid a dense scan has many (12-bit dragon: refusing them left 5-14k
+    // of a leaf's 56k vertices in its base).
+    double len_new = std::sqrt(Dot(n_new, n_new)), len_old = std::sqrt(Dot(n_old, n_old));
+    if (len_new == 0 && len_old > 0) return false;
+    if (len_old > 0 && Dot(n_old, n_new) < 0.1 * len_old * len_new) return false;  // len_new > 0 here
+    return true;
+  }
+
+  // Whether collapsing c->v0 onto c->v1 keeps the mesh a manifold without
+  // flipped faces; sets c->vl and c->vr.
+  bool Legal(Collapse* c) {
+    const uint32_t v0 = c->v0, v1 = c->v1;
+    uint32_t fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
+    if (fl == UINT32_MAX || fr == UINT32_MAX) return false;
+    c->vl = Third(faces_[fl], v0, v1);
+    c->vr = Third(faces_[fr], v0, v1);
+    if (c->vl == c->vr) return false;
+    // The split that undoes this collapse splits v1 in the faces it has now.
+    if (vf_[v0].size() + vf_[v1].size() - 4 > kMaxSplitFaces) return false;
+    // Link condition: v0 and v1 share exactly the neighbours vl and vr.
+    // Looked up from the shorter list in the longer: O(small log large) at
+    // a vertex of high valence.
+    const VertexRange link0 = Cached(v0), link1 = Cached(v1);
+    const bool shorter0 = link0.end() - link0.begin() <= link1.end() - link1.begin();
+    const VertexRange few = shorter0 ? link0 : link1, many = shorter0 ? link1 : link0;
+    size_t common = 0;
+    for (uint32_t w : few)
+      if (std::binary_search(many.begin(), many.end(), w)) ++common;
+    if (common != 2) return false;
+    // No new edge between two boundary vertices: such a chord lets two
+    // neighbouring leaves both cut the same corner of their joint boundary,
+    // and their union would have an edge in four faces.
+    if (locked_[v1])
+      for (uint32_t w : link0)
+        if (w != v1 && locked_[w] && !std::binary_search(link1.begin(), link1.end(), w)) return false;
+    // Any face that fails rejects the collapse, in whatever order the faces
+    // are tested. Those nearest the removed pair are the likeliest to fold
+    // (at a cone's apex nearly every candidate fails there: nearly
+    // collinear ring vertices on the grid), so on a long fan they go first,
+    // walked outward from fl and fr across edges of v0, each step found in
+    // the short face list of v0's neighbour; that saves walking v0's list.
+    if (vf_[v0].size() > 4 * kNearFaces) {
+      uint32_t ccw = c->vl, cw = c->vr;  // the far ends of the fan's edges out of v0 beside fl and fr
+      for (uint32_t step = 0; step < kNearFaces; ++step) {
+        const uint32_t f = FaceWithDirectedEdge(v0, ccw), g = FaceWithDirectedEdge(cw, v0);
+        if (f == UINT32_MAX || g == UINT32_MAX || f == fr || g == fl) break;
+        if (!FaceStaysValid(f, *c) || !FaceStaysValid(g, *c)) return false;
+        ccw = faces_[f][(CornerOf(faces_[f], v0) + 2) % 3];  // f is (v0, ccw, next)
+        cw = faces_[g][(CornerOf(faces_[g], v0) + 1) % 3];   // g is (v0, next, cw)
+      }
+    }
+    for (uint32_t f : vf_[v0])
+      if (f != fl && f != fr && !FaceStaysValid(f, *c)) return false;
+    return true;
+  }
+
+  // Squared distance of v0 from the midpoint of v1 and the mean of v0's
+  // other neighbours (`ring`: RingOf(v0), v1 among them): a cheap stand-in
+  // for the residual the split that restores v0 will code (spec section 11,
+  // step 7).
+  double PredictionError2(uint32_t v0, uint32_t v1, const Ring& ring) const {
+    const V3 p0 = ToV3(pos_[v0]), p1 = ToV3(pos_[v1]);
+    const int n = ring.count - 1;
+    if (n == 0) return 0;
+    const V3 mean = Sub(ring.sum, p1);
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = p0[k] - 0.5 * (p1[k] + mean[k] / n);
+      d2 += d * d;
+    }
+    return d2;
+  }
+
+  void Apply(const Collapse& c) {
+    uint32_t fl = FaceWithDirectedEdge(c.v0, c.v1), fr = FaceWithDirectedEdge(c.v1, c.v0);
+    for (uint32_t f : {fl, fr}) {
+      alive_[f] = false;
+      for (uint32_t v : faces_[f]) vf_[v].erase(std::find(vf_[v].begin(), vf_[v].end(), f));
+    }
+    for (uint32_t f : vf_[c.v0]) {
+      for (uint32_t& v : faces_[f])
+        if (v == c.v0) v = c.v1;
+      vf_[c.v1].push_back(f);
+    }
+    vf_[c.v0].clear();
+    removed_[c.v0] = true;
+    quadric_[c.v1].Add(quadric_[c.v0]);
+  }
+
+  const std::vector<GridPos>& pos_;
+  std::vector<Triangle> faces_;
+  std::vector<bool> alive_;
+  std::vector<std::vector<uint32_t>> vf_;
+  std::vector<bool> removed_, locked_;
+  std::vector<Quadric> quadric_;
+  std::vector<uint32_t> nb0_;
+  std::vector<Collapse> scored_;  // Run: the collapses of one vertex, and their order by cost
+  std::vector<uint32_t> order_;
+  std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
+  double rate_weight_ = 0;
+};
+
+}  // namespace
+
+SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
+                            const SimplifyOptions& options) {
+  return Simplifier(positions, faces).Run(options);
+}
+
+}  // namespace vdpm

@@ -1,0 +1,63 @@
+// A leaf's multi-layer structure (thesis 3.2): the leaf is simplified by
+// half-edge collapses v0 -> v1 (v0 removed, v1 kept in place), ordered by
+// quadric error, in passes of independent collapses. Each pass becomes one
+// enhancement layer; the fully simplified leaf is the base layer.
+//
+// Every vertex on the leaf's boundary (a joint boundary with another leaf or
+// an open border of the mesh) is locked: never removed, never moved. So a
+// leaf's boundary is the same at every layer, and neighbouring leaves at any
+// mix of layers meet without cracks. No collapse creates an edge between two
+// boundary vertices, so the union of any leaves stays edge-manifold.
+//
+// Cost per pass: scoring a vertex's candidate collapses is O(valence) in
+// all (not per candidate), and they are tested for legality in cost order
+// until one is legal, each test looking first at the faces nearest the
+// removed pair; so a vertex of high valence (a cone's apex) costs about
+// O(valence log valence) where most candidates fail near the pair, as they
+// do on the grid. (A candidate that fails only far round a long fan still
+// costs O(valence).)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codec/coding/grid.h"
+#include "codec/io/mesh.h"
+
+namespace vdpm {
+
+struct Collapse {
+  uint32_t v0 = 0, v1 = 0;  // v0 is removed onto v1
+  uint32_t vl = 0, vr = 0;  // third vertices of faces (v0, v1, vl) and (v1, v0, vr)
+  double cost = 0;          // quadric error plus the rate term (orders the collapses)
+  double error = 0;         // RMS distance to the merged quadric's planes, in grid steps
+};
+
+struct SimplifyOptions {
+  // Upper bound on passes (= enhancement layers); simplification stops early
+  // when no legal collapse remains.
+  uint32_t max_passes = 255;
+  // Each pass considers only the cheapest fraction of candidate collapses.
+  double pass_fraction = 1.0;
+  // Weight of the rate term in a collapse's cost: the area-weighted squared
+  // distance of the removed vertex from a rough prediction of it (the
+  // midpoint of the kept vertex and the mean of the removed vertex's other
+  // neighbours), standing for the bits its vertex split will spend on the
+  // residual. Measured against 0 (12-bit, K=2, L=3): full transmission of
+  // the cow -1.2%, the bunny -1.2%, the dragon -5.2%, with rate-distortion
+  // curves as before on the cow and bunny (bench/rate_distortion.sh); 0.03
+  // gains the cow 1.6% but raises its RMS error by up to 40% in the last
+  // layers.
+  double rate_weight = 0.005;
+};
+
+struct SimplifiedLeaf {
+  std::vector<std::vector<Collapse>> passes;  // in collapse order
+  std::vector<Triangle> base_faces;           // what remains, in the input's vertex ids
+  std::vector<bool> removed;                  // per input vertex: collapsed away
+};
+
+SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
+                            const SimplifyOptions& options);
+
+}  // namespace vdpm
