@@ -18,6 +18,8 @@ add_library(vdpm_codec STATIC
   # and the encoder that writes them
   coding/leaf_mesh.cc
   coding/residual_frame.cc
+  coding/attributes.cc
+  coding/attribute_input.cc
   coding/base_layer.cc
   coding/layer_coding.cc
   coding/hierarchy.cc
@@ -67,6 +69,7 @@ if(VDPM_BUILD_TESTS)
     coding/residual_frame_test.cc
     partition/simplify_test.cc
     coding/codec_test.cc
+    coding/attributes_test.cc
     decoding/decoder_test.cc
     view/selection_test.cc
     view/transmission_test.cc

@@ -48,13 +48,30 @@ report="$(cd "$validator" && node validate.mjs "$work"/*.glb)"; rc=$?
 [ $rc -eq 0 ] && ok || bad "validator: $report"
 echo "$report" | sed 's|^.*/||'
 
-# encode names each attribute it drops; a glTF input says what it merged.
+# encode keeps per-vertex attributes (format 2) and names what it cannot
+# keep; format 1 and --no-attributes name each attribute as dropped; a glTF
+# input says what it merged.
 "$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode spider: $(cat "$work/enc.err")"
+for w in "materials dropped: the format does not code them yet" \
+         "normals: 156 vertices carry several values (texture seams or hard edges)" \
+         "texture coordinates: 164 vertices carry several values (texture seams or hard edges)"; do
+  grep -qF "$w" "$work/enc.err" && ok || bad "no warning '$w': $(cat "$work/enc.err")"
+done
+"$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider1.vdpm" --format 1 >/dev/null 2>"$work/enc.err" && ok || bad "encode spider v1"
 for a in "normals (per corner)" "texture coordinates (per corner)" "material indices (4 materials)"; do
-  grep -qF "vdpm: warning: $corpus/OBJ_spider.obj: $a dropped: the format codes positions and faces only" "$work/enc.err" && ok || bad "no warning for $a: $(cat "$work/enc.err")"
+  grep -qF "vdpm: warning: $corpus/OBJ_spider.obj: $a dropped: format 1 codes positions and faces only" "$work/enc.err" && ok || bad "no warning for $a: $(cat "$work/enc.err")"
 done
 "$vdpm" encode "$corpus/OBJ_cube_with_vertexcolors.obj" -o "$work/cube.vdpm" >/dev/null 2>"$work/enc.err"
-grep -qF "colours (RGB, per vertex) dropped" "$work/enc.err" && ok || bad "no colour warning: $(cat "$work/enc.err")"
+grep -q "colours" "$work/enc.err" && bad "a colour warning for per-vertex colours: $(cat "$work/enc.err")" || ok
+"$vdpm" decode "$work/cube.vdpm" -o "$work/cube.ply" >/dev/null && grep -aq "property [a-z]* red" "$work/cube.ply" && ok || bad "decoded cube has no colours"
+"$vdpm" encode "$corpus/OBJ_cube_with_vertexcolors.obj" -o "$work/cube0.vdpm" --no-attributes >/dev/null 2>"$work/enc.err"
+grep -qF "colours (RGB, per vertex) dropped: --no-attributes" "$work/enc.err" && ok || bad "no colour warning: $(cat "$work/enc.err")"
+# Decoded attributes as glTF: valid files with normals and texture coordinates.
+mkdir -p "$work/decoded"
+"$vdpm" decode "$work/spider.vdpm" -o "$work/decoded/spider.glb" >/dev/null && ok || bad "decode to glb"
+"$vdpm" decode "$work/spider.vdpm" --select base -o "$work/decoded/spider_base.glb" >/dev/null && ok || bad "decode base to glb"
+report="$(cd "$validator" && node validate.mjs "$work"/decoded/*.glb)" && ok || bad "validator (decoded): $report"
+"$convert" "$work/decoded/spider.glb" "$work/decoded/spider.ply" > "$work/dec.txt" 2>&1 && grep -q "normals (per vertex), texture coordinates (per vertex)" "$work/dec.txt" && ok || bad "decoded spider reads back as: $(cat "$work/dec.txt")"
 "$vdpm" encode "$work/PLY_Wuson.glb" -o "$work/wuson.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode glb: $(cat "$work/enc.err")"
 grep -qF "vdpm: note: $work/PLY_Wuson.glb: glTF: one mesh instance, 1 triangle primitive(s)" "$work/enc.err" && ok || bad "no glTF note: $(cat "$work/enc.err")"
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow2.vdpm" >/dev/null 2>"$work/enc.err"; grep -q "dropped" "$work/enc.err" && bad "warning for a mesh without attributes" || ok

@@ -32,6 +32,20 @@ namespace {
 // went. The encoder checks that assumption on every chunk.
 constexpr int kIdBits = 16;
 
+// The Draco attribute type that carries each kind (spec section 22).
+// Normals go as GENERIC: Draco 1.5.6 does not code an integer NORMAL
+// attribute losslessly (its normal-specific handling assumes floats it
+// quantized itself; measured: octahedral pairs came back changed, whatever
+// prediction scheme was asked for).
+draco::GeometryAttribute::Type DracoType(AttributeKind kind) {
+  switch (kind) {
+    case AttributeKind::kNormal: return draco::GeometryAttribute::GENERIC;
+    case AttributeKind::kColor: return draco::GeometryAttribute::COLOR;
+    case AttributeKind::kTexCoord: return draco::GeometryAttribute::TEX_COORD;
+  }
+  return draco::GeometryAttribute::GENERIC;
+}
+
 std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions, DracoPositions type) {
   auto mesh = std::make_unique<draco::Mesh>();
   const uint32_t n = static_cast<uint32_t>(base.vertices.size());
@@ -53,6 +67,16 @@ std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positi
       mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), f);
     else
       mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), p);
+  }
+  // Attributes (version 2) as integer attributes after the position, one
+  // value per point: no seams, so Draco's traversal stays connectivity's.
+  for (size_t a = 0; a < base.attribute_info.size(); ++a) {
+    const AttributeInfo& info = base.attribute_info[a];
+    draco::GeometryAttribute att;
+    att.Init(DracoType(info.kind), nullptr, info.components, draco::DT_INT32, false, 4 * info.components, 0);
+    const int id = mesh->AddAttribute(att, true, n);
+    for (uint32_t i = 0; i < n; ++i)
+      mesh->attribute(id)->SetAttributeValue(draco::AttributeValueIndex(i), &base.attributes[a][size_t(info.components) * i]);
   }
   for (const Triangle& t : base.faces)
     mesh->AddFace({draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
@@ -136,9 +160,15 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
         if (seen[v] != leaf) seen[v] = leaf, ranks.push_back(rank[v]);
     std::sort(ranks.begin(), ranks.end());
     LeafBase& out = leaves[leaf];
+    out.attributes.resize(base.attributes.size());
     for (uint32_t i = 0; i < ranks.size(); ++i) {
-      local[by_rank[ranks[i]]] = i;
-      out.vertices.push_back(base.vertices[by_rank[ranks[i]]]);
+      const uint32_t v = by_rank[ranks[i]];
+      local[v] = i;
+      out.vertices.push_back(base.vertices[v]);
+      for (size_t a = 0; a < base.attributes.size(); ++a) {
+        const size_t c = base.attribute_info[a].components;
+        out.attributes[a].insert(out.attributes[a].end(), &base.attributes[a][c * v], &base.attributes[a][c * (v + 1)]);
+      }
     }
     for (uint32_t f : leaf_faces[leaf])
       out.faces.push_back({local[base.faces[f][0]], local[base.faces[f][1]], local[base.faces[f][2]]});
@@ -188,6 +218,15 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     if (pb[0] != q[0] || pb[1] != q[1] || pb[2] != q[2])
       return Status::Error("Draco's vertex order depends on positions; cannot map base vertices");
     point_vertex[p] = static_cast<uint32_t>(id);
+    // Attributes must come back exactly (integer attributes are lossless).
+    for (size_t att = 0; att < base.attributes.size(); ++att) {
+      const draco::PointAttribute* pa_att = b.attribute(static_cast<int32_t>(att + 1));
+      const int c = base.attribute_info[att].components;
+      int32_t v[4] = {0, 0, 0, 0};
+      if (!pa_att || !pa_att->ConvertValue<int32_t>(pa_att->mapped_index(draco::PointIndex(p)), static_cast<int8_t>(c), v) ||
+          !std::equal(v, v + c, &base.attributes[att][size_t(c) * id]))
+        return Status::Error(std::string("Draco changed the base's ") + base.attribute_info[att].name() );
+    }
   }
   std::unordered_map<Triangle, uint32_t, TriangleHash> face_index;
   for (uint32_t f = 0; f < base.faces.size(); ++f) face_index[Canonical(base.faces[f])] = f;
@@ -281,8 +320,56 @@ Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_face
 
 }  // namespace
 
+namespace {
+// Spec section 22: the Draco mesh holds the position then exactly the
+// hierarchy's attributes, each of its Draco type and component count and an
+// integer data type; every component in 0 .. max_value(), equal on every
+// Draco copy of one vertex (key).
+Status ReadDracoAttributes(const draco::Mesh& mesh, const std::vector<AttributeInfo>& attributes, bool read_values,
+                           const std::vector<uint32_t>& point_vertex, BaseMesh* base) {
+  if (static_cast<size_t>(mesh.num_attributes()) != 1 + attributes.size())
+    return Status::Error("Draco mesh has " + std::to_string(mesh.num_attributes()) + " attributes; the hierarchy says " +
+                         std::to_string(1 + attributes.size()) + " (position and " + std::to_string(attributes.size()) + ")");
+  if (mesh.attribute(0)->attribute_type() != draco::GeometryAttribute::POSITION)
+    return Status::Error("Draco mesh's first attribute is not its position");
+  const size_t vertices = base->vertices.size();
+  for (size_t a = 0; a < attributes.size(); ++a) {
+    const AttributeInfo& info = attributes[a];
+    const draco::PointAttribute* att = mesh.attribute(static_cast<int32_t>(a + 1));
+    if (att->attribute_type() != DracoType(info.kind) || att->num_components() != info.components)
+      return Status::Error(std::string("Draco attribute ") + std::to_string(a + 1) + " is not the hierarchy's " + info.name() +
+                           " of " + std::to_string(info.components) + " components");
+    const draco::DataType type = att->data_type();
+    if (type < draco::DT_INT8 || type > draco::DT_UINT32)
+      return Status::Error(std::string("Draco ") + info.name() + " are not of an integer type (8 to 32 bits)");
+    if (!read_values) continue;
+    const size_t c = info.components;
+    std::vector<int32_t>& out = base->attributes.emplace_back(c * vertices, 0);
+    std::vector<uint8_t> seen(vertices, 0);
+    const int32_t max = info.max_value();
+    for (uint32_t p = 0; p < point_vertex.size(); ++p) {
+      int32_t v[4] = {0, 0, 0, 0};
+      if (!att->ConvertValue<int32_t>(att->mapped_index(draco::PointIndex(p)), static_cast<int8_t>(c), v))
+        return Status::Error(std::string("unreadable Draco ") + info.name());
+      const uint32_t vertex = point_vertex[p];
+      for (size_t k = 0; k < c; ++k) {
+        if (v[k] < 0 || v[k] > max)
+          return Status::Error(std::string("base ") + info.name() + " value outside 0 .. " + std::to_string(max));
+        if (seen[vertex] && out[c * vertex + k] != v[k])
+          return Status::Error(std::string("Draco copies of one base vertex carry different ") + info.name());
+        out[c * vertex + k] = v[k];
+      }
+      seen[vertex] = 1;
+    }
+  }
+  if (read_values) base->attribute_info = attributes;
+  return Status();
+}
+}  // namespace
+
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
-                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs) {
+                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs,
+                                   const std::vector<AttributeInfo>& attributes, bool read_attributes) {
   ByteReader in(data, size);
   size_t start = in.position();
   uint64_t draco_size = in.VarintAtMost(in.remaining(), "draco_size");
@@ -339,6 +426,7 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     if (i == 0 || !(point_key[order[i]] == point_key[order[i - 1]])) base.vertices.push_back(point_key[order[i]]);
     point_vertex[order[i]] = static_cast<uint32_t>(base.vertices.size() - 1);
   }
+  VDPM_RETURN_IF_ERROR(ReadDracoAttributes(mesh, attributes, read_attributes, point_vertex, &base));
   for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
     const auto& face = mesh.face(draco::FaceIndex(f));
     Triangle t;
@@ -375,11 +463,12 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
 }
 
 StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
-                                               ByteCosts* costs) {
+                                               ByteCosts* costs, bool read_attributes) {
   const Tree& tree = h.tree;
   const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
   const NodeInfo& n = h.nodes[node];
-  auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, h.format_version, costs);
+  auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, h.format_version, costs,
+                              h.attributes, read_attributes);
   if (!base.ok()) return base.status();
   if (base->vertices.size() != n.base_vertex_count || base->faces.size() != n.base_face_count)
     return Status::Error("disagrees with the hierarchy's counts: " + std::to_string(base->vertices.size()) + " vertices, " +

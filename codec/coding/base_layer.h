@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bitstream/status.h"
+#include "codec/coding/attributes.h"
 #include "codec/coding/costs.h"
 #include "codec/coding/grid.h"
 #include "codec/coding/hierarchy.h"
@@ -35,12 +36,18 @@ struct BaseMesh {
   std::vector<VertexKey> vertices;
   std::vector<Triangle> faces;
   std::vector<uint32_t> face_leaf;
+  // Version 2 (spec section 22): per attribute of attribute_info (the
+  // hierarchy's, in its order), `components` integers per vertex, in the
+  // order of `vertices`. Empty without attributes.
+  std::vector<AttributeInfo> attribute_info;
+  std::vector<std::vector<int32_t>> attributes;
 };
 
 // One leaf's base in the spec's local numbering: vertices sorted by key.
 struct LeafBase {
   std::vector<VertexKey> vertices;
   std::vector<Triangle> faces;
+  std::vector<std::vector<int32_t>> attributes;  // as BaseMesh's, by local id
 };
 
 // Whether some directed edge (a then b, in a face's corner order) lies in
@@ -73,9 +80,14 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
 // Decodes and validates a base chunk payload for a node whose hierarchy
 // record declares `expected_faces` base faces: checked against the Draco
 // header and the chunk's size before Draco allocates anything. `costs`, if
-// given, receives the chunk's bytes by category.
+// given, receives the chunk's bytes by category. `attributes`: the
+// hierarchy's (version 2), which the Draco mesh must carry after its
+// position, each value in range and equal on every Draco copy of a vertex;
+// with `read_attributes` false their values are not read (checked as
+// present only).
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
-                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs);
+                                   uint64_t expected_faces, uint16_t format_version, ByteCosts* costs,
+                                   const std::vector<AttributeInfo>& attributes = {}, bool read_attributes = true);
 
 // Decodes node `node`'s base chunk and checks everything spec section 10
 // requires of it against the hierarchy: the Draco header, the node's vertex
@@ -83,6 +95,6 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
 // the bases of the node's leaves (local ids). The one check of a base chunk
 // that the decoder, `info` and the server all use.
 StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
-                                               ByteCosts* costs);
+                                               ByteCosts* costs, bool read_attributes = true);
 
 }  // namespace vdpm

@@ -32,6 +32,7 @@ constexpr const char* kBaseVertexKeys = "base_vertex_keys";  // tie ranks: the D
 constexpr const char* kBaseFaceLeaf = "base_face_leaf";    // leaf of each face in merged bases
 constexpr const char* kEnhancementConnectivity = "enhancement_connectivity";
 constexpr const char* kEnhancementGeometry = "enhancement_geometry";
+constexpr const char* kEnhancementAttributes = "enhancement_attributes";  // version 2's attribute streams
 constexpr const char* kFraming = "framing";  // length fields inside chunks
 constexpr const char* kVertexMap = "vertex_map";  // the optional vertex map chunk (version 2)
 }  // namespace cost

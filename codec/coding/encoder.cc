@@ -121,6 +121,13 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   if (!repaired.ok()) return repaired.status();
   const Mesh& mesh = repaired.value();
   report->warnings = report->repair.warnings();
+  PreparedAttributes attributes;
+  if (options.format_version >= 2) {
+    auto prepared = PrepareAttributes(input, mesh, options.attributes);
+    if (!prepared.ok()) return prepared.status();
+    attributes = std::move(prepared.value());
+    report->warnings.insert(report->warnings.end(), attributes.warnings.begin(), attributes.warnings.end());
+  }
   report->vertices = mesh.positions.size();
   report->faces = mesh.triangles.size();
 
@@ -131,6 +138,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   VDPM_RETURN_IF_ERROR(h.grid.CheckForEncoding());
   h.vertex_count = mesh.positions.size();
   h.face_count = mesh.triangles.size();
+  h.attributes = attributes.info;
   std::vector<GridPos> q(mesh.positions.size());
   for (size_t v = 0; v < q.size(); ++v) q[v] = h.grid.Quantize(mesh.positions[v]);
 
@@ -213,6 +221,19 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     LeafMesh state;
     if (!state.Init(std::move(positions), base.faces))
       return Status::Error("internal: a leaf's base has a directed edge in two faces");
+    // Attribute values by local id, for the layers' streams.
+    LeafAttributes leaf_attributes;
+    leaf_attributes.values.resize(h.attributes.size());
+    for (size_t a = 0; a < h.attributes.size(); ++a)
+      leaf_attributes.values[a].resize(size_t(h.attributes[a].components) * plan.vertices.size());
+    auto set_values = [&](uint32_t local_id, uint32_t global) {
+      for (size_t a = 0; a < h.attributes.size(); ++a) {
+        const size_t c = h.attributes[a].components;
+        std::copy_n(&attributes.values[a][c * global], c, &leaf_attributes.values[a][c * local_id]);
+      }
+    };
+    for (size_t input_id = 0; input_id < local.size(); ++input_id)
+      if (local[input_id] != UINT32_MAX) set_values(local[input_id], plan.vertices[input_id]);
 
     // Rounds in decoding order (the passes reversed), grouped into layers.
     const auto& passes = plan.simplified.passes;
@@ -260,10 +281,13 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
         std::vector<size_t> order(pass.size());
         std::iota(order.begin(), order.end(), 0);
         std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return splits[a].vs < splits[b].vs; });
-        for (size_t i : order) local[pass[i].v0] = next_id++;
+        for (size_t i : order) {
+          set_values(next_id, plan.vertices[pass[i].v0]);
+          local[pass[i].v0] = next_id++;
+        }
         rounds.push_back(std::move(splits));
       }
-      auto payload = EncodeLayer(std::move(rounds), &state, &models);
+      auto payload = EncodeLayerChunk(rounds, &state, &models, h.attributes, &leaf_attributes);
       if (!payload.ok()) return payload.status().Context("leaf " + std::to_string(leaf));
       plan.layer_payloads.push_back(std::move(payload.value()));
       plan.layers.push_back({state.vertex_count(), static_cast<uint32_t>(state.faces().size()), error_after(end)});
@@ -310,6 +334,8 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     const uint32_t node = static_cast<uint32_t>(node_index);
     const uint32_t first = h.tree.FirstLeafUnder(node), count = h.tree.LeavesUnder(node);
     BaseMesh base;
+    base.attribute_info = h.attributes;
+    base.attributes.resize(h.attributes.size());
     std::map<uint32_t, uint32_t> index_of;
     std::vector<uint32_t> faces;
     for (uint32_t leaf = first; leaf < first + count; ++leaf) {
@@ -318,7 +344,14 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
         Triangle local;
         for (int k = 0; k < 3; ++k) {
           auto [it, inserted] = index_of.emplace(t[k], static_cast<uint32_t>(base.vertices.size()));
-          if (inserted) base.vertices.push_back(key[t[k]]);
+          if (inserted) {
+            base.vertices.push_back(key[t[k]]);
+            for (size_t a = 0; a < h.attributes.size(); ++a) {
+              const size_t c = h.attributes[a].components;
+              base.attributes[a].insert(base.attributes[a].end(), &attributes.values[a][c * t[k]],
+                                        &attributes.values[a][c * (t[k] + 1)]);
+            }
+          }
           local[k] = it->second;
         }
         base.faces.push_back(local);

@@ -16,6 +16,7 @@
 
 #include "bitstream/container.h"
 #include "bitstream/status.h"
+#include "codec/coding/attribute_input.h"
 #include "codec/coding/hierarchy.h"
 #include "codec/io/mesh.h"
 #include "codec/io/mesh_repair.h"
@@ -39,6 +40,9 @@ struct EncodeOptions {
   // vertex count grows by about the same factor with each layer.
   uint32_t max_layers = 8;
   SimplifyOptions simplify;
+  // Version 2: the input's normals, colours and texture coordinates, per
+  // vertex (attribute_input.h). Version 1 codes positions only.
+  AttributeOptions attributes;
   // Threads for the per-leaf and per-node work; 0: one per hardware thread.
   // The output is byte-identical for every thread count. Threads the system
   // cannot create are done without, never an exception.

@@ -28,8 +28,9 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   w.Varint(h.vertex_count);
   w.Varint(h.face_count);
   if (h.format_version >= 2) {
-    w.Varint(0);  // attribute_count: none in this draft revision
+    w.Varint(h.attributes.size());
     w.U8(h.vertex_map ? 1 : 0);
+    for (const AttributeInfo& a : h.attributes) WriteAttributeInfo(a, w);
   }
   for (const NodeInfo& n : h.nodes) {
     for (uint32_t c : n.center_q) w.Varint(c);
@@ -77,13 +78,18 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
   VDPM_RETURN_IF_ERROR(h.grid.CheckDecodesToFloat().Context("hierarchy"));
   h.vertex_count = r.VarintAtMost(UINT32_MAX, "vertex_count");
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
-  // Version 2's attribute streams are not specified yet (issue 15): the
-  // draft's only valid count is 0.
   if (version >= 2) {
-    r.VarintAtMost(0, "attribute_count");
+    const uint64_t attribute_count = r.VarintAtMost(kMaxAttributes, "attribute_count");
     const uint8_t vertex_map = r.U8();
     if (r.ok() && vertex_map > 1) r.Fail("vertex_map flag above 1");
     h.vertex_map = vertex_map == 1;
+    for (uint64_t i = 0; i < attribute_count && r.ok(); ++i) {
+      auto info = ReadAttributeInfo(r);
+      if (!info.ok()) return info.status().Context("hierarchy: attribute " + std::to_string(i));
+      if (!h.attributes.empty() && info->kind <= h.attributes.back().kind)
+        return Status::Error("hierarchy: attribute kinds not in increasing order (one of each at most)");
+      h.attributes.push_back(info.value());
+    }
   }
   const uint32_t node_count = h.tree.node_count();
   // Every node record takes at least 9 bytes: bound before allocating.

@@ -9,6 +9,7 @@
 
 #include "bitstream/container.h"
 #include "bitstream/status.h"
+#include "codec/coding/attributes.h"
 #include "codec/coding/grid.h"
 #include "codec/partition/node_visibility.h"
 #include "codec/partition/tree.h"
@@ -76,6 +77,9 @@ struct Hierarchy {
   std::vector<std::vector<LayerInfo>> leaf_layers;  // per leaf: [0] base .. [layer_count]
   // Version 2: the file has a vertex map chunk (vertex_map.h), the last one.
   bool vertex_map = false;
+  // Version 2: the per-vertex attributes every base and layer chunk carries
+  // (attributes.h), in the order of their streams.
+  std::vector<AttributeInfo> attributes;
   // 0: no visibility data (a v1 file); else the octahedral cells per side
   // of every leaf node's NodeInfo::visibility.
   uint32_t visibility_resolution = 0;

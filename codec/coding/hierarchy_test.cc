@@ -56,23 +56,40 @@ TEST_P(EveryVersion, RoundTrips) {
   EXPECT_EQ(WriteHierarchy(back.value()), bytes);
 }
 
-TEST(Hierarchy, Version2DeclaresNoAttributesInThisDraft) {
+TEST(Hierarchy, Version2DeclaresItsAttributesAfterTheVertexMapFlag) {
   Hierarchy h = Small();
   h.format_version = 1;
   std::vector<uint8_t> v1 = WriteHierarchy(h);
   h.format_version = 2;
   std::vector<uint8_t> v2 = WriteHierarchy(h);
   // attribute_count follows face_count (k, levels, qbits, grid, counts: 1 + 1 + 1 + 32 + 1 + 1 bytes here),
-  // then the vertex_map flag.
+  // then the vertex_map flag, then the attribute records.
   const size_t at = 37;
   ASSERT_EQ(v2.size(), v1.size() + 3);  // and visibility_resolution 0 after the leaf records
   EXPECT_EQ(v2[at + 1], 0);
   EXPECT_EQ(v2[at], 0);
+  // A count with no records after it: the node records are read as records.
   v2[at] = 1;
+  EXPECT_FALSE(ReadHierarchy(v2.data(), v2.size(), 2).ok());
+  v2[at] = 4;  // more than one of each kind
   auto back = ReadHierarchy(v2.data(), v2.size(), 2);
   ASSERT_FALSE(back.ok());
   EXPECT_NE(back.status().message().find("attribute_count"), std::string::npos) << back.status().message();
   EXPECT_FALSE(ReadHierarchy(v1.data(), v1.size(), 3).ok());
+  // Records round trip, in kind order.
+  AttributeInfo normals, uv = FitTexCoords({0.f, 0.f, 2.f, 1.f}, 11);
+  h.attributes = {normals, uv};
+  std::vector<uint8_t> with = WriteHierarchy(h);
+  EXPECT_EQ(with.size(), v2.size() + 4 + 4 + 12);
+  auto read = ReadHierarchy(with.data(), with.size(), 2);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ASSERT_EQ(read->attributes.size(), 2u);
+  EXPECT_EQ(read->attributes[0].kind, AttributeKind::kNormal);
+  EXPECT_EQ(read->attributes[1].bits, 11);
+  EXPECT_EQ(read->attributes[1].range, 2.f);
+  h.attributes = {uv, normals};  // out of order
+  with = WriteHierarchy(h);
+  EXPECT_FALSE(ReadHierarchy(with.data(), with.size(), 2).ok());
 }
 
 TEST(Hierarchy, Version2VertexMapFlagNamesTheLastChunk) {

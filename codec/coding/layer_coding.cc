@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "bitstream/byte_io.h"
 #include "bitstream/range_coder.h"
 #include "codec/coding/residual_frame.h"
 
@@ -63,8 +64,9 @@ int32_t WedgeCentre(const LeafMesh& mesh, uint32_t vs) {
 }
 
 StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSplit>> rounds, uint8_t predictor,
-                                               LeafMesh* mesh, LayerModels* models) {
+                                               LeafMesh* mesh, LayerModels* models, LayerRings* rings) {
   RangeEncoder rc;
+  if (rings) rings->Clear(mesh->vertex_count());
   rc.Direct(predictor, kPredictorBits);
   // A local copy, written back at the end: models behind a pointer could
   // alias the mesh for the compiler (their counts are bytes), which costs
@@ -100,6 +102,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
         rc.Tree(m.vl[bits], bits, vl_rank);
       else
         rc.Direct(vl_rank, bits);
+      if (rings) rings->Add(mesh->LastRing());
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
       std::array<int64_t, 3> coded = frame.ToCoded(
@@ -119,7 +122,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
-                                           LayerModels* models) {
+                                           LayerModels* models, LayerRings* rings) {
   size_t split_count = 0;
   for (const auto& splits : rounds) split_count += splits.size();
   std::vector<uint8_t> best;
@@ -127,7 +130,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<Planned
   uint8_t best_predictor = 0;
   for (uint8_t p = 0; p < kPredictorCount; ++p) {
     LayerModels trial = *models;  // every trial starts where the last layer left the models
-    auto bytes = EncodeLayerWith(rounds, p, mesh, &trial);
+    auto bytes = EncodeLayerWith(rounds, p, mesh, &trial, rings);
     if (!bytes.ok()) return bytes.status();
     if (p == 0 || bytes->size() < best.size()) best = std::move(bytes.value()), best_predictor = p, best_models = trial;
     if (p + 1 == kPredictorCount && best_predictor == p) {  // the mesh holds the layer already
@@ -137,14 +140,14 @@ StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<Planned
     for (size_t i = 0; i < split_count; ++i) mesh->UndoLastSplit();
   }
   // Once more with the best, for its splits: the mesh must end holding them.
-  auto again = EncodeLayerWith(rounds, best_predictor, mesh, models);
+  auto again = EncodeLayerWith(rounds, best_predictor, mesh, models, rings);
   if (!again.ok()) return again.status();
   if (again.value() != best) return Status::Error("internal: layer coding is not deterministic");
   return best;
 }
 
 Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
-                   LayerModels* models, ByteCosts* costs) {
+                   LayerModels* models, ByteCosts* costs, LayerRings* rings) {
   // The hierarchy fixes how many splits the layer holds. A split decodes at
   // least five adaptive bits, each of which costs at least log2(2048/2033)
   // bits (spec 5.2): no chunk holds more than 151 splits a byte of the data
@@ -160,6 +163,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   RangeDecoder rc(data, size);
   const uint32_t predictor = rc.Direct(kPredictorBits);
   LayerModels m = *models;  // local, as in EncodeLayerWith
+  if (rings) rings->Clear(start_vertices);
   double connectivity_bits = 0, geometry_bits = 0;
   if (costs) rc.set_information_sink(&connectivity_bits);
   const int32_t max_q = (int32_t(1) << qbits) - 1;
@@ -194,6 +198,7 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       uint32_t vr;
       if (!mesh->ApplyPreparedSplit(vl, static_cast<uint32_t>(w), GridPos{0, 0, 0}, &vr))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
+      if (rings) rings->Add(mesh->LastRing());
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       if (costs) rc.set_information_sink(&geometry_bits);
       std::array<int64_t, 3> coded;
@@ -225,6 +230,74 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
     costs->Add(cost::kEnhancementGeometry, geometry);
   }
   *models = m;
+  return Status();
+}
+
+// Version 2 with attributes (spec section 22): the geometry stream, then
+// one stream per attribute; every stream but the last is preceded by its
+// size.
+std::vector<uint8_t> JoinLayerStreams(const std::vector<std::vector<uint8_t>>& streams) {
+  ByteWriter out;
+  for (size_t i = 0; i < streams.size(); ++i) {
+    if (i + 1 < streams.size()) out.Varint(streams[i].size());
+    out.Bytes(streams[i]);
+  }
+  return out.Take();
+}
+
+StatusOr<std::vector<LayerStream>> SplitLayerStreams(const uint8_t* data, size_t size, size_t attribute_count) {
+  std::vector<LayerStream> streams;
+  ByteReader in(data, size);
+  for (size_t i = 0; i < attribute_count; ++i) {
+    const uint64_t n = in.VarintAtMost(in.remaining(), i == 0 ? "geometry stream size" : "attribute stream size");
+    const uint8_t* bytes = in.Bytes(static_cast<size_t>(n));
+    if (!in.ok()) return Status::Error("layer chunk: " + in.error());
+    streams.push_back({bytes, static_cast<size_t>(n)});
+  }
+  streams.push_back({data + in.position(), in.remaining()});
+  return streams;
+}
+
+StatusOr<std::vector<uint8_t>> EncodeLayerChunk(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
+                                                LayerModels* models, const std::vector<AttributeInfo>& attributes,
+                                                LeafAttributes* leaf_attributes) {
+  LayerRings rings;
+  auto geometry = EncodeLayer(rounds, mesh, models, attributes.empty() ? nullptr : &rings);
+  if (!geometry.ok() || attributes.empty()) return geometry;
+  std::vector<std::vector<uint8_t>> streams{std::move(geometry.value())};
+  leaf_attributes->models.resize(attributes.size());
+  for (size_t a = 0; a < attributes.size(); ++a)
+    streams.push_back(EncodeAttributeStream(attributes[a], rings, leaf_attributes->values[a], mesh->positions(),
+                                            &leaf_attributes->models[a]));
+  return JoinLayerStreams(streams);
+}
+
+Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::vector<AttributeInfo>& attributes,
+                        bool decode_attributes, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
+                        LeafAttributes* leaf_attributes, ByteCosts* costs) {
+  if (attributes.empty()) return DecodeLayer(data, size, qbits, expected_vertex_count, mesh, models, costs, nullptr);
+  auto streams = SplitLayerStreams(data, size, attributes.size());
+  if (!streams.ok()) return streams.status();
+  const std::vector<LayerStream>& s = streams.value();
+  LayerRings rings;
+  VDPM_RETURN_IF_ERROR(DecodeLayer(s[0].data, s[0].size, qbits, expected_vertex_count, mesh, models, costs, &rings));
+  if (costs) {
+    size_t framing = size;  // the stream sizes
+    for (const LayerStream& stream : s) framing -= stream.size;
+    costs->Add(cost::kFraming, framing);
+  }
+  if (!decode_attributes) {
+    if (costs)
+      for (size_t a = 0; a < attributes.size(); ++a) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
+    return Status();
+  }
+  leaf_attributes->models.resize(attributes.size());
+  leaf_attributes->values.resize(attributes.size());
+  for (size_t a = 0; a < attributes.size(); ++a) {
+    VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
+                                               &leaf_attributes->values[a], &leaf_attributes->models[a]));
+    if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
+  }
   return Status();
 }
 

@@ -16,6 +16,7 @@
 
 #include "bitstream/range_coder.h"
 #include "bitstream/status.h"
+#include "codec/coding/attributes.h"
 #include "codec/coding/costs.h"
 #include "codec/coding/leaf_mesh.h"
 
@@ -56,8 +57,9 @@ struct LayerModels {
 // be nonempty with distinct vs, no two of them neighbours in `mesh` as the
 // round starts. Fails if a split is not possible on `mesh` or breaks that
 // rule.
+// `rings`, if given, receives each split's ring (for the attribute streams).
 StatusOr<std::vector<uint8_t>> EncodeLayer(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
-                                           LayerModels* models);
+                                           LayerModels* models, LayerRings* rings = nullptr);
 
 // The most vertex splits a layer chunk of `size` bytes may hold (spec
 // section 13, Limits); DecodeLayer rejects a layer that the hierarchy says
@@ -76,7 +78,39 @@ constexpr uint32_t kMaxSplitFaces = 32768;
 // figure). `models` as for EncodeLayer: the state the leaf's previous layer
 // left, updated. On error `mesh` holds the splits applied before the bad
 // one and `models` is spent; the caller undoes or discards both.
+// `rings`, if given, receives each split's ring.
 Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expected_vertex_count, LeafMesh* mesh,
-                   LayerModels* models, ByteCosts* costs);
+                   LayerModels* models, ByteCosts* costs, LayerRings* rings = nullptr);
+
+// A leaf's attribute values and the models of their streams (version 2).
+struct LeafAttributes {
+  std::vector<std::vector<int32_t>> values;  // per attribute: `components` integers per local id
+  std::vector<AttributeModels> models;        // per attribute, carried from layer to layer
+};
+
+// A layer chunk of a file with attributes (spec/vdpm-format-v2.md section
+// 22): the geometry stream (everything above, as version 1's layer chunk),
+// then one range-coded stream per attribute, each stream but the last
+// preceded by its size (varint). Without attributes the chunk is the
+// geometry stream alone.
+struct LayerStream {
+  const uint8_t* data;
+  size_t size;
+};
+StatusOr<std::vector<LayerStream>> SplitLayerStreams(const uint8_t* data, size_t size, size_t attribute_count);
+std::vector<uint8_t> JoinLayerStreams(const std::vector<std::vector<uint8_t>>& streams);
+
+// EncodeLayer plus the attribute streams: leaf_attributes->values must hold
+// every value up to the layer's last new vertex (local ids); its models are
+// carried as LayerModels are.
+StatusOr<std::vector<uint8_t>> EncodeLayerChunk(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
+                                                LayerModels* models, const std::vector<AttributeInfo>& attributes,
+                                                LeafAttributes* leaf_attributes);
+// DecodeLayer plus the attribute streams (skipped, but their framing
+// checked, when !decode_attributes): leaf_attributes->values grow by the
+// layer's new vertices. On error, as DecodeLayer.
+Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::vector<AttributeInfo>& attributes,
+                        bool decode_attributes, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
+                        LeafAttributes* leaf_attributes, ByteCosts* costs);
 
 }  // namespace vdpm

@@ -9,25 +9,46 @@
 namespace vdpm {
 
 std::string CanonicalHash(const DecodedMesh& mesh) {
-  // One record per face: leaf, then the three corners' float32 bit patterns,
+  // One record per face: leaf, then the three corners, each its position's
+  // float32 bit patterns followed by its attributes' (normals, colours,
+  // texture coordinates; version 2, spec/vdpm-format-v2.md section 22),
   // rotated so the corner sequence is lexicographically smallest (comparing
   // bit patterns as unsigned integers); records sorted, then hashed.
-  using Record = std::array<uint32_t, 10>;
+  struct Source {
+    const std::vector<float>* values;
+    size_t components;
+  };
+  std::vector<Source> sources{{&mesh.positions, 3}};
+  if (!mesh.normals.empty()) sources.push_back({&mesh.normals, 3});
+  if (!mesh.colors.empty()) sources.push_back({&mesh.colors, size_t(mesh.color_components)});
+  if (!mesh.texcoords.empty()) sources.push_back({&mesh.texcoords, 2});
+  size_t width = 0;  // u32 per corner
+  for (const Source& src : sources) width += src.components;
+  using Record = std::vector<uint32_t>;
   std::vector<Record> records(mesh.face_count());
+  std::vector<uint32_t> corner[3];
   for (size_t f = 0; f < mesh.face_count(); ++f) {
-    std::array<std::array<uint32_t, 3>, 3> c;
-    for (int k = 0; k < 3; ++k)
-      std::memcpy(c[k].data(), &mesh.positions[3 * mesh.indices[3 * f + k]], 12);
-    int best = 0;
-    for (int r = 1; r < 3; ++r) {
-      std::array<std::array<uint32_t, 3>, 3> a = {c[r], c[(r + 1) % 3], c[(r + 2) % 3]};
-      std::array<std::array<uint32_t, 3>, 3> b = {c[best], c[(best + 1) % 3], c[(best + 2) % 3]};
-      if (a < b) best = r;
+    for (int k = 0; k < 3; ++k) {
+      corner[k].clear();
+      const size_t v = mesh.indices[3 * f + k];
+      for (const Source& src : sources)
+        for (size_t j = 0; j < src.components; ++j) {
+          uint32_t bits;
+          std::memcpy(&bits, &(*src.values)[src.components * v + j], 4);
+          corner[k].push_back(bits);
+        }
     }
+    auto rotated = [&](int r) {
+      Record seq;
+      for (int k = 0; k < 3; ++k) seq.insert(seq.end(), corner[(r + k) % 3].begin(), corner[(r + k) % 3].end());
+      return seq;
+    };
+    Record best = rotated(0);
+    for (int r = 1; r < 3; ++r) best = std::min(best, rotated(r));
     Record& rec = records[f];
-    rec[0] = mesh.face_leaf[f];
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 3; ++j) rec[1 + 3 * k + j] = c[(best + k) % 3][j];
+    rec.reserve(1 + 3 * width);
+    rec.push_back(mesh.face_leaf[f]);
+    rec.insert(rec.end(), best.begin(), best.end());
   }
   std::sort(records.begin(), records.end());
   uint64_t h = 0xcbf29ce484222325ull;

@@ -28,6 +28,9 @@ struct LeafState {
   // The layer models as the last decoded layer left them, for the next
   // (spec section 11); held only while layers remain to be decoded.
   std::unique_ptr<LayerModels> models;
+  // Attribute values by local id (every vertex ever decoded: undone
+  // layers keep theirs) and their streams' models.
+  LeafAttributes attributes;
   int selected = Decoder::kAbsent;
   uint32_t applied() const { return static_cast<uint32_t>(applied_splits.size()); }
 };
@@ -66,6 +69,7 @@ struct Decoder::Impl {
   std::vector<std::string> warnings;  // of the last Select
   unsigned threads = 1;
   bool fallback = true;
+  bool decode_attributes = true;
   std::unique_ptr<VertexMap> vertex_map;  // once LoadVertexMap succeeded
 
   const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
@@ -131,6 +135,7 @@ struct Decoder::Impl {
     if (!s.mesh.Init(std::move(positions), std::move(base.faces)))
       return Status::Error("base of leaf " + std::to_string(leaf) + " has a directed edge in two faces");
     s.base_keys = std::move(base.vertices);
+    s.attributes.values = std::move(base.attributes);
     s.has_base = true;
     return Status();
   }
@@ -213,7 +218,7 @@ struct Decoder::Impl {
     if (hierarchy.nodes[node].base_face_count != 0) {
       auto bytes = Fetch(ChunkKind::kBase, node, 0);
       if (!bytes.ok()) return bytes.status();
-      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr);
+      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr, decode_attributes);
       if (!decoded.ok()) return decoded.status().Context(ChunkName(ChunkKind::kBase, node, 0));
       bases = std::move(decoded.value());
     }
@@ -270,12 +275,16 @@ struct Decoder::Impl {
         if (next_chunk >= chunks.size()) return Status::Error("internal: layer " + std::to_string(layer) + " not fetched");
         const std::vector<uint8_t>& bytes = chunks[next_chunk++];
         if (!s.models) s.models = std::make_unique<LayerModels>();
-        Status st = DecodeLayer(bytes.data(), bytes.size(), hierarchy.grid.bits,
-                                hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh, s.models.get(), nullptr);
+        Status st = DecodeLayerChunk(bytes.data(), bytes.size(), hierarchy.grid.bits, hierarchy.attributes,
+                                     decode_attributes, hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh,
+                                     s.models.get(), &s.attributes, nullptr);
         *failed_layer = layer;  // until it has proved good
         if (!st.ok()) return st.Context("layer " + std::to_string(layer));
         ++s.decoded;
-        if (s.decoded == hierarchy.layer_count(leaf)) s.models.reset();
+        if (s.decoded == hierarchy.layer_count(leaf)) {
+          s.models.reset();
+          std::vector<AttributeModels>().swap(s.attributes.models);
+        }
         s.undone.resize(s.decoded);
       }
       const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);
@@ -370,6 +379,7 @@ int Decoder::selected(uint32_t leaf) const { return impl_->leaves[leaf].selected
 const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
 void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
+void Decoder::set_attributes(bool decode) { impl_->decode_attributes = decode; }
 
 Status Decoder::Select(const std::vector<int>& layers) {
   const uint32_t n = leaf_count();
@@ -504,6 +514,25 @@ Status Decoder::LoadVertexMap() {
   return Status();
 }
 
+Mesh AsMesh(const DecodedMesh& decoded) {
+  Mesh mesh;
+  mesh.positions.resize(decoded.vertex_count());
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int k = 0; k < 3; ++k) mesh.positions[v][k] = decoded.positions[3 * v + k];
+  mesh.triangles.resize(decoded.face_count());
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) mesh.triangles[f][k] = decoded.indices[3 * f + k];
+  auto attribute = [](const std::vector<float>& values, int components) {
+    MeshAttribute a;
+    if (!values.empty()) a.components = components, a.values = values;
+    return a;
+  };
+  mesh.normals = attribute(decoded.normals, 3);
+  mesh.colors = attribute(decoded.colors, decoded.color_components);
+  mesh.texcoords = attribute(decoded.texcoords, 2);
+  return mesh;
+}
+
 bool Decoder::has_vertex_map() const { return impl_->vertex_map != nullptr; }
 
 DecodedMesh Decoder::Mesh() const {
@@ -531,11 +560,25 @@ DecodedMesh Decoder::Mesh() const {
   const Grid& grid = d.hierarchy.grid;
   const VertexMap* map = d.vertex_map.get();
   if (map) out.input_vertex.resize(vertices);
-  uint32_t leaf = 0;  // the leaf being written, for the vertex map
+  // Attributes: each kind's output array, when decoded.
+  const std::vector<AttributeInfo>& attributes = d.decode_attributes ? d.hierarchy.attributes : std::vector<AttributeInfo>{};
+  std::vector<std::vector<float>*> attribute_out;
+  for (const AttributeInfo& a : attributes) {
+    std::vector<float>* target = a.kind == AttributeKind::kNormal  ? &out.normals
+                                 : a.kind == AttributeKind::kColor ? &out.colors
+                                                                   : &out.texcoords;
+    if (a.kind == AttributeKind::kColor) out.color_components = a.components;
+    target->resize(size_t(a.output_components()) * vertices);
+    attribute_out.push_back(target);
+  }
+  uint32_t leaf = 0;  // the leaf being written, for the vertex map and attributes
   auto emit = [&](const GridPos& q, uint32_t local_id) {
     const Vec3 p = grid.Dequantize(q);
     for (double c : p) *position_out++ = static_cast<float>(c);
     if (map) out.input_vertex[emitted] = map->InputVertex(leaf, local_id);
+    for (size_t a = 0; a < attributes.size(); ++a)
+      DequantizeAttribute(attributes[a], &d.leaves[leaf].attributes.values[a][size_t(attributes[a].components) * local_id],
+                          attribute_out[a]->data() + size_t(attributes[a].output_components()) * emitted);
     return emitted++;
   };
   for (; leaf < d.leaves.size(); ++leaf) {
@@ -557,6 +600,7 @@ DecodedMesh Decoder::Mesh() const {
   }
   out.positions.resize(3 * size_t(emitted));
   if (map) out.input_vertex.resize(emitted);
+  for (size_t a = 0; a < attributes.size(); ++a) attribute_out[a]->resize(size_t(attributes[a].output_components()) * emitted);
   return out;
 }
 

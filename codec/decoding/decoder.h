@@ -50,6 +50,7 @@
 #include "bitstream/status.h"
 #include "codec/io/byte_source.h"
 #include "codec/coding/hierarchy.h"
+#include "codec/io/mesh.h"
 
 namespace vdpm {
 
@@ -63,9 +64,22 @@ struct DecodedMesh {
   // With Decoder::LoadVertexMap done: the input vertex each output vertex
   // came from (the encoder's input, before repair); empty otherwise.
   std::vector<uint32_t> input_vertex;
+  // A version-2 file's attributes (spec/vdpm-format-v2.md section 22), per
+  // output vertex, each empty when the file has none or the decoder skips
+  // them (Decoder::set_attributes): unit normals (3 floats), colours
+  // (color_components floats in 0 .. 1, RGB or RGBA), texture coordinates
+  // (u, v; v up, as OBJ and PLY have them).
+  std::vector<float> normals;
+  std::vector<float> colors;
+  int color_components = 0;
+  std::vector<float> texcoords;
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }
+  bool has_attributes() const { return !normals.empty() || !colors.empty() || !texcoords.empty(); }
 };
+
+// The decoded mesh as a Mesh (per-vertex attributes), e.g. for WriteMesh.
+Mesh AsMesh(const DecodedMesh& decoded);
 
 // Where the decoder's chunk bytes come from: a file's byte ranges, or the
 // packets of a stream received so far (stream_decoder.h). Fetch returns the
@@ -156,6 +170,10 @@ class Decoder {
   // default). With false, those leaves fail instead: conformance/run
   // --no-fallback tests the merged-base path on its own that way.
   void set_fallback(bool fallback);
+  // Whether the file's attributes are decoded (the default) or skipped:
+  // their streams are not decoded (their framing is still checked) and
+  // DecodedMesh holds positions only. Set before the first Select.
+  void set_attributes(bool decode);
 
  private:
   struct Impl;

@@ -45,6 +45,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   // carried from one to the next: held only from a leaf's first layer to
   // its last, not 1.9 KB for every leaf of the file at once.
   std::vector<std::unique_ptr<LayerModels>> leaf_models(tree.leaf_count());
+  std::vector<LeafAttributes> leaf_attributes(tree.leaf_count());
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
   info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
@@ -69,6 +70,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
       info.base_bytes_by_level[tree.Level(e.node)] += e.length;
       if (tree.IsLeafNode(e.node)) {
         LeafBase lb = std::move(bases.value()[0]);
+        leaf_attributes[e.node - tree.first_leaf_node()].values = std::move(lb.attributes);
         std::vector<GridPos> positions;
         for (const VertexKey& k : lb.vertices) positions.push_back(k.q);
         if (!leaf_mesh[e.node - tree.first_leaf_node()].Init(std::move(positions), std::move(lb.faces)))
@@ -77,10 +79,11 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
     } else {
       const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
       if (!leaf_models[leaf]) leaf_models[leaf] = std::make_unique<LayerModels>();
-      Status st = DecodeLayer(data + e.offset, e.length, h.grid.bits, h.leaf_layers[leaf][e.layer].vertex_count,
-                              &leaf_mesh[leaf], leaf_models[leaf].get(), &info.categories);
+      Status st = DecodeLayerChunk(data + e.offset, e.length, h.grid.bits, h.attributes, true,
+                                   h.leaf_layers[leaf][e.layer].vertex_count, &leaf_mesh[leaf], leaf_models[leaf].get(),
+                                   &leaf_attributes[leaf], &info.categories);
       if (!st.ok()) return st.Context(where);
-      if (e.layer == h.layer_count(leaf)) leaf_models[leaf].reset();
+      if (e.layer == h.layer_count(leaf)) leaf_models[leaf].reset(), leaf_attributes[leaf] = LeafAttributes();
     }
   }
   return info;

@@ -1409,6 +1409,82 @@ void WriteSetFiles(const std::string& dir, const std::string& valid_intro, const
 // Errata E11 (issue 14): a grid past the binary32 range, cut from the
 // frozen invalid/_source.vdpm with only the hierarchy's origin and step
 // changed (every checksum recomputed).
+// Version 2's attributes (spec/vdpm-format-v2.md section 22): a sphere with
+// smooth normals, colours and texture coordinates (functions of the
+// position), each kind alone and together, and files breaking section 22's
+// MUSTs.
+vdpm::Mesh AttributedSphere(bool normals, int color_components, bool texcoords) {
+  vdpm::Mesh m = vdpm::shapes::UvSphere(24, 16);
+  if (normals) m.normals.components = 3;
+  if (color_components) m.colors.components = color_components;
+  if (texcoords) m.texcoords.components = 2;
+  for (const vdpm::Vec3& p : m.positions) {
+    const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    for (int k = 0; normals && k < 3; ++k) m.normals.values.push_back(float(p[k] / len));
+    for (int k = 0; k < color_components; ++k) m.colors.values.push_back(float(0.5 + 0.5 * (k < 3 ? p[k] / len : 0.5)));
+    if (texcoords) {
+      m.texcoords.values.push_back(float(std::atan2(p[1], p[0])));
+      m.texcoords.values.push_back(float(p[2] / len));
+    }
+  }
+  return m;
+}
+
+void AttributeVectors() {
+  const Bytes all = Encode(AttributedSphere(true, 4, true), 2, 2, 12, 4);
+  Valid("attributes_all.vdpm", all,
+        "a sphere with normals (10 bits), RGBA colours (8) and texture coordinates (12), K=2 L=2 (section 22)");
+  Valid("attributes_normals.vdpm", Encode(AttributedSphere(true, 0, false), 2, 1, 10, 3),
+        "normals alone (octahedral, 10 bits), K=2 L=1, 10-bit grid");
+  Valid("attributes_rgb.vdpm", Encode(AttributedSphere(false, 3, false), 3, 1, 12, 3), "RGB colours alone, K=3 L=1");
+  Valid("attributes_uv_one_leaf.vdpm", Encode(AttributedSphere(false, 0, true), 1, 0, 12, 5),
+        "texture coordinates alone, one leaf, five layers");
+  ValidStreams("attributes_all", all, "streams of attributes_all.vdpm");
+  const Parts p = Split(all);
+  {
+    Parts q = p;
+    q.hierarchy.attributes[1].bits = 4;  // colours claimed at 4 bits: the base's 8-bit values are out of range
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("attribute_value_past_its_bits.vdpm", Rebuild(q), "value outside",
+            "attributes_all.vdpm with the colour record's bits 8 -> 4: base colour values above 15 (section 22)");
+  }
+  {
+    Parts q = p;
+    q.hierarchy.attributes.pop_back();  // the hierarchy declares two attributes; the chunks carry three
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("attribute_count_short_of_draco.vdpm", Rebuild(q), "attributes; the hierarchy says",
+            "attributes_all.vdpm with its last attribute record removed: the base chunks' Draco meshes carry one "
+            "attribute more than the hierarchy declares (section 22)");
+  }
+  {
+    Parts q = p;
+    std::swap(q.hierarchy.attributes[0], q.hierarchy.attributes[1]);
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("attribute_kinds_out_of_order.vdpm", Rebuild(q), "increasing order",
+            "attributes_all.vdpm with the normal and colour records swapped: kinds must strictly increase (section 22)");
+  }
+  {
+    Parts q = p;
+    q.hierarchy.attributes[0].components = 3;
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("attribute_normal_of_3.vdpm", Rebuild(q), "normals with 3 components",
+            "attributes_all.vdpm with the normal record's components 2 -> 3 (section 22: 2, octahedral)");
+  }
+  {
+    // The first layer chunk's last (texture coordinate) stream cut by two
+    // bytes: it ends before the layer's last split has its value.
+    Parts q = p;
+    for (size_t i = 0; i < q.index.chunks.size(); ++i)
+      if (q.index.chunks[i].kind == vdpm::ChunkKind::kLayer) {
+        q.payloads[i].resize(q.payloads[i].size() - 2);
+        break;
+      }
+    Invalid("attribute_stream_truncated.vdpm", Rebuild(q), "",
+            "attributes_all.vdpm with the first layer chunk's last two bytes (its texture coordinate stream's) "
+            "removed, checksum fixed: the stream ends early or decodes values out of range (section 22)");
+  }
+}
+
 void AdditionsE11() {
   std::filesystem::create_directories(g_out + "/" + g_set + "valid");
   std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
@@ -1850,6 +1926,7 @@ int main(int argc, char** argv) {
     g_src = src;
     Additions();
     AdditionsE11();
+    AttributeVectors();
     std::ofstream(g_out + "/valid/no_fallback.txt") << g_no_fallback.str();
     WriteSetFiles(g_out + "/",
                   "# Valid vectors (version " + version + ", draft)\n\nRewritten with each draft revision "

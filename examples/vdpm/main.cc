@@ -9,6 +9,7 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <tuple>
 #include <memory>
 #include <new>
 #include <string>
@@ -29,15 +30,17 @@ namespace {
 const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N] [--format V]\n"
-    "              [--vertex-map]\n"
+    "              [--vertex-map] [--qnormal N] [--qcolor N] [--qtex N] [--no-attributes]\n"
     "      INPUT: .obj .off .ply .stl .gltf .glb; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "      the format codes positions and faces: each attribute of the input (normals, colours, texture\n"
-    "      coordinates, materials) is named in a warning on stderr as dropped\n"
+    "      format 2 keeps normals, colours and texture coordinates per vertex, quantized at --qnormal 10\n"
+    "      (octahedral), --qcolor 8, --qtex 12 bits; what it cannot keep (materials, per-corner values at\n"
+    "      seams) is named in a warning on stderr; --no-attributes and format 1 code positions only\n"
     "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
     "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
-    "              [--vertex-map MAP.txt]\n"
+    "              [--vertex-map MAP.txt] [--no-attributes]\n"
     "      --vertex-map: write the input vertex index of each output vertex, one per line (files encoded with it)\n"
+    "      --no-attributes: skip the file's attribute streams (positions only, faster)\n"
     "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
@@ -129,7 +132,8 @@ int Encode(int argc, char** argv) {
   std::string error;
   if (!ParseArgs(argc, argv,
                  {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true},
-                  {"--format", true}, {"--vertex-map", false}},
+                  {"--format", true}, {"--vertex-map", false}, {"--qnormal", true}, {"--qcolor", true}, {"--qtex", true},
+                  {"--no-attributes", false}},
                  &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
@@ -157,6 +161,14 @@ int Encode(int argc, char** argv) {
     options.format_version = static_cast<uint16_t>(v);
   }
   options.vertex_map = args.flags.count("--vertex-map") > 0;
+  for (auto [flag, bits, lowest] : {std::tuple{"--qnormal", &options.attributes.normal_bits, 2},
+                                    std::tuple{"--qcolor", &options.attributes.color_bits, 1},
+                                    std::tuple{"--qtex", &options.attributes.texcoord_bits, 1}})
+    if (args.flags.count(flag)) {
+      if (!ParseCount(flag, args.flags[flag], lowest, vdpm::kMaxAttributeBits, &v, &error)) return Fail(error);
+      *bits = static_cast<int>(v);
+    }
+  options.attributes.keep = !args.flags.count("--no-attributes");
   if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
@@ -172,9 +184,10 @@ int Encode(int argc, char** argv) {
   // Printed once the encode succeeded, so that an error stays one line.
   for (const std::string& n : read_report.notes) std::fprintf(stderr, "vdpm: note: %s: %s\n", args.input.c_str(), n.c_str());
   for (const std::string& w : read_report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), w.c_str());
-  for (const std::string& a : vdpm::AttributeNames(mesh.value()))
-    std::fprintf(stderr, "vdpm: warning: %s: %s dropped: the format codes positions and faces only\n", args.input.c_str(),
-                 a.c_str());
+  if (options.format_version < 2 || !options.attributes.keep)
+    for (const std::string& a : vdpm::AttributeNames(mesh.value()))
+      std::fprintf(stderr, "vdpm: warning: %s: %s dropped: %s\n", args.input.c_str(), a.c_str(),
+                   options.format_version < 2 ? "format 1 codes positions and faces only" : "--no-attributes");
   for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s\n", w.c_str());
   vdpm::Status written = vdpm::WriteOutputFile(out, bytes.value());
   if (!written.ok()) return Fail(written.message());
@@ -191,7 +204,8 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 // Writes the mesh to `out` (if given) and with `hash` prints its canonical hash.
 int Emit(const vdpm::DecodedMesh& mesh, const std::string& out, bool hash) {
   if (!out.empty()) {
-    vdpm::Status st = vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
+    vdpm::Status st = mesh.has_attributes() ? vdpm::WriteMesh(out, vdpm::AsMesh(mesh), mesh.face_leaf)
+                                            : vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
     if (!st.ok()) return Fail(st.message());
   }
   if (hash) std::printf("%s\n", vdpm::CanonicalHash(mesh).c_str());
@@ -233,7 +247,7 @@ int Decode(int argc, char** argv) {
   Args args;
   std::string error;
   if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}, {"--no-fallback", false},
-                  {"--vertex-map", true}},
+                  {"--vertex-map", true}, {"--no-attributes", false}},
                  &args, &error, true))
     return Fail(error);
   unsigned threads = 0;
@@ -267,6 +281,7 @@ int Decode(int argc, char** argv) {
   if (!decoder.ok()) return Fail(args.input + ": " + decoder.status().message());
   decoder.value()->set_threads(threads);
   decoder.value()->set_fallback(!args.flags.count("--no-fallback"));
+  decoder.value()->set_attributes(!args.flags.count("--no-attributes"));
   auto selection = vdpm::ParseSelection(args.flags.count("--select") ? args.flags["--select"] : "all",
                                         decoder.value()->hierarchy());
   if (!selection.ok()) return Fail(selection.status().message());
