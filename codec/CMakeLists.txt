@@ -40,13 +40,15 @@ target_include_directories(vdpm_codec PUBLIC ${VDPM_INCLUDE_CODEC})
 find_package(Threads REQUIRED)
 target_link_libraries(vdpm_codec PUBLIC vdpm_bitstream draco::draco Threads::Threads)
 # glTF (io/gltf_io.cc): tinygltf for the container and JSON (Debian's
-# libtinygltf-dev, a shared library built without Draco), nlohmann::json
-# (tinygltf's own JSON library) to patch EXT_meshopt_compression's fallback
-# buffers, meshoptimizer to decode EXT_meshopt_compression.
-find_package(TinyGLTF CONFIG REQUIRED)          # TinyGLTF::TinyGLTF
+# libtinygltf-dev; its implementation compiled from the header in
+# gltf_io.cc, since the packaged shared library's layout disagrees with the
+# header), nlohmann::json (tinygltf's own JSON library) to rewrite
+# documents before tinygltf sees them, meshoptimizer to decode
+# EXT_meshopt_compression.
+find_package(TinyGLTF CONFIG REQUIRED)          # for the header's presence (the .so is not linked)
 find_package(nlohmann_json CONFIG REQUIRED)     # nlohmann_json::nlohmann_json
 find_package(meshoptimizer CONFIG REQUIRED)     # meshoptimizer::meshoptimizer
-target_link_libraries(vdpm_codec PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
+target_link_libraries(vdpm_codec PRIVATE nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 
 # Issue 14's hostile inputs, generated with valid checksums (not part of the
 # library): for the tests, bench/hostile_check.sh and the fuzz seeds.

@@ -9,8 +9,23 @@
 #include <set>
 #include <sstream>
 
+#include <limits.h>
+#include <sys/stat.h>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
+// tinygltf compiled here, from Debian's header, rather than linked from its
+// shared library: libtinygltf2d 2.7.0's objects disagree with the header on
+// some structures' layout (a textured .gltf crashed in ~Sampler, and its
+// default file callbacks never ran). Images stay encoded (KeepEncodedImage),
+// so neither stb_image nor stb_image_write is needed.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 
 #include "draco/compression/decode.h"
@@ -317,11 +332,10 @@ std::string FirstLine(std::string s) {
   return nl == std::string::npos ? s : s.substr(0, nl) + " (and more)";
 }
 
-// tinygltf wants data for every buffer; EXT_meshopt_compression's fallback
-// buffers have none (their views are decoded from another buffer). Gives
-// each a one-byte data URI, in the JSON (through nlohmann::json, which
-// tinygltf uses too) and, for .glb, in a rebuilt container.
-StatusOr<std::string> StubMeshoptFallbacks(const std::string& bytes, bool binary) {
+// A glTF document's JSON rewritten by `edit` (through nlohmann::json, which
+// tinygltf uses too) and, for .glb, put back in a rebuilt container.
+StatusOr<std::string> RewriteGltfJson(const std::string& bytes, bool binary,
+                                      const std::function<Status(nlohmann::json&)>& edit) {
   std::string json_text = bytes;
   std::string bin_chunk;
   if (binary) {
@@ -334,14 +348,7 @@ StatusOr<std::string> StubMeshoptFallbacks(const std::string& bytes, bool binary
   }
   nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) return Status::Error("glTF: JSON does not parse");
-  if (doc.contains("buffers") && doc["buffers"].is_array())
-    for (auto& buffer : doc["buffers"]) {
-      if (!buffer.is_object() || buffer.contains("uri")) continue;
-      auto ext = buffer.find("extensions");
-      if (ext == buffer.end() || !ext->is_object() || !ext->contains("EXT_meshopt_compression")) continue;
-      buffer["uri"] = "data:application/octet-stream;base64,AA==";
-      buffer["byteLength"] = 1;
-    }
+  VDPM_RETURN_IF_ERROR(edit(doc));
   std::string text = doc.dump();
   if (!binary) return text;
   while (text.size() % 4) text.push_back(' ');
@@ -356,16 +363,129 @@ StatusOr<std::string> StubMeshoptFallbacks(const std::string& bytes, bool binary
   return out;
 }
 
+// tinygltf wants data for every buffer; EXT_meshopt_compression's fallback
+// buffers have none (their views are decoded from another buffer): each
+// gets a one-byte data URI.
+Status StubMeshoptFallbacks(nlohmann::json& doc) {
+  if (doc.contains("buffers") && doc["buffers"].is_array())
+    for (auto& buffer : doc["buffers"]) {
+      if (!buffer.is_object() || buffer.contains("uri")) continue;
+      auto ext = buffer.find("extensions");
+      if (ext == buffer.end() || !ext->is_object() || !ext->contains("EXT_meshopt_compression")) continue;
+      buffer["uri"] = "data:application/octet-stream;base64,AA==";
+      buffer["byteLength"] = 1;
+    }
+  return Status();
+}
+
+// tinygltf 2.7.0 (the header) rejects a primitive whose indices accessor
+// has no bufferView, as KHR_draco_mesh_compression's have (their data is
+// the Draco stream): each such accessor gets the extension's bufferView in
+// the rewritten JSON, which nothing reads (the Draco path decodes the
+// extension's bytes).
+Status StubDracoAccessors(nlohmann::json& doc) {
+  if (!doc.contains("meshes") || !doc["meshes"].is_array() || !doc.contains("accessors") || !doc["accessors"].is_array())
+    return Status();
+  nlohmann::json& accessors = doc["accessors"];
+  for (auto& mesh : doc["meshes"]) {
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (auto& prim : mesh["primitives"]) {
+      if (!prim.is_object() || !prim.contains("extensions") || !prim["extensions"].is_object()) continue;
+      auto draco = prim["extensions"].find("KHR_draco_mesh_compression");
+      if (draco == prim["extensions"].end() || !draco->is_object() || !draco->contains("bufferView")) continue;
+      const nlohmann::json view = (*draco)["bufferView"];
+      auto stub = [&](const nlohmann::json& index) {
+        if (!index.is_number_unsigned() || index.get<size_t>() >= accessors.size()) return;
+        nlohmann::json& a = accessors[index.get<size_t>()];
+        if (a.is_object() && !a.contains("bufferView") && !a.contains("sparse")) a["bufferView"] = view;
+      };
+      if (prim.contains("indices")) stub(prim["indices"]);
+      if (prim.contains("attributes") && prim["attributes"].is_object())
+        for (auto& [name, index] : prim["attributes"].items()) stub(index);
+    }
+  }
+  return Status();
+}
+
+std::string Base64(const std::string& bytes) {
+  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t n = uint32_t(uint8_t(bytes[i])) << 16 | (i + 1 < bytes.size() ? uint32_t(uint8_t(bytes[i + 1])) << 8 : 0) |
+                       (i + 2 < bytes.size() ? uint32_t(uint8_t(bytes[i + 2])) : 0);
+    out += kDigits[n >> 18 & 63];
+    out += kDigits[n >> 12 & 63];
+    out += i + 1 < bytes.size() ? kDigits[n >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[n & 63] : '=';
+  }
+  return out;
+}
+
+// The files a document names by relative URI (buffers, images), read here
+// and put in as data URIs: tinygltf never opens a file itself. Only regular
+// files inside the document's directory (links and ".." resolved), at most
+// 1 GiB each: an untrusted document reads nothing else.
+Status InlineExternalFiles(nlohmann::json& doc, const std::string& base_dir) {
+  char buf[PATH_MAX];
+  const std::string root = realpath(base_dir.empty() ? "." : base_dir.c_str(), buf) ? buf : "";
+  for (const char* list : {"buffers", "images"}) {
+    if (!doc.contains(list) || !doc[list].is_array()) continue;
+    for (auto& item : doc[list]) {
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      std::string uri = item["uri"].get<std::string>();
+      if (uri.compare(0, 5, "data:") == 0) continue;
+      // Percent-escapes (%20) as URIs have them.
+      std::string path;
+      for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uint8_t(uri[i + 1])) && std::isxdigit(uint8_t(uri[i + 2]))) {
+          path += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+          i += 2;
+        } else {
+          path += uri[i];
+        }
+      }
+      const std::string what = std::string(list == std::string("buffers") ? "buffer" : "image") + " file " + uri;
+      if (root.empty() || path.empty() || path[0] == '/') return Status::Error("glTF: " + what + " is not inside the document's directory");
+      char resolved_buf[PATH_MAX];
+      if (!realpath((root + "/" + path).c_str(), resolved_buf)) return Status::Error("glTF: " + what + " not found");
+      const std::string resolved = resolved_buf;
+      struct stat st;
+      if (resolved.compare(0, root.size() + 1, root + "/") != 0 || stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+        return Status::Error("glTF: " + what + " is not a regular file inside the document's directory");
+      if (st.st_size > (1ll << 30)) return Status::Error("glTF: " + what + " is larger than 1 GiB");
+      std::FILE* f = std::fopen(resolved.c_str(), "rb");
+      if (!f) return Status::Error("glTF: cannot open " + what);
+      std::string data(static_cast<size_t>(st.st_size), '\0');
+      const size_t n = data.empty() ? 0 : std::fread(&data[0], 1, data.size(), f);
+      std::fclose(f);
+      if (n != data.size()) return Status::Error("glTF: cannot read " + what);
+      std::string mime = "application/octet-stream";
+      if (list == std::string("images")) {
+        if (item.contains("mimeType") && item["mimeType"].is_string()) mime = item["mimeType"].get<std::string>();
+        else if (data.compare(0, 4, "\x89PNG") == 0) mime = "image/png";
+        else if (data.compare(0, 2, "\xFF\xD8") == 0) mime = "image/jpeg";
+      }
+      item["uri"] = "data:" + mime + ";base64," + Base64(data);
+    }
+  }
+  return Status();
+}
+
+
 }  // namespace
 
 StatusOr<Mesh> ParseGltf(const std::string& input, const std::string& base_dir, ReadReport* report) {
   const bool binary = input.compare(0, 4, "glTF") == 0;
-  std::string bytes = input;
-  if (input.find("EXT_meshopt_compression") != std::string::npos) {
-    auto stubbed = StubMeshoptFallbacks(input, binary);
-    if (!stubbed.ok()) return stubbed.status();
-    bytes = std::move(stubbed.value());
-  }
+  // Rewritten once, before tinygltf sees it: meshopt fallback buffers
+  // stubbed, external files inlined.
+  auto rewritten = RewriteGltfJson(input, binary, [&](nlohmann::json& doc) {
+    VDPM_RETURN_IF_ERROR(StubMeshoptFallbacks(doc));
+    VDPM_RETURN_IF_ERROR(StubDracoAccessors(doc));
+    return InlineExternalFiles(doc, base_dir);
+  });
+  if (!rewritten.ok()) return rewritten.status();
+  const std::string& bytes = rewritten.value();
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(KeepEncodedImage, nullptr);

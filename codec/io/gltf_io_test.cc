@@ -1,4 +1,5 @@
 #include "codec/io/gltf_io.h"
+#include "codec/io/mesh_io.h"
 
 #include <gtest/gtest.h>
 #include <meshoptimizer.h>
@@ -7,6 +8,8 @@
 #include <cmath>
 #include <functional>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "draco/compression/encode.h"
@@ -317,6 +320,49 @@ TEST(GltfIo, ReadsExtMeshoptCompressionWithAFallbackBuffer) {
   auto huge = ParseGltf(Glb(doc, bin), ".");
   ASSERT_FALSE(huge.ok());
   EXPECT_NE(huge.status().message().find("claims 1200000000 bytes"), std::string::npos) << huge.status().message();
+}
+
+}  // namespace
+}  // namespace vdpm
+
+namespace vdpm {
+namespace {
+
+// A .gltf whose buffer is a file beside it (as glTF exporters write them),
+// and documents whose URIs point outside their directory.
+TEST(GltfIo, ExternalBuffersAreReadFromTheDocumentsDirectoryOnly) {
+  const std::string dir = ::testing::TempDir() + "/gltf_external";
+  std::filesystem::create_directories(dir + "/sub");
+  std::string bin;
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  bin.append(reinterpret_cast<const char*>(positions), sizeof positions);
+  std::ofstream(dir + "/sub/tri%20bin.bin", std::ios::binary) << bin;  // a name with an escape in its URI
+  std::ofstream(dir + "/sub/tri bin.bin", std::ios::binary) << bin;
+  auto doc = [&](const std::string& uri) {
+    json d = {{"asset", {{"version", "2.0"}}},
+              {"buffers", {{{"uri", uri}, {"byteLength", bin.size()}}}},
+              {"bufferViews", {{{"buffer", 0}, {"byteLength", bin.size()}}}},
+              {"accessors",
+               {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}}},
+              {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+              {"nodes", {{{"mesh", 0}}}},
+              {"scenes", {{{"nodes", {0}}}}},
+              {"scene", 0}};
+    return d.dump();
+  };
+  std::ofstream(dir + "/sub/ok.gltf") << doc("tri%20bin.bin");
+  auto ok = ReadMeshFile(dir + "/sub/ok.gltf");
+  ASSERT_TRUE(ok.ok()) << ok.status().message();
+  EXPECT_EQ(ok->positions.size(), 3u);
+  EXPECT_EQ(ok->triangles.size(), 1u);
+  std::ofstream(dir + "/outside.bin", std::ios::binary) << bin;
+  for (const std::string& uri : {std::string("../outside.bin"), dir + "/outside.bin", std::string("missing.bin"),
+                                 std::string("/dev/zero")}) {
+    std::ofstream(dir + "/sub/bad.gltf") << doc(uri);
+    auto bad = ReadMeshFile(dir + "/sub/bad.gltf");
+    ASSERT_FALSE(bad.ok()) << uri;
+    EXPECT_NE(bad.status().message().find("buffer file"), std::string::npos) << bad.status().message();
+  }
 }
 
 }  // namespace
