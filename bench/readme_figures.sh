@@ -4,7 +4,7 @@
 #   <!-- generated: NAME -->
 #   ...
 #   <!-- end generated: NAME -->
-# in README.md or docs/thesis.md holds exactly what NAME generates:
+# in README.md, bench/README.md or docs/thesis.md holds exactly what NAME generates:
 #   thesis_summary     bench/thesis_experiment.sh's Tables 4.4 and 4.8, the
 #                      effect of each reading, and the surface distances
 #   thesis_partitions  its per-partition Tables 4.1-4.3 and 4.5-4.7
@@ -13,6 +13,7 @@
 #                      bench/check_sizes.sh compares with a fresh run)
 #   screen_space       the bytes of the screen-space selections of
 #                      bench/figures.sh and bench/render_check.sh
+#   attribute_sizes    bench/attribute_sizes.sh's table (bench/README.md)
 # usage: bench/readme_figures.sh [--update]   (after scripts/build.sh and
 # scripts/fetch-meshes.sh). Without --update, fails naming each block that
 # differs and shows the difference; with it, rewrites the blocks in place.
@@ -63,12 +64,13 @@ generate() {
             "$(stat -c %s "$work/$name.p4.vdps")"
         done
       ) ;;
+    attribute_sizes) echo '```'; bench/attribute_sizes.sh; echo '```' ;;
     *) echo "readme_figures: unknown generated block '$1'" >&2; return 1 ;;
   esac
 }
 
 status=0
-for doc in README.md docs/thesis.md; do
+for doc in README.md bench/README.md docs/thesis.md; do
   out="$work/$(basename "$doc").new"
   : > "$out"
   name=""
@@ -96,5 +98,5 @@ for doc in README.md docs/thesis.md; do
     fi
   fi
 done
-[ $status -eq 0 ] && [ $update -eq 0 ] && echo "README.md, docs/thesis.md: every generated figure is current"
+[ $status -eq 0 ] && [ $update -eq 0 ] && echo "README.md, bench/README.md, docs/thesis.md: every generated figure is current"
 exit $status
