@@ -336,9 +336,20 @@ struct Layer {
   uint64_t vertices, faces;
 };
 
+// v2 section 22: an attribute record of the hierarchy.
+enum AttributeKind { kNormal = 1, kColour = 2, kTexCoord = 3 };
+struct Attribute {
+  int kind, components, bits;
+  int64_t max;                 // largest component value: 2^bits - 2 for a normal, else 2^bits - 1
+  float origin[2] = {0, 0};    // texture coordinates only
+  float range = 0;             // texture coordinates only
+};
+using Value = std::array<int64_t, 4>;  // an attribute value's components (unused ones 0)
+
 struct Hier {
   uint16_t version;
   bool vertex_map = false;  // v2: a vertex map chunk ends the directory
+  std::vector<Attribute> attributes;  // v2 section 22, in record order
   Shape shape;
   int qbits;
   double origin[3], step;
@@ -374,10 +385,37 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
   if (version >= 2) {  // v2 section 8
-    r.varint(0, 0, "attribute_count");
+    const uint64_t attribute_count = r.varint(0, 3, "attribute_count");
     const uint8_t vertex_map = r.u8();
     if (vertex_map > 1) Reject("hierarchy: vertex_map above 1");
     h.vertex_map = vertex_map == 1;
+    // v2 section 22: the attribute records, after vertex_map.
+    for (uint64_t i = 0; i < attribute_count; ++i) {
+      Attribute a;
+      a.kind = r.u8();
+      a.components = r.u8();
+      a.bits = r.u8();
+      const int domain = r.u8();
+      if (a.kind < kNormal || a.kind > kTexCoord) Reject("hierarchy: attribute kind out of range");
+      if (!h.attributes.empty() && a.kind <= h.attributes.back().kind)
+        Reject("hierarchy: attribute kinds not in strictly increasing order");
+      if (a.kind == kNormal && a.components != 2) Reject("hierarchy: normals with " + std::to_string(a.components) + " components (2, octahedral)");
+      if (a.kind == kColour && a.components != 3 && a.components != 4) Reject("hierarchy: colours with " + std::to_string(a.components) + " components (3 or 4)");
+      if (a.kind == kTexCoord && a.components != 2) Reject("hierarchy: texture coordinates with " + std::to_string(a.components) + " components (2)");
+      if (a.bits < (a.kind == kNormal ? 2 : 1) || a.bits > 16) Reject("hierarchy: attribute bits out of range");
+      if (domain != 0) Reject("hierarchy: attribute domain not 0 (per vertex)");
+      a.max = (int64_t(1) << a.bits) - (a.kind == kNormal ? 2 : 1);
+      if (a.kind == kTexCoord) {
+        a.origin[0] = r.f32();
+        a.origin[1] = r.f32();
+        a.range = r.f32();
+        // "origin[k] + range finite in binary32": the sum taken in binary32.
+        if (!std::isfinite(a.origin[0]) || !std::isfinite(a.origin[1]) || !std::isfinite(a.range) || !(a.range > 0) ||
+            !std::isfinite(a.origin[0] + a.range) || !std::isfinite(a.origin[1] + a.range))
+          Reject("hierarchy: texture coordinate origin or range out of range");
+      }
+      h.attributes.push_back(a);
+    }
   }
   const uint64_t nodes = h.shape.nodes();
   // Node records: center, radius, cone_axis, cone_cos, base_vertex_count.
@@ -464,7 +502,22 @@ using Tri = std::array<uint32_t, 3>;
 struct LeafBase {
   std::vector<Key> keys;  // sorted: local id = index
   std::vector<Tri> faces;
+  std::vector<std::vector<Value>> values;  // v2 section 22: [attribute][local id]
 };
+
+// v2 section 22: one component of a Draco integer attribute value, of any of
+// the six integer types the section allows.
+int64_t IntegerComponent(const uint8_t* p, draco::DataType type) {
+  switch (type) {
+    case draco::DT_INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
+    case draco::DT_UINT8: { uint8_t v; std::memcpy(&v, p, 1); return v; }
+    case draco::DT_INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
+    case draco::DT_UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case draco::DT_INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
+    case draco::DT_UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    default: Reject("base chunk: attribute of a non-integer data type");
+  }
+}
 
 // Decodes the base chunk of `node`, returning the bases of its leaves.
 std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64_t node) {
@@ -493,6 +546,40 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
   const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!pos || pos->num_components() != 3) Reject("base chunk: no position");
   const uint32_t points = mesh.num_points();
+  // v2 section 22: after POSITION, one Draco attribute per record, in record
+  // order, of the record's Draco type, component count and an integer type.
+  const size_t attribute_count = h.attributes.size();
+  std::vector<std::vector<Value>> point_values(attribute_count, std::vector<Value>(points, Value{0, 0, 0, 0}));
+  if (h.version >= 2) {
+    if (mesh.num_attributes() != static_cast<int>(1 + attribute_count))
+      Reject("base chunk: the Draco mesh has " + std::to_string(mesh.num_attributes()) + " attributes; the hierarchy says " +
+             std::to_string(1 + attribute_count) + " (POSITION and " + std::to_string(attribute_count) + ")");
+    if (mesh.attribute(0) != pos) Reject("base chunk: the Draco mesh's first attribute is not POSITION");
+    for (size_t a = 0; a < attribute_count; ++a) {
+      const Attribute& rec = h.attributes[a];
+      const draco::PointAttribute* att = mesh.attribute(static_cast<int>(1 + a));
+      const draco::GeometryAttribute::Type want = rec.kind == kNormal   ? draco::GeometryAttribute::GENERIC
+                                                  : rec.kind == kColour ? draco::GeometryAttribute::COLOR
+                                                                        : draco::GeometryAttribute::TEX_COORD;
+      if (att->attribute_type() != want) Reject("base chunk: Draco attribute " + std::to_string(1 + a) + " of another type than its record's");
+      if (att->num_components() != rec.components)
+        Reject("base chunk: Draco attribute " + std::to_string(1 + a) + " with another component count than its record's");
+      const draco::DataType type = att->data_type();
+      if (type != draco::DT_INT8 && type != draco::DT_UINT8 && type != draco::DT_INT16 && type != draco::DT_UINT16 &&
+          type != draco::DT_INT32 && type != draco::DT_UINT32)
+        Reject("base chunk: Draco attribute " + std::to_string(1 + a) + " not of an integer data type");
+      const size_t width = draco::DataTypeLength(type);
+      for (uint32_t i = 0; i < points; ++i) {
+        const uint8_t* b = att->GetAddress(att->mapped_index(draco::PointIndex(i)));
+        for (int c = 0; c < rec.components; ++c) {
+          const int64_t v = IntegerComponent(b + c * width, type);
+          if (v < 0 || v > rec.max)
+            Reject("base chunk: attribute " + std::to_string(a) + " value outside 0 .. " + std::to_string(rec.max));
+          point_values[a][i][c] = v;
+        }
+      }
+    }
+  }
   std::vector<Key> key(points);
   const double max_q = std::ldexp(1.0, h.qbits) - 1;
   for (uint32_t i = 0; i < points; ++i) {
@@ -531,6 +618,13 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     }
   }
   if (!r.done()) Reject("base chunk: trailing bytes");
+  // v2 section 22: a vertex's value; its Draco points (copies) must agree.
+  std::vector<std::map<Key, Value>> key_values(attribute_count);
+  for (size_t a = 0; a < attribute_count; ++a)
+    for (uint32_t i = 0; i < points; ++i) {
+      auto [it, fresh] = key_values[a].insert({key[i], point_values[a][i]});
+      if (!fresh && it->second != point_values[a][i]) Reject("base chunk: two Draco points of one vertex carry different attribute values");
+    }
   // Distinct keys of the node; every face as three keys.
   std::vector<Key> all(key);
   std::sort(all.begin(), all.end());
@@ -567,6 +661,9 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
         local[c] = static_cast<uint32_t>(std::lower_bound(out[l].keys.begin(), out[l].keys.end(), t[c]) - out[l].keys.begin());
       out[l].faces.push_back(local);
     }
+    out[l].values.resize(attribute_count);
+    for (size_t a = 0; a < attribute_count; ++a)
+      for (const Key& k : out[l].keys) out[l].values[a].push_back(key_values[a].at(k));
     const Layer& want = h.layers[first + l][0];
     if (out[l].keys.size() != want.vertices || out[l].faces.size() != want.faces)
       Reject("base chunk: a leaf's counts differ from the hierarchy");
@@ -587,6 +684,20 @@ struct Leaf {
     TreeProbs vl[5];
     SIntProbs wedge[4], tangent, normal;
   } models;
+  // v2 section 22: every vertex's value of each attribute, [attribute][local
+  // id], and each attribute stream's models component[0..3], carried from
+  // layer to layer like the models above.
+  std::vector<std::vector<Value>> values;
+  std::vector<std::array<SIntProbs, 4>> attribute_models;
+};
+
+// v2 section 22: what an attribute stream needs of split j: the split
+// vertex, its ring b_0 = vl, b_1 .. b_w = vr (section 11, step 7), and the
+// ring's Newell normal on grid positions (predictor row 3 of a normal).
+struct SplitRing {
+  uint32_t vs;
+  std::vector<uint32_t> b;
+  int64_t newell[3];
 };
 
 std::vector<uint32_t> Neighbours(const Leaf& m, uint32_t v) {
@@ -677,7 +788,9 @@ int FlagContext(const Leaf& m, uint32_t v) {
   return faces <= 4 ? 1 : faces == 5 ? 2 : faces == 6 ? 3 : faces == 7 ? 4 : faces == 8 ? 5 : 6;
 }
 
-void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
+// Section 11: the geometry of one layer (version 1's whole layer chunk; v2
+// section 22's geometry stream), recording each split's ring in `rings`.
+void DecodeGeometry(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want, std::vector<SplitRing>* rings) {
   // Section 11: the hierarchy fixes the split count; at most 160 a byte.
   if (want.vertices <= m.q.size()) Reject("layer chunk: the hierarchy's layer adds no vertices");
   const uint64_t splits = want.vertices - m.q.size();
@@ -760,6 +873,8 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
       const int64_t n_a = floor_div(N[ax], t), n_b = floor_div(N[bx], t);
       int64_t nd = floor_div(N[dom], t);
       int64_t coded[3];
+      rings->push_back({vs, {}, {N[0], N[1], N[2]}});
+      rings->back().b.assign(ring.begin() + 1, ring.end());
       for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, c < 2 ? tangent : normal);  // c_0, c_1, c_2
       if (m.q[vs][ax] < pred[ax]) coded[0] = -coded[0];  // oriented by where vs lies
       if (m.q[vs][bx] < pred[bx]) coded[1] = -coded[1];
@@ -786,27 +901,158 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   if (m.faces.size() != want.faces) Reject("layer chunk: face count differs from the hierarchy");
 }
 
+// v2 section 22: the integer vector of an octahedral normal value (u, v),
+// h = max / 2; |x| + |y| + |z| = h.
+std::array<int64_t, 3> OctahedralVector(const Value& value, int64_t h) {
+  const int64_t a = value[0] - h, b = value[1] - h;
+  const int64_t z = h - std::llabs(a) - std::llabs(b);
+  if (z >= 0) return {a, b, z};
+  return {(a >= 0 ? 1 : -1) * (h - std::llabs(b)), (b >= 0 ? 1 : -1) * (h - std::llabs(a)), z};
+}
+
+// v2 section 22: the octahedral mapping of an integer vector to (u, v). The
+// vector may be a Newell normal (components up to about 2^63), so the
+// products |x| h are taken in 128 bits.
+Value OctahedralValue(const std::array<__int128, 3>& n, int64_t h) {
+  auto abs128 = [](__int128 x) { return x < 0 ? -x : x; };
+  auto sgn = [](__int128 x) { return x < 0 ? -1 : 1; };  // sgn(0) = +1
+  const __int128 s = abs128(n[0]) + abs128(n[1]) + abs128(n[2]);
+  if (s == 0) return {h, h, 0, 0};
+  auto round = [&](__int128 p) { return (2 * p + s) / (2 * s); };  // p >= 0: p / s rounded, halves up
+  __int128 a, b;
+  if (n[2] >= 0) {
+    a = sgn(n[0]) * round(abs128(n[0]) * h);
+    b = sgn(n[1]) * round(abs128(n[1]) * h);
+  } else {
+    a = sgn(n[0]) * (h - round(abs128(n[1]) * h));
+    b = sgn(n[1]) * (h - round(abs128(n[0]) * h));
+  }
+  return {static_cast<int64_t>(a + h), static_cast<int64_t>(b + h), 0, 0};
+}
+
+// v2 section 22: one attribute stream of a layer: a value for each split's
+// new vertex, in the order the geometry stream applied the splits.
+void DecodeAttributeStream(const uint8_t* p, size_t n, const Attribute& rec, const std::vector<SplitRing>& rings,
+                           std::vector<Value>& values, std::array<SIntProbs, 4>& models, const Leaf& m) {
+  static const int64_t kWeights[4][3] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
+  RangeData d(p, n);
+  const int row = static_cast<int>(d.direct(2));
+  const int64_t A = kWeights[row][0], B = kWeights[row][1], C = kWeights[row][2];
+  const int64_t half = rec.max / 2;
+  for (const SplitRing& split : rings) {
+    const int64_t count = static_cast<int64_t>(split.b.size());  // n = w + 1
+    const uint32_t across = split.b[(split.b.size() - 1) / 2];     // b_floor(w/2)
+    Value prediction{0, 0, 0, 0};
+    if (rec.kind == kNormal) {
+      std::array<__int128, 3> N{0, 0, 0};
+      if (row == 3) {
+        for (int c = 0; c < 3; ++c) N[c] = split.newell[c];
+      } else {
+        const auto vs = OctahedralVector(values[split.vs], half), vo = OctahedralVector(values[across], half);
+        std::array<int64_t, 3> sum{0, 0, 0};
+        for (uint32_t x : split.b) {
+          const auto vx = OctahedralVector(values[x], half);
+          for (int c = 0; c < 3; ++c) sum[c] += vx[c];
+        }
+        for (int c = 0; c < 3; ++c) N[c] = (A * vs[c] + B * vo[c]) * count + C * sum[c];
+      }
+      prediction = (N[0] == 0 && N[1] == 0 && N[2] == 0) ? values[split.vs] : OctahedralValue(N, half);
+    } else {
+      for (int c = 0; c < rec.components; ++c) {
+        int64_t sum = 0;
+        for (uint32_t x : split.b) sum += values[x][c];
+        prediction[c] = ((A * values[split.vs][c] + B * values[across][c]) * count + C * sum + 5 * count) / (10 * count);
+      }
+    }
+    Value value{0, 0, 0, 0};
+    for (int c = 0; c < rec.components; ++c) {
+      value[c] = prediction[c] + DecodeSInt(d, models[c]);
+      if (value[c] < 0 || value[c] > rec.max) {
+        if (d.overrun()) Reject("attribute stream: read beyond its end");
+        Reject("attribute stream: value outside 0 .. " + std::to_string(rec.max));
+      }
+    }
+    values.push_back(value);
+    if (d.overrun()) Reject("attribute stream: read beyond its end");
+  }
+  if (values.size() != m.q.size()) Reject("attribute stream: values and vertices disagree");
+  d.end();
+}
+
+// Section 11 and v2 section 22: one layer chunk. Without attributes it is
+// the geometry alone; with A attributes it is the geometry stream, then one
+// attribute stream per record, each but the last preceded by its size.
+void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer& want) {
+  std::vector<SplitRing> rings;
+  if (h.attributes.empty()) {
+    DecodeGeometry(p, n, h, m, want, &rings);
+    return;
+  }
+  Reader r(p, n, "layer chunk");
+  const uint64_t geometry_size = r.varint(0, r.left(), "geometry_size");
+  const uint8_t* geometry = r.take(geometry_size);
+  std::vector<std::pair<const uint8_t*, size_t>> streams;
+  for (size_t a = 0; a + 1 < h.attributes.size(); ++a) {
+    const uint64_t size = r.varint(0, r.left(), "attribute stream size");
+    streams.push_back({r.take(size), size});
+  }
+  const size_t rest = r.left();
+  streams.push_back({r.take(rest), rest});
+  DecodeGeometry(geometry, geometry_size, h, m, want, &rings);
+  if (m.attribute_models.size() != h.attributes.size()) m.attribute_models.resize(h.attributes.size());
+  for (size_t a = 0; a < h.attributes.size(); ++a)
+    DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.attribute_models[a], m);
+}
+
 // ---- Section 13: canonical hash --------------------------------------------
 
+// v2 section 22, "What values stand for": a value's binary32 components.
+std::vector<float> DecodedValue(const Attribute& rec, const Value& q) {
+  if (rec.kind == kNormal) {
+    const auto v = OctahedralVector(q, rec.max / 2);
+    const double x = double(v[0]), y = double(v[1]), z = double(v[2]);
+    const double length = std::sqrt(x * x + y * y + z * z);  // squares, then their sum in x, y, z order
+    return {static_cast<float>(x / length), static_cast<float>(y / length), static_cast<float>(z / length)};
+  }
+  std::vector<float> out;
+  for (int c = 0; c < rec.components; ++c) {
+    if (rec.kind == kColour) {
+      out.push_back(static_cast<float>(double(q[c]) / double(rec.max)));
+    } else {
+      const double scaled = (double(q[c]) * double(rec.range)) / double(rec.max);
+      out.push_back(static_cast<float>(scaled + double(rec.origin[c])));
+    }
+  }
+  return out;
+}
+
+// Section 13 (v2 amended): each face a record of its leaf, then per corner
+// its position's binary32 bit patterns followed by its attributes'; the
+// corners rotated so that their sequence, each corner compared as a whole
+// tuple, is lexicographically smallest.
 std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vector<int>& present) {
-  using Record = std::array<uint32_t, 10>;
+  using Record = std::vector<uint32_t>;
   std::vector<Record> records;
+  auto bits = [](float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    return u;
+  };
   for (size_t leaf = 0; leaf < leaves.size(); ++leaf) {
     if (present[leaf] < 0) continue;
     const Leaf& m = leaves[leaf];
     for (const Tri& t : m.faces) {
-      std::array<std::array<uint32_t, 3>, 3> c;
-      for (int k = 0; k < 3; ++k)
-        for (int a = 0; a < 3; ++a) {
-          float f = static_cast<float>(h.origin[a] + static_cast<double>(m.q[t[k]][a]) * h.step);
-          std::memcpy(&c[k][a], &f, 4);
-        }
-      std::array<std::array<uint32_t, 3>, 3> best = c;
+      std::array<std::vector<uint32_t>, 3> c;
+      for (int k = 0; k < 3; ++k) {
+        for (int a = 0; a < 3; ++a)
+          c[k].push_back(bits(static_cast<float>(h.origin[a] + static_cast<double>(m.q[t[k]][a]) * h.step)));
+        for (size_t a = 0; a < h.attributes.size(); ++a)
+          for (float f : DecodedValue(h.attributes[a], m.values[a][t[k]])) c[k].push_back(bits(f));
+      }
+      std::array<std::vector<uint32_t>, 3> best = c;
       for (int r = 1; r < 3; ++r) best = std::min(best, {c[r], c[(r + 1) % 3], c[(r + 2) % 3]});
-      Record rec;
-      rec[0] = static_cast<uint32_t>(leaf);
-      for (int k = 0; k < 3; ++k)
-        for (int a = 0; a < 3; ++a) rec[1 + 3 * k + a] = best[k][a];
+      Record rec{static_cast<uint32_t>(leaf)};
+      for (int k = 0; k < 3; ++k) rec.insert(rec.end(), best[k].begin(), best[k].end());
       records.push_back(rec);
     }
   }
@@ -887,6 +1133,7 @@ bool InstallBases(const Source& s, uint64_t node, const std::vector<int>& select
     for (const Key& k : bases[i].keys) m.q.push_back({k[0], k[1], k[2]});
     m.faces = bases[i].faces;
     m.base_faces = bases[i].faces;
+    m.values = bases[i].values;
     has[first + i] = true;
   }
   return true;
