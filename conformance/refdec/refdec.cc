@@ -99,6 +99,12 @@ class Reader {
     if (v < lo || v > hi) Reject(what_ + ": " + field + " out of range");
     return v;
   }
+  // A size field whose range is lo .. the bytes that remain after it.
+  uint64_t size(uint64_t lo, const char* field) {
+    uint64_t v = varint();
+    if (v < lo || v > left()) Reject(what_ + ": " + field + " out of range (past the end)");
+    return v;
+  }
 
  private:
   const uint8_t* p_;
@@ -127,7 +133,7 @@ std::vector<uint32_t> SymbolStream(Reader& r, uint64_t count) {
     return {};
   }
   if (stream_length == 0) Reject("symbol stream: empty but symbols expected");
-  const uint64_t coded_length = s.varint(1, s.left(), "coded_length");
+  const uint64_t coded_length = s.size(1, "coded_length");
   if (count > 32768 * coded_length) Reject("symbol stream: more symbols than its bytes can hold");
   const uint8_t* coded = s.take(coded_length);
   std::vector<uint32_t> out(count);
@@ -522,7 +528,7 @@ int64_t IntegerComponent(const uint8_t* p, draco::DataType type) {
 // Decodes the base chunk of `node`, returning the bases of its leaves.
 std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64_t node) {
   Reader r(p, n, "base chunk");
-  const uint64_t draco_size = r.varint(1, r.left(), "draco_size");
+  const uint64_t draco_size = r.size(1, "draco_size");
   const uint8_t* draco_bytes = r.take(draco_size);
   {  // Section 10: the Draco header, up to its face count, before Draco allocates for it.
     Reader d(draco_bytes, draco_size, "Draco header");
@@ -968,14 +974,14 @@ void DecodeAttributeStream(const uint8_t* p, size_t n, const Attribute& rec, con
     for (int c = 0; c < rec.components; ++c) {
       value[c] = prediction[c] + DecodeSInt(d, models[c]);
       if (value[c] < 0 || value[c] > rec.max) {
-        if (d.overrun()) Reject("attribute stream: read beyond its end");
-        Reject("attribute stream: value outside 0 .. " + std::to_string(rec.max));
+        if (d.overrun()) Reject("read beyond its end");
+        Reject("a value outside 0 .. " + std::to_string(rec.max));
       }
     }
     values.push_back(value);
-    if (d.overrun()) Reject("attribute stream: read beyond its end");
+    if (d.overrun()) Reject("read beyond its end");
   }
-  if (values.size() != m.q.size()) Reject("attribute stream: values and vertices disagree");
+  if (values.size() != m.q.size()) Reject("values and vertices disagree");
   d.end();
 }
 
@@ -989,19 +995,29 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
     return;
   }
   Reader r(p, n, "layer chunk");
-  const uint64_t geometry_size = r.varint(0, r.left(), "geometry_size");
+  const uint64_t geometry_size = r.size(0, "geometry_size");
   const uint8_t* geometry = r.take(geometry_size);
   std::vector<std::pair<const uint8_t*, size_t>> streams;
   for (size_t a = 0; a + 1 < h.attributes.size(); ++a) {
-    const uint64_t size = r.varint(0, r.left(), "attribute stream size");
+    const uint64_t size = r.size(0, "attribute stream size");
     streams.push_back({r.take(size), size});
   }
   const size_t rest = r.left();
   streams.push_back({r.take(rest), rest});
-  DecodeGeometry(geometry, geometry_size, h, m, want, &rings);
+  try {
+    DecodeGeometry(geometry, geometry_size, h, m, want, &rings);
+  } catch (const Rejected& r) {
+    Reject("geometry stream: " + r.why);
+  }
   if (m.attribute_models.size() != h.attributes.size()) m.attribute_models.resize(h.attributes.size());
-  for (size_t a = 0; a < h.attributes.size(); ++a)
-    DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.attribute_models[a], m);
+  static const char* const kKindNames[] = {"", "normal", "colour", "texture coordinate"};
+  for (size_t a = 0; a < h.attributes.size(); ++a) {
+    try {
+      DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.attribute_models[a], m);
+    } catch (const Rejected& r) {
+      Reject(std::string(kKindNames[h.attributes[a].kind]) + " stream: " + r.why);
+    }
+  }
 }
 
 // ---- Section 13: canonical hash --------------------------------------------
@@ -1191,7 +1207,11 @@ std::string DecodeSelection(const Source& s, const std::vector<int>& selection, 
       auto it = s.chunks.find({3, s.h.shape.leaf_node(leaf), static_cast<uint64_t>(l)});
       if (it == s.chunks.end())
         Reject("layer " + std::to_string(l) + " of leaf " + std::to_string(leaf) + " damaged or missing");
-      ApplyLayer(it->second.data(), it->second.size(), s.h, leaves[leaf], s.h.layers[leaf][l]);
+      try {
+        ApplyLayer(it->second.data(), it->second.size(), s.h, leaves[leaf], s.h.layers[leaf][l]);
+      } catch (const Rejected& r) {
+        Reject(r.why + " (layer " + std::to_string(l) + " of leaf " + std::to_string(leaf) + ")");
+      }
     }
   }
   return Hash(s.h, leaves, selection);
