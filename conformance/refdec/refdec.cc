@@ -3,7 +3,9 @@
 // draft specified by difference; its amendments are marked "v2") section by
 // section and sharing no code with the
 // production decoder (codec/, bitstream/). It uses Draco only where the spec
-// does: for base meshes (section 10) and symbol streams (section 5.1).
+// does: for base meshes (section 10) and their attributes (v2 section 22),
+// and for symbol streams (section 5.1). Spec passages it had to read one way
+// of several are in FINDINGS.md (issue 15).
 //
 // It aims at clarity, not speed: it decodes a selection and prints the
 // canonical hash of the result (section 13).
