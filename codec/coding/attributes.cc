@@ -90,14 +90,23 @@ StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in) {
       return Status::Error("texture coordinate origin or range not finite, or range not above 0");
     // Every decoded value finite: origin + range stays in binary32.
     for (float o : info.origin)
-      if (!std::isfinite(static_cast<float>(double(o) + double(info.range))))
+      if (!std::isfinite(o + info.range))  // a binary32 addition
         return Status::Error("texture coordinates decode past the float range");
   }
   return info;
 }
 
-void OctahedralFromVector(const int64_t vector[3], int32_t max_value, int32_t* uv) {
+void OctahedralFromVector(const int64_t input[3], int32_t max_value, int32_t* uv) {
   const int64_t h = max_value / 2;
+  // Scaled below 2^24 first (floor division by a power of two, as section
+  // 11's residual frame scales its normal), so that every product below
+  // fits 64 bits whatever the vector's size (a Newell normal reaches 2^63).
+  int64_t vector[3] = {input[0], input[1], input[2]};
+  uint64_t largest = 0;
+  for (int64_t c : vector) largest = std::max(largest, c < 0 ? 0 - uint64_t(c) : uint64_t(c));
+  int shift = 0;
+  while ((largest >> shift) >= (uint64_t(1) << 24)) ++shift;
+  for (int64_t& c : vector) c >>= shift;  // arithmetic shift: floor
   const int64_t ax = std::llabs(vector[0]), ay = std::llabs(vector[1]), az = std::llabs(vector[2]);
   const int64_t s = ax + ay + az;
   if (s == 0) {  // no direction: +Z, the centre

@@ -321,12 +321,14 @@ Status CheckDracoHeader(const uint8_t* data, size_t size, uint64_t expected_face
 }  // namespace
 
 namespace {
-// Spec section 22: the Draco mesh holds the position then exactly the
-// hierarchy's attributes, each of its Draco type and component count and an
+// Spec section 22 (version 2): the Draco mesh holds the position then
+// exactly the hierarchy's attributes, each of its Draco type and component count and an
 // integer data type; every component in 0 .. max_value(), equal on every
 // Draco copy of one vertex (key).
-Status ReadDracoAttributes(const draco::Mesh& mesh, const std::vector<AttributeInfo>& attributes, bool read_values,
-                           const std::vector<uint32_t>& point_vertex, BaseMesh* base) {
+Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, const std::vector<AttributeInfo>& attributes,
+                           bool read_values, const std::vector<uint32_t>& point_vertex, BaseMesh* base) {
+  // Version 1 says nothing of further Draco attributes: they are ignored.
+  if (format_version < 2) return Status();
   if (static_cast<size_t>(mesh.num_attributes()) != 1 + attributes.size())
     return Status::Error("Draco mesh has " + std::to_string(mesh.num_attributes()) + " attributes; the hierarchy says " +
                          std::to_string(1 + attributes.size()) + " (position and " + std::to_string(attributes.size()) + ")");
@@ -426,7 +428,7 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     if (i == 0 || !(point_key[order[i]] == point_key[order[i - 1]])) base.vertices.push_back(point_key[order[i]]);
     point_vertex[order[i]] = static_cast<uint32_t>(base.vertices.size() - 1);
   }
-  VDPM_RETURN_IF_ERROR(ReadDracoAttributes(mesh, attributes, read_attributes, point_vertex, &base));
+  VDPM_RETURN_IF_ERROR(ReadDracoAttributes(mesh, format_version, attributes, read_attributes, point_vertex, &base));
   for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
     const auto& face = mesh.face(draco::FaceIndex(f));
     Triangle t;

@@ -249,9 +249,13 @@ StatusOr<std::vector<LayerStream>> SplitLayerStreams(const uint8_t* data, size_t
   std::vector<LayerStream> streams;
   ByteReader in(data, size);
   for (size_t i = 0; i < attribute_count; ++i) {
-    const uint64_t n = in.VarintAtMost(in.remaining(), i == 0 ? "geometry stream size" : "attribute stream size");
-    const uint8_t* bytes = in.Bytes(static_cast<size_t>(n));
+    // Sizes count the bytes after themselves (spec section 22).
+    const uint64_t n = in.Varint();
     if (!in.ok()) return Status::Error("layer chunk: " + in.error());
+    if (n > in.remaining())
+      return Status::Error(std::string("layer chunk: ") + (i == 0 ? "geometry stream size" : "attribute stream size") +
+                           " past the chunk's end");
+    const uint8_t* bytes = in.Bytes(static_cast<size_t>(n));
     streams.push_back({bytes, static_cast<size_t>(n)});
   }
   streams.push_back({data + in.position(), in.remaining()});

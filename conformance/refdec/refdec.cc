@@ -918,12 +918,19 @@ std::array<int64_t, 3> OctahedralVector(const Value& value, int64_t h) {
   return {(a >= 0 ? 1 : -1) * (h - std::llabs(b)), (b >= 0 ? 1 : -1) * (h - std::llabs(a)), z};
 }
 
-// v2 section 22: the octahedral mapping of an integer vector to (u, v). The
-// vector may be a Newell normal (components up to about 2^63), so the
-// products |x| h are taken in 128 bits.
-Value OctahedralValue(const std::array<__int128, 3>& n, int64_t h) {
+// v2 section 22: the octahedral mapping of an integer vector to (u, v),
+// after scaling it below 2^24: t the smallest power of two with
+// |N[k]| / t < 2^24 for every k, each N[k] replaced by floor(N[k] / t).
+// (Kept in 128 bits: the vector may be a Newell normal, up to about 2^63.)
+Value OctahedralValue(const std::array<__int128, 3>& unscaled, int64_t h) {
   auto abs128 = [](__int128 x) { return x < 0 ? -x : x; };
   auto sgn = [](__int128 x) { return x < 0 ? -1 : 1; };  // sgn(0) = +1
+  __int128 t = 1;
+  while (abs128(unscaled[0]) / t >= (__int128(1) << 24) || abs128(unscaled[1]) / t >= (__int128(1) << 24) ||
+         abs128(unscaled[2]) / t >= (__int128(1) << 24))
+    t *= 2;
+  auto floor_div = [](__int128 x, __int128 d) { return x >= 0 ? x / d : -((-x + d - 1) / d); };
+  const std::array<__int128, 3> n{floor_div(unscaled[0], t), floor_div(unscaled[1], t), floor_div(unscaled[2], t)};
   const __int128 s = abs128(n[0]) + abs128(n[1]) + abs128(n[2]);
   if (s == 0) return {h, h, 0, 0};
   auto round = [&](__int128 p) { return (2 * p + s) / (2 * s); };  // p >= 0: p / s rounded, halves up

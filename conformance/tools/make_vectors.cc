@@ -1481,7 +1481,64 @@ void AttributeVectors() {
       }
     Invalid("attribute_stream_truncated.vdpm", Rebuild(q), "",
             "attributes_all.vdpm with the first layer chunk's last two bytes (its texture coordinate stream's) "
-            "removed, checksum fixed: the stream ends early or decodes values out of range (section 22)");
+            "removed, checksum fixed: that layer still decodes (section 5.2 reads zeros past the end), to other "
+            "values; the leaf's next layer, whose models start where the changed one left them, then fails, so "
+            "`all` is rejected (section 22)");
+  }
+  {
+    // Bytes after an attribute stream's range-coded data: the stream itself
+    // is caught.
+    Parts q = p;
+    for (size_t i = 0; i < q.index.chunks.size(); ++i)
+      if (q.index.chunks[i].kind == vdpm::ChunkKind::kLayer) {
+        q.payloads[i].insert(q.payloads[i].end(), 6, 0);
+        break;
+      }
+    Invalid("attribute_stream_trailing_bytes.vdpm", Rebuild(q), "trailing bytes after the texture coordinates stream",
+            "attributes_all.vdpm with six zero bytes after the first layer chunk's last (texture coordinate) stream: "
+            "its range-coded data must end with the layer's last split (section 22)");
+  }
+  {
+    // geometry_size past the chunk's end.
+    Parts q = p;
+    for (size_t i = 0; i < q.index.chunks.size(); ++i)
+      if (q.index.chunks[i].kind == vdpm::ChunkKind::kLayer) {
+        vdpm::ByteReader in(q.payloads[i].data(), q.payloads[i].size());
+        in.Varint();
+        vdpm::ByteWriter w;
+        w.Varint(q.payloads[i].size());
+        Bytes changed = w.Take();
+        changed.insert(changed.end(), q.payloads[i].begin() + static_cast<std::ptrdiff_t>(in.position()), q.payloads[i].end());
+        q.payloads[i] = changed;
+        break;
+      }
+    Invalid("attribute_geometry_size_past_end.vdpm", Rebuild(q), "geometry stream size",
+            "attributes_all.vdpm with the first layer chunk's geometry_size set to the chunk's length: past the bytes "
+            "that follow it (section 22)");
+  }
+  struct RecordEdit {
+    const char* name;
+    const char* error;
+    const char* what;
+    std::function<void(std::vector<vdpm::AttributeInfo>&)> edit;
+  };
+  const RecordEdit edits[] = {
+      {"attribute_kind_0.vdpm", "attribute kind 0", "the normal record's kind 0 (1 to 3)",
+       [](auto& a) { a[0].kind = static_cast<vdpm::AttributeKind>(0); }},
+      {"attribute_kind_twice.vdpm", "increasing order", "two colour records (one of each kind at most)",
+       [](auto& a) { a[0] = a[1]; }},
+      {"attribute_texcoord_range_0.vdpm", "range not above 0", "the texture coordinate record's range 0",
+       [](auto& a) { a[2].range = 0; }},
+      {"attribute_colour_of_5.vdpm", "colours with 5 components", "a colour record of 5 components (3 or 4)",
+       [](auto& a) { a[1].components = 5; }},
+      {"attribute_normal_bits_17.vdpm", "quantized at 17 bits", "the normal record's bits 17 (2 to 16)",
+       [](auto& a) { a[0].bits = 17; }},
+  };
+  for (const RecordEdit& e : edits) {
+    Parts q = p;
+    e.edit(q.hierarchy.attributes);
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid(e.name, Rebuild(q), e.error, std::string("attributes_all.vdpm with ") + e.what + " (section 22)");
   }
 }
 
@@ -1609,9 +1666,9 @@ int main(int argc, char** argv) {
     head.Varint(p.hierarchy.vertex_count);
     head.Varint(p.hierarchy.face_count);
     if (p.payloads[0][head.size()] != 0) Die("attribute_count is not where version 2 puts it");
-    p.payloads[0][head.size()] = 1;
-    Invalid("attribute_count_1.vdpm", Rebuild(p), "attribute_count",
-            "the hierarchy's attribute_count is 1 (version 2, draft: only 0 is valid)");
+    p.payloads[0][head.size()] = 4;
+    Invalid("attribute_count_4.vdpm", Rebuild(p), "attribute_count",
+            "the hierarchy's attribute_count is 4 (version 2: at most 3, one of each kind, section 22)");
     p = parts;
     if (p.payloads[0][head.size() + 1] != 0) Die("vertex_map is not where version 2 puts it");
     p.payloads[0][head.size() + 1] = 2;
