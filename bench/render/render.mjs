@@ -7,13 +7,31 @@
 //   {"picture": OUT.png, "meshes": [PLY, ...], "camera": CAMERA, "width": W, "height": H}
 //       the meshes side by side (one panel each), faces coloured by leaf;
 //   {"compare": [FULL.ply, SELECTION.ply], "camera": CAMERA, "width": W, "height": H}
-//       prints one JSON line: pixels covered by one and not the other, the
-//       largest distance in pixels from such a pixel to the other's silhouette
-//       (the silhouette's displacement), and inside both silhouettes the
-//       depth buffer's displacement: for each pixel whose depths differ by
-//       more than a pixel's worth (a pixel's width at that depth), the
-//       smaller of that difference in pixels' worth and how far away the
-//       nearest pixel with a matching depth lies (at most 16, else 17).
+//       prints one JSON line of two measures of how far the selection's
+//       surface lies from the full resolution's on screen:
+//       * silhouette_px: the largest distance in pixels from a pixel covered
+//         by one frame and not the other to the other's silhouette
+//         (pixels_differing counts those pixels);
+//       * depth_px, the depth criterion: for each pixel covered in both
+//         frames, the surface point each frame shows there (its view-space
+//         depth unprojected through the pixel's centre) and that point's
+//         Euclidean distance to the other frame's whole mesh (exact, to
+//         the nearest point of any face: mesh_distance.mjs), in pixels at
+//         the point's depth z (distance * focal / z, focal = H / (2
+//         tan(fov / 2)), the pixels a displacement across the view ray at
+//         that depth covers); the largest over both frames' points
+//         (depth_full_to_selection_px, depth_selection_to_full_px). It is
+//         the two-sided distance that format 2's error bounds hold
+//         (spec/vdpm-format-v2.md section 8), seen where it is seen, so a
+//         surface at a grazing angle counts its offset, not the longer
+//         depth difference along the ray (offset / cos(angle)), and the
+//         screen-space rule's projection of the bound holds it to about P.
+//         Also: unprojection_px, the same distance to the point's own mesh
+//         (the measure's own error: rasterization and float depth, ~0.04
+//         px); depth_worst (where depth_px was found: frame, leaf, pixel,
+//         depth); depth_by_leaf (each leaf's largest, both ways, largest
+//         first). synthetic_check.mjs verifies the measure on a plane moved
+//         along its normal and a sphere against an inscribed polyhedron.
 // CAMERA: {"eye": [x,y,z], "target": [x,y,z], "up": [x,y,z], "fov": degrees},
 // or {"direction": [x,y,z], "radii": r, "fov": degrees}: the eye r radii
 // from the centre of the first mesh's bounding box along the direction (the
@@ -27,8 +45,18 @@ import { chromium } from 'playwright-core';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { triangleTree, nearestFace } from './mesh_distance.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
+
+// Typed arrays cross into and out of the page as base64 text: playwright's
+// serialization of plain arrays of millions of numbers takes minutes.
+const toBase64 = (a) => Buffer.from(a.buffer, a.byteOffset, a.byteLength).toString('base64');
+const forPage = (m) => ({ positions: toBase64(m.positions), indices: toBase64(m.indices), leaves: toBase64(m.leaves) });
+const fromBase64 = (s, Type) => {
+  const b = Buffer.from(s, 'base64');
+  return new Type(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength));
+};
 
 // Our own PLY output (codec/io/mesh_io.cc): binary little endian, vertices of
 // three floats, faces as a uchar count 3, three ints, then an int leaf.
@@ -51,7 +79,7 @@ function readPly(file) {
     for (let k = 0; k < 3; ++k, at += 4) indices[3 * f + k] = buf.readUInt32LE(at);
     if (hasLeaf) { leaves[f] = buf.readUInt32LE(at); at += 4; }
   }
-  return { positions: Array.from(positions), indices: Array.from(indices), leaves: Array.from(leaves) };
+  return { positions, indices, leaves };
 }
 
 const page_html = `<!doctype html><html><body style="margin:0;background:#fff">
@@ -70,6 +98,19 @@ function pageCode() {
     c.setHSL((leaf * 0.61803398875) % 1, 0.55, 0.6);
     return c;
   };
+  const fromBase64 = (text, Type) => {
+    const bin = atob(text), bytes = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    return new Type(bytes.buffer);
+  };
+  window.toBase64 = (a) => {
+    const bytes = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
+    let bin = '';
+    for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+    return btoa(bin);
+  };
+  window.fromPage = (m) => ({ positions: fromBase64(m.positions, Float32Array), indices: fromBase64(m.indices, Uint32Array),
+                              leaves: fromBase64(m.leaves, Uint32Array) });
   window.buildMesh = (m, mode) => {
     const nf = m.indices.length / 3;
     const pos = new Float32Array(nf * 9), col = new Float32Array(nf * 9);
@@ -84,6 +125,11 @@ function pageCode() {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
     g.setAttribute('color', new THREE.BufferAttribute(col, 3));
+    if (mode === 'mask') {
+      const leaf = new Float32Array(nf * 3);
+      for (let f = 0; f < nf; ++f) leaf[3 * f] = leaf[3 * f + 1] = leaf[3 * f + 2] = m.leaves[f];
+      g.setAttribute('leaf', new THREE.BufferAttribute(leaf, 1));
+    }
     g.computeVertexNormals();
     const material = mode === 'mask' ? new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.FrontSide })
                                      : new THREE.MeshLambertMaterial({ vertexColors: true, flatShading: true });
@@ -99,7 +145,8 @@ function pageCode() {
     c.updateProjectionMatrix();
     return c;
   };
-  window.picture = (meshes, cam, w, h) => {
+  window.picture = (meshText, cam, w, h) => {
+    const meshes = meshText.map(window.fromPage);
     const canvas = document.createElement('canvas');
     document.body.appendChild(canvas);
     const r = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
@@ -120,7 +167,8 @@ function pageCode() {
     });
     return canvas.toDataURL('image/png');
   };
-  // Coverage and depth of one mesh: a float per pixel, Infinity where empty.
+  // Coverage, depth and leaf of one mesh: view-space depth per pixel
+  // (Infinity where empty) and the leaf of the face seen there.
   const depthOf = (m, cam, w, h) => {
     const r = new THREE.WebGLRenderer({ antialias: false });
     r.setSize(w, h, false);
@@ -128,10 +176,10 @@ function pageCode() {
     const scene = new THREE.Scene();
     const camera = window.makeCamera(cam, w / h);
     const mesh = window.buildMesh(m, 'mask');
-    // Eye distance as the colour: view-space depth, exact enough in floats.
+    // Eye depth as the colour: view-space depth, exact enough in floats.
     mesh.material = new THREE.ShaderMaterial({
-      vertexShader: 'varying float vDepth; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vDepth = -p.z; gl_Position = projectionMatrix * p; }',
-      fragmentShader: 'varying float vDepth; void main() { gl_FragColor = vec4(vDepth, 1.0, 0.0, 1.0); }',
+      vertexShader: 'attribute float leaf; varying float vDepth; varying float vLeaf; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vDepth = -p.z; vLeaf = leaf; gl_Position = projectionMatrix * p; }',
+      fragmentShader: 'varying float vDepth; varying float vLeaf; void main() { gl_FragColor = vec4(vDepth, 1.0, vLeaf, 1.0); }',
       side: THREE.FrontSide,
     });
     scene.add(mesh);
@@ -141,10 +189,13 @@ function pageCode() {
     r.render(scene, camera);
     const px = new Float32Array(w * h * 4);
     r.readRenderTargetPixels(target, 0, 0, w, h, px);
-    const depth = new Float32Array(w * h);
-    for (let i = 0; i < w * h; ++i) depth[i] = px[4 * i + 1] > 0.5 ? px[4 * i] : Infinity;
+    const depth = new Float32Array(w * h), leaf = new Float32Array(w * h);
+    for (let i = 0; i < w * h; ++i) {
+      depth[i] = px[4 * i + 1] > 0.5 ? px[4 * i] : Infinity;
+      leaf[i] = Math.round(px[4 * i + 2]);
+    }
     r.dispose();
-    return depth;
+    return { depth, leaf, camera };
   };
   // Distance in pixels from every pixel to the nearest covered pixel of `d`
   // (two-pass chamfer, 3-4 weights / 3: within 8% of Euclidean).
@@ -172,12 +223,24 @@ function pageCode() {
     }
     return dist;
   };
-  window.compare = (full, sel, cam, w, h) => {
-    const a = depthOf(full, cam, w, h), b = depthOf(sel, cam, w, h);
+  // Both frames' coverage, the silhouette's displacement, and for each
+  // pixel covered in both the surface point each frame shows there
+  // (unprojected from its depth through the pixel's centre, model units),
+  // its depth and its leaf; render.mjs measures those points' distances to
+  // the other mesh outside the page.
+  window.compare = (fullText, selText, cam, w, h) => {
+    const full = window.fromPage(fullText), sel = window.fromPage(selText);
+    const A = depthOf(full, cam, w, h), B = depthOf(sel, cam, w, h);
+    const a = A.depth, b = B.depth;
     const toA = distanceTo(a, w, h), toB = distanceTo(b, w, h);
-    let covered = 0, only = 0, silhouette = 0, depth_px = 0;
-    const focal = h / (2 * Math.tan((cam.fov * Math.PI) / 360));  // pixels per unit at unit depth
-    const reach = 16;  // search radius for the depth match, in pixels
+    let covered = 0, only = 0, silhouette = 0;
+    const tanHalf = Math.tan((cam.fov * Math.PI) / 360), aspect = w / h;
+    const world = A.camera.matrixWorld, p = new THREE.Vector3();
+    let both = 0;
+    for (let i = 0; i < w * h; ++i) both += Number.isFinite(a[i]) && Number.isFinite(b[i]);
+    const frame = () => ({ points: new Float64Array(3 * both), depths: new Float32Array(both), leaves: new Uint32Array(both) });
+    const frames = [frame(), frame()], pixels = new Uint32Array(both);
+    let n = 0;
     for (let i = 0; i < w * h; ++i) {
       const inA = Number.isFinite(a[i]), inB = Number.isFinite(b[i]);
       covered += inA;
@@ -186,27 +249,59 @@ function pageCode() {
         silhouette = Math.max(silhouette, inA ? toB[i] : toA[i]);
         continue;
       }
-      if (!inA || Math.abs(a[i] - b[i]) * focal <= a[i]) continue;  // within a pixel's depth
-      // The depth buffer's displacement: how far in the other frame the
-      // nearest pixel is whose depth matches this one's to within a pixel
-      // (seen at that depth), searched in growing squares.
-      const x = i % w, y = (i - x) / w, tol = a[i] / focal;
-      let found = reach + 1;
-      for (let r = 1; r <= reach && found > reach; ++r)
-        for (let dy = -r; dy <= r && found > reach; ++dy)
-          for (let dx = -r; dx <= r; ++dx) {
-            if (Math.max(Math.abs(dx), Math.abs(dy)) !== r) continue;
-            const xx = x + dx, yy = y + dy;
-            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-            const j = yy * w + xx;
-            if (Math.abs(b[j] - a[i]) <= tol || Math.abs(a[j] - b[i]) <= tol) { found = r; break; }
-          }
-      // A surface moved along the view ray shows as a depth change, one moved
-      // sideways (an inner contour) as a nearby match: the smaller counts.
-      depth_px = Math.max(depth_px, Math.min(found, (Math.abs(a[i] - b[i]) * focal) / a[i]));
+      if (!inA) continue;
+      // Render-target rows run bottom up, as normalized device y does.
+      const x = i % w, y = (i - x) / w;
+      const nx = ((x + 0.5) / w) * 2 - 1, ny = ((y + 0.5) / h) * 2 - 1;
+      pixels[n] = i;
+      [[a, A], [b, B]].forEach(([d, F], k) => {
+        p.set(nx * tanHalf * aspect * d[i], ny * tanHalf * d[i], -d[i]).applyMatrix4(world);
+        frames[k].points.set([p.x, p.y, p.z], 3 * n);
+        frames[k].depths[n] = d[i];
+        frames[k].leaves[n] = F.leaf[i];
+      });
+      ++n;
     }
-    return { covered_full: covered, pixels_differing: only, silhouette_px: silhouette, depth_px };
+    const text = (f) => ({ points: window.toBase64(f.points), depths: window.toBase64(f.depths), leaves: window.toBase64(f.leaves) });
+    return { covered_full: covered, pixels_differing: only, silhouette_px: silhouette,
+             focal: h / (2 * tanHalf), pixels: window.toBase64(pixels), full_frame: text(frames[0]), selection_frame: text(frames[1]) };
   };
+}
+
+// The depth criterion (see the header): for each pixel covered in both
+// frames, the distance from the surface point one frame shows there to the
+// other frame's whole mesh, in pixels at that point's depth, both ways.
+// Also the distance to the point's own mesh (the unprojection's error, a
+// check of this measure, near 0) and the leaves that moved most.
+function depthDisplacement(full, sel, fullFrame, selFrame, pixels, focal, width) {
+  const trees = [triangleTree(full.positions, full.indices), triangleTree(sel.positions, sel.indices)];
+  const frames = [fullFrame, selFrame];
+  const out = { depth_px: 0, depth_full_to_selection_px: 0, depth_selection_to_full_px: 0, unprojection_px: 0 };
+  const byLeaf = new Map();  // leaf -> [full to selection, selection to full] in pixels
+  let worst = null;
+  for (let k = 0; k < 2; ++k) {
+    const { points, depths, leaves } = frames[k];
+    const other = trees[1 - k], own = trees[k];
+    const key = k === 0 ? 'depth_full_to_selection_px' : 'depth_selection_to_full_px';
+    for (let i = 0; i < depths.length; ++i) {
+      const x = points[3 * i], y = points[3 * i + 1], z = points[3 * i + 2];
+      const scale = focal / depths[i];
+      const moved = nearestFace(other, x, y, z).distance * scale;
+      out.unprojection_px = Math.max(out.unprojection_px, nearestFace(own, x, y, z).distance * scale);
+      if (moved > out[key]) out[key] = moved;
+      if (!worst || moved > worst.px)
+        worst = { px: moved, from: k === 0 ? 'full' : 'selection', leaf: leaves[i],
+                  pixel: [pixels[i] % width, Math.floor(pixels[i] / width)], depth: depths[i] };
+      const entry = byLeaf.get(leaves[i]) || [0, 0];
+      entry[k] = Math.max(entry[k], moved);
+      byLeaf.set(leaves[i], entry);
+    }
+  }
+  out.depth_px = Math.max(out.depth_full_to_selection_px, out.depth_selection_to_full_px);
+  out.depth_worst = worst;
+  out.depth_by_leaf = [...byLeaf.entries()].sort((p, q) => Math.max(...q[1]) - Math.max(...p[1]))
+      .map(([leaf, [f, s]]) => ({ leaf, full_to_selection_px: +f.toFixed(3), selection_to_full_px: +s.toFixed(3) }));
+  return out;
 }
 
 // The bounding sphere the "direction" cameras aim at.
@@ -261,14 +356,18 @@ async function main() {
       if (job.picture) {
         const meshes = job.meshes.map(readPly);
         const cam = resolveCamera(job.camera, meshes[0]);
-        const url = await page.evaluate(([m, c, w, h]) => window.picture(m, c, w, h), [meshes, cam, w, h]);
+        const url = await page.evaluate(([m, c, w, h]) => window.picture(m, c, w, h), [meshes.map(forPage), cam, w, h]);
         fs.writeFileSync(job.picture, Buffer.from(url.split(',')[1], 'base64'));
       } else {
         const [full, sel] = job.compare.map(readPly);
         const cam = resolveCamera(job.camera, full);
-        const r = await page.evaluate(([a, b, c, w, h]) => window.compare(a, b, c, w, h), [full, sel, cam, w, h]);
+        const { pixels, full_frame, selection_frame, focal, ...r } =
+            await page.evaluate(([a, b, c, w, h]) => window.compare(a, b, c, w, h), [forPage(full), forPage(sel), cam, w, h]);
         if (r.covered_full === 0) { console.error(`${job.compare[0]}: empty frame`); failed = true; }
-        console.log(JSON.stringify({ full: job.compare[0], selection: job.compare[1], ...r }));
+        const frame = (f) => ({ points: fromBase64(f.points, Float64Array), depths: fromBase64(f.depths, Float32Array),
+                                leaves: fromBase64(f.leaves, Uint32Array) });
+        const depth = depthDisplacement(full, sel, frame(full_frame), frame(selection_frame), fromBase64(pixels, Uint32Array), focal, w);
+        console.log(JSON.stringify({ full: job.compare[0], selection: job.compare[1], ...r, ...depth }));
       }
     }
   } finally {
