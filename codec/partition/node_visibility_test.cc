@@ -65,6 +65,44 @@ TEST(NodeVisibility, CellCosIsTheCellsLargestDot) {
   }
 }
 
+// ExtentCos of a part of a cell bounds the directions in it (sampled; each
+// sample's own quarter as the encoder finds it, its extent alone), and the
+// whole cell's extent (0xcc) gives CellCos.
+TEST(NodeVisibility, ExtentCosIsThePartsLargestDot) {
+  std::mt19937 rng(13);
+  std::uniform_int_distribution<int> quarter(0, 3);
+  for (uint32_t n : {2u, 8u}) {
+    std::vector<std::vector<std::pair<Vec3, uint8_t>>> in_cell(n * n);
+    for (int i = 0; i < 30000; ++i) {
+      std::vector<LeafVertices> one(1);
+      one[0].normals = one[0].face_normals = {RandomDirection(rng)};
+      const NodeVisibility d = ComputeLeafVisibility(one, n)[0];
+      ASSERT_EQ(d.vertex_extents.size(), 1u);
+      in_cell[d.vertex_cells[0]].push_back({one[0].normals[0], d.vertex_extents[0]});
+    }
+    for (int i = 0; i < 30; ++i) {
+      const Vec3 v = RandomDirection(rng);
+      for (uint32_t c = 0; c < n * n; ++c) {
+        EXPECT_NEAR(ExtentCos(c, 0xcc, n, v), CellCos(c, n, v), 1e-9) << "resolution " << n << " cell " << c;
+        int q[4] = {quarter(rng), quarter(rng), quarter(rng), quarter(rng)};
+        if (q[0] > q[1]) std::swap(q[0], q[1]);
+        if (q[2] > q[3]) std::swap(q[2], q[3]);
+        const uint8_t e = static_cast<uint8_t>(q[0] | q[1] << 2 | q[2] << 4 | q[3] << 6);
+        ASSERT_TRUE(ValidExtent(e));
+        double sampled = -1;
+        for (const auto& [d, de] : in_cell[c])
+          if ((de & 3) >= q[0] && (de >> 2 & 3) <= q[1] && (de >> 4 & 3) >= q[2] && (de >> 6 & 3) <= q[3])
+            sampled = std::max(sampled, Dot(d, v));
+        EXPECT_GE(ExtentCos(c, e, n, v), sampled - 1e-12) << "resolution " << n << " cell " << c << " extent " << int(e);
+        EXPECT_LE(ExtentCos(c, e, n, v), CellCos(c, n, v));
+      }
+    }
+  }
+  EXPECT_FALSE(ValidExtent(0x01));  // first column 1, last 0
+  EXPECT_FALSE(ValidExtent(0x10));  // first row 1, last 0
+  EXPECT_TRUE(ValidExtent(0x00));   // the first quarter of each
+}
+
 std::vector<LeafVertices> CowLeaves(Hierarchy* h, uint32_t levels = 3) {
   EncodeReport report;
   EncodeOptions options;
@@ -159,8 +197,8 @@ std::string ReadError(const std::vector<uint8_t>& bytes) {
 }
 
 TEST(NodeVisibility, BadRecordsAreRejected) {
-  // Vertex cell 3, face cells 3 and 4, weight 9: valid.
-  const std::vector<uint8_t> good = {0x08, 0, 0, 0, 0, 0x18, 0, 0, 0, 0, 9};
+  // Vertex cell 3, face cells 3 and 4, weight 9, the whole cell (0xcc): valid.
+  const std::vector<uint8_t> good = {0x08, 0, 0, 0, 0, 0x18, 0, 0, 0, 0, 9, 0xcc};
   EXPECT_EQ(ReadError(good), "");
   auto with = [&](size_t at, uint8_t value) {
     std::vector<uint8_t> b = good;
@@ -168,6 +206,8 @@ TEST(NodeVisibility, BadRecordsAreRejected) {
     return b;
   };
   EXPECT_NE(ReadError(with(10, 0)).find("weight 0"), std::string::npos);
+  EXPECT_NE(ReadError(with(11, 0xf1)).find("extent 241 of vertex cell 3 is empty"), std::string::npos);
+  EXPECT_NE(ReadError(with(11, 0x7f)).find("is empty"), std::string::npos);  // rows 3 .. 1
   EXPECT_NE(ReadError(with(4, 0x10)).find("past the 36 cells"), std::string::npos);  // bit 36
   EXPECT_NE(ReadError(with(9, 0x80)).find("past the 36 cells"), std::string::npos);  // bit 39 of the face mask
   EXPECT_NE(ReadError(with(5, 0)).find("vertex cells without face cells"), std::string::npos);
@@ -247,6 +287,41 @@ TEST(NodeVisibility, CosinesFollowTheVertices) {
   // Measured on the cow at resolution 8: a mean error of 0.010 (the cones': 0.12).
   EXPECT_LT(static_error / samples, 0.02);
   EXPECT_GT(cone_static_error, 4 * static_error) << "the cones alone should do worse";
+}
+
+// The dynamic estimate bounds the leaf's nearest vertex normal from above
+// (so never fewer layers than the per-vertex rule), and the extents make it
+// tighter than the cells alone, on 8 and 64 leaves (measured: the mean
+// excess of the cos at N = 8 is 0.019 against the cells' 0.037 on 8
+// leaves, 0.052 against 0.150 on 64).
+TEST(NodeVisibility, ExtentsBoundTheNearestNormalTighterThanCells) {
+  for (uint32_t levels : {3u, 6u}) {
+    Hierarchy h;
+    const std::vector<LeafVertices> leaves = CowLeaves(&h, levels);
+    std::mt19937 rng(17);
+    for (uint32_t n : {2u, 4u, 8u, 16u}) {
+      const std::vector<NodeVisibility> data = ComputeLeafVisibility(leaves, n);
+      double excess = 0, cell_excess = 0;
+      int samples = 0;
+      for (int i = 0; i < 100; ++i) {
+        const Vec3 v = RandomDirection(rng);
+        for (size_t leaf = 0; leaf < leaves.size(); ++leaf) {
+          if (data[leaf].empty()) continue;
+          double exact = -1, cells = -1;
+          for (const Vec3& normal : leaves[leaf].normals) exact = std::max(exact, Dot(normal, v));
+          for (uint16_t c : data[leaf].vertex_cells) cells = std::max(cells, CellCos(c, n, v));
+          const double bound = EstimatedLargestCos(data[leaf], n, v);
+          EXPECT_GE(bound, exact - 1e-9) << "levels " << levels << " resolution " << n << " leaf " << leaf;
+          EXPECT_LE(bound, cells + 1e-12);
+          excess += bound - exact, cell_excess += cells - exact, ++samples;
+        }
+      }
+      std::printf("levels %u resolution %2u: mean excess over the nearest normal's cos %.4f (cells alone %.4f)\n", levels,
+                  n, excess / samples, cell_excess / samples);
+      // At N = 2 a cell is a whole quadrant, and the cow's 8 leaves fill them.
+      EXPECT_LT(excess, (n == 2 ? 1.0 : 0.8) * cell_excess + 1e-12) << "levels " << levels << " resolution " << n;
+    }
+  }
 }
 
 }  // namespace

@@ -12,9 +12,9 @@
 //  * DecideFromHierarchy: the same from the hierarchy chunk alone, so a
 //    client can decide without geometry: from each leaf's visibility data
 //    when the hierarchy has it (node_visibility.h: the mean angle over the
-//    vertex normals' cells, the nearest vertex cell, the face cells for
-//    screen-space visibility, together with the cone), else from the normal
-//    cones and bounding spheres (format v1).
+//    vertex normals' cells, the nearest vertex cell's extent, the face
+//    cells for screen-space visibility, together with the cone), else from
+//    the normal cones and bounding spheres (format v1).
 // With a screen-space tolerance (Eye with fov, viewport and pixel error),
 // a visible leaf gets the fewest layers whose projected geometric error is
 // within the tolerance, and leaves outside the view frustum are invisible.

@@ -423,8 +423,9 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   if (version >= 2) {
     // v2 section 8 and 21: visibility_resolution, then one record per leaf:
     // a vertex cell mask and a face cell mask of ceil(N^2 / 8) bytes each,
-    // then a weight 1 .. 255 per set vertex cell. Only checked: deciding
-    // from it is no decoder's business.
+    // then a weight 1 .. 255 per set vertex cell, then an extent per set
+    // vertex cell (2-bit first <= last column, then row). Only checked:
+    // deciding from it is no decoder's business.
     const uint8_t n = r.u8();
     if (n % 2 != 0 || n > 16) Reject("hierarchy: visibility_resolution odd or above 16");
     if (n > 0) {
@@ -442,6 +443,10 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
         if ((set[0] == 0) != (set[1] == 0)) Reject("hierarchy: visibility vertex cells without face cells or the reverse");
         for (uint64_t i = 0; i < set[0]; ++i)
           if (r.u8() == 0) Reject("hierarchy: visibility weight 0");
+        for (uint64_t i = 0; i < set[0]; ++i) {
+          const uint8_t e = r.u8();
+          if ((e & 3) > (e >> 2 & 3) || (e >> 4 & 3) > (e >> 6 & 3)) Reject("hierarchy: visibility extent is empty");
+        }
       }
     }
   }

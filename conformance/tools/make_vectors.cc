@@ -1548,29 +1548,40 @@ int main(int argc, char** argv) {
     p = parts;
     p.payloads[0][resolution_at] = 7;
     Invalid("visibility_resolution_7.vdpm", Rebuild(p), "", "the hierarchy's visibility_resolution is 7 (even numbers only)");
-    p = parts;
-    p.payloads[0].back() = 0;  // the last leaf's last vertex cell weight
-    Invalid("visibility_weight_0.vdpm", Rebuild(p), "weight 0", "the last leaf's last visibility weight is 0 (range 1 .. 255)");
+    {
+      // The last record ends with its weights, then its extents (one each per vertex cell).
+      const size_t last_cells =
+          parts.hierarchy.nodes[parts.hierarchy.tree.LeafNode(parts.hierarchy.tree.leaf_count() - 1)].visibility.vertex_cells.size();
+      if (last_cells == 0) Die("the last leaf has no visibility data");
+      p = parts;
+      p.payloads[0][p.payloads[0].size() - 1 - last_cells] = 0;  // its last weight
+      Invalid("visibility_weight_0.vdpm", Rebuild(p), "weight 0", "the last leaf's last visibility weight is 0 (range 1 .. 255)");
+      p = parts;
+      p.payloads[0].back() = 0x01;  // its last extent: first quarter column 1, last 0
+      Invalid("visibility_extent_empty.vdpm", Rebuild(p), "is empty",
+              "the last leaf's last visibility extent is 0x01 (first quarter column 1 past the last, 0)");
+    }
     {
       Parts q = parts;
       vdpm::NodeVisibility& last = q.hierarchy.nodes[q.hierarchy.tree.LeafNode(q.hierarchy.tree.leaf_count() - 1)].visibility;
       if (last.face_cells.empty()) Die("the last leaf has no visibility data");
       last.vertex_cells.clear();
       last.vertex_weights.clear();
+      last.vertex_extents.clear();
       q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
       Invalid("visibility_face_cells_only.vdpm", Rebuild(q), "without",
               "the last leaf's visibility record has face cells but no vertex cells (section 21: both or neither)");
       q = parts;
       q.payloads[0].pop_back();
       Invalid("visibility_truncated.vdpm", Rebuild(q), "",
-              "the hierarchy chunk ends one byte into the last leaf's visibility record (its last weight missing)");
+              "the hierarchy chunk ends one byte into the last leaf's visibility record (its last extent missing)");
       // N = 6: 36 cells in 5 mask bytes, so bits 36 .. 39 are padding.
       q = parts;
       q.hierarchy.visibility_resolution = 6;
       for (uint32_t leaf = 0; leaf < q.hierarchy.tree.leaf_count(); ++leaf) {
         vdpm::NodeVisibility& v = q.hierarchy.nodes[q.hierarchy.tree.LeafNode(leaf)].visibility;
         v = vdpm::NodeVisibility();
-        if (q.hierarchy.leaf_layers[leaf][0].face_count > 0) v = {{0}, {255}, {0}};
+        if (q.hierarchy.leaf_layers[leaf][0].face_count > 0) v = {{0}, {255}, {0}, {0xcc}};
       }
       q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
       vdpm::Hierarchy none6 = q.hierarchy;
