@@ -353,6 +353,13 @@ async function main() {
     await page.evaluate(pageCode);
     for (const job of jobs) {
       const w = job.width || 512, h = job.height || 384;
+      if (job.throw_in_page) {
+        // The harness's own check (synthetic_check.mjs): an exception thrown
+        // in the page must fail the run.
+        await page.evaluate((m) => new Promise((done) => { setTimeout(() => { throw new Error(m); }, 0); setTimeout(done, 50); }),
+                            job.throw_in_page);
+        continue;
+      }
       if (job.picture) {
         const meshes = job.meshes.map(readPly);
         const cam = resolveCamera(job.camera, meshes[0]);

@@ -11,7 +11,8 @@
 //    samples of both visible surfaces, the sphere's distance analytic, the
 //    polyhedron's by brute force over its faces);
 // each within half a pixel; and an empty frame (the camera looking away)
-// must make render.mjs fail.
+// must make render.mjs fail, and so must an exception thrown in the page (a
+// job with throw_in_page).
 //   node synthetic_check.mjs     prints one line per case; exits 1 on a miss
 import fs from 'node:fs';
 import os from 'node:os';
@@ -177,6 +178,11 @@ try {
   const emptyOk = empty.status === 1 && /empty frame/.test(empty.stderr);
   console.log(`synthetic empty frame: render.mjs exit ${empty.status}  ${emptyOk ? 'ok' : 'FAIL'}`);
   failed ||= !emptyOk;
+  // And an exception thrown in the page.
+  const thrown = render([{ throw_in_page: 'synthetic page error' }], dir);
+  const thrownOk = thrown.status === 1 && /page error: synthetic page error/.test(thrown.stderr);
+  console.log(`synthetic page error: render.mjs exit ${thrown.status}  ${thrownOk ? 'ok' : 'FAIL'}`);
+  failed ||= !thrownOk;
 } finally {
   fs.rmSync(dir, { recursive: true, force: true });
 }
