@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <queue>
 
@@ -55,9 +56,7 @@ std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
   return key;
 }
 
-}  // namespace
-
-double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+inline double TriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Voronoi regions of the triangle's corners, edges and face, in turn.
   const Vec3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
   const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
@@ -78,6 +77,12 @@ double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const
   const double v = vb / denom, w = vc / denom;
   const Vec3 q{ap[0] - ab[0] * v - ac[0] * w, ap[1] - ab[1] * v - ac[1] * w, ap[2] - ab[2] * v - ac[2] * w};
   return Dot(q, q);
+}
+
+}  // namespace
+
+double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return TriangleDistance2(p, a, b, c);
 }
 
 TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
@@ -124,43 +129,63 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
     pending.push_back(left);
     pending.push_back(left + 1);
   }
+  slot_.resize(F.size());
+  corners_.resize(F.size());
+  for (uint32_t i = 0; i < F.size(); ++i) {
+    const Triangle& t = F[order_[i]];
+    slot_[order_[i]] = i;
+    FaceCorners& c = corners_[i];
+    c.a = P[t[0]], c.b = P[t[1]], c.c = P[t[2]];
+    for (int k = 0; k < 3; ++k) {
+      c.lo[k] = std::min({c.a[k], c.b[k], c.c[k]});
+      c.hi[k] = std::max({c.a[k], c.b[k], c.c[k]});
+    }
+  }
 }
 
 double TriangleBvh::FaceDistance2(const Vec3& p, uint32_t face) const {
-  const Triangle& t = surface_.faces[face];
-  const auto& P = surface_.positions;
-  return PointTriangleDistance2(p, P[t[0]], P[t[1]], P[t[2]]);
+  const FaceCorners& t = corners_[slot_[face]];
+  return TriangleDistance2(p, t.a, t.b, t.c);
 }
 
 TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   Hit best{INFINITY, UINT32_MAX};
   if (nodes_.empty()) return best;
-  if (hint < surface_.faces.size()) best = {FaceDistance2(p, hint), hint};
+  if (hint < order_.size()) best = {FaceDistance2(p, hint), hint};
   // Depth first, the nearer child first; a node no nearer than the best
-  // face so far is skipped.
-  uint32_t stack[128];
+  // face so far is skipped. Each entry carries its box's distance, computed
+  // once when it is pushed.
+  struct Entry {
+    double distance2;
+    uint32_t node;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {BoxDistance2(p, nodes_[0].lo, nodes_[0].hi), 0};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (BoxDistance2(p, node.lo, node.hi) >= best.distance2) continue;
+    const Entry entry = stack[--top];
+    if (entry.distance2 >= best.distance2) continue;
+    const Node& node = nodes_[entry.node];
     if (node.count > 0) {
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const uint32_t f = order_[i];
-        const double d2 = FaceDistance2(p, f);
-        if (d2 < best.distance2) best = {d2, f};
+        const FaceCorners& t = corners_[i];
+        if (BoxDistance2(p, t.lo, t.hi) >= best.distance2) continue;  // cheap: no nearer than its box
+        const double d2 = TriangleDistance2(p, t.a, t.b, t.c);
+        if (d2 < best.distance2) best = {d2, order_[i]};
       }
       continue;
     }
-    const double dl = BoxDistance2(p, nodes_[node.first].lo, nodes_[node.first].hi);
-    const double dr = BoxDistance2(p, nodes_[node.first + 1].lo, nodes_[node.first + 1].hi);
+    const Node& left = nodes_[node.first];
+    const Node& right = nodes_[node.first + 1];
+    const double dl = BoxDistance2(p, left.lo, left.hi);
+    const double dr = BoxDistance2(p, right.lo, right.hi);
     // The depth is about log2(faces / 4) + 1, far below the stack's size.
     if (dl <= dr) {
-      stack[top++] = node.first + 1;
-      stack[top++] = node.first;
+      stack[top++] = {dr, node.first + 1};
+      stack[top++] = {dl, node.first};
     } else {
-      stack[top++] = node.first;
-      stack[top++] = node.first + 1;
+      stack[top++] = {dl, node.first};
+      stack[top++] = {dr, node.first + 1};
     }
   }
   return best;
@@ -176,19 +201,23 @@ namespace {
 // (lambda the barycentric coordinates): the lower envelope of k linear
 // functions is concave and piecewise linear, so its maximum is at a corner,
 // where two functions meet on a side, or where three meet inside; all are
-// tried.
-double EnvelopeMax(const double (*a)[3], int k) {
+// tried. Returns `cap` as soon as the maximum is known to reach it (the
+// caller takes the smaller of the two), else the maximum.
+double EnvelopeMax(const double (*a)[3], int k, double cap) {
   auto at = [&](const double l[3]) {
     double v = INFINITY;
     for (int t = 0; t < k; ++t) v = std::min(v, a[t][0] * l[0] + a[t][1] * l[1] + a[t][2] * l[2]);
     return v;
   };
   double best = 0;
-  for (int i = 0; i < 3; ++i) {
-    double l[3] = {0, 0, 0};
-    l[i] = 1;
-    best = std::max(best, at(l));
+  for (int i = 0; i < 3; ++i) {  // at a corner, each function is its corner value
+    double v = INFINITY;
+    for (int t = 0; t < k; ++t) v = std::min(v, a[t][i]);
+    best = std::max(best, v);
   }
+  if (best >= cap) return cap;
+  // A point where functions s and t meet is tried only if s is above the
+  // best there: the envelope is at most s.
   for (int s = 0; s < k; ++s)
     for (int t = s + 1; t < k; ++t) {
       const double g[3] = {a[s][0] - a[t][0], a[s][1] - a[t][1], a[s][2] - a[t][2]};
@@ -198,7 +227,9 @@ double EnvelopeMax(const double (*a)[3], int k) {
         double l[3] = {0, 0, 0};
         const double u = g[i] / (g[i] - g[j]);
         l[i] = 1 - u, l[j] = u;
+        if (a[s][0] * l[0] + a[s][1] * l[1] + a[s][2] * l[2] <= best) continue;
         best = std::max(best, at(l));
+        if (best >= cap) return cap;
       }
       for (int r = t + 1; r < k; ++r) {
         const Vec3 h{a[s][0] - a[r][0], a[s][1] - a[r][1], a[s][2] - a[r][2]};
@@ -207,7 +238,9 @@ double EnvelopeMax(const double (*a)[3], int k) {
         if (!(std::abs(sum) > 0)) continue;
         for (double& x : l) x /= sum;
         if (l[0] < 0 || l[1] < 0 || l[2] < 0) continue;
+        if (a[s][0] * l[0] + a[s][1] * l[1] + a[s][2] * l[2] <= best) continue;
         best = std::max(best, at(l.data()));
+        if (best >= cap) return cap;
       }
     }
   return best;
@@ -255,6 +288,14 @@ class Refiner {
     for (int i = 0; i < 3; ++i) piece->a[slot][i] = std::sqrt(to_[piece->direction]->FaceDistance2(piece->p[i], f));
   }
 
+  // Settles a piece whose Lipschitz bound `upper` is small enough; false
+  // when it is not (the piece then goes through Add).
+  bool TrySettle(double upper) {
+    if (upper > settle()) return false;
+    settled_ = std::max(settled_, upper);
+    return true;
+  }
+
   // Bounds `piece` (corners, candidates and their distances, direction
   // set), then settles it or keeps it for refinement.
   void Add(Piece piece) {
@@ -264,7 +305,7 @@ class Refiner {
     // Lipschitz, from the corners' distances (bounded by the candidates').
     double upper = std::max({corner[0], corner[1], corner[2]}) + CoveringRadius(piece.p[0], piece.p[1], piece.p[2]);
     // Convexity: each candidate's distance is below its interpolation.
-    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count), upper));
     if (upper > settle()) {
       // The centroid, measured exactly: a distance attained, and its nearest
       // face, the likeliest to hold the middle, as a candidate.
@@ -272,7 +313,7 @@ class Refiner {
           to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[0]);
       SeeDistance(std::sqrt(hit.distance2));
       AddCandidate(&piece, hit.face);
-      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count), upper));
     }
     piece.upper = upper;
     if (upper <= settle())
@@ -339,6 +380,15 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
   if (a.faces.empty() || b.faces.empty())
     return a.faces.empty() && b.faces.empty() ? HausdorffBounds{0, 0} : HausdorffBounds{0, INFINITY};
   const TriangleBvh a_index(a);
+  return HausdorffDistanceBounds(a_index, b_index, options, nullptr);
+}
+
+HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const TriangleBvh& b_index,
+                                        const HausdorffOptions& options, const TriangleBvh* within_floor) {
+  const TriangleSurface& a = a_index.surface();
+  const TriangleSurface& b = b_index.surface();
+  if (a.faces.empty() || b.faces.empty())
+    return a.faces.empty() && b.faces.empty() ? HausdorffBounds{0, 0} : HausdorffBounds{0, INFINITY};
   const TriangleSurface* from[2] = {&a, &b};
   const TriangleBvh* to[2] = {&b_index, &a_index};
   // Faces of one surface that are faces of the other lie on it: skipped.
@@ -347,7 +397,10 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
     const auto& P = from[dir]->positions;
     for (uint32_t f = 0; f < from[dir]->faces.size(); ++f) {
       const Triangle& t = from[dir]->faces[f];
-      if (!to[dir]->HasFace(P[t[0]], P[t[1]], P[t[2]])) open[dir].push_back(f);
+      if (to[dir]->HasFace(P[t[0]], P[t[1]], P[t[2]])) continue;
+      // The caller's promise: within the floor, which the result takes anyway.
+      if (dir == 0 && within_floor && within_floor->HasFace(P[t[0]], P[t[1]], P[t[2]])) continue;
+      open[dir].push_back(f);
     }
   }
   if (open[0].empty() && open[1].empty()) return {0, 0};
@@ -370,10 +423,17 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
   for (uint32_t dir = 0; dir < 2; ++dir) {
     const auto& P = from[dir]->positions;
     for (uint32_t f : open[dir]) {
+      const Triangle& t = from[dir]->faces[f];
+      // Lipschitz from the corners' exact distances first: most faces settle
+      // so, without the candidates' distances (Add would find the same bound:
+      // the candidates include each corner's nearest face).
+      const double farthest_corner = std::sqrt(
+          std::max({corner[dir][t[0]].distance2, corner[dir][t[1]].distance2, corner[dir][t[2]].distance2}));
+      if (refiner.TrySettle(farthest_corner + CoveringRadius(P[t[0]], P[t[1]], P[t[2]]))) continue;
       Piece piece;
       piece.direction = dir;
       piece.count = 0;
-      for (int k = 0; k < 3; ++k) piece.p[k] = P[from[dir]->faces[f][k]];
+      for (int k = 0; k < 3; ++k) piece.p[k] = P[t[k]];
       for (int k = 0; k < 3; ++k) refiner.AddCandidate(&piece, corner[dir][from[dir]->faces[f][k]].face);
       refiner.Add(piece);
     }
@@ -417,14 +477,19 @@ void LeafErrorBounds::AddFullResolution() { resolutions_.emplace_back(); full_ad
 
 std::vector<uint32_t> LeafErrorBounds::Quantized() const {
   // Finest first: a resolution's bound need not be refined below the next
-  // finer one's, which the non-increasing sequence takes anyway.
+  // finer one's, which the non-increasing sequence takes anyway; and the
+  // faces it shares with the next finer resolution are within that bound
+  // of the full surface already.
   std::vector<uint32_t> out(resolutions_.size());
   double later = 0;
+  std::unique_ptr<TriangleBvh> finer;
   for (size_t i = resolutions_.size(); i-- > 0;) {
     if (!(full_added_ && i + 1 == resolutions_.size())) {
       HausdorffOptions options = options_;
       options.floor = std::max(options.floor, later);
-      later = std::max(later, HausdorffDistanceBounds(resolutions_[i], full_index_, options).upper);
+      auto index = std::make_unique<TriangleBvh>(resolutions_[i]);
+      later = std::max(later, HausdorffDistanceBounds(*index, full_index_, options, finer.get()).upper);
+      finer = std::move(index);
     }
     out[i] = QuantizeErrorBoundUp(later);
   }

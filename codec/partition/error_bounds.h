@@ -72,9 +72,15 @@ class TriangleBvh {
     Vec3 lo, hi;
     uint32_t first, count;  // leaf: faces order_[first .. first + count); inner: count 0, children first, first + 1
   };
+  struct FaceCorners {
+    Vec3 a, b, c;
+    Vec3 lo, hi;  // bounding box
+  };
   using FaceKey = std::array<Vec3, 3>;
   const TriangleSurface& surface_;
-  std::vector<uint32_t> order_;
+  std::vector<uint32_t> order_;         // the faces in leaf order
+  std::vector<uint32_t> slot_;          // each face's place in order_
+  std::vector<FaceCorners> corners_;    // corner positions, in leaf order
   std::vector<Node> nodes_;
   std::vector<FaceKey> keys_;  // sorted corner triples, sorted
 };
@@ -107,6 +113,13 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
                                         const HausdorffOptions& options = {});
 HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const TriangleSurface& b,
                                         const HausdorffOptions& options = {});
+// The same with `a` indexed too (a_index.surface() is a), and a promise
+// from the caller: every face of `a` that is also a face of `within_floor`'s
+// surface (null: none) lies within options.floor of b (as a face of a finer
+// resolution whose bound is the floor does). Those faces are not measured:
+// the result is a bound if the promise holds.
+HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const TriangleBvh& b_index,
+                                        const HausdorffOptions& options, const TriangleBvh* within_floor);
 
 // A distance in grid steps as error_bound_q codes it (1/16ths of a step,
 // like error_q), rounded up with a margin for the rounding of the
