@@ -41,13 +41,28 @@ double CoveringRadius(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::sqrt(ea * eb * ec) / (2 * twice_area);
 }
 
-double BoxDistance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  double d2 = 0;
+// Squared distance from p to the box [lo, hi] (each float exactly a double).
+template <typename Box>
+double BoxDistance2(const Vec3& p, const Box& box) {
+  // Branch free (the boxes' tests are unpredictable): lo - p and p - hi are
+  // not both positive.
+  const double dx = std::max(std::max(double(box.lo[0]) - p[0], p[0] - double(box.hi[0])), 0.0);
+  const double dy = std::max(std::max(double(box.lo[1]) - p[1], p[1] - double(box.hi[1])), 0.0);
+  const double dz = std::max(std::max(double(box.lo[2]) - p[2], p[2] - double(box.hi[2])), 0.0);
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// The binary32 values nearest to [lo, hi] that contain it.
+template <typename Box>
+Box OuterBox(const Vec3& lo, const Vec3& hi) {
+  Box box;
   for (int k = 0; k < 3; ++k) {
-    const double d = p[k] < lo[k] ? lo[k] - p[k] : p[k] > hi[k] ? p[k] - hi[k] : 0;
-    d2 += d * d;
+    box.lo[k] = static_cast<float>(lo[k]);
+    if (double(box.lo[k]) > lo[k]) box.lo[k] = std::nextafter(box.lo[k], -INFINITY);
+    box.hi[k] = static_cast<float>(hi[k]);
+    if (double(box.hi[k]) < hi[k]) box.hi[k] = std::nextafter(box.hi[k], INFINITY);
   }
-  return d2;
+  return box;
 }
 
 std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -99,7 +114,7 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   // Top-down: split each node's faces at the median centroid along the box's
   // longest side (ties by face index, so the tree is the same everywhere).
   nodes_.reserve(F.size() / 2 + 2);
-  nodes_.push_back({{0, 0, 0}, {0, 0, 0}, 0, static_cast<uint32_t>(F.size())});
+  nodes_.push_back({Box{}, 0, static_cast<uint32_t>(F.size())});
   std::vector<uint32_t> pending{0};
   constexpr uint32_t kLeafFaces = 4;
   while (!pending.empty()) {
@@ -110,8 +125,7 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
     for (uint32_t i = first; i < first + count; ++i)
       for (uint32_t v : F[order_[i]])
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], P[v][k]), hi[k] = std::max(hi[k], P[v][k]);
-    nodes_[n].lo = lo;
-    nodes_[n].hi = hi;
+    nodes_[n].box = OuterBox<Box>(lo, hi);
     if (count <= kLeafFaces) continue;
     int axis = 0;
     for (int k = 1; k < 3; ++k)
@@ -122,8 +136,8 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
                        return centre[x][axis] != centre[y][axis] ? centre[x][axis] < centre[y][axis] : x < y;
                      });
     const uint32_t left = static_cast<uint32_t>(nodes_.size());
-    nodes_.push_back({lo, hi, first, half});
-    nodes_.push_back({lo, hi, first + half, count - half});
+    nodes_.push_back({Box{}, first, half});
+    nodes_.push_back({Box{}, first + half, count - half});
     nodes_[n].first = left;
     nodes_[n].count = 0;
     pending.push_back(left);
@@ -131,15 +145,18 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   }
   slot_.resize(F.size());
   corners_.resize(F.size());
+  face_boxes_.resize(F.size());
   for (uint32_t i = 0; i < F.size(); ++i) {
     const Triangle& t = F[order_[i]];
     slot_[order_[i]] = i;
     FaceCorners& c = corners_[i];
     c.a = P[t[0]], c.b = P[t[1]], c.c = P[t[2]];
+    Vec3 lo, hi;
     for (int k = 0; k < 3; ++k) {
-      c.lo[k] = std::min({c.a[k], c.b[k], c.c[k]});
-      c.hi[k] = std::max({c.a[k], c.b[k], c.c[k]});
+      lo[k] = std::min({c.a[k], c.b[k], c.c[k]});
+      hi[k] = std::max({c.a[k], c.b[k], c.c[k]});
     }
+    face_boxes_[i] = OuterBox<Box>(lo, hi);
   }
 }
 
@@ -161,15 +178,15 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {BoxDistance2(p, nodes_[0].lo, nodes_[0].hi), 0};
+  stack[top++] = {BoxDistance2(p, nodes_[0].box), 0};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (entry.distance2 >= best.distance2) continue;
     const Node& node = nodes_[entry.node];
     if (node.count > 0) {
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+        if (BoxDistance2(p, face_boxes_[i]) >= best.distance2) continue;  // cheap: no nearer than its box
         const FaceCorners& t = corners_[i];
-        if (BoxDistance2(p, t.lo, t.hi) >= best.distance2) continue;  // cheap: no nearer than its box
         const double d2 = TriangleDistance2(p, t.a, t.b, t.c);
         if (d2 < best.distance2) best = {d2, order_[i]};
       }
@@ -177,8 +194,8 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
     }
     const Node& left = nodes_[node.first];
     const Node& right = nodes_[node.first + 1];
-    const double dl = BoxDistance2(p, left.lo, left.hi);
-    const double dr = BoxDistance2(p, right.lo, right.hi);
+    const double dl = BoxDistance2(p, left.box);
+    const double dr = BoxDistance2(p, right.box);
     // The depth is about log2(faces / 4) + 1, far below the stack's size.
     if (dl <= dr) {
       stack[top++] = {dr, node.first + 1};
@@ -257,7 +274,6 @@ struct Piece {
   double a[kMaxCandidates][3];  // a[t][i]: distance from p[i] to face[t]
   uint32_t count;
   uint32_t direction;  // 0: a's piece measured to b, 1: b's to a
-  bool operator<(const Piece& o) const { return upper < o.upper; }
 };
 
 class Refiner {
@@ -309,17 +325,22 @@ class Refiner {
     if (upper > settle()) {
       // The centroid, measured exactly: a distance attained, and its nearest
       // face, the likeliest to hold the middle, as a candidate.
+      // The hint: the candidate nearest to the corners on average.
+      uint32_t hint = 0;
+      for (uint32_t t = 1; t < piece.count; ++t)
+        if (piece.a[t][0] + piece.a[t][1] + piece.a[t][2] < piece.a[hint][0] + piece.a[hint][1] + piece.a[hint][2]) hint = t;
       const TriangleBvh::Hit hit =
-          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[0]);
+          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[hint]);
       SeeDistance(std::sqrt(hit.distance2));
       AddCandidate(&piece, hit.face);
       upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count), upper));
     }
     piece.upper = upper;
-    if (upper <= settle())
+    if (upper <= settle()) {
       settled_ = std::max(settled_, upper);
-    else
-      pending_.push(piece);
+      return;
+    }
+    pending_.push_back(piece);
   }
 
   // Splits pieces, the largest bound first, until every bound is within the tolerance
@@ -327,13 +348,17 @@ class Refiner {
   // bound.
   double Finish() {
     size_t splits = 0;
+    // Depth first (the pieces of one face, then the next): the queries of
+    // consecutive pieces are near each other. The corners and the
+    // centroids of every face were measured before, so the largest distance
+    // settled against is close to its final value already.
     while (!pending_.empty()) {
-      const Piece piece = pending_.top();
+      const Piece piece = pending_.back();
+      pending_.pop_back();
       if (piece.upper <= settle() || splits >= options_.max_refinements) {
-        settled_ = std::max(settled_, piece.upper);  // the largest left
-        break;
+        settled_ = std::max(settled_, piece.upper);
+        continue;
       }
-      pending_.pop();
       ++splits;
       Split(piece);
     }
@@ -344,24 +369,22 @@ class Refiner {
   // Into four at the sides' midpoints; the children keep the candidates.
   void Split(const Piece& piece) {
     const TriangleBvh& to = *to_[piece.direction];
-    Vec3 m[3];
-    double am[Piece::kMaxCandidates][3];  // am[t][k]: midpoint k's distance to candidate t
-    for (int k = 0; k < 3; ++k) {  // m[k]: midpoint of side p[k] p[k+1]
-      m[k] = Mid(piece.p[k], piece.p[(k + 1) % 3]);
-      for (uint32_t t = 0; t < piece.count; ++t) am[t][k] = std::sqrt(to.FaceDistance2(m[k], piece.face[t]));
+    int longest = 0;  // side p[i] p[i+1]
+    double longest2 = -1;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Sub(piece.p[(i + 1) % 3], piece.p[i]);
+      if (Dot(e, e) > longest2) longest2 = Dot(e, e), longest = i;
     }
-    // Corners of each child: 0..2 the piece's corners, 3..5 the midpoints.
-    static constexpr int kChildren[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
-    for (const auto& corners : kChildren) {
-      Piece q;
-      q.direction = piece.direction;
-      q.count = piece.count;
-      std::copy(piece.face, piece.face + piece.count, q.face);
-      for (int i = 0; i < 3; ++i) {
-        const int c = corners[i];
-        q.p[i] = c < 3 ? piece.p[c] : m[c - 3];
-        for (uint32_t t = 0; t < piece.count; ++t) q.a[t][i] = c < 3 ? piece.a[t][c] : am[t][c - 3];
-      }
+    const int i0 = longest, i1 = (longest + 1) % 3, i2 = (longest + 2) % 3;
+    const Vec3 m = Mid(piece.p[i0], piece.p[i1]);
+    double am[Piece::kMaxCandidates];
+    for (uint32_t t = 0; t < piece.count; ++t) am[t] = std::sqrt(to.FaceDistance2(m, piece.face[t]));
+    for (int child = 0; child < 2; ++child) {
+      Piece q = piece;
+      const int replaced = child == 0 ? i1 : i0;  // child 0: p[i0] m p[i2]; child 1: m p[i1] p[i2]
+      q.p[replaced] = m;
+      for (uint32_t t = 0; t < piece.count; ++t) q.a[t][replaced] = am[t];
+      (void)i2;
       Add(q);
     }
   }
@@ -369,7 +392,7 @@ class Refiner {
   const TriangleBvh* to_[2];
   HausdorffOptions options_;
   double lower_ = 0, settled_ = 0;
-  std::priority_queue<Piece> pending_;  // the largest bound on top
+  std::vector<Piece> pending_;  // unsettled pieces, a stack
 };
 
 }  // namespace

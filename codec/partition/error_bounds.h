@@ -68,19 +68,24 @@ class TriangleBvh {
   const TriangleSurface& surface() const { return surface_; }
 
  private:
+  // Boxes in binary32, rounded outwards (exact for grid coordinates): half
+  // the memory the traversal reads.
+  struct Box {
+    float lo[3], hi[3];
+  };
   struct Node {
-    Vec3 lo, hi;
+    Box box;
     uint32_t first, count;  // leaf: faces order_[first .. first + count); inner: count 0, children first, first + 1
   };
   struct FaceCorners {
     Vec3 a, b, c;
-    Vec3 lo, hi;  // bounding box
   };
   using FaceKey = std::array<Vec3, 3>;
   const TriangleSurface& surface_;
   std::vector<uint32_t> order_;         // the faces in leaf order
   std::vector<uint32_t> slot_;          // each face's place in order_
   std::vector<FaceCorners> corners_;    // corner positions, in leaf order
+  std::vector<Box> face_boxes_;         // each face's box, in leaf order
   std::vector<Node> nodes_;
   std::vector<FaceKey> keys_;  // sorted corner triples, sorted
 };
