@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numeric>
 #include <queue>
@@ -65,10 +66,28 @@ Box OuterBox(const Vec3& lo, const Vec3& hi) {
   return box;
 }
 
+// The corners in lexicographic order, -0 as +0 (so that equal triples have
+// equal bits).
 std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
   std::array<Vec3, 3> key{a, b, c};
-  std::sort(key.begin(), key.end());
+  for (Vec3& v : key)
+    for (double& x : v) x += 0.0;
+  if (key[1] < key[0]) std::swap(key[0], key[1]);
+  if (key[2] < key[1]) std::swap(key[1], key[2]);
+  if (key[1] < key[0]) std::swap(key[0], key[1]);
   return key;
+}
+
+uint64_t KeyHash(const std::array<Vec3, 3>& key) {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (const Vec3& v : key)
+    for (double x : v) {
+      uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = (h ^ bits) * 0xff51afd7ed558ccdull;
+      h ^= h >> 32;
+    }
+  return h;
 }
 
 inline double TriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -107,7 +126,15 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   std::iota(order_.begin(), order_.end(), 0u);
   keys_.reserve(F.size());
   for (const Triangle& t : F) keys_.push_back(SortedCorners(P[t[0]], P[t[1]], P[t[2]]));
-  std::sort(keys_.begin(), keys_.end());
+  // Open addressing, at most half full.
+  size_t table_size = 2;
+  while (table_size < 2 * F.size()) table_size *= 2;
+  key_table_.assign(table_size, UINT32_MAX);
+  for (uint32_t f = 0; f < F.size(); ++f) {
+    size_t h = KeyHash(keys_[f]) & (table_size - 1);
+    while (key_table_[h] != UINT32_MAX) h = (h + 1) & (table_size - 1);
+    key_table_[h] = f;
+  }
   if (F.empty()) return;
   std::vector<Vec3> centre(F.size());
   for (size_t f = 0; f < F.size(); ++f) centre[f] = Centroid(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
@@ -209,7 +236,11 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
 }
 
 bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
-  return std::binary_search(keys_.begin(), keys_.end(), SortedCorners(a, b, c));
+  const FaceKey key = SortedCorners(a, b, c);
+  const size_t mask = key_table_.size() - 1;
+  for (size_t h = KeyHash(key) & mask; key_table_[h] != UINT32_MAX; h = (h + 1) & mask)
+    if (keys_[key_table_[h]] == key) return true;
+  return false;
 }
 
 namespace {

@@ -87,7 +87,8 @@ class TriangleBvh {
   std::vector<FaceCorners> corners_;    // corner positions, in leaf order
   std::vector<Box> face_boxes_;         // each face's box, in leaf order
   std::vector<Node> nodes_;
-  std::vector<FaceKey> keys_;  // sorted corner triples, sorted
+  std::vector<FaceKey> keys_;         // each face's sorted corner triple
+  std::vector<uint32_t> key_table_;   // hash table of faces by key; UINT32_MAX: empty
 };
 
 struct HausdorffOptions {
