@@ -484,6 +484,11 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const Triang
       const double farthest_corner = std::sqrt(
           std::max({corner[dir][t[0]].distance2, corner[dir][t[1]].distance2, corner[dir][t[2]].distance2}));
       if (refiner.TrySettle(farthest_corner + CoveringRadius(P[t[0]], P[t[1]], P[t[2]]))) continue;
+      // One nearest face for all three corners: the distance to it, convex,
+      // is at most its largest corner value on the whole face (what Add's
+      // envelope of that single candidate gives).
+      const uint32_t f0 = corner[dir][t[0]].face;
+      if (f0 == corner[dir][t[1]].face && f0 == corner[dir][t[2]].face && refiner.TrySettle(farthest_corner)) continue;
       Piece piece;
       piece.direction = dir;
       piece.count = 0;
