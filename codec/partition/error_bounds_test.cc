@@ -186,6 +186,35 @@ TEST(ErrorBounds, LeafBoundsAreMonotone) {
   EXPECT_EQ(q[2], 0u);
 }
 
+// Faces promised within the floor (shared with a finer resolution) are not
+// measured: with the promise, the bound is the floor or what the other
+// faces and the other direction give, still above the dense samples when
+// the promise holds; a false promise (floor 0) shows they were skipped.
+TEST(ErrorBounds, FacesWithinTheFloorAreSkipped) {
+  const Mesh fine = test::UvSphere(30, 16), coarse = test::UvSphere(8, 5);
+  auto scaled = [](const Mesh& m) {
+    TriangleSurface s{m.positions, m.triangles};
+    for (Vec3& p : s.positions)
+      for (double& x : p) x *= 64;
+    return s;
+  };
+  const TriangleSurface f = scaled(fine), c = scaled(coarse);
+  const TriangleBvh f_index(f), c_index(c);
+  const double coarse_to_fine = SampledDistance(c, f, 24), fine_to_coarse = SampledDistance(f, c, 8);
+  ASSERT_GT(coarse_to_fine, 0);
+  HausdorffOptions options;
+  options.floor = HausdorffDistanceBounds(c_index, f_index, options, nullptr).upper;  // a true promise
+  const HausdorffBounds kept = HausdorffDistanceBounds(c_index, f_index, options, &c_index);
+  EXPECT_GE(kept.upper, coarse_to_fine);
+  EXPECT_GE(kept.upper, fine_to_coarse);
+  EXPECT_GE(kept.upper, options.floor);
+  options.floor = 0;  // a false promise: only the fine surface's faces are measured
+  const HausdorffBounds one_sided = HausdorffDistanceBounds(c_index, f_index, options, &c_index);
+  EXPECT_GE(one_sided.upper, fine_to_coarse);
+  EXPECT_LE(one_sided.upper, fine_to_coarse * 1.08 + 1.0 / 16);
+  EXPECT_LT(one_sided.upper, HausdorffDistanceBounds(c, f).upper);
+}
+
 // The encoder's bounds against the decoded leaves, densely sampled: never
 // below, non-increasing, 0 at full resolution; version 2 stores them as its
 // errors, and version 1's bytes do not change when they are computed.
