@@ -374,7 +374,7 @@ class Refiner {
     pending_.push_back(piece);
   }
 
-  // Splits pieces, the largest bound first, until every bound is within the tolerance
+  // Splits pending pieces, depth first, until every bound is within the tolerance
   // of the largest distance seen, or the split budget is spent. Returns the
   // bound.
   double Finish() {
@@ -397,7 +397,7 @@ class Refiner {
   }
 
  private:
-  // Into four at the sides' midpoints; the children keep the candidates.
+  // In two at the midpoint of the longest side; the children keep the candidates.
   void Split(const Piece& piece) {
     const TriangleBvh& to = *to_[piece.direction];
     int longest = 0;  // side p[i] p[i+1]
@@ -406,16 +406,15 @@ class Refiner {
       const Vec3 e = Sub(piece.p[(i + 1) % 3], piece.p[i]);
       if (Dot(e, e) > longest2) longest2 = Dot(e, e), longest = i;
     }
-    const int i0 = longest, i1 = (longest + 1) % 3, i2 = (longest + 2) % 3;
+    const int i0 = longest, i1 = (longest + 1) % 3;
     const Vec3 m = Mid(piece.p[i0], piece.p[i1]);
     double am[Piece::kMaxCandidates];
     for (uint32_t t = 0; t < piece.count; ++t) am[t] = std::sqrt(to.FaceDistance2(m, piece.face[t]));
     for (int child = 0; child < 2; ++child) {
       Piece q = piece;
-      const int replaced = child == 0 ? i1 : i0;  // child 0: p[i0] m p[i2]; child 1: m p[i1] p[i2]
+      const int replaced = child == 0 ? i1 : i0;  // the midpoint takes one end's place
       q.p[replaced] = m;
       for (uint32_t t = 0; t < piece.count; ++t) q.a[t][replaced] = am[t];
-      (void)i2;
       Add(q);
     }
   }

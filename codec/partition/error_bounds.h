@@ -22,7 +22,8 @@
 //        piece it was split from), whose maximum is computed exactly;
 //  * faces whose bound exceeds the largest distance measured exactly so far
 //    (a lower bound of the Hausdorff distance) by more than the tolerance
-//    are split into four, largest bound first, until none does.
+//    are split in two at the midpoint of their longest side, depth first
+//    (one face's pieces after another's), until none does.
 // The result is deterministic: it depends only on the two surfaces (their
 // positions and face lists, in order) and the options.
 #pragma once
