@@ -124,14 +124,12 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   const auto& F = surface.faces;
   order_.resize(F.size());
   std::iota(order_.begin(), order_.end(), 0u);
-  keys_.reserve(F.size());
-  for (const Triangle& t : F) keys_.push_back(SortedCorners(P[t[0]], P[t[1]], P[t[2]]));
   // Open addressing, at most half full.
   size_t table_size = 2;
   while (table_size < 2 * F.size()) table_size *= 2;
   key_table_.assign(table_size, UINT32_MAX);
   for (uint32_t f = 0; f < F.size(); ++f) {
-    size_t h = KeyHash(keys_[f]) & (table_size - 1);
+    size_t h = KeyHash(SortedCorners(P[F[f][0]], P[F[f][1]], P[F[f][2]])) & (table_size - 1);
     while (key_table_[h] != UINT32_MAX) h = (h + 1) & (table_size - 1);
     key_table_[h] = f;
   }
@@ -235,11 +233,16 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   return best;
 }
 
+TriangleBvh::Key TriangleBvh::FaceKey(uint32_t face) const {
+  const FaceCorners& c = corners_[slot_[face]];
+  return SortedCorners(c.a, c.b, c.c);
+}
+
 bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
-  const FaceKey key = SortedCorners(a, b, c);
+  const Key key = SortedCorners(a, b, c);
   const size_t mask = key_table_.size() - 1;
   for (size_t h = KeyHash(key) & mask; key_table_[h] != UINT32_MAX; h = (h + 1) & mask)
-    if (keys_[key_table_[h]] == key) return true;
+    if (FaceKey(key_table_[h]) == key) return true;
   return false;
 }
 

@@ -81,15 +81,15 @@ class TriangleBvh {
   struct FaceCorners {
     Vec3 a, b, c;
   };
-  using FaceKey = std::array<Vec3, 3>;
+  using Key = std::array<Vec3, 3>;  // corners, sorted
+  Key FaceKey(uint32_t face) const;
   const TriangleSurface& surface_;
   std::vector<uint32_t> order_;         // the faces in leaf order
   std::vector<uint32_t> slot_;          // each face's place in order_
   std::vector<FaceCorners> corners_;    // corner positions, in leaf order
   std::vector<Box> face_boxes_;         // each face's box, in leaf order
   std::vector<Node> nodes_;
-  std::vector<FaceKey> keys_;         // each face's sorted corner triple
-  std::vector<uint32_t> key_table_;   // hash table of faces by key; UINT32_MAX: empty
+  std::vector<uint32_t> key_table_;   // hash table of faces by sorted corners; UINT32_MAX: empty
 };
 
 struct HausdorffOptions {
