@@ -138,19 +138,19 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   for (size_t f = 0; f < F.size(); ++f) centre[f] = Centroid(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
   // Top-down: split each node's faces at the median centroid along the box's
   // longest side (ties by face index, so the tree is the same everywhere).
-  nodes_.reserve(F.size() / 2 + 2);
-  nodes_.push_back({Box{}, 0, static_cast<uint32_t>(F.size())});
+  pairs_.reserve(F.size() / 4 + 2);
+  pairs_.push_back({{{Box{}, 0, static_cast<uint32_t>(F.size())}, {Box{}, 0, 0}}});  // the root, and no node
   std::vector<uint32_t> pending{0};
   constexpr uint32_t kLeafFaces = 4;
   while (!pending.empty()) {
     const uint32_t n = pending.back();
     pending.pop_back();
-    const uint32_t first = nodes_[n].first, count = nodes_[n].count;
+    const uint32_t first = NodeAt(n).first, count = NodeAt(n).count;
     Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     for (uint32_t i = first; i < first + count; ++i)
       for (uint32_t v : F[order_[i]])
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], P[v][k]), hi[k] = std::max(hi[k], P[v][k]);
-    nodes_[n].box = OuterBox<Box>(lo, hi);
+    NodeAt(n).box = OuterBox<Box>(lo, hi);
     if (count <= kLeafFaces) continue;
     int axis = 0;
     for (int k = 1; k < 3; ++k)
@@ -160,22 +160,36 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
                      [&](uint32_t x, uint32_t y) {
                        return centre[x][axis] != centre[y][axis] ? centre[x][axis] < centre[y][axis] : x < y;
                      });
-    const uint32_t left = static_cast<uint32_t>(nodes_.size());
-    nodes_.push_back({Box{}, first, half});
-    nodes_.push_back({Box{}, first + half, count - half});
-    nodes_[n].first = left;
-    nodes_[n].count = 0;
+    const uint32_t left = static_cast<uint32_t>(2 * pairs_.size());
+    pairs_.push_back({{{Box{}, first, half}, {Box{}, first + half, count - half}}});
+    NodeAt(n).first = left;
+    NodeAt(n).count = 0;
     pending.push_back(left);
     pending.push_back(left + 1);
   }
   slot_.resize(F.size());
-  corners_.resize(F.size());
   face_boxes_.resize(F.size());
+  // Corners in binary32 when that is exact (grid coordinates are): half the
+  // memory the distance tests read.
+  corners_are_float_ = true;
+  for (const Triangle& t : F)
+    for (uint32_t v : t)
+      for (double x : P[v]) corners_are_float_ = corners_are_float_ && double(static_cast<float>(x)) == x;
+  if (corners_are_float_) float_corners_.resize(F.size());
+  else corners_.resize(F.size());
   for (uint32_t i = 0; i < F.size(); ++i) {
     const Triangle& t = F[order_[i]];
     slot_[order_[i]] = i;
-    FaceCorners& c = corners_[i];
-    c.a = P[t[0]], c.b = P[t[1]], c.c = P[t[2]];
+    FaceCorners c{P[t[0]], P[t[1]], P[t[2]]};
+    if (corners_are_float_) {
+      for (int k = 0; k < 3; ++k) {
+        float_corners_[i].a[k] = static_cast<float>(c.a[k]);
+        float_corners_[i].b[k] = static_cast<float>(c.b[k]);
+        float_corners_[i].c[k] = static_cast<float>(c.c[k]);
+      }
+    } else {
+      corners_[i] = c;
+    }
     Vec3 lo, hi;
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min({c.a[k], c.b[k], c.c[k]});
@@ -185,14 +199,20 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   }
 }
 
+TriangleBvh::FaceCorners TriangleBvh::CornersAt(uint32_t slot) const {
+  if (!corners_are_float_) return corners_[slot];
+  const FloatCorners& f = float_corners_[slot];
+  return {Vec3{f.a[0], f.a[1], f.a[2]}, Vec3{f.b[0], f.b[1], f.b[2]}, Vec3{f.c[0], f.c[1], f.c[2]}};
+}
+
 double TriangleBvh::FaceDistance2(const Vec3& p, uint32_t face) const {
-  const FaceCorners& t = corners_[slot_[face]];
+  const FaceCorners t = CornersAt(slot_[face]);
   return TriangleDistance2(p, t.a, t.b, t.c);
 }
 
 TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   Hit best{INFINITY, UINT32_MAX};
-  if (nodes_.empty()) return best;
+  if (pairs_.empty()) return best;
   if (hint < order_.size()) best = {FaceDistance2(p, hint), hint};
   // Depth first, the nearer child first; a node no nearer than the best
   // face so far is skipped. Each entry carries its box's distance, computed
@@ -203,22 +223,22 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {BoxDistance2(p, nodes_[0].box), 0};
+  stack[top++] = {BoxDistance2(p, NodeAt(0).box), 0};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (entry.distance2 >= best.distance2) continue;
-    const Node& node = nodes_[entry.node];
+    const Node& node = NodeAt(entry.node);
     if (node.count > 0) {
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
         if (BoxDistance2(p, face_boxes_[i]) >= best.distance2) continue;  // cheap: no nearer than its box
-        const FaceCorners& t = corners_[i];
+        const FaceCorners t = CornersAt(i);
         const double d2 = TriangleDistance2(p, t.a, t.b, t.c);
         if (d2 < best.distance2) best = {d2, order_[i]};
       }
       continue;
     }
-    const Node& left = nodes_[node.first];
-    const Node& right = nodes_[node.first + 1];
+    const Node& left = NodeAt(node.first);
+    const Node& right = NodeAt(node.first + 1);
     const double dl = BoxDistance2(p, left.box);
     const double dr = BoxDistance2(p, right.box);
     // The depth is about log2(faces / 4) + 1, far below the stack's size.
@@ -234,7 +254,7 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
 }
 
 TriangleBvh::Key TriangleBvh::FaceKey(uint32_t face) const {
-  const FaceCorners& c = corners_[slot_[face]];
+  const FaceCorners c = CornersAt(slot_[face]);
   return SortedCorners(c.a, c.b, c.c);
 }
 

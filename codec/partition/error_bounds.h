@@ -78,6 +78,12 @@ class TriangleBvh {
     Box box;
     uint32_t first, count;  // leaf: faces order_[first .. first + count); inner: count 0, children first, first + 1
   };
+  // Siblings share one cache line (node 2i and 2i + 1; node 0 the root).
+  struct alignas(64) NodePair {
+    Node node[2];
+  };
+  Node& NodeAt(uint32_t i) { return pairs_[i >> 1].node[i & 1]; }
+  const Node& NodeAt(uint32_t i) const { return pairs_[i >> 1].node[i & 1]; }
   struct FaceCorners {
     Vec3 a, b, c;
   };
@@ -86,9 +92,15 @@ class TriangleBvh {
   const TriangleSurface& surface_;
   std::vector<uint32_t> order_;         // the faces in leaf order
   std::vector<uint32_t> slot_;          // each face's place in order_
-  std::vector<FaceCorners> corners_;    // corner positions, in leaf order
+  struct FloatCorners {
+    float a[3], b[3], c[3];
+  };
+  FaceCorners CornersAt(uint32_t slot) const;
+  bool corners_are_float_ = false;      // every corner exact in binary32: kept in float_corners_
+  std::vector<FaceCorners> corners_;    // else here; both in leaf order
+  std::vector<FloatCorners> float_corners_;
   std::vector<Box> face_boxes_;         // each face's box, in leaf order
-  std::vector<Node> nodes_;
+  std::vector<NodePair> pairs_;
   std::vector<uint32_t> key_table_;   // hash table of faces by sorted corners; UINT32_MAX: empty
 };
 
