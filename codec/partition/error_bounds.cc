@@ -205,8 +205,20 @@ TriangleBvh::FaceCorners TriangleBvh::CornersAt(uint32_t slot) const {
   return {Vec3{f.a[0], f.a[1], f.a[2]}, Vec3{f.b[0], f.b[1], f.b[2]}, Vec3{f.c[0], f.c[1], f.c[2]}};
 }
 
+namespace {
+
+// TriangleDistance2 of corners kept in binary32 (each exactly a double).
+template <typename FloatCorners>
+inline double FloatTriangleDistance2(const Vec3& p, const FloatCorners& f) {
+  return TriangleDistance2(p, Vec3{f.a[0], f.a[1], f.a[2]}, Vec3{f.b[0], f.b[1], f.b[2]}, Vec3{f.c[0], f.c[1], f.c[2]});
+}
+
+}  // namespace
+
 double TriangleBvh::FaceDistance2(const Vec3& p, uint32_t face) const {
-  const FaceCorners t = CornersAt(slot_[face]);
+  const uint32_t slot = slot_[face];
+  if (corners_are_float_) return FloatTriangleDistance2(p, float_corners_[slot]);
+  const FaceCorners& t = corners_[slot];
   return TriangleDistance2(p, t.a, t.b, t.c);
 }
 
@@ -231,8 +243,8 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
     if (node.count > 0) {
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
         if (BoxDistance2(p, face_boxes_[i]) >= best.distance2) continue;  // cheap: no nearer than its box
-        const FaceCorners t = CornersAt(i);
-        const double d2 = TriangleDistance2(p, t.a, t.b, t.c);
+        const double d2 = corners_are_float_ ? FloatTriangleDistance2(p, float_corners_[i])
+                                             : TriangleDistance2(p, corners_[i].a, corners_[i].b, corners_[i].c);
         if (d2 < best.distance2) best = {d2, order_[i]};
       }
       continue;
