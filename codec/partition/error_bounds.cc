@@ -254,13 +254,12 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
     const double dl = BoxDistance2(p, left.box);
     const double dr = BoxDistance2(p, right.box);
     // The depth is about log2(faces / 4) + 1, far below the stack's size.
-    if (dl <= dr) {
-      stack[top++] = {dr, node.first + 1};
-      stack[top++] = {dl, node.first};
-    } else {
-      stack[top++] = {dl, node.first};
-      stack[top++] = {dr, node.first + 1};
-    }
+    // A child no nearer than the best face is not pushed (the best only
+    // shrinks: it would be skipped when popped).
+    const Entry near = dl <= dr ? Entry{dl, node.first} : Entry{dr, node.first + 1};
+    const Entry far = dl <= dr ? Entry{dr, node.first + 1} : Entry{dl, node.first};
+    if (far.distance2 < best.distance2) stack[top++] = far;
+    if (near.distance2 < best.distance2) stack[top++] = near;
   }
   return best;
 }
