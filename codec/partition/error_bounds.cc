@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <numeric>
 #include <queue>
 
@@ -40,24 +42,55 @@ double CoveringRadius(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::sqrt(ea * eb * ec) / (2 * twice_area);
 }
 
-double BoxDistance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = p[k] < lo[k] ? lo[k] - p[k] : p[k] > hi[k] ? p[k] - hi[k] : 0;
-    d2 += d * d;
-  }
-  return d2;
+// Squared distance from p to the box [lo, hi] (each float exactly a double).
+template <typename Box>
+double BoxDistance2(const Vec3& p, const Box& box) {
+  // Branch free (the boxes' tests are unpredictable): lo - p and p - hi are
+  // not both positive.
+  const double dx = std::max(std::max(double(box.lo[0]) - p[0], p[0] - double(box.hi[0])), 0.0);
+  const double dy = std::max(std::max(double(box.lo[1]) - p[1], p[1] - double(box.hi[1])), 0.0);
+  const double dz = std::max(std::max(double(box.lo[2]) - p[2], p[2] - double(box.hi[2])), 0.0);
+  return dx * dx + dy * dy + dz * dz;
 }
 
+// The binary32 values nearest to [lo, hi] that contain it.
+template <typename Box>
+Box OuterBox(const Vec3& lo, const Vec3& hi) {
+  Box box;
+  for (int k = 0; k < 3; ++k) {
+    box.lo[k] = static_cast<float>(lo[k]);
+    if (double(box.lo[k]) > lo[k]) box.lo[k] = std::nextafter(box.lo[k], -INFINITY);
+    box.hi[k] = static_cast<float>(hi[k]);
+    if (double(box.hi[k]) < hi[k]) box.hi[k] = std::nextafter(box.hi[k], INFINITY);
+  }
+  return box;
+}
+
+// The corners in lexicographic order, -0 as +0 (so that equal triples have
+// equal bits).
 std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
   std::array<Vec3, 3> key{a, b, c};
-  std::sort(key.begin(), key.end());
+  for (Vec3& v : key)
+    for (double& x : v) x += 0.0;
+  if (key[1] < key[0]) std::swap(key[0], key[1]);
+  if (key[2] < key[1]) std::swap(key[1], key[2]);
+  if (key[1] < key[0]) std::swap(key[0], key[1]);
   return key;
 }
 
-}  // namespace
+uint64_t KeyHash(const std::array<Vec3, 3>& key) {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (const Vec3& v : key)
+    for (double x : v) {
+      uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = (h ^ bits) * 0xff51afd7ed558ccdull;
+      h ^= h >> 32;
+    }
+  return h;
+}
 
-double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+inline double TriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Voronoi regions of the triangle's corners, edges and face, in turn.
   const Vec3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
   const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
@@ -80,33 +113,44 @@ double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const
   return Dot(q, q);
 }
 
+}  // namespace
+
+double PointTriangleDistance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return TriangleDistance2(p, a, b, c);
+}
+
 TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
   const auto& P = surface.positions;
   const auto& F = surface.faces;
   order_.resize(F.size());
   std::iota(order_.begin(), order_.end(), 0u);
-  keys_.reserve(F.size());
-  for (const Triangle& t : F) keys_.push_back(SortedCorners(P[t[0]], P[t[1]], P[t[2]]));
-  std::sort(keys_.begin(), keys_.end());
+  // Open addressing, at most half full.
+  size_t table_size = 2;
+  while (table_size < 2 * F.size()) table_size *= 2;
+  key_table_.assign(table_size, UINT32_MAX);
+  for (uint32_t f = 0; f < F.size(); ++f) {
+    size_t h = KeyHash(SortedCorners(P[F[f][0]], P[F[f][1]], P[F[f][2]])) & (table_size - 1);
+    while (key_table_[h] != UINT32_MAX) h = (h + 1) & (table_size - 1);
+    key_table_[h] = f;
+  }
   if (F.empty()) return;
   std::vector<Vec3> centre(F.size());
   for (size_t f = 0; f < F.size(); ++f) centre[f] = Centroid(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
   // Top-down: split each node's faces at the median centroid along the box's
   // longest side (ties by face index, so the tree is the same everywhere).
-  nodes_.reserve(F.size() / 2 + 2);
-  nodes_.push_back({{0, 0, 0}, {0, 0, 0}, 0, static_cast<uint32_t>(F.size())});
+  pairs_.reserve(F.size() / 4 + 2);
+  pairs_.push_back({{{Box{}, 0, static_cast<uint32_t>(F.size())}, {Box{}, 0, 0}}});  // the root, and no node
   std::vector<uint32_t> pending{0};
   constexpr uint32_t kLeafFaces = 4;
   while (!pending.empty()) {
     const uint32_t n = pending.back();
     pending.pop_back();
-    const uint32_t first = nodes_[n].first, count = nodes_[n].count;
+    const uint32_t first = NodeAt(n).first, count = NodeAt(n).count;
     Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     for (uint32_t i = first; i < first + count; ++i)
       for (uint32_t v : F[order_[i]])
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], P[v][k]), hi[k] = std::max(hi[k], P[v][k]);
-    nodes_[n].lo = lo;
-    nodes_[n].hi = hi;
+    NodeAt(n).box = OuterBox<Box>(lo, hi);
     if (count <= kLeafFaces) continue;
     int axis = 0;
     for (int k = 1; k < 3; ++k)
@@ -116,58 +160,121 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
                      [&](uint32_t x, uint32_t y) {
                        return centre[x][axis] != centre[y][axis] ? centre[x][axis] < centre[y][axis] : x < y;
                      });
-    const uint32_t left = static_cast<uint32_t>(nodes_.size());
-    nodes_.push_back({lo, hi, first, half});
-    nodes_.push_back({lo, hi, first + half, count - half});
-    nodes_[n].first = left;
-    nodes_[n].count = 0;
+    const uint32_t left = static_cast<uint32_t>(2 * pairs_.size());
+    pairs_.push_back({{{Box{}, first, half}, {Box{}, first + half, count - half}}});
+    NodeAt(n).first = left;
+    NodeAt(n).count = 0;
     pending.push_back(left);
     pending.push_back(left + 1);
   }
+  slot_.resize(F.size());
+  face_boxes_.resize(F.size());
+  // Corners in binary32 when that is exact (grid coordinates are): half the
+  // memory the distance tests read.
+  corners_are_float_ = true;
+  for (const Triangle& t : F)
+    for (uint32_t v : t)
+      for (double x : P[v]) corners_are_float_ = corners_are_float_ && double(static_cast<float>(x)) == x;
+  if (corners_are_float_) float_corners_.resize(F.size());
+  else corners_.resize(F.size());
+  for (uint32_t i = 0; i < F.size(); ++i) {
+    const Triangle& t = F[order_[i]];
+    slot_[order_[i]] = i;
+    FaceCorners c{P[t[0]], P[t[1]], P[t[2]]};
+    if (corners_are_float_) {
+      for (int k = 0; k < 3; ++k) {
+        float_corners_[i].a[k] = static_cast<float>(c.a[k]);
+        float_corners_[i].b[k] = static_cast<float>(c.b[k]);
+        float_corners_[i].c[k] = static_cast<float>(c.c[k]);
+      }
+    } else {
+      corners_[i] = c;
+    }
+    Vec3 lo, hi;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min({c.a[k], c.b[k], c.c[k]});
+      hi[k] = std::max({c.a[k], c.b[k], c.c[k]});
+    }
+    face_boxes_[i] = OuterBox<Box>(lo, hi);
+  }
 }
 
+TriangleBvh::FaceCorners TriangleBvh::CornersAt(uint32_t slot) const {
+  if (!corners_are_float_) return corners_[slot];
+  const FloatCorners& f = float_corners_[slot];
+  return {Vec3{f.a[0], f.a[1], f.a[2]}, Vec3{f.b[0], f.b[1], f.b[2]}, Vec3{f.c[0], f.c[1], f.c[2]}};
+}
+
+namespace {
+
+// TriangleDistance2 of corners kept in binary32 (each exactly a double).
+template <typename FloatCorners>
+inline double FloatTriangleDistance2(const Vec3& p, const FloatCorners& f) {
+  return TriangleDistance2(p, Vec3{f.a[0], f.a[1], f.a[2]}, Vec3{f.b[0], f.b[1], f.b[2]}, Vec3{f.c[0], f.c[1], f.c[2]});
+}
+
+}  // namespace
+
 double TriangleBvh::FaceDistance2(const Vec3& p, uint32_t face) const {
-  const Triangle& t = surface_.faces[face];
-  const auto& P = surface_.positions;
-  return PointTriangleDistance2(p, P[t[0]], P[t[1]], P[t[2]]);
+  const uint32_t slot = slot_[face];
+  if (corners_are_float_) return FloatTriangleDistance2(p, float_corners_[slot]);
+  const FaceCorners& t = corners_[slot];
+  return TriangleDistance2(p, t.a, t.b, t.c);
 }
 
 TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
   Hit best{INFINITY, UINT32_MAX};
-  if (nodes_.empty()) return best;
-  if (hint < surface_.faces.size()) best = {FaceDistance2(p, hint), hint};
+  if (pairs_.empty()) return best;
+  if (hint < order_.size()) best = {FaceDistance2(p, hint), hint};
   // Depth first, the nearer child first; a node no nearer than the best
-  // face so far is skipped.
-  uint32_t stack[128];
+  // face so far is skipped. Each entry carries its box's distance, computed
+  // once when it is pushed.
+  struct Entry {
+    double distance2;
+    uint32_t node;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {BoxDistance2(p, NodeAt(0).box), 0};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (BoxDistance2(p, node.lo, node.hi) >= best.distance2) continue;
+    const Entry entry = stack[--top];
+    if (entry.distance2 >= best.distance2) continue;
+    const Node& node = NodeAt(entry.node);
     if (node.count > 0) {
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const uint32_t f = order_[i];
-        const double d2 = FaceDistance2(p, f);
-        if (d2 < best.distance2) best = {d2, f};
+        if (BoxDistance2(p, face_boxes_[i]) >= best.distance2) continue;  // cheap: no nearer than its box
+        const double d2 = corners_are_float_ ? FloatTriangleDistance2(p, float_corners_[i])
+                                             : TriangleDistance2(p, corners_[i].a, corners_[i].b, corners_[i].c);
+        if (d2 < best.distance2) best = {d2, order_[i]};
       }
       continue;
     }
-    const double dl = BoxDistance2(p, nodes_[node.first].lo, nodes_[node.first].hi);
-    const double dr = BoxDistance2(p, nodes_[node.first + 1].lo, nodes_[node.first + 1].hi);
+    const Node& left = NodeAt(node.first);
+    const Node& right = NodeAt(node.first + 1);
+    const double dl = BoxDistance2(p, left.box);
+    const double dr = BoxDistance2(p, right.box);
     // The depth is about log2(faces / 4) + 1, far below the stack's size.
-    if (dl <= dr) {
-      stack[top++] = node.first + 1;
-      stack[top++] = node.first;
-    } else {
-      stack[top++] = node.first;
-      stack[top++] = node.first + 1;
-    }
+    // A child no nearer than the best face is not pushed (the best only
+    // shrinks: it would be skipped when popped).
+    const Entry near = dl <= dr ? Entry{dl, node.first} : Entry{dr, node.first + 1};
+    const Entry far = dl <= dr ? Entry{dr, node.first + 1} : Entry{dl, node.first};
+    if (far.distance2 < best.distance2) stack[top++] = far;
+    if (near.distance2 < best.distance2) stack[top++] = near;
   }
   return best;
 }
 
+TriangleBvh::Key TriangleBvh::FaceKey(uint32_t face) const {
+  const FaceCorners c = CornersAt(slot_[face]);
+  return SortedCorners(c.a, c.b, c.c);
+}
+
 bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
-  return std::binary_search(keys_.begin(), keys_.end(), SortedCorners(a, b, c));
+  const Key key = SortedCorners(a, b, c);
+  const size_t mask = key_table_.size() - 1;
+  for (size_t h = KeyHash(key) & mask; key_table_[h] != UINT32_MAX; h = (h + 1) & mask)
+    if (FaceKey(key_table_[h]) == key) return true;
+  return false;
 }
 
 namespace {
@@ -176,19 +283,23 @@ namespace {
 // (lambda the barycentric coordinates): the lower envelope of k linear
 // functions is concave and piecewise linear, so its maximum is at a corner,
 // where two functions meet on a side, or where three meet inside; all are
-// tried.
-double EnvelopeMax(const double (*a)[3], int k) {
+// tried. Returns `cap` as soon as the maximum is known to reach it (the
+// caller takes the smaller of the two), else the maximum.
+double EnvelopeMax(const double (*a)[3], int k, double cap) {
   auto at = [&](const double l[3]) {
     double v = INFINITY;
     for (int t = 0; t < k; ++t) v = std::min(v, a[t][0] * l[0] + a[t][1] * l[1] + a[t][2] * l[2]);
     return v;
   };
   double best = 0;
-  for (int i = 0; i < 3; ++i) {
-    double l[3] = {0, 0, 0};
-    l[i] = 1;
-    best = std::max(best, at(l));
+  for (int i = 0; i < 3; ++i) {  // at a corner, each function is its corner value
+    double v = INFINITY;
+    for (int t = 0; t < k; ++t) v = std::min(v, a[t][i]);
+    best = std::max(best, v);
   }
+  if (best >= cap) return cap;
+  // A point where functions s and t meet is tried only if s is above the
+  // best there: the envelope is at most s.
   for (int s = 0; s < k; ++s)
     for (int t = s + 1; t < k; ++t) {
       const double g[3] = {a[s][0] - a[t][0], a[s][1] - a[t][1], a[s][2] - a[t][2]};
@@ -198,7 +309,9 @@ double EnvelopeMax(const double (*a)[3], int k) {
         double l[3] = {0, 0, 0};
         const double u = g[i] / (g[i] - g[j]);
         l[i] = 1 - u, l[j] = u;
+        if (a[s][0] * l[0] + a[s][1] * l[1] + a[s][2] * l[2] <= best) continue;
         best = std::max(best, at(l));
+        if (best >= cap) return cap;
       }
       for (int r = t + 1; r < k; ++r) {
         const Vec3 h{a[s][0] - a[r][0], a[s][1] - a[r][1], a[s][2] - a[r][2]};
@@ -207,7 +320,9 @@ double EnvelopeMax(const double (*a)[3], int k) {
         if (!(std::abs(sum) > 0)) continue;
         for (double& x : l) x /= sum;
         if (l[0] < 0 || l[1] < 0 || l[2] < 0) continue;
+        if (a[s][0] * l[0] + a[s][1] * l[1] + a[s][2] * l[2] <= best) continue;
         best = std::max(best, at(l.data()));
+        if (best >= cap) return cap;
       }
     }
   return best;
@@ -224,7 +339,6 @@ struct Piece {
   double a[kMaxCandidates][3];  // a[t][i]: distance from p[i] to face[t]
   uint32_t count;
   uint32_t direction;  // 0: a's piece measured to b, 1: b's to a
-  bool operator<(const Piece& o) const { return upper < o.upper; }
 };
 
 class Refiner {
@@ -255,6 +369,14 @@ class Refiner {
     for (int i = 0; i < 3; ++i) piece->a[slot][i] = std::sqrt(to_[piece->direction]->FaceDistance2(piece->p[i], f));
   }
 
+  // Settles a piece whose Lipschitz bound `upper` is small enough; false
+  // when it is not (the piece then goes through Add).
+  bool TrySettle(double upper) {
+    if (upper > settle()) return false;
+    settled_ = std::max(settled_, upper);
+    return true;
+  }
+
   // Bounds `piece` (corners, candidates and their distances, direction
   // set), then settles it or keeps it for refinement.
   void Add(Piece piece) {
@@ -264,35 +386,44 @@ class Refiner {
     // Lipschitz, from the corners' distances (bounded by the candidates').
     double upper = std::max({corner[0], corner[1], corner[2]}) + CoveringRadius(piece.p[0], piece.p[1], piece.p[2]);
     // Convexity: each candidate's distance is below its interpolation.
-    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+    if (upper > settle()) upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count), upper));
     if (upper > settle()) {
       // The centroid, measured exactly: a distance attained, and its nearest
       // face, the likeliest to hold the middle, as a candidate.
+      // The hint: the candidate nearest to the corners on average.
+      uint32_t hint = 0;
+      for (uint32_t t = 1; t < piece.count; ++t)
+        if (piece.a[t][0] + piece.a[t][1] + piece.a[t][2] < piece.a[hint][0] + piece.a[hint][1] + piece.a[hint][2]) hint = t;
       const TriangleBvh::Hit hit =
-          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[0]);
+          to_[piece.direction]->Nearest(Centroid(piece.p[0], piece.p[1], piece.p[2]), piece.face[hint]);
       SeeDistance(std::sqrt(hit.distance2));
       AddCandidate(&piece, hit.face);
-      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count)));
+      upper = std::min(upper, EnvelopeMax(piece.a, static_cast<int>(piece.count), upper));
     }
     piece.upper = upper;
-    if (upper <= settle())
+    if (upper <= settle()) {
       settled_ = std::max(settled_, upper);
-    else
-      pending_.push(piece);
+      return;
+    }
+    pending_.push_back(piece);
   }
 
-  // Splits pieces, the largest bound first, until every bound is within the tolerance
+  // Splits pending pieces, depth first, until every bound is within the tolerance
   // of the largest distance seen, or the split budget is spent. Returns the
   // bound.
   double Finish() {
     size_t splits = 0;
+    // Depth first (the pieces of one face, then the next): the queries of
+    // consecutive pieces are near each other. The corners and the
+    // centroids of every face were measured before, so the largest distance
+    // settled against is close to its final value already.
     while (!pending_.empty()) {
-      const Piece piece = pending_.top();
+      const Piece piece = pending_.back();
+      pending_.pop_back();
       if (piece.upper <= settle() || splits >= options_.max_refinements) {
-        settled_ = std::max(settled_, piece.upper);  // the largest left
-        break;
+        settled_ = std::max(settled_, piece.upper);
+        continue;
       }
-      pending_.pop();
       ++splits;
       Split(piece);
     }
@@ -300,27 +431,24 @@ class Refiner {
   }
 
  private:
-  // Into four at the sides' midpoints; the children keep the candidates.
+  // In two at the midpoint of the longest side; the children keep the candidates.
   void Split(const Piece& piece) {
     const TriangleBvh& to = *to_[piece.direction];
-    Vec3 m[3];
-    double am[Piece::kMaxCandidates][3];  // am[t][k]: midpoint k's distance to candidate t
-    for (int k = 0; k < 3; ++k) {  // m[k]: midpoint of side p[k] p[k+1]
-      m[k] = Mid(piece.p[k], piece.p[(k + 1) % 3]);
-      for (uint32_t t = 0; t < piece.count; ++t) am[t][k] = std::sqrt(to.FaceDistance2(m[k], piece.face[t]));
+    int longest = 0;  // side p[i] p[i+1]
+    double longest2 = -1;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Sub(piece.p[(i + 1) % 3], piece.p[i]);
+      if (Dot(e, e) > longest2) longest2 = Dot(e, e), longest = i;
     }
-    // Corners of each child: 0..2 the piece's corners, 3..5 the midpoints.
-    static constexpr int kChildren[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
-    for (const auto& corners : kChildren) {
-      Piece q;
-      q.direction = piece.direction;
-      q.count = piece.count;
-      std::copy(piece.face, piece.face + piece.count, q.face);
-      for (int i = 0; i < 3; ++i) {
-        const int c = corners[i];
-        q.p[i] = c < 3 ? piece.p[c] : m[c - 3];
-        for (uint32_t t = 0; t < piece.count; ++t) q.a[t][i] = c < 3 ? piece.a[t][c] : am[t][c - 3];
-      }
+    const int i0 = longest, i1 = (longest + 1) % 3;
+    const Vec3 m = Mid(piece.p[i0], piece.p[i1]);
+    double am[Piece::kMaxCandidates];
+    for (uint32_t t = 0; t < piece.count; ++t) am[t] = std::sqrt(to.FaceDistance2(m, piece.face[t]));
+    for (int child = 0; child < 2; ++child) {
+      Piece q = piece;
+      const int replaced = child == 0 ? i1 : i0;  // the midpoint takes one end's place
+      q.p[replaced] = m;
+      for (uint32_t t = 0; t < piece.count; ++t) q.a[t][replaced] = am[t];
       Add(q);
     }
   }
@@ -328,7 +456,7 @@ class Refiner {
   const TriangleBvh* to_[2];
   HausdorffOptions options_;
   double lower_ = 0, settled_ = 0;
-  std::priority_queue<Piece> pending_;  // the largest bound on top
+  std::vector<Piece> pending_;  // unsettled pieces, a stack
 };
 
 }  // namespace
@@ -339,6 +467,15 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
   if (a.faces.empty() || b.faces.empty())
     return a.faces.empty() && b.faces.empty() ? HausdorffBounds{0, 0} : HausdorffBounds{0, INFINITY};
   const TriangleBvh a_index(a);
+  return HausdorffDistanceBounds(a_index, b_index, options, nullptr);
+}
+
+HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const TriangleBvh& b_index,
+                                        const HausdorffOptions& options, const TriangleBvh* within_floor) {
+  const TriangleSurface& a = a_index.surface();
+  const TriangleSurface& b = b_index.surface();
+  if (a.faces.empty() || b.faces.empty())
+    return a.faces.empty() && b.faces.empty() ? HausdorffBounds{0, 0} : HausdorffBounds{0, INFINITY};
   const TriangleSurface* from[2] = {&a, &b};
   const TriangleBvh* to[2] = {&b_index, &a_index};
   // Faces of one surface that are faces of the other lie on it: skipped.
@@ -347,7 +484,10 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
     const auto& P = from[dir]->positions;
     for (uint32_t f = 0; f < from[dir]->faces.size(); ++f) {
       const Triangle& t = from[dir]->faces[f];
-      if (!to[dir]->HasFace(P[t[0]], P[t[1]], P[t[2]])) open[dir].push_back(f);
+      if (to[dir]->HasFace(P[t[0]], P[t[1]], P[t[2]])) continue;
+      // The caller's promise: within the floor, which the result takes anyway.
+      if (dir == 0 && within_floor && within_floor->HasFace(P[t[0]], P[t[1]], P[t[2]])) continue;
+      open[dir].push_back(f);
     }
   }
   if (open[0].empty() && open[1].empty()) return {0, 0};
@@ -370,10 +510,22 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
   for (uint32_t dir = 0; dir < 2; ++dir) {
     const auto& P = from[dir]->positions;
     for (uint32_t f : open[dir]) {
+      const Triangle& t = from[dir]->faces[f];
+      // Lipschitz from the corners' exact distances first: most faces settle
+      // so, without the candidates' distances (Add would find the same bound:
+      // the candidates include each corner's nearest face).
+      const double farthest_corner = std::sqrt(
+          std::max({corner[dir][t[0]].distance2, corner[dir][t[1]].distance2, corner[dir][t[2]].distance2}));
+      if (refiner.TrySettle(farthest_corner + CoveringRadius(P[t[0]], P[t[1]], P[t[2]]))) continue;
+      // One nearest face for all three corners: the distance to it, convex,
+      // is at most its largest corner value on the whole face (what Add's
+      // envelope of that single candidate gives).
+      const uint32_t f0 = corner[dir][t[0]].face;
+      if (f0 == corner[dir][t[1]].face && f0 == corner[dir][t[2]].face && refiner.TrySettle(farthest_corner)) continue;
       Piece piece;
       piece.direction = dir;
       piece.count = 0;
-      for (int k = 0; k < 3; ++k) piece.p[k] = P[from[dir]->faces[f][k]];
+      for (int k = 0; k < 3; ++k) piece.p[k] = P[t[k]];
       for (int k = 0; k < 3; ++k) refiner.AddCandidate(&piece, corner[dir][from[dir]->faces[f][k]].face);
       refiner.Add(piece);
     }
@@ -417,14 +569,19 @@ void LeafErrorBounds::AddFullResolution() { resolutions_.emplace_back(); full_ad
 
 std::vector<uint32_t> LeafErrorBounds::Quantized() const {
   // Finest first: a resolution's bound need not be refined below the next
-  // finer one's, which the non-increasing sequence takes anyway.
+  // finer one's, which the non-increasing sequence takes anyway; and the
+  // faces it shares with the next finer resolution are within that bound
+  // of the full surface already.
   std::vector<uint32_t> out(resolutions_.size());
   double later = 0;
+  std::unique_ptr<TriangleBvh> finer;
   for (size_t i = resolutions_.size(); i-- > 0;) {
     if (!(full_added_ && i + 1 == resolutions_.size())) {
       HausdorffOptions options = options_;
       options.floor = std::max(options.floor, later);
-      later = std::max(later, HausdorffDistanceBounds(resolutions_[i], full_index_, options).upper);
+      auto index = std::make_unique<TriangleBvh>(resolutions_[i]);
+      later = std::max(later, HausdorffDistanceBounds(*index, full_index_, options, finer.get()).upper);
+      finer = std::move(index);
     }
     out[i] = QuantizeErrorBoundUp(later);
   }

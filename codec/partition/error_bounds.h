@@ -22,7 +22,8 @@
 //        piece it was split from), whose maximum is computed exactly;
 //  * faces whose bound exceeds the largest distance measured exactly so far
 //    (a lower bound of the Hausdorff distance) by more than the tolerance
-//    are split into four, largest bound first, until none does.
+//    are split in two at the midpoint of their longest side, depth first
+//    (one face's pieces after another's), until none does.
 // The result is deterministic: it depends only on the two surfaces (their
 // positions and face lists, in order) and the options.
 #pragma once
@@ -68,15 +69,39 @@ class TriangleBvh {
   const TriangleSurface& surface() const { return surface_; }
 
  private:
+  // Boxes in binary32, rounded outwards (exact for grid coordinates): half
+  // the memory the traversal reads.
+  struct Box {
+    float lo[3], hi[3];
+  };
   struct Node {
-    Vec3 lo, hi;
+    Box box;
     uint32_t first, count;  // leaf: faces order_[first .. first + count); inner: count 0, children first, first + 1
   };
-  using FaceKey = std::array<Vec3, 3>;
+  // Siblings share one cache line (node 2i and 2i + 1; node 0 the root).
+  struct alignas(64) NodePair {
+    Node node[2];
+  };
+  Node& NodeAt(uint32_t i) { return pairs_[i >> 1].node[i & 1]; }
+  const Node& NodeAt(uint32_t i) const { return pairs_[i >> 1].node[i & 1]; }
+  struct FaceCorners {
+    Vec3 a, b, c;
+  };
+  using Key = std::array<Vec3, 3>;  // corners, sorted
+  Key FaceKey(uint32_t face) const;
   const TriangleSurface& surface_;
-  std::vector<uint32_t> order_;
-  std::vector<Node> nodes_;
-  std::vector<FaceKey> keys_;  // sorted corner triples, sorted
+  std::vector<uint32_t> order_;         // the faces in leaf order
+  std::vector<uint32_t> slot_;          // each face's place in order_
+  struct FloatCorners {
+    float a[3], b[3], c[3];
+  };
+  FaceCorners CornersAt(uint32_t slot) const;
+  bool corners_are_float_ = false;      // every corner exact in binary32: kept in float_corners_
+  std::vector<FaceCorners> corners_;    // else here; both in leaf order
+  std::vector<FloatCorners> float_corners_;
+  std::vector<Box> face_boxes_;         // each face's box, in leaf order
+  std::vector<NodePair> pairs_;
+  std::vector<uint32_t> key_table_;   // hash table of faces by sorted corners; UINT32_MAX: empty
 };
 
 struct HausdorffOptions {
@@ -107,6 +132,13 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const Triangle
                                         const HausdorffOptions& options = {});
 HausdorffBounds HausdorffDistanceBounds(const TriangleSurface& a, const TriangleSurface& b,
                                         const HausdorffOptions& options = {});
+// The same with `a` indexed too (a_index.surface() is a), and a promise
+// from the caller: every face of `a` that is also a face of `within_floor`'s
+// surface (null: none) lies within options.floor of b (as a face of a finer
+// resolution whose bound is the floor does). Those faces are not measured:
+// the result is a bound if the promise holds.
+HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const TriangleBvh& b_index,
+                                        const HausdorffOptions& options, const TriangleBvh* within_floor);
 
 // A distance in grid steps as error_bound_q codes it (1/16ths of a step,
 // like error_q), rounded up with a margin for the rounding of the
