@@ -188,7 +188,7 @@ int Encode(int argc, char** argv) {
     for (const std::string& a : vdpm::AttributeNames(mesh.value()))
       std::fprintf(stderr, "vdpm: warning: %s: %s dropped: %s\n", args.input.c_str(), a.c_str(),
                    options.format_version < 2 ? "format 1 codes positions and faces only" : "--no-attributes");
-  for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s\n", w.c_str());
+  for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), w.c_str());
   vdpm::Status written = vdpm::WriteOutputFile(out, bytes.value());
   if (!written.ok()) return Fail(written.message());
   std::fprintf(SummaryTo(out), "%s: %llu vertices, %llu faces -> %s: %zu bytes (%.2f bits/vertex)\n", args.input.c_str(),
