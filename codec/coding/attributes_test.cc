@@ -9,6 +9,7 @@
 #include "codec/coding/encoder.h"
 #include "codec/decoding/canonical.h"
 #include "codec/decoding/decoder.h"
+#include "codec/decoding/inspect.h"
 #include "codec/io/byte_source.h"
 #include "codec/testing/test_support.h"
 #include "draco/compression/decode.h"
@@ -265,6 +266,37 @@ TEST(Attributes, Version1AndNoAttributesCodePositionsOnly) {
   ASSERT_TRUE(EncodeMesh(mesh, none, &r2).ok());
   EXPECT_TRUE(r1.hierarchy.attributes.empty());
   EXPECT_TRUE(r2.hierarchy.attributes.empty());
+}
+
+}  // namespace
+}  // namespace vdpm
+
+namespace vdpm {
+namespace {
+
+TEST(Attributes, InfoCountsEachLayerChunksAttributeBytes) {
+  Mesh mesh = test::UvSphere(40, 24);
+  mesh.colors.components = 3;
+  for (const Vec3& p : mesh.positions)
+    for (int k = 0; k < 3; ++k) mesh.colors.values.push_back(float(0.5 + 0.4 * p[k]));
+  EncodeReport report;
+  auto file = EncodeMesh(mesh, EncodeOptions(), &report);
+  ASSERT_TRUE(file.ok());
+  auto info = InspectFile(file->data(), file->size());
+  ASSERT_TRUE(info.ok()) << info.status().message();
+  uint64_t sum = 0, layer_chunks_with_bytes = 0;
+  for (size_t i = 0; i < info->index.chunks.size(); ++i) {
+    if (info->index.chunks[i].kind != ChunkKind::kLayer) {
+      EXPECT_EQ(info->chunk_attribute_bytes[i], 0u);
+      continue;
+    }
+    sum += info->chunk_attribute_bytes[i];
+    layer_chunks_with_bytes += info->chunk_attribute_bytes[i] > 0;
+    EXPECT_LT(info->chunk_attribute_bytes[i], info->index.chunks[i].length);
+  }
+  EXPECT_EQ(sum, info->categories.bytes.at(cost::kEnhancementAttributes));
+  EXPECT_GT(layer_chunks_with_bytes, 0u);
+  EXPECT_NE(FormatInfoText(info.value()).find("attribute bytes (layers)"), std::string::npos);
 }
 
 }  // namespace

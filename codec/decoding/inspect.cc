@@ -49,6 +49,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
   for (uint32_t leaf = 0; leaf < tree.leaf_count(); ++leaf) info.base_vertices_leaves += h.leaf_layers[leaf][0].vertex_count;
   info.base_vertices_root = h.nodes[0].base_vertex_count;
   info.full_transmission_bytes = kFileHeaderSize + info.index.directory_size + hc.length;
+  info.chunk_attribute_bytes.assign(info.index.chunks.size(), 0);
   for (const ChunkEntry& e : info.index.chunks) {
     if (e.kind == ChunkKind::kHierarchy) continue;
     const std::string where = std::string(ChunkKindName(e.kind)) + " chunk of node " + std::to_string(e.node) +
@@ -79,9 +80,13 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
     } else {
       const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
       if (!leaf_models[leaf]) leaf_models[leaf] = std::make_unique<LayerModels>();
+      ByteCosts chunk_costs;
       Status st = DecodeLayerChunk(data + e.offset, e.length, h.grid.bits, h.attributes, true,
                                    h.leaf_layers[leaf][e.layer].vertex_count, &leaf_mesh[leaf], leaf_models[leaf].get(),
-                                   &leaf_attributes[leaf], &info.categories);
+                                   &leaf_attributes[leaf], &chunk_costs);
+      info.categories.Add(chunk_costs);
+      info.chunk_attribute_bytes[static_cast<size_t>(&e - info.index.chunks.data())] =
+          chunk_costs.bytes[cost::kEnhancementAttributes];
       if (!st.ok()) return st.Context(where);
       if (e.layer == h.layer_count(leaf)) leaf_models[leaf].reset(), leaf_attributes[leaf] = LeafAttributes();
     }
@@ -125,13 +130,21 @@ std::string FormatInfoText(const FileInfo& info) {
   s << "full-resolution transmission (header, directory, hierarchy, root base, every layer): "
     << info.full_transmission_bytes << " bytes, "
     << Fixed(v ? info.full_transmission_bytes * 8.0 / v : 0.0, 2) << " bits/vertex\n";
-  s << "\nleaf  layers  base v/f        full v/f        base error\n";
+  // With attributes: each leaf's layer chunks' attribute stream bytes.
+  const bool attributes = !h.attributes.empty();
+  std::vector<uint64_t> leaf_attribute_bytes(h.tree.leaf_count(), 0);
+  for (size_t i = 0; i < info.index.chunks.size() && i < info.chunk_attribute_bytes.size(); ++i)
+    if (info.index.chunks[i].kind == ChunkKind::kLayer)
+      leaf_attribute_bytes[info.index.chunks[i].node - h.tree.first_leaf_node()] += info.chunk_attribute_bytes[i];
+  s << "\nleaf  layers  base v/f        full v/f        base error" << (attributes ? "  attribute bytes (layers)" : "") << "\n";
   for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {
     const auto& L = h.leaf_layers[leaf];
-    char line[160];
-    std::snprintf(line, sizeof line, "%4u  %6u  %6u/%-7u  %6u/%-7u  %s\n", leaf, h.layer_count(leaf), L[0].vertex_count,
+    char line[200];
+    std::snprintf(line, sizeof line, "%4u  %6u  %6u/%-7u  %6u/%-7u  %s", leaf, h.layer_count(leaf), L[0].vertex_count,
                   L[0].face_count, L.back().vertex_count, L.back().face_count, Fixed(GeometricError(h.grid, L[0]), 6).c_str());
     s << line;
+    if (attributes) s << "  " << leaf_attribute_bytes[leaf];
+    s << "\n";
   }
   return s.str();
 }
@@ -154,7 +167,10 @@ std::string FormatInfoJson(const FileInfo& info) {
     s << (i ? "," : "") << "{\"offset\":" << e.offset << ",\"length\":" << e.length << ",\"kind\":\""
       << ChunkKindName(e.kind) << "\",\"node\":" << e.node << ",\"level\":" << h.tree.Level(e.node);
     if (h.tree.IsLeafNode(e.node)) s << ",\"leaf\":" << e.node - h.tree.first_leaf_node();
-    s << ",\"layer\":" << e.layer << "}";
+    s << ",\"layer\":" << e.layer;
+    if (!h.attributes.empty() && e.kind == ChunkKind::kLayer && i < info.chunk_attribute_bytes.size())
+      s << ",\"attribute_bytes\":" << info.chunk_attribute_bytes[i];
+    s << "}";
   }
   s << "],\"leaves\":[";
   for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf) {

@@ -28,6 +28,9 @@ struct FileInfo {
   // What sending the whole mesh at full resolution costs: header, directory,
   // hierarchy, the root's merged base and every layer chunk.
   uint64_t full_transmission_bytes = 0;
+  // Per directory entry: the bytes of the layer chunk's attribute streams
+  // (version 2 with attributes; 0 for other chunks).
+  std::vector<uint64_t> chunk_attribute_bytes;
 };
 
 StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size);
