@@ -199,6 +199,17 @@ TEST(Attributes, EveryVertexOfEverySelectionCarriesItsQuantizedValues) {
   stripped.colors.clear();
   stripped.texcoords.clear();
   EXPECT_EQ(CanonicalHash(stripped), CanonicalHash(without));
+  // One kind only: that array alone, equal to the full decode's.
+  auto some = Decoder::Open(std::make_unique<MemorySource>(file->data(), file->size()));
+  ASSERT_TRUE(some.ok());
+  some.value()->set_attributes(false, true, false);
+  ASSERT_TRUE(some.value()->Select(selections[0]).ok());
+  some.value()->set_attributes(true);  // after a Select: changes nothing
+  const DecodedMesh colours = some.value()->Mesh();
+  EXPECT_TRUE(colours.normals.empty());
+  EXPECT_TRUE(colours.texcoords.empty());
+  EXPECT_EQ(colours.colors, with.colors);
+  EXPECT_EQ(colours.positions, with.positions);
 }
 
 TEST(Attributes, BaseChunksAreDracoMeshesAStockDecoderReadsWithTheirAttributes) {

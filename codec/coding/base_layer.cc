@@ -166,6 +166,7 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
       local[v] = i;
       out.vertices.push_back(base.vertices[v]);
       for (size_t a = 0; a < base.attributes.size(); ++a) {
+        if (base.attributes[a].empty()) continue;  // not read
         const size_t c = base.attribute_info[a].components;
         out.attributes[a].insert(out.attributes[a].end(), &base.attributes[a][c * v], &base.attributes[a][c * (v + 1)]);
       }
@@ -326,7 +327,7 @@ namespace {
 // integer data type; every component in 0 .. max_value(), equal on every
 // Draco copy of one vertex (key).
 Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, const std::vector<AttributeInfo>& attributes,
-                           bool read_values, const std::vector<uint32_t>& point_vertex, BaseMesh* base) {
+                           uint32_t read_mask, const std::vector<uint32_t>& point_vertex, BaseMesh* base) {
   // Version 1 says nothing of further Draco attributes: they are ignored.
   if (format_version < 2) return Status();
   if (static_cast<size_t>(mesh.num_attributes()) != 1 + attributes.size())
@@ -335,6 +336,8 @@ Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, con
   if (mesh.attribute(0)->attribute_type() != draco::GeometryAttribute::POSITION)
     return Status::Error("Draco mesh's first attribute is not its position");
   const size_t vertices = base->vertices.size();
+  base->attribute_info = attributes;
+  base->attributes.assign(attributes.size(), {});
   for (size_t a = 0; a < attributes.size(); ++a) {
     const AttributeInfo& info = attributes[a];
     const draco::PointAttribute* att = mesh.attribute(static_cast<int32_t>(a + 1));
@@ -344,9 +347,10 @@ Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, con
     const draco::DataType type = att->data_type();
     if (type < draco::DT_INT8 || type > draco::DT_UINT32)
       return Status::Error(std::string("Draco ") + info.name() + " are not of an integer type (8 to 32 bits)");
-    if (!read_values) continue;
+    if (!((read_mask >> a) & 1)) continue;
     const size_t c = info.components;
-    std::vector<int32_t>& out = base->attributes.emplace_back(c * vertices, 0);
+    std::vector<int32_t>& out = base->attributes[a];
+    out.assign(c * vertices, 0);
     std::vector<uint8_t> seen(vertices, 0);
     const int32_t max = info.max_value();
     for (uint32_t p = 0; p < point_vertex.size(); ++p) {
@@ -364,14 +368,13 @@ Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, con
       seen[vertex] = 1;
     }
   }
-  if (read_values) base->attribute_info = attributes;
   return Status();
 }
 }  // namespace
 
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
                                    uint64_t expected_faces, uint16_t format_version, ByteCosts* costs,
-                                   const std::vector<AttributeInfo>& attributes, bool read_attributes) {
+                                   const std::vector<AttributeInfo>& attributes, uint32_t read_mask) {
   ByteReader in(data, size);
   size_t start = in.position();
   uint64_t draco_size = in.VarintAtMost(in.remaining(), "draco_size");
@@ -428,7 +431,7 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
     if (i == 0 || !(point_key[order[i]] == point_key[order[i - 1]])) base.vertices.push_back(point_key[order[i]]);
     point_vertex[order[i]] = static_cast<uint32_t>(base.vertices.size() - 1);
   }
-  VDPM_RETURN_IF_ERROR(ReadDracoAttributes(mesh, format_version, attributes, read_attributes, point_vertex, &base));
+  VDPM_RETURN_IF_ERROR(ReadDracoAttributes(mesh, format_version, attributes, read_mask, point_vertex, &base));
   for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
     const auto& face = mesh.face(draco::FaceIndex(f));
     Triangle t;
@@ -465,12 +468,12 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
 }
 
 StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
-                                               ByteCosts* costs, bool read_attributes) {
+                                               ByteCosts* costs, uint32_t read_mask) {
   const Tree& tree = h.tree;
   const uint32_t first = tree.FirstLeafUnder(node), count = tree.LeavesUnder(node);
   const NodeInfo& n = h.nodes[node];
   auto base = DecodeBaseChunk(data, size, count, h.grid.bits, n.base_face_count, h.format_version, costs,
-                              h.attributes, read_attributes);
+                              h.attributes, read_mask);
   if (!base.ok()) return base.status();
   if (base->vertices.size() != n.base_vertex_count || base->faces.size() != n.base_face_count)
     return Status::Error("disagrees with the hierarchy's counts: " + std::to_string(base->vertices.size()) + " vertices, " +

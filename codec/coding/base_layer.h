@@ -47,7 +47,7 @@ struct BaseMesh {
 struct LeafBase {
   std::vector<VertexKey> vertices;
   std::vector<Triangle> faces;
-  std::vector<std::vector<int32_t>> attributes;  // as BaseMesh's, by local id
+  std::vector<std::vector<int32_t>> attributes;  // as BaseMesh's, by local id (empty: not read)
 };
 
 // Whether some directed edge (a then b, in a face's corner order) lies in
@@ -83,11 +83,11 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
 // given, receives the chunk's bytes by category. `attributes`: the
 // hierarchy's (version 2), which the Draco mesh must carry after its
 // position, each value in range and equal on every Draco copy of a vertex;
-// with `read_attributes` false their values are not read (checked as
-// present only).
+// attributes whose bit in `read_mask` (bit i: record i) is clear are
+// checked as present but their values not read (left empty).
 StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t leaf_count, int qbits,
                                    uint64_t expected_faces, uint16_t format_version, ByteCosts* costs,
-                                   const std::vector<AttributeInfo>& attributes = {}, bool read_attributes = true);
+                                   const std::vector<AttributeInfo>& attributes = {}, uint32_t read_mask = ~0u);
 
 // Decodes node `node`'s base chunk and checks everything spec section 10
 // requires of it against the hierarchy: the Draco header, the node's vertex
@@ -95,6 +95,6 @@ StatusOr<BaseMesh> DecodeBaseChunk(const uint8_t* data, size_t size, uint32_t le
 // the bases of the node's leaves (local ids). The one check of a base chunk
 // that the decoder, `info` and the server all use.
 StatusOr<std::vector<LeafBase>> DecodeNodeBase(const Hierarchy& h, uint32_t node, const uint8_t* data, size_t size,
-                                               ByteCosts* costs, bool read_attributes = true);
+                                               ByteCosts* costs, uint32_t read_mask = ~0u);
 
 }  // namespace vdpm

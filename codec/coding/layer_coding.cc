@@ -277,7 +277,7 @@ StatusOr<std::vector<uint8_t>> EncodeLayerChunk(const std::vector<std::vector<Pl
 }
 
 Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::vector<AttributeInfo>& attributes,
-                        bool decode_attributes, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
+                        uint32_t decode_mask, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
                         LeafAttributes* leaf_attributes, ByteCosts* costs) {
   if (attributes.empty()) return DecodeLayer(data, size, qbits, expected_vertex_count, mesh, models, costs, nullptr);
   auto streams = SplitLayerStreams(data, size, attributes.size());
@@ -290,14 +290,13 @@ Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::
     for (const LayerStream& stream : s) framing -= stream.size;
     costs->Add(cost::kFraming, framing);
   }
-  if (!decode_attributes) {
-    if (costs)
-      for (size_t a = 0; a < attributes.size(); ++a) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
-    return Status();
-  }
   leaf_attributes->models.resize(attributes.size());
   leaf_attributes->values.resize(attributes.size());
   for (size_t a = 0; a < attributes.size(); ++a) {
+    if (!((decode_mask >> a) & 1)) {  // skipped: its bytes only
+      if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
+      continue;
+    }
     VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
                                                &leaf_attributes->values[a], &leaf_attributes->models[a]));
     if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);

@@ -106,11 +106,12 @@ std::vector<uint8_t> JoinLayerStreams(const std::vector<std::vector<uint8_t>>& s
 StatusOr<std::vector<uint8_t>> EncodeLayerChunk(const std::vector<std::vector<PlannedSplit>>& rounds, LeafMesh* mesh,
                                                 LayerModels* models, const std::vector<AttributeInfo>& attributes,
                                                 LeafAttributes* leaf_attributes);
-// DecodeLayer plus the attribute streams (skipped, but their framing
-// checked, when !decode_attributes): leaf_attributes->values grow by the
-// layer's new vertices. On error, as DecodeLayer.
+// DecodeLayer plus the attribute streams: those whose bit in `decode_mask`
+// (bit i: record i) is set are decoded, and leaf_attributes->values[i] grow
+// by the layer's new vertices; the others are skipped (their framing is
+// checked). On error, as DecodeLayer.
 Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::vector<AttributeInfo>& attributes,
-                        bool decode_attributes, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
+                        uint32_t decode_mask, uint32_t expected_vertex_count, LeafMesh* mesh, LayerModels* models,
                         LeafAttributes* leaf_attributes, ByteCosts* costs);
 
 }  // namespace vdpm

@@ -69,7 +69,7 @@ struct Decoder::Impl {
   std::vector<std::string> warnings;  // of the last Select
   unsigned threads = 1;
   bool fallback = true;
-  bool decode_attributes = true;
+  uint32_t attribute_mask = ~0u;  // bit i: decode attribute record i
   std::unique_ptr<VertexMap> vertex_map;  // once LoadVertexMap succeeded
 
   const ChunkEntry* Entry(ChunkKind kind, uint32_t node, uint32_t layer) const {
@@ -218,7 +218,7 @@ struct Decoder::Impl {
     if (hierarchy.nodes[node].base_face_count != 0) {
       auto bytes = Fetch(ChunkKind::kBase, node, 0);
       if (!bytes.ok()) return bytes.status();
-      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr, decode_attributes);
+      auto decoded = DecodeNodeBase(hierarchy, node, bytes->data(), bytes->size(), nullptr, attribute_mask);
       if (!decoded.ok()) return decoded.status().Context(ChunkName(ChunkKind::kBase, node, 0));
       bases = std::move(decoded.value());
     }
@@ -276,7 +276,7 @@ struct Decoder::Impl {
         const std::vector<uint8_t>& bytes = chunks[next_chunk++];
         if (!s.models) s.models = std::make_unique<LayerModels>();
         Status st = DecodeLayerChunk(bytes.data(), bytes.size(), hierarchy.grid.bits, hierarchy.attributes,
-                                     decode_attributes, hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh,
+                                     attribute_mask, hierarchy.leaf_layers[leaf][layer].vertex_count, &s.mesh,
                                      s.models.get(), &s.attributes, nullptr);
         *failed_layer = layer;  // until it has proved good
         if (!st.ok()) return st.Context("layer " + std::to_string(layer));
@@ -379,7 +379,29 @@ int Decoder::selected(uint32_t leaf) const { return impl_->leaves[leaf].selected
 const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
 void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
-void Decoder::set_attributes(bool decode) { impl_->decode_attributes = decode; }
+namespace {
+// Leaves decoded under one mask keep its values only: a later change would
+// leave them without the values the new mask asks for.
+bool AnyLeafDecoded(const std::vector<LeafState>& leaves) {
+  for (const LeafState& s : leaves)
+    if (s.has_base) return true;
+  return false;
+}
+}  // namespace
+
+void Decoder::set_attributes(bool decode) {
+  if (!AnyLeafDecoded(impl_->leaves)) impl_->attribute_mask = decode ? ~0u : 0u;
+}
+void Decoder::set_attributes(bool normals, bool colors, bool texcoords) {
+  if (AnyLeafDecoded(impl_->leaves)) return;
+  uint32_t mask = 0;
+  const std::vector<AttributeInfo>& a = impl_->hierarchy.attributes;
+  for (size_t i = 0; i < a.size(); ++i)
+    if ((a[i].kind == AttributeKind::kNormal && normals) || (a[i].kind == AttributeKind::kColor && colors) ||
+        (a[i].kind == AttributeKind::kTexCoord && texcoords))
+      mask |= 1u << i;
+  impl_->attribute_mask = mask;
+}
 
 Status Decoder::Select(const std::vector<int>& layers) {
   const uint32_t n = leaf_count();
@@ -561,7 +583,11 @@ DecodedMesh Decoder::Mesh() const {
   const VertexMap* map = d.vertex_map.get();
   if (map) out.input_vertex.resize(vertices);
   // Attributes: each kind's output array, when decoded.
-  const std::vector<AttributeInfo>& attributes = d.decode_attributes ? d.hierarchy.attributes : std::vector<AttributeInfo>{};
+  // The decoded attributes (record indices) and each one's output array.
+  std::vector<AttributeInfo> attributes;
+  std::vector<size_t> record;
+  for (size_t i = 0; i < d.hierarchy.attributes.size(); ++i)
+    if ((d.attribute_mask >> i) & 1) attributes.push_back(d.hierarchy.attributes[i]), record.push_back(i);
   std::vector<std::vector<float>*> attribute_out;
   for (const AttributeInfo& a : attributes) {
     std::vector<float>* target = a.kind == AttributeKind::kNormal  ? &out.normals
@@ -577,7 +603,7 @@ DecodedMesh Decoder::Mesh() const {
     for (double c : p) *position_out++ = static_cast<float>(c);
     if (map) out.input_vertex[emitted] = map->InputVertex(leaf, local_id);
     for (size_t a = 0; a < attributes.size(); ++a)
-      DequantizeAttribute(attributes[a], &d.leaves[leaf].attributes.values[a][size_t(attributes[a].components) * local_id],
+      DequantizeAttribute(attributes[a], &d.leaves[leaf].attributes.values[record[a]][size_t(attributes[a].components) * local_id],
                           attribute_out[a]->data() + size_t(attributes[a].output_components()) * emitted);
     return emitted++;
   };

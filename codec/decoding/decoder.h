@@ -170,10 +170,12 @@ class Decoder {
   // default). With false, those leaves fail instead: conformance/run
   // --no-fallback tests the merged-base path on its own that way.
   void set_fallback(bool fallback);
-  // Whether the file's attributes are decoded (the default) or skipped:
-  // their streams are not decoded (their framing is still checked) and
-  // DecodedMesh holds positions only. Set before the first Select.
+  // Which of the file's attributes are decoded: all (the default) or none,
+  // or by kind. A skipped attribute's streams are not decoded (their
+  // framing is still checked) and DecodedMesh leaves its array empty. Takes
+  // effect only before the first Select (later calls change nothing).
   void set_attributes(bool decode);
+  void set_attributes(bool normals, bool colors, bool texcoords);
 
  private:
   struct Impl;

@@ -81,7 +81,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
       const uint32_t leaf = e.node - tree.first_leaf_node();  // NameChunks: a leaf and one of its layers
       if (!leaf_models[leaf]) leaf_models[leaf] = std::make_unique<LayerModels>();
       ByteCosts chunk_costs;
-      Status st = DecodeLayerChunk(data + e.offset, e.length, h.grid.bits, h.attributes, true,
+      Status st = DecodeLayerChunk(data + e.offset, e.length, h.grid.bits, h.attributes, ~0u,
                                    h.leaf_layers[leaf][e.layer].vertex_count, &leaf_mesh[leaf], leaf_models[leaf].get(),
                                    &leaf_attributes[leaf], &chunk_costs);
       info.categories.Add(chunk_costs);

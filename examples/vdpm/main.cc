@@ -38,9 +38,10 @@ const char kUsage[] =
     "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
     "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
-    "              [--vertex-map MAP.txt] [--no-attributes]\n"
+    "              [--vertex-map MAP.txt] [--no-attributes | --attributes normals,colours,texcoords]\n"
     "      --vertex-map: write the input vertex index of each output vertex, one per line (files encoded with it)\n"
-    "      --no-attributes: skip the file's attribute streams (positions only, faster)\n"
+    "      --no-attributes: skip the file's attribute streams (positions only, faster); --attributes: decode only\n"
+    "      those listed\n"
     "      --no-fallback: a damaged merged base fails its leaves instead of giving way to its descendants' chunks\n"
     "      --threads: 0 (the default) uses every core; the output never depends on it\n"
     "  vdpm info IN.vdpm [--json]\n"
@@ -247,7 +248,7 @@ int Decode(int argc, char** argv) {
   Args args;
   std::string error;
   if (!ParseArgs(argc, argv, {{"-o", true}, {"--select", true}, {"--hash", false}, {"--threads", true}, {"--no-fallback", false},
-                  {"--vertex-map", true}, {"--no-attributes", false}},
+                  {"--vertex-map", true}, {"--no-attributes", false}, {"--attributes", true}},
                  &args, &error, true))
     return Fail(error);
   unsigned threads = 0;
@@ -281,7 +282,24 @@ int Decode(int argc, char** argv) {
   if (!decoder.ok()) return Fail(args.input + ": " + decoder.status().message());
   decoder.value()->set_threads(threads);
   decoder.value()->set_fallback(!args.flags.count("--no-fallback"));
-  decoder.value()->set_attributes(!args.flags.count("--no-attributes"));
+  if (args.flags.count("--no-attributes") && args.flags.count("--attributes"))
+    return Fail("--no-attributes and --attributes exclude each other");
+  if (args.flags.count("--attributes")) {
+    bool want[3] = {false, false, false};  // normals, colours, texture coordinates
+    std::string list = args.flags["--attributes"];
+    for (size_t start = 0; start <= list.size();) {
+      const size_t comma = std::min(list.find(',', start), list.size());
+      const std::string name = list.substr(start, comma - start);
+      if (name == "normals") want[0] = true;
+      else if (name == "colours" || name == "colors") want[1] = true;
+      else if (name == "texcoords") want[2] = true;
+      else return Fail("--attributes: '" + name + "' is not normals, colours or texcoords");
+      start = comma + 1;
+    }
+    decoder.value()->set_attributes(want[0], want[1], want[2]);
+  } else {
+    decoder.value()->set_attributes(!args.flags.count("--no-attributes"));
+  }
   auto selection = vdpm::ParseSelection(args.flags.count("--select") ? args.flags["--select"] : "all",
                                         decoder.value()->hierarchy());
   if (!selection.ok()) return Fail(selection.status().message());
