@@ -123,17 +123,19 @@ TEST(ErrorBounds, FaceInteriorsCount) {
   EXPECT_LE(r.upper, sampled * 1.05 + 1.0 / 16 + 1e-9);
 }
 
+// A UV sphere of radius 64 (grid-like units) as a surface.
+TriangleSurface ScaledSphere(int slices, int stacks) {
+  const Mesh m = test::UvSphere(slices, stacks);
+  TriangleSurface s{m.positions, m.triangles};
+  for (Vec3& p : s.positions)
+    for (double& x : p) x *= 64;
+  return s;
+}
+
 // Coarse and fine spheres: the bound holds over dense samples both ways,
 // and stays near them.
 TEST(ErrorBounds, SpheresAboveDenseSamples) {
-  const Mesh fine = test::UvSphere(30, 16), coarse = test::UvSphere(8, 5);
-  auto scaled = [](const Mesh& m) {
-    TriangleSurface s{m.positions, m.triangles};
-    for (Vec3& p : s.positions)
-      for (double& x : p) x *= 64;
-    return s;
-  };
-  const TriangleSurface f = scaled(fine), c = scaled(coarse);
+  const TriangleSurface f = ScaledSphere(30, 16), c = ScaledSphere(8, 5);
   const HausdorffBounds r = HausdorffDistanceBounds(c, f);
   const double sampled = SampledHausdorff(c, f, 24);
   EXPECT_GT(sampled, 1);
@@ -191,14 +193,7 @@ TEST(ErrorBounds, LeafBoundsAreMonotone) {
 // faces and the other direction give, still above the dense samples when
 // the promise holds; a false promise (floor 0) shows they were skipped.
 TEST(ErrorBounds, FacesWithinTheFloorAreSkipped) {
-  const Mesh fine = test::UvSphere(30, 16), coarse = test::UvSphere(8, 5);
-  auto scaled = [](const Mesh& m) {
-    TriangleSurface s{m.positions, m.triangles};
-    for (Vec3& p : s.positions)
-      for (double& x : p) x *= 64;
-    return s;
-  };
-  const TriangleSurface f = scaled(fine), c = scaled(coarse);
+  const TriangleSurface f = ScaledSphere(30, 16), c = ScaledSphere(8, 5);
   const TriangleBvh f_index(f), c_index(c);
   const double coarse_to_fine = SampledDistance(c, f, 24), fine_to_coarse = SampledDistance(f, c, 8);
   ASSERT_GT(coarse_to_fine, 0);
