@@ -4,10 +4,9 @@
 # positions only (--no-attributes), beside draco_encoder on the same input
 # with the same quantization (-qp 12 -qn 10 -qt 12 -qg 8 -cl 10) and on
 # vdpm's own repaired positions (the decoded positions-only mesh, -qp 12
-# -cl 10). Draco keeps per-corner values at seams, which format 2 draft
-# revision 5 does not (a vertex keeps its first corner's value): the
-# `seam_vertices` column counts the vertices that lost values, so a ratio on
-# a mesh with seams compares unequal content.
+# -cl 10). Both keep per-corner values at seams (format 2 draft revision 7):
+# in the attributes column, `:c` marks an attribute vdpm codes per corner
+# (some vertex has several values), the others are per vertex.
 # usage: bench/attribute_sizes.sh   (after scripts/build.sh and
 # scripts/fetch-meshes.sh; meshes missing from the cache are skipped)
 set -euo pipefail
@@ -18,7 +17,7 @@ vdpm=build/examples/vdpm
 json_field() { grep -o "\"$1\":[0-9]*" | head -n 1 | cut -d: -f2; }
 draco_size() { if draco_encoder "$@" -o "$work/d.drc" >/dev/null 2>&1; then stat -c %s "$work/d.drc"; else echo 0; fi; }
 ratio() { [ "$2" -gt 0 ] && echo "$1 / $2" | bc -l || echo 0; }
-printf '%-16s %-24s %8s %8s %9s %9s %7s %9s %9s %7s %6s\n' mesh attributes vertices seam_v full draco full/dr \
+printf '%-16s %-24s %8s %9s %9s %7s %9s %9s %7s %6s\n' mesh attributes vertices full draco full/dr \
   pos_full pos_draco pos/dr attr_b/v
 for m in "$cache/assimp/PLY_Wuson.ply" "$cache/assimp/OBJ_spider.obj" "$cache/gltf/2CylinderEngine/2CylinderEngine.gltf" \
          "$cache/assimp/OBJ_WusonOBJ.obj"; do
@@ -29,13 +28,14 @@ for m in "$cache/assimp/PLY_Wuson.ply" "$cache/assimp/OBJ_spider.obj" "$cache/gl
   full="$($vdpm info "$work/a.vdpm" --json | json_field full_transmission_bytes)"
   pos_full="$($vdpm info "$work/p.vdpm" --json | json_field full_transmission_bytes)"
   verts="$($vdpm info "$work/a.vdpm" --json | json_field vertices)"
-  $vdpm decode "$work/a.vdpm" -o "$work/a.ply" >/dev/null
-  attrs="$(head -c 400 "$work/a.ply" | grep -a '^property' | grep -ao 'nx\|red\|alpha\| s$' | tr -d ' ' | tr '\n' '+' | sed 's/nx/normals/; s/red/rgb/; s/alpha/a/; s/+s+$/+uv/; s/^s+$/uv/; s/+$//')"
-  seam="$({ grep -o '[0-9]* vertices carry several values' "$work/warn.txt" || true; } | awk '{s += $1} END {print s + 0}')"
+  # The records from info's JSON: "normals", "colours", "texture coordinates", each per corner or not.
+  attrs="$($vdpm info "$work/a.vdpm" --json | grep -o '"kind":"[a-z ]*","bits":[0-9]*,"per_corner":[a-z]*' |
+    sed 's/"kind":"normals"/normals/; s/"kind":"colours"/rgb/; s/"kind":"texture coordinates"/uv/; s/,"bits":[0-9]*//; s/,"per_corner":true/:c/; s/,"per_corner":false//' |
+    tr '\n' '+' | sed 's/+$//')"
   draco="$(draco_size -i "$m" -qp 12 -qn 10 -qt 12 -qg 8 -cl 10)"
   $vdpm decode "$work/p.vdpm" -o "$work/p.obj" >/dev/null
   pos_draco="$(draco_size -i "$work/p.obj" -qp 12 -cl 10)"
-  printf '%-16s %-24s %8s %8s %9s %9s %7.2f %9s %9s %7.2f %6.1f\n' "$name" "$attrs" "$verts" "$seam" "$full" "$draco" \
+  printf '%-16s %-24s %8s %9s %9s %7.2f %9s %9s %7.2f %6.1f\n' "$name" "$attrs" "$verts" "$full" "$draco" \
     "$(ratio "$full" "$draco")" "$pos_full" "$pos_draco" "$(ratio "$pos_full" "$pos_draco")" \
     "$(echo "($full - $pos_full) * 8 / $verts" | bc -l)"
 done

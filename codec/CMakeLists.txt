@@ -72,6 +72,7 @@ if(VDPM_BUILD_TESTS)
     partition/simplify_test.cc
     coding/codec_test.cc
     coding/attributes_test.cc
+    coding/wedges_test.cc
     decoding/decoder_test.cc
     view/selection_test.cc
     view/transmission_test.cc

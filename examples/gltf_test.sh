@@ -48,12 +48,17 @@ report="$(cd "$validator" && node validate.mjs "$work"/*.glb)"; rc=$?
 [ $rc -eq 0 ] && ok || bad "validator: $report"
 echo "$report" | sed 's|^.*/||'
 
-# encode keeps per-vertex attributes (format 2) and names what it cannot
-# keep; format 1 and --no-attributes name each attribute as dropped; a glTF
-# input says what it merged.
+# encode keeps attributes (format 2), per corner at seams, and names what it
+# cannot keep; --per-vertex-attributes counts the vertices that keep one
+# value of several; format 1 and --no-attributes name each attribute as
+# dropped; a glTF input says what it merged.
 "$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode spider: $(cat "$work/enc.err")"
-for w in "materials dropped: the format does not code them yet" \
-         "normals: 156 vertices carry several values (texture seams or hard edges)" \
+grep -qF "materials dropped: the format does not code them yet" "$work/enc.err" && ok || bad "no material warning: $(cat "$work/enc.err")"
+grep -q "carry several values" "$work/enc.err" && bad "a seam warning with per-corner values: $(cat "$work/enc.err")" || ok
+"$vdpm" info "$work/spider.vdpm" | grep -qF "attributes: normals (10 bits, per corner), texture coordinates (12 bits, per corner)" && ok ||
+  bad "spider's attributes are not per corner: $("$vdpm" info "$work/spider.vdpm" | head -3)"
+"$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider_pv.vdpm" --per-vertex-attributes >/dev/null 2>"$work/enc.err" && ok || bad "encode spider per vertex"
+for w in "normals: 156 vertices carry several values (texture seams or hard edges)" \
          "texture coordinates: 164 vertices carry several values (texture seams or hard edges)"; do
   grep -qF "$w" "$work/enc.err" && ok || bad "no warning '$w': $(cat "$work/enc.err")"
 done

@@ -1,21 +1,12 @@
 #include "codec/coding/attribute_input.h"
 
+#include <algorithm>
 #include <map>
-#include <unordered_map>
 
 namespace vdpm {
-namespace {
 
-struct PositionHash {
-  size_t operator()(const Vec3& p) const {
-    std::hash<double> h;
-    return h(p[0]) * 73856093u ^ h(p[1]) * 19349663u ^ h(p[2]) * 83492791u;
-  }
-};
-
-}  // namespace
-
-StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& repaired, const AttributeOptions& options) {
+StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& repaired,
+                                               const std::vector<uint32_t>& source_face, const AttributeOptions& options) {
   PreparedAttributes out;
   struct Source {
     const MeshAttribute* attribute;
@@ -51,41 +42,60 @@ StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& re
     out.warnings.push_back("materials dropped: the format does not code them yet (per-face material indices)");
   if (sources.empty()) return out;
 
-  // The repaired vertex of each input position (the repair welds equal
-  // positions; copies of a split pinched vertex share one, and any of them
-  // takes the value).
-  std::unordered_map<Vec3, uint32_t, PositionHash> vertex_at;
-  vertex_at.reserve(repaired.positions.size());
-  for (uint32_t v = 0; v < repaired.positions.size(); ++v) vertex_at.emplace(repaired.positions[v], v);
-
   for (const Source& src : sources) {
-    const AttributeInfo& info = src.info;
+    AttributeInfo info = src.info;
     const size_t c = info.components;
+    // Every repaired corner's quantized value: a repaired face is its input
+    // face (flipped, perhaps), its corners found by position.
+    const size_t corners = 3 * repaired.triangles.size();
+    std::vector<int32_t> corner_value(c * corners, 0);
+    for (size_t f = 0; f < repaired.triangles.size(); ++f) {
+      const uint32_t input_face = f < source_face.size() ? source_face[f] : static_cast<uint32_t>(f);
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& p = repaired.positions[repaired.triangles[f][k]];
+        int from = 0;
+        for (int j = 0; j < 3; ++j)
+          if (input.positions[input.triangles[input_face][j]] == p) from = j;
+        QuantizeAttribute(info, src.attribute->Value(src.attribute->ValueIndex(input.triangles, input_face, from)),
+                          &corner_value[c * (3 * f + k)]);
+      }
+    }
+    // Per vertex, where every corner of each vertex agrees (or as asked).
     std::vector<int32_t> values(c * repaired.positions.size(), 0);
     std::vector<uint8_t> state(repaired.positions.size(), 0);  // 0 unset, 1 set, 2 set and disagreed
-    int32_t q[4];
-    for (size_t f = 0; f < input.triangles.size(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        auto it = vertex_at.find(input.positions[input.triangles[f][k]]);
-        if (it == vertex_at.end()) continue;  // a face the repair dropped
-        const uint32_t v = it->second;
-        QuantizeAttribute(info, src.attribute->Value(src.attribute->ValueIndex(input.triangles, f, k)), q);
-        if (state[v] == 0) {
-          for (size_t i = 0; i < c; ++i) values[c * v + i] = q[i];
-          state[v] = 1;
-        } else if (state[v] == 1) {
-          for (size_t i = 0; i < c; ++i)
-            if (values[c * v + i] != q[i]) state[v] = 2;
-        }
+    for (size_t corner = 0; corner < corners; ++corner) {
+      const uint32_t v = repaired.triangles[corner / 3][corner % 3];
+      const int32_t* q = &corner_value[c * corner];
+      if (state[v] == 0) {
+        std::copy_n(q, c, &values[c * v]);
+        state[v] = 1;
+      } else if (state[v] == 1 && !std::equal(q, q + c, &values[c * v])) {
+        state[v] = 2;
       }
+    }
     size_t disagreeing = 0;
-    for (uint8_t s : state) disagreeing += s == 2;
-    if (disagreeing)
+    for (uint8_t st : state) disagreeing += st == 2;
+    std::vector<uint32_t> ids;
+    if (disagreeing && options.per_corner) {
+      // Per corner: a table of the distinct values, each corner its index.
+      info.domain = 1;
+      std::map<std::vector<int32_t>, uint32_t> id_of;
+      values.clear();
+      ids.resize(corners);
+      for (size_t corner = 0; corner < corners; ++corner) {
+        std::vector<int32_t> key(&corner_value[c * corner], &corner_value[c * (corner + 1)]);
+        auto [it, inserted] = id_of.emplace(key, static_cast<uint32_t>(id_of.size()));
+        if (inserted) values.insert(values.end(), key.begin(), key.end());
+        ids[corner] = it->second;
+      }
+    } else if (disagreeing) {
       out.warnings.push_back(std::string(info.name()) + ": " + std::to_string(disagreeing) +
                              " vertices carry several values (texture seams or hard edges); each keeps the value of "
-                             "its first corner: per-corner values are not coded yet");
+                             "its first corner, as asked (per-vertex attributes)");
+    }
     out.info.push_back(info);
     out.values.push_back(std::move(values));
+    out.corner_ids.push_back(std::move(ids));
   }
   return out;
 }

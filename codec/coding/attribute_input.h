@@ -1,13 +1,13 @@
 // The input mesh's attributes as format version 2 keeps them (spec
-// section 22): per vertex of the repaired mesh, quantized.
+// section 22), quantized, on the repaired mesh.
 //
-// The format's attributes are per vertex. A value per corner (OBJ's vt/vn
-// indices, glTF's and PLY's duplicated seam vertices once the repair has
-// welded them) is kept exactly where every corner of a vertex agrees after
-// quantization; where they disagree (a texture seam, a hard normal edge)
-// the vertex keeps the value of its first corner in input face order, and a
-// warning names the attribute and counts those vertices. Per-corner values
-// (wedges) are a later revision's.
+// An attribute whose corners agree at every vertex after quantization is
+// kept per vertex (domain 0). One whose corners disagree somewhere (OBJ's
+// vt/vn indices at a texture seam or a hard edge, glTF's and PLY's
+// duplicated seam vertices once the repair has welded them) is kept per
+// corner (domain 1, wedges), every corner's value exactly -- unless the
+// options ask for per-vertex values, when such a vertex keeps the value of
+// its first corner in input face order, and a warning counts them.
 #pragma once
 
 #include <cstdint>
@@ -27,17 +27,26 @@ struct AttributeOptions {
   int normal_bits = 10;
   int color_bits = 8;
   int texcoord_bits = 12;
+  bool per_corner = true;  // false: one value per vertex even at seams (a warning counts them)
 };
 
 struct PreparedAttributes {
-  std::vector<AttributeInfo> info;             // in stream order: normals, colours, texture coordinates
-  std::vector<std::vector<int32_t>> values;    // per attribute: `components` integers per repaired vertex
+  std::vector<AttributeInfo> info;  // in stream order: normals, colours, texture coordinates
+  // Per attribute: domain 0, `components` integers per repaired vertex;
+  // domain 1, a table of distinct values (`components` integers each) that
+  // corner_ids index.
+  std::vector<std::vector<int32_t>> values;
+  // Per attribute: empty for domain 0; for domain 1 the value of each
+  // corner 3 f + k of the repaired mesh, as an index into `values`.
+  std::vector<std::vector<uint32_t>> corner_ids;
   std::vector<std::string> warnings;
 };
 
 // `input` as read, `repaired` what RepairMesh made of it (welds identical
-// positions, so a repaired vertex is found by its position). Fails only on
-// bits out of range (normals 2 .. 16, the others 1 .. 16).
-StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& repaired, const AttributeOptions& options);
+// positions, so a repaired vertex is found by its position) and
+// `source_face` its input face of each repaired face. Fails only on bits
+// out of range (normals 2 .. 16, the others 1 .. 16).
+StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& repaired,
+                                               const std::vector<uint32_t>& source_face, const AttributeOptions& options);
 
 }  // namespace vdpm

@@ -56,7 +56,7 @@ void WriteAttributeInfo(const AttributeInfo& info, ByteWriter& out) {
   out.U8(static_cast<uint8_t>(info.kind));
   out.U8(info.components);
   out.U8(info.bits);
-  out.U8(0);  // domain: per vertex
+  out.U8(info.domain);
   if (info.kind == AttributeKind::kTexCoord) {
     out.F32(info.origin[0]);
     out.F32(info.origin[1]);
@@ -79,7 +79,9 @@ StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in) {
   if (bits < min_bits || bits > kMaxAttributeBits)
     return Status::Error(std::string(info.name()) + " quantized at " + std::to_string(bits) + " bits (" +
                          std::to_string(min_bits) + " to 16 allowed)");
-  if (domain != 0) return Status::Error("attribute domain " + std::to_string(domain) + " is not 0 (per vertex)");
+  if (domain > 1)
+    return Status::Error("attribute domain " + std::to_string(domain) + " is not 0 (per vertex) or 1 (per corner)");
+  info.domain = domain;
   if (info.kind == AttributeKind::kTexCoord) {
     info.origin[0] = in.F32();
     info.origin[1] = in.F32();
@@ -205,32 +207,36 @@ AttributeInfo FitTexCoords(const std::vector<float>& uv, int bits) {
   return info;
 }
 
-void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings& rings, size_t split,
-                      const std::vector<int32_t>& values, const std::vector<GridPos>& positions, int32_t* out) {
-  const uint32_t* ring = rings.ring_vertices.data() + rings.ring_start[split];
-  const size_t m = rings.ring_start[split + 1] - rings.ring_start[split];  // vs, b_0 .. b_w
-  const int64_t n = static_cast<int64_t>(m - 1);                          // b_0 .. b_w: w + 1 >= 2
-  const uint32_t vs = ring[0], across = ring[1 + (m - 2) / 2];
+namespace {
+
+// The prediction from a run of ring values p_0 .. p_(len-1) (spec section
+// 22): s = p_0, o = p_(1 + floor((len - 2) / 2)), S the sum of p_1 ..
+// p_(len-1), n = len - 1 >= 1; for normals' row 3, `geometric` is N.
+void PredictFromRun(const AttributeInfo& info, int predictor, const int32_t* const* run, size_t len,
+                    const int64_t geometric[3], int32_t* out) {
+  const int64_t n = static_cast<int64_t>(len - 1);
+  const int32_t* s = run[0];
+  const int32_t* o = run[1 + (len - 2) / 2];
   const int c = info.components;
   const Weights& w = kRows[predictor];
   if (info.kind == AttributeKind::kNormal) {
     const int32_t max = info.max_value();
     int64_t sum[3] = {0, 0, 0};
     if (predictor == kGeometricNormal) {
-      RingNormal(positions, ring, m, sum);
+      for (int k = 0; k < 3; ++k) sum[k] = geometric[k];
     } else {
-      int64_t s[3], o[3], b[3], others[3] = {0, 0, 0};
-      OctahedralToVector(&values[size_t(c) * vs], max, s);
-      OctahedralToVector(&values[size_t(c) * across], max, o);
-      for (size_t i = 1; i < m; ++i) {
-        OctahedralToVector(&values[size_t(c) * ring[i]], max, b);
+      int64_t vs[3], vo[3], b[3], others[3] = {0, 0, 0};
+      OctahedralToVector(s, max, vs);
+      OctahedralToVector(o, max, vo);
+      for (size_t i = 1; i < len; ++i) {
+        OctahedralToVector(run[i], max, b);
         for (int k = 0; k < 3; ++k) others[k] += b[k];
       }
-      for (int k = 0; k < 3; ++k) sum[k] = (w.vs * s[k] + w.across * o[k]) * n + w.others * others[k];
+      for (int k = 0; k < 3; ++k) sum[k] = (w.vs * vs[k] + w.across * vo[k]) * n + w.others * others[k];
     }
-    if (sum[0] == 0 && sum[1] == 0 && sum[2] == 0) {  // no direction: vs's normal
-      out[0] = values[size_t(c) * vs];
-      out[1] = values[size_t(c) * vs + 1];
+    if (sum[0] == 0 && sum[1] == 0 && sum[2] == 0) {  // no direction: the run's first value
+      out[0] = s[0];
+      out[1] = s[1];
       return;
     }
     OctahedralFromVector(sum, max, out);
@@ -238,10 +244,28 @@ void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings
   }
   for (int k = 0; k < c; ++k) {
     int64_t others = 0;
-    for (size_t i = 1; i < m; ++i) others += values[size_t(c) * ring[i] + k];
-    const int64_t s = values[size_t(c) * vs + k], o = values[size_t(c) * across + k];
-    out[k] = static_cast<int32_t>(((w.vs * s + w.across * o) * n + w.others * others + 5 * n) / (10 * n));
+    for (size_t i = 1; i < len; ++i) others += run[i][k];
+    out[k] = static_cast<int32_t>(((w.vs * s[k] + w.across * o[k]) * n + w.others * others + 5 * n) / (10 * n));
   }
+}
+
+// Rings of more vertices than this have no geometric normal (section 11, step 7).
+constexpr size_t kMaxNormalRing = 32768;
+
+}  // namespace
+
+void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings& rings, size_t split,
+                      const std::vector<int32_t>& values, const std::vector<GridPos>& positions, int32_t* out) {
+  const uint32_t* ring = rings.ring_vertices.data() + rings.ring_start[split];
+  const size_t m = rings.ring_start[split + 1] - rings.ring_start[split];  // vs, b_0 .. b_w
+  const size_t c = info.components;
+  thread_local std::vector<const int32_t*> run;
+  run.resize(m);
+  for (size_t i = 0; i < m; ++i) run[i] = &values[c * ring[i]];
+  int64_t geometric[3] = {0, 0, 0};
+  if (info.kind == AttributeKind::kNormal && predictor == kGeometricNormal && m <= kMaxNormalRing)
+    RingNormal(positions, ring, m, geometric);
+  PredictFromRun(info, predictor, run.data(), m, geometric, out);
 }
 
 namespace {
@@ -300,6 +324,317 @@ Status DecodeAttributeStream(const AttributeInfo& info, const uint8_t* data, siz
     }
     if (rc.invalid()) return Status::Error(std::string(info.name()) + " stream holds an integer code longer than any encoder writes");
   }
+  if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
+  if (!rc.at_end()) return Status::Error(std::string("trailing bytes after the ") + info.name() + " stream");
+  *models = m;
+  return Status();
+}
+
+// ---- Per-corner attributes (domain 1, spec section 22) ----
+//
+// A split's fan: corner fan[i] is vt's in face phi_i = (vt, r_i, r_(i+1)),
+// i = 0 .. m - 1 (r_0 = vs, r_1 = vl .. r_(m-1) = vr; phi_0 = (vt, vs, vl),
+// phi_(m-1) = (vs, vt, vr)). In phi_i, r_i's corner follows vt's and
+// r_(i+1)'s precedes it.
+namespace {
+
+uint32_t NextCorner(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
+uint32_t PrevCorner(uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
+
+bool SameValue(const int32_t* a, const int32_t* b, int c) {
+  for (int k = 0; k < c; ++k)
+    if (a[k] != b[k]) return false;
+  return true;
+}
+
+int32_t* At(std::vector<int32_t>& v, int c, uint32_t corner) { return v.data() + size_t(c) * corner; }
+
+// The values vs had in the wedge's faces before the split, from the values
+// after it: vs's values in the two new faces, a_s in (vt, vs, vl) and b_s
+// in (vs, vt, vr); where they differ, faces phi_1 .. phi_(j-1) had a_s and
+// phi_j .. phi_(m-2) had b_s, j the first of 2 .. m - 2 where vt's values in
+// phi_(j-1) and phi_j differ, else m - 2 (spec section 22, "Undoing").
+template <class VtValue, class Out>
+void CoarseWedgeValues(int c, size_t m, const int32_t* a_s, const int32_t* b_s, VtValue&& vt_value, Out&& out) {
+  const size_t w = m - 2;
+  size_t j = w;
+  if (!SameValue(a_s, b_s, c)) {
+    for (size_t i = 2; i <= w; ++i)
+      if (!SameValue(vt_value(i - 1), vt_value(i), c)) {
+        j = i;
+        break;
+      }
+  } else {
+    j = w + 1;  // every wedge face had a_s
+  }
+  for (size_t i = 1; i <= w; ++i) out(i, i < j ? a_s : b_s);
+}
+
+// One group of vt's fan faces between seams: faces phi_first .. phi_(first
+// + faces - 1) (indices mod m); its ring run is r_first .. r_(first + faces).
+struct Group {
+  size_t first, faces;
+};
+
+// The groups of a fan from its seam bits (seam[i]: edge vt - r_i, between
+// phi_(i-1) and phi_i): one group of all m faces without seams (run r_0 ..
+// r_(m-1)), else one per seam, in order.
+void FanGroups(const std::vector<uint8_t>& seam, size_t m, std::vector<Group>* groups) {
+  groups->clear();
+  size_t first_seam = m;
+  for (size_t i = 0; i < m; ++i)
+    if (seam[i]) {
+      first_seam = i;
+      break;
+    }
+  if (first_seam == m) {
+    groups->push_back({0, m});
+    return;
+  }
+  for (size_t i = first_seam; i < m; ++i) {
+    if (!seam[i]) continue;
+    size_t j = i + 1;
+    while (!seam[j % m]) ++j;
+    groups->push_back({i, j - i});
+  }
+}
+
+// The run of ring values of a group (spec section 22): each ring vertex r_p
+// of the group's faces phi_first .. phi_last by its corner in phi_p (the
+// last by its corner in phi_last), except that vl (r_1) is always its
+// corner in phi_1 and vr (r_(m-1)) in phi_(m-2), the wedge's faces: their
+// corners in the two new faces are decided after the groups. A whole fan's
+// run is r_0 .. r_(m-1).
+uint32_t RunCorner(const uint32_t* fan, size_t m, size_t p, bool last) {
+  if (p == 1) return NextCorner(fan[1]);
+  if (p == m - 1) return PrevCorner(fan[m - 2]);
+  return last ? PrevCorner(fan[(p + m - 1) % m]) : NextCorner(fan[p]);
+}
+
+void GroupRun(const Group& g, const uint32_t* fan, size_t m, int c, std::vector<int32_t>& values,
+              std::vector<const int32_t*>* run) {
+  run->clear();
+  if (g.faces == m) {
+    for (size_t p = 0; p < m; ++p) run->push_back(At(values, c, RunCorner(fan, m, p, false)));
+    return;
+  }
+  for (size_t t = 0; t <= g.faces; ++t)
+    run->push_back(At(values, c, RunCorner(fan, m, (g.first + t) % m, t == g.faces)));
+}
+
+// Row 3's N for a group: the sum over its faces of (r_p - vt) x (r_(p+1) -
+// vt), on grid positions; a whole fan's is the ring's Newell normal.
+void GroupNormal(const Group& g, const uint32_t* fan, size_t m, const uint32_t* ring, uint32_t vt,
+                 const std::vector<GridPos>& positions, int64_t n[3]) {
+  n[0] = n[1] = n[2] = 0;
+  if (m > kMaxNormalRing) return;
+  if (g.faces == m) {
+    RingNormal(positions, ring, m, n);
+    return;
+  }
+  const GridPos& o = positions[vt];
+  for (size_t t = 0; t < g.faces; ++t) {
+    const size_t p = (g.first + t) % m;
+    const GridPos& pa = positions[ring[p]];
+    const GridPos& pb = positions[ring[(p + 1) % m]];
+    const int64_t a[3] = {pa[0] - o[0], pa[1] - o[1], pa[2] - o[2]};
+    const int64_t b[3] = {pb[0] - o[0], pb[1] - o[1], pb[2] - o[2]};
+    n[0] += a[1] * b[2] - a[2] * b[1];
+    n[1] += a[2] * b[0] - a[0] * b[2];
+    n[2] += a[0] * b[1] - a[1] * b[0];
+  }
+  (void)fan;
+}
+
+// The seam contexts of a split's fan edges, from the values before its
+// groups are decoded (vs's values round the wedge): [0] for vt - vs
+// (whether a_s and b_s differ), [i] for vt - r_i.
+void SeamContexts(int c, const uint32_t* fan, size_t m, uint32_t left, uint32_t right, std::vector<int32_t>& values,
+                  std::vector<uint8_t>* ctx) {
+  ctx->assign(m, 0);
+  const int32_t* a_s = At(values, c, fan[1]);
+  const int32_t* b_s = At(values, c, fan[m - 2]);
+  (*ctx)[0] = !SameValue(a_s, b_s, c);
+  (*ctx)[1] = left == LayerRings::kNoCorner ? 2 : !SameValue(At(values, c, left), a_s, c);
+  for (size_t i = 2; i + 1 < m; ++i) (*ctx)[i] = !SameValue(At(values, c, fan[i - 1]), At(values, c, fan[i]), c);
+  (*ctx)[m - 1] = right == LayerRings::kNoCorner ? 2 : !SameValue(At(values, c, right), b_s, c);
+}
+
+int SeamModel(size_t i, uint8_t ctx) { return i == 0 ? 3 + ctx : ctx; }
+
+// Whether the values vs had in the wedge (saved in `coarse`, m - 2 values
+// for phi_1 ..) are those undoing the split restores.
+bool UndoRestores(int c, const uint32_t* fan, size_t m, std::vector<int32_t>& values, const std::vector<int32_t>& coarse) {
+  bool same = true;
+  CoarseWedgeValues(
+      c, m, At(values, c, NextCorner(fan[0])), At(values, c, PrevCorner(fan[m - 1])),
+      [&](size_t i) { return At(values, c, fan[i]); },
+      [&](size_t i, const int32_t* v) { same = same && SameValue(v, &coarse[size_t(c) * (i - 1)], c); });
+  return same;
+}
+
+}  // namespace
+
+void SplitCornerRules(int c, const uint32_t* fan, size_t m, std::vector<int32_t>* values) {
+  std::vector<int32_t>& v = *values;
+  // vs in (vt, vs, vl) and (vs, vt, vr): vs's values in the first and last wedge faces.
+  std::copy_n(At(v, c, fan[1]), c, At(v, c, NextCorner(fan[0])));
+  std::copy_n(At(v, c, fan[m - 2]), c, At(v, c, PrevCorner(fan[m - 1])));
+  // vl in (vt, vs, vl): vl's in the first wedge face; vr likewise in the last.
+  std::copy_n(At(v, c, NextCorner(fan[1])), c, At(v, c, PrevCorner(fan[0])));
+  std::copy_n(At(v, c, PrevCorner(fan[m - 2])), c, At(v, c, NextCorner(fan[m - 1])));
+}
+
+void UndoCornerSplit(int c, const uint32_t* fan, size_t m, std::vector<int32_t>* values, std::vector<int32_t>* saved) {
+  std::vector<int32_t>& v = *values;
+  for (size_t i = 0; i < m; ++i) saved->insert(saved->end(), At(v, c, fan[i]), At(v, c, fan[i]) + c);
+  for (uint32_t corner : {PrevCorner(fan[0]), NextCorner(fan[m - 1])})  // vl's and vr's in the new faces
+    saved->insert(saved->end(), At(v, c, corner), At(v, c, corner) + c);
+  const int32_t* fine = saved->data() + saved->size() - size_t(c) * (m + 2);
+  int32_t a_s[4], b_s[4];
+  std::copy_n(At(v, c, NextCorner(fan[0])), c, a_s);
+  std::copy_n(At(v, c, PrevCorner(fan[m - 1])), c, b_s);
+  CoarseWedgeValues(
+      c, m, a_s, b_s, [&](size_t i) { return fine + size_t(c) * i; },
+      [&](size_t i, const int32_t* value) { std::copy_n(value, c, At(v, c, fan[i])); });
+}
+
+void RedoCornerSplit(int c, const uint32_t* fan, size_t m, const int32_t* saved, std::vector<int32_t>* values) {
+  SplitCornerRules(c, fan, m, values);
+  for (size_t i = 0; i < m; ++i) std::copy_n(saved + size_t(c) * i, c, At(*values, c, fan[i]));
+  std::copy_n(saved + size_t(c) * m, c, At(*values, c, PrevCorner(fan[0])));
+  std::copy_n(saved + size_t(c) * (m + 1), c, At(*values, c, NextCorner(fan[m - 1])));
+}
+
+namespace {
+
+// Encodes (or, with `decode`, decodes) one per-corner stream after its
+// predictor: the same walk both ways, so the two cannot drift apart.
+template <bool kDecode, class Coder>
+Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRings& rings, const PlannedFanValues* planned,
+                        const std::vector<GridPos>& positions, std::vector<int32_t>* corner_values,
+                        AttributeModels* models, Coder& rc) {
+  const int c = info.components;
+  const int32_t max = info.max_value();
+  std::vector<int32_t>& values = *corner_values;
+  std::vector<uint8_t> ctx, seam;
+  std::vector<Group> groups;
+  std::vector<const int32_t*> run;
+  std::vector<int32_t> coarse, group_value;
+  int32_t pred[4];
+  auto fail = [&](const std::string& what) -> Status {
+    if constexpr (kDecode)
+      if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
+    return Status::Error(what);
+  };
+  for (size_t j = 0; j < rings.split_count(); ++j) {
+    const size_t start = rings.ring_start[j], m = rings.ring_start[j + 1] - start;
+    const uint32_t* fan = rings.fan_corners.data() + start;
+    const uint32_t* ring = rings.ring_vertices.data() + start;
+    const uint32_t vt = rings.first_new_vertex + static_cast<uint32_t>(j);
+    const int32_t* fine = nullptr;  // encoder: vt's values, fan order
+    if constexpr (!kDecode) fine = planned->fan_values.data() + planned->fan_start[rings.tags[j]];
+    SplitCornerRules(c, fan, m, corner_values);
+    coarse.clear();
+    for (size_t i = 1; i + 1 < m; ++i) coarse.insert(coarse.end(), At(values, c, fan[i]), At(values, c, fan[i]) + c);
+    SeamContexts(c, fan, m, rings.side_corners[2 * j], rings.side_corners[2 * j + 1], values, &ctx);
+    bool any_context = false;
+    for (uint8_t x : ctx) any_context = any_context || x == 1;
+    seam.assign(m, 0);
+    size_t seams = 0;
+    if constexpr (kDecode) {
+      if (rc.Bit(models->seam_any[any_context])) {
+        for (size_t i = 0; i < m; ++i) seams += seam[i] = static_cast<uint8_t>(rc.Bit(models->seam[SeamModel(i, ctx[i])]));
+        if (seams < 2) return fail(std::string(info.name()) + ": a split's fan has fewer than two seams");
+      }
+    } else {
+      for (size_t i = 0; i < m; ++i)
+        seams += seam[i] = !SameValue(fine + size_t(c) * (i == 0 ? m - 1 : i - 1), fine + size_t(c) * i, c);
+      rc.Bit(models->seam_any[any_context], seams > 0);
+      if (seams)
+        for (size_t i = 0; i < m; ++i) rc.Bit(models->seam[SeamModel(i, ctx[i])], seam[i]);
+    }
+    FanGroups(seam, m, &groups);
+    for (const Group& g : groups) {
+      GroupRun(g, fan, m, c, values, &run);
+      int64_t geometric[3] = {0, 0, 0};
+      if (info.kind == AttributeKind::kNormal && predictor == kGeometricNormal)
+        GroupNormal(g, fan, m, ring, vt, positions, geometric);
+      PredictFromRun(info, predictor, run.data(), run.size(), geometric, pred);
+      int32_t value[4];
+      if constexpr (kDecode) {
+        for (int k = 0; k < c; ++k) {
+          const int64_t v = int64_t(pred[k]) + rc.SInt(models->component[k]);
+          if (v < 0 || v > max) return fail(std::string(info.name()) + " value outside 0 .. " + std::to_string(max));
+          value[k] = static_cast<int32_t>(v);
+        }
+        if (rc.invalid())
+          return Status::Error(std::string(info.name()) + " stream holds an integer code longer than any encoder writes");
+      } else {
+        const int32_t* want = fine + size_t(c) * g.first;
+        for (int k = 0; k < c; ++k) rc.SInt(models->component[k], want[k] - pred[k]), value[k] = want[k];
+      }
+      for (size_t t = 0; t < g.faces; ++t) std::copy_n(value, c, At(values, c, fan[(g.first + t) % m]));
+    }
+    // vl's corner in (vt, vs, vl), and vr's in (vs, vt, vr): the value beside
+    // it in the wedge (as SplitCornerRules set it) or, where that differs
+    // from vt's own value in the face, vt's if the bit says so (a face of
+    // its own value: flat shading).
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t face_vt = side == 0 ? fan[0] : fan[m - 1];
+      const uint32_t corner = side == 0 ? PrevCorner(fan[0]) : NextCorner(fan[m - 1]);
+      if (SameValue(At(values, c, corner), At(values, c, face_vt), c)) continue;
+      uint32_t take_vt;
+      if constexpr (kDecode) {
+        take_vt = rc.Bit(models->side[side]);
+      } else {
+        const int32_t* want = planned->fan_values.data() + planned->fan_start[rings.tags[j]] + size_t(c) * (m + side);
+        take_vt = !SameValue(want, At(values, c, corner), c);
+        rc.Bit(models->side[side], take_vt);
+      }
+      if (take_vt) std::copy_n(At(values, c, face_vt), c, At(values, c, corner));
+    }
+    if (!UndoRestores(c, fan, m, values, coarse))
+      return fail(std::string(info.name()) + ": the values a split leaves at vs are not those undoing it restores");
+  }
+  return Status();
+}
+
+}  // namespace
+
+StatusOr<std::vector<uint8_t>> EncodeCornerAttributeStream(const AttributeInfo& info, const LayerRings& rings,
+                                                           const PlannedFanValues& planned,
+                                                           const std::vector<GridPos>& positions, size_t face_count,
+                                                           std::vector<int32_t>* corner_values, AttributeModels* models) {
+  const size_t c = info.components;
+  corner_values->resize(c * 3 * face_count);
+  const std::vector<int32_t> before = *corner_values;
+  std::vector<uint8_t> best;
+  AttributeModels best_models;
+  std::vector<int32_t> best_values;
+  for (int p = 0; p < (1 << kPredictorBits); ++p) {
+    AttributeModels trial = *models;
+    std::vector<int32_t> values = before;
+    RangeEncoder rc;
+    rc.Direct(static_cast<uint32_t>(p), kPredictorBits);
+    Status st = CornerStreamWalk<false>(info, p, rings, &planned, positions, &values, &trial, rc);
+    if (!st.ok()) return Status::Error("internal: " + st.message());
+    std::vector<uint8_t> bytes = rc.Finish();
+    if (p == 0 || bytes.size() < best.size()) best = std::move(bytes), best_models = trial, best_values = std::move(values);
+  }
+  *models = best_models;
+  *corner_values = std::move(best_values);
+  return best;
+}
+
+Status DecodeCornerAttributeStream(const AttributeInfo& info, const uint8_t* data, size_t size, const LayerRings& rings,
+                                   const std::vector<GridPos>& positions, size_t face_count,
+                                   std::vector<int32_t>* corner_values, AttributeModels* models) {
+  corner_values->resize(size_t(info.components) * 3 * face_count);
+  RangeDecoder rc(data, size);
+  const int predictor = static_cast<int>(rc.Direct(kPredictorBits));
+  AttributeModels m = *models;
+  VDPM_RETURN_IF_ERROR(CornerStreamWalk<true>(info, predictor, rings, nullptr, positions, corner_values, &m, rc));
   if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
   if (!rc.at_end()) return Status::Error(std::string("trailing bytes after the ") + info.name() + " stream");
   *models = m;

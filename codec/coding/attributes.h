@@ -10,10 +10,13 @@
 //    for q / (2^bits - 1);
 //  * texture coordinates: 2 components in 0 .. 2^bits - 1, standing for
 //    origin[k] + q * range / (2^bits - 1).
-// Values are per vertex: a vertex split gives its new vertex one value,
-// predicted from the split's ring (the same ring as the position's) and
-// coded as a residual per component, each attribute in a range-coded
-// stream of its own, so that a decoder may skip any of them.
+// Values are per vertex (domain 0: a vertex split gives its new vertex one
+// value) or per corner (domain 1, "wedges": a vertex on a texture seam or a
+// hard edge carries one value per run of its faces between seam edges, and
+// a split codes where the new vertex's seams run, then one value per run).
+// Each value is predicted from the split's ring (the same ring as the
+// position's) and coded as a residual per component, each attribute in a
+// range-coded stream of its own, so that a decoder may skip any of them.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +37,7 @@ struct AttributeInfo {
   AttributeKind kind = AttributeKind::kNormal;
   uint8_t components = 2;  // coded components: normal 2, colour 3 or 4, texcoord 2
   uint8_t bits = 10;       // normal 2 .. 16, colour and texcoord 1 .. 16
+  uint8_t domain = 0;      // 0: a value per vertex; 1: a value per corner (wedges)
   // Texture coordinates only: the dequantization (binary32, finite; range > 0).
   float origin[2] = {0, 0};
   float range = 1;
@@ -43,6 +47,7 @@ struct AttributeInfo {
   // Floats per vertex a decoder outputs: 3 for normals, else `components`.
   int output_components() const { return kind == AttributeKind::kNormal ? 3 : components; }
   const char* name() const;  // "normals", "colours", "texture coordinates"
+  bool per_corner() const { return domain == 1; }
 };
 
 // The most attributes a file may carry (one of each kind, in kind order),
@@ -51,8 +56,8 @@ constexpr uint32_t kMaxAttributes = 3;
 constexpr int kMaxAttributeBits = 16;
 
 // Hierarchy chunk fields (spec section 22): kind, components, bits, domain
-// (0: per vertex, the only one this revision has), then for texture
-// coordinates origin and range. Read checks every range.
+// (0: per vertex, 1: per corner), then for texture coordinates origin and
+// range. Read checks every range.
 void WriteAttributeInfo(const AttributeInfo& info, ByteWriter& out);
 StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in);
 
@@ -79,24 +84,55 @@ void OctahedralToVector(const int32_t* uv, int32_t max_value, int64_t vector[3])
 // the next like the position models (spec section 11).
 struct AttributeModels {
   SIntModel component[4];
+  // Per corner (domain 1): whether a split's new vertex has seams, by
+  // whether vs had any round the wedge; then each fan edge's seam bit, by
+  // the seam state of the edge at vs it came from (0, 1, or 2: vs's edge
+  // on the leaf's border), models 3 and 4 for the edge vt - vs.
+  BitModel seam_any[2];
+  BitModel seam[5];
+  // Whether vl (side 0) and vr (side 1) take, in the split's new faces, the
+  // new vertex's value there rather than the one beside them.
+  BitModel side[2];
 };
 
 // The splits of one layer as the attribute streams see them: for split i,
 // its new vertex `first_new_vertex + i` and its ring (vs, then b_0 = vl ..
 // b_w = vr, section 11, step 7) at the time of the split.
+//
+// With per-corner attributes, also each split's fan: the new vertex's
+// corners (3 f + k) in its faces in fan order, (vt, vs, vl), the wedge's
+// faces from vl round to vr, (vs, vt, vr) -- as many as the ring has
+// vertices -- and the corners of vs in the faces beside the wedge across
+// vs - vl and vs - vr (kNoCorner where the edge is on the border); and the
+// encoder's tag of each split (PlannedSplit::tag), in the order applied.
 struct LayerRings {
+  static constexpr uint32_t kNoCorner = UINT32_MAX;
   uint32_t first_new_vertex = 0;
   std::vector<uint32_t> ring_start;  // split i's ring is ring_vertices[ring_start[i] .. ring_start[i + 1])
   std::vector<uint32_t> ring_vertices;
+  bool with_fans = false;
+  std::vector<uint32_t> fan_corners;  // split i's: fan_corners[ring_start[i] .. ring_start[i + 1])
+  std::vector<uint32_t> side_corners;  // split i's: [2 i] across vs - vl, [2 i + 1] across vs - vr
+  std::vector<uint32_t> tags;
   size_t split_count() const { return ring_start.empty() ? 0 : ring_start.size() - 1; }
   void Clear(uint32_t first) {
     first_new_vertex = first;
     ring_start.assign(1, 0);
     ring_vertices.clear();
+    fan_corners.clear();
+    side_corners.clear();
+    tags.clear();
   }
   void Add(const std::vector<uint32_t>& ring) {
     ring_vertices.insert(ring_vertices.end(), ring.begin(), ring.end());
     ring_start.push_back(static_cast<uint32_t>(ring_vertices.size()));
+  }
+  template <class Range>
+  void AddFan(const Range& fan, uint32_t left, uint32_t right, uint32_t tag) {
+    fan_corners.insert(fan_corners.end(), fan.begin(), fan.end());
+    side_corners.push_back(left);
+    side_corners.push_back(right);
+    tags.push_back(tag);
   }
 };
 
@@ -119,5 +155,37 @@ Status DecodeAttributeStream(const AttributeInfo& info, const uint8_t* data, siz
 // integers, from the values of its ring.
 void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings& rings, size_t split,
                       const std::vector<int32_t>& values, const std::vector<GridPos>& positions, int32_t* out);
+
+// Per-corner attributes (domain 1). `corner_values` holds `components`
+// integers per corner (3 f + k) of the leaf's faces, grown to the faces the
+// layer ends with. The encoder gives, for each split by its tag, the new
+// vertex's values in its fan's faces (fan order, `components` integers
+// each), then vl's value in (vt, vs, vl) and vr's in (vs, vt, vr):
+// `fan_values[fan_start[tag] ..]`, m + 2 values.
+struct PlannedFanValues {
+  std::vector<uint32_t> fan_start;
+  std::vector<int32_t> fan_values;
+};
+StatusOr<std::vector<uint8_t>> EncodeCornerAttributeStream(const AttributeInfo& info, const LayerRings& rings,
+                                                           const PlannedFanValues& planned,
+                                                           const std::vector<GridPos>& positions, size_t face_count,
+                                                           std::vector<int32_t>* corner_values, AttributeModels* models);
+Status DecodeCornerAttributeStream(const AttributeInfo& info, const uint8_t* data, size_t size, const LayerRings& rings,
+                                   const std::vector<GridPos>& positions, size_t face_count,
+                                   std::vector<int32_t>* corner_values, AttributeModels* models);
+
+// A split's per-corner bookkeeping outside the streams (spec section 22):
+// SplitCornerRules sets the corners the split gives vs, vl and vr in its
+// two new faces from the values beside them; UndoCornerSplit puts back, in
+// the wedge's faces, the values vs had there before the split (and saves
+// the new vertex's, fan order, in *saved); RedoCornerSplit applies an
+// undone split's rules and saved values again (m + 2 values: vt's, then
+// vl's and vr's in the new faces). `fan` is the split's fan_corners, m of
+// them.
+void SplitCornerRules(int components, const uint32_t* fan, size_t m, std::vector<int32_t>* corner_values);
+void UndoCornerSplit(int components, const uint32_t* fan, size_t m, std::vector<int32_t>* corner_values,
+                     std::vector<int32_t>* saved);
+void RedoCornerSplit(int components, const uint32_t* fan, size_t m, const int32_t* saved,
+                     std::vector<int32_t>* corner_values);
 
 }  // namespace vdpm

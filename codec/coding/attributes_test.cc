@@ -99,7 +99,7 @@ TEST(Attributes, RecordsRoundTripAndBadOnesAreRefused) {
   const Bad bad[] = {
       {{0, 2, 10, 0}, "kind 0"},         {{4, 2, 10, 0}, "kind 4"},      {{1, 3, 10, 0}, "normal of 3"},
       {{2, 2, 8, 0}, "colour of 2"},     {{1, 2, 1, 0}, "normal 1 bit"}, {{2, 3, 17, 0}, "17 bits"},
-      {{2, 3, 8, 1}, "domain 1"},        {{3, 2, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "range 0"},
+      {{2, 3, 8, 2}, "domain 2"},        {{3, 2, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "range 0"},
       {{3, 2, 12, 0, 0, 0}, "truncated"},
   };
   for (const Bad& b : bad) {
@@ -240,7 +240,7 @@ TEST(Attributes, BaseChunksAreDracoMeshesAStockDecoderReadsWithTheirAttributes) 
   EXPECT_EQ(m.attribute(3)->attribute_type(), draco::GeometryAttribute::TEX_COORD);
 }
 
-TEST(Attributes, SeamsAreNamedInAWarning) {
+TEST(Attributes, SeamsAreKeptPerCornerOrNamedInAWarning) {
   // Two triangles sharing an edge, whose shared vertices carry a different
   // texture coordinate in each (a seam, per corner).
   Mesh m;
@@ -249,21 +249,35 @@ TEST(Attributes, SeamsAreNamedInAWarning) {
   m.texcoords.components = 2;
   m.texcoords.values = {0, 0, 1, 0, 0, 1, 0.5f, 0.5f, 0.25f, 0.75f, 1, 1};
   m.texcoords.corners = {0, 1, 2, 3, 4, 5};
-  auto prepared = PrepareAttributes(m, m, AttributeOptions());
+  const std::vector<uint32_t> same_faces = {0, 1};
+  // By default per corner (domain 1): six distinct values, one per corner.
+  auto prepared = PrepareAttributes(m, m, same_faces, AttributeOptions());
+  ASSERT_TRUE(prepared.ok());
+  EXPECT_TRUE(prepared->warnings.empty());
+  ASSERT_EQ(prepared->info.size(), 1u);
+  EXPECT_EQ(prepared->info[0].domain, 1);
+  EXPECT_EQ(prepared->corner_ids[0], (std::vector<uint32_t>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(prepared->values[0].size(), 12u);
+  // Asked for per-vertex values: the first corner's, and a warning.
+  AttributeOptions per_vertex;
+  per_vertex.per_corner = false;
+  prepared = PrepareAttributes(m, m, same_faces, per_vertex);
   ASSERT_TRUE(prepared.ok());
   ASSERT_EQ(prepared->warnings.size(), 1u);
   EXPECT_EQ(prepared->warnings[0],
             "texture coordinates: 2 vertices carry several values (texture seams or hard edges); each keeps the value "
-            "of its first corner: per-corner values are not coded yet");
-  // Without a seam (every corner of a vertex agrees), no warning.
+            "of its first corner, as asked (per-vertex attributes)");
+  EXPECT_EQ(prepared->info[0].domain, 0);
+  // Without a seam (every corner of a vertex agrees), per vertex and no warning.
   m.texcoords.values = {0, 0, 1, 0, 0, 1, 1, 1};
   m.texcoords.corners = {0, 1, 2, 2, 1, 3};
-  prepared = PrepareAttributes(m, m, AttributeOptions());
+  prepared = PrepareAttributes(m, m, same_faces, AttributeOptions());
   ASSERT_TRUE(prepared.ok());
   EXPECT_TRUE(prepared->warnings.empty());
+  EXPECT_EQ(prepared->info[0].domain, 0);
   AttributeOptions bad;
   bad.normal_bits = 1;
-  EXPECT_EQ(PrepareAttributes(m, m, bad).status().message(), "--qnormal must be between 2 and 16");
+  EXPECT_EQ(PrepareAttributes(m, m, same_faces, bad).status().message(), "--qnormal must be between 2 and 16");
 }
 
 TEST(Attributes, Version1AndNoAttributesCodePositionsOnly) {

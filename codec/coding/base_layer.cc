@@ -46,14 +46,65 @@ draco::GeometryAttribute::Type DracoType(AttributeKind kind) {
   return draco::GeometryAttribute::GENERIC;
 }
 
-std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positions, DracoPositions type) {
+// Draco points: one per vertex without per-corner attributes; with them,
+// one per distinct (vertex, per-corner values) of the faces' corners, so
+// that Draco codes each seam as an attribute seam. Positions (and per-vertex
+// attributes) map every point of a vertex to the vertex's value, which
+// keeps Draco's connectivity, and so its traversal, the vertices'.
+struct DracoPoints {
+  std::vector<uint32_t> vertex;          // per point
+  std::vector<uint32_t> first_corner;    // per point: a corner 3 f + k that uses it
+  std::vector<uint32_t> corner_point;    // per corner 3 f + k
+};
+
+DracoPoints PointsOf(const BaseMesh& base) {
+  DracoPoints pts;
+  bool per_corner = false;
+  for (const AttributeInfo& a : base.attribute_info) per_corner = per_corner || a.per_corner();
+  const size_t corners = 3 * base.faces.size();
+  pts.corner_point.resize(corners);
+  if (!per_corner) {
+    pts.vertex.resize(base.vertices.size());
+    for (uint32_t v = 0; v < pts.vertex.size(); ++v) pts.vertex[v] = v;
+    pts.first_corner.assign(base.vertices.size(), 0);
+    for (uint32_t c = 0; c < corners; ++c) {
+      pts.corner_point[c] = base.faces[c / 3][c % 3];
+      pts.first_corner[pts.corner_point[c]] = c;
+    }
+    return pts;
+  }
+  std::map<std::vector<int32_t>, uint32_t> point_of;
+  std::vector<int32_t> key;
+  for (uint32_t c = 0; c < corners; ++c) {
+    const uint32_t v = base.faces[c / 3][c % 3];
+    key.assign(1, static_cast<int32_t>(v));
+    for (size_t a = 0; a < base.attribute_info.size(); ++a) {
+      if (!base.attribute_info[a].per_corner()) continue;
+      const size_t n = base.attribute_info[a].components;
+      key.insert(key.end(), &base.attributes[a][n * c], &base.attributes[a][n * (c + 1)]);
+    }
+    auto [it, inserted] = point_of.emplace(key, static_cast<uint32_t>(pts.vertex.size()));
+    if (inserted) pts.vertex.push_back(v), pts.first_corner.push_back(c);
+    pts.corner_point[c] = it->second;
+  }
+  return pts;
+}
+
+std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, const DracoPoints& pts, bool id_positions,
+                                            DracoPositions type) {
   auto mesh = std::make_unique<draco::Mesh>();
   const uint32_t n = static_cast<uint32_t>(base.vertices.size());
-  mesh->set_num_points(n);
+  const uint32_t np = static_cast<uint32_t>(pts.vertex.size());
+  mesh->set_num_points(np);
   const bool as_float = type == DracoPositions::kQuantizedFloat;
+  // A per-vertex attribute: n values, each point mapped to its vertex's.
+  auto per_vertex = [&](int id) {
+    for (uint32_t p = 0; p < np; ++p)
+      mesh->attribute(id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(pts.vertex[p]));
+  };
   draco::GeometryAttribute pos;
   pos.Init(draco::GeometryAttribute::POSITION, nullptr, 3, as_float ? draco::DT_FLOAT32 : draco::DT_INT32, false, 12, 0);
-  int pos_id = mesh->AddAttribute(pos, true, n);
+  int pos_id = mesh->AddAttribute(pos, false, n);
   for (uint32_t i = 0; i < n; ++i) {
     const GridPos& q = base.vertices[i].q;
     int32_t p[3] = {q[0], q[1], q[2]};
@@ -68,18 +119,27 @@ std::unique_ptr<draco::Mesh> BuildDracoMesh(const BaseMesh& base, bool id_positi
     else
       mesh->attribute(pos_id)->SetAttributeValue(draco::AttributeValueIndex(i), p);
   }
-  // Attributes (version 2) as integer attributes after the position, one
-  // value per point: no seams, so Draco's traversal stays connectivity's.
+  per_vertex(pos_id);
+  // Attributes (version 2) as integer attributes after the position.
   for (size_t a = 0; a < base.attribute_info.size(); ++a) {
     const AttributeInfo& info = base.attribute_info[a];
     draco::GeometryAttribute att;
     att.Init(DracoType(info.kind), nullptr, info.components, draco::DT_INT32, false, 4 * info.components, 0);
-    const int id = mesh->AddAttribute(att, true, n);
-    for (uint32_t i = 0; i < n; ++i)
-      mesh->attribute(id)->SetAttributeValue(draco::AttributeValueIndex(i), &base.attributes[a][size_t(info.components) * i]);
+    const size_t c = info.components;
+    if (info.per_corner()) {
+      const int id = mesh->AddAttribute(att, true, np);
+      for (uint32_t p = 0; p < np; ++p)
+        mesh->attribute(id)->SetAttributeValue(draco::AttributeValueIndex(p), &base.attributes[a][c * pts.first_corner[p]]);
+    } else {
+      const int id = mesh->AddAttribute(att, false, n);
+      for (uint32_t i = 0; i < n; ++i)
+        mesh->attribute(id)->SetAttributeValue(draco::AttributeValueIndex(i), &base.attributes[a][c * i]);
+      per_vertex(id);
+    }
   }
-  for (const Triangle& t : base.faces)
-    mesh->AddFace({draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  for (size_t f = 0; f < base.faces.size(); ++f)
+    mesh->AddFace({draco::PointIndex(pts.corner_point[3 * f]), draco::PointIndex(pts.corner_point[3 * f + 1]),
+                   draco::PointIndex(pts.corner_point[3 * f + 2])});
   return mesh;
 }
 
@@ -161,18 +221,25 @@ std::vector<LeafBase> SplitBaseByLeaf(const BaseMesh& base, uint32_t leaf_count)
     std::sort(ranks.begin(), ranks.end());
     LeafBase& out = leaves[leaf];
     out.attributes.resize(base.attributes.size());
+    auto per_corner = [&](size_t a) { return a < base.attribute_info.size() && base.attribute_info[a].per_corner(); };
     for (uint32_t i = 0; i < ranks.size(); ++i) {
       const uint32_t v = by_rank[ranks[i]];
       local[v] = i;
       out.vertices.push_back(base.vertices[v]);
       for (size_t a = 0; a < base.attributes.size(); ++a) {
-        if (base.attributes[a].empty()) continue;  // not read
+        if (base.attributes[a].empty() || per_corner(a)) continue;  // not read, or per corner (below)
         const size_t c = base.attribute_info[a].components;
         out.attributes[a].insert(out.attributes[a].end(), &base.attributes[a][c * v], &base.attributes[a][c * (v + 1)]);
       }
     }
-    for (uint32_t f : leaf_faces[leaf])
+    for (uint32_t f : leaf_faces[leaf]) {
       out.faces.push_back({local[base.faces[f][0]], local[base.faces[f][1]], local[base.faces[f][2]]});
+      for (size_t a = 0; a < base.attributes.size(); ++a) {
+        if (base.attributes[a].empty() || !per_corner(a)) continue;
+        const size_t c = base.attribute_info[a].components;
+        out.attributes[a].insert(out.attributes[a].end(), &base.attributes[a][c * 3 * f], &base.attributes[a][c * 3 * (f + 1)]);
+      }
+    }
   }
   return leaves;
 }
@@ -187,13 +254,14 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     for (int32_t c : k.q)
       if (c < 0 || c > max_q) return Status::Error("internal: base vertex off the grid");
   const bool as_float = positions == DracoPositions::kQuantizedFloat;
-  auto with_ids = DracoEncode(*BuildDracoMesh(base, true, positions), as_float ? kIdBits : 0);
+  const DracoPoints points = PointsOf(base);
+  auto with_ids = DracoEncode(*BuildDracoMesh(base, points, true, positions), as_float ? kIdBits : 0);
   if (!with_ids.ok()) return with_ids.status();
   // Draco's default position prediction (parallelograms) suits filled
   // meshes; the plain difference from the previous vertex suits the thin
   // strips along joint boundaries that most leaf bases are (cow: 2% off the
   // file). Any Draco decoder reads either: keep the shorter.
-  const auto draco_mesh = BuildDracoMesh(base, false, positions);
+  const auto draco_mesh = BuildDracoMesh(base, points, false, positions);
   auto plain = DracoEncode(*draco_mesh, as_float ? qbits : 0);
   if (!plain.ok()) return plain.status();
   auto difference = DracoEncode(*draco_mesh, as_float ? qbits : 0, draco::PREDICTION_DIFFERENCE);
@@ -219,8 +287,10 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     if (pb[0] != q[0] || pb[1] != q[1] || pb[2] != q[2])
       return Status::Error("Draco's vertex order depends on positions; cannot map base vertices");
     point_vertex[p] = static_cast<uint32_t>(id);
-    // Attributes must come back exactly (integer attributes are lossless).
+    // Per-vertex attributes must come back exactly (integer attributes are
+    // lossless); per-corner ones are checked face by face below.
     for (size_t att = 0; att < base.attributes.size(); ++att) {
+      if (base.attribute_info[att].per_corner()) continue;
       const draco::PointAttribute* pa_att = b.attribute(static_cast<int32_t>(att + 1));
       const int c = base.attribute_info[att].components;
       int32_t v[4] = {0, 0, 0, 0};
@@ -240,6 +310,20 @@ StatusOr<std::vector<uint8_t>> EncodeBaseChunk(const BaseMesh& base, uint32_t le
     auto it = face_index.find(Canonical(t));
     if (it == face_index.end()) return Status::Error("Draco changed a base face; cannot map base faces");
     decoded_face_leaf[f] = base.face_leaf[it->second];
+    for (size_t att = 0; att < base.attributes.size(); ++att) {
+      const AttributeInfo& info = base.attribute_info[att];
+      if (!info.per_corner()) continue;
+      const draco::PointAttribute* pa_att = b.attribute(static_cast<int32_t>(att + 1));
+      const int c = info.components;
+      for (int k = 0; k < 3; ++k) {
+        int32_t v[4] = {0, 0, 0, 0};
+        const Triangle& mine = base.faces[it->second];
+        const int at = mine[0] == t[k] ? 0 : mine[1] == t[k] ? 1 : 2;
+        if (!pa_att || !pa_att->ConvertValue<int32_t>(pa_att->mapped_index(fb[k]), static_cast<int8_t>(c), v) ||
+            !std::equal(v, v + c, &base.attributes[att][size_t(c) * (3 * it->second + at)]))
+          return Status::Error(std::string("Draco changed the base's ") + info.name());
+      }
+    }
   }
 
   const uint64_t most_per_byte = MaxBaseFacesPerDracoByte(format_version);
@@ -350,9 +434,27 @@ Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, con
     if (!((read_mask >> a) & 1)) continue;
     const size_t c = info.components;
     std::vector<int32_t>& out = base->attributes[a];
+    const int32_t max = info.max_value();
+    if (info.per_corner()) {
+      // Each face corner takes its Draco point's value (faces in Draco's order).
+      out.assign(c * 3 * mesh.num_faces(), 0);
+      for (uint32_t f = 0; f < mesh.num_faces(); ++f)
+        for (int k = 0; k < 3; ++k) {
+          const draco::PointIndex p = mesh.face(draco::FaceIndex(f))[k];
+          if (p.value() >= point_vertex.size()) return Status::Error("Draco face names a missing point");
+          int32_t v[4] = {0, 0, 0, 0};
+          if (!att->ConvertValue<int32_t>(att->mapped_index(p), static_cast<int8_t>(c), v))
+            return Status::Error(std::string("unreadable Draco ") + info.name());
+          for (size_t i = 0; i < c; ++i) {
+            if (v[i] < 0 || v[i] > max)
+              return Status::Error(std::string("base ") + info.name() + " value outside 0 .. " + std::to_string(max));
+            out[c * (3 * f + k) + i] = v[i];
+          }
+        }
+      continue;
+    }
     out.assign(c * vertices, 0);
     std::vector<uint8_t> seen(vertices, 0);
-    const int32_t max = info.max_value();
     for (uint32_t p = 0; p < point_vertex.size(); ++p) {
       int32_t v[4] = {0, 0, 0, 0};
       if (!att->ConvertValue<int32_t>(att->mapped_index(draco::PointIndex(p)), static_cast<int8_t>(c), v))

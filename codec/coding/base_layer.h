@@ -38,7 +38,8 @@ struct BaseMesh {
   std::vector<uint32_t> face_leaf;
   // Version 2 (spec section 22): per attribute of attribute_info (the
   // hierarchy's, in its order), `components` integers per vertex, in the
-  // order of `vertices`. Empty without attributes.
+  // order of `vertices` (domain 0), or per corner 3 f + k of `faces`
+  // (domain 1). Empty without attributes.
   std::vector<AttributeInfo> attribute_info;
   std::vector<std::vector<int32_t>> attributes;
 };

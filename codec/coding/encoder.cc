@@ -117,13 +117,14 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   *report = EncodeReport();
   VDPM_RETURN_IF_ERROR(ValidateOptions(options));
   std::vector<uint32_t> source_vertex;  // repaired vertex -> input vertex, for the vertex map
-  auto repaired = RepairMesh(input, &report->repair, &source_vertex);
+  std::vector<uint32_t> source_face;    // repaired face -> input face, for per-corner attributes
+  auto repaired = RepairMesh(input, &report->repair, &source_vertex, &source_face);
   if (!repaired.ok()) return repaired.status();
   const Mesh& mesh = repaired.value();
   report->warnings = report->repair.warnings();
   PreparedAttributes attributes;
   if (options.format_version >= 2) {
-    auto prepared = PrepareAttributes(input, mesh, options.attributes);
+    auto prepared = PrepareAttributes(input, mesh, source_face, options.attributes);
     if (!prepared.ok()) return prepared.status();
     attributes = std::move(prepared.value());
     report->warnings.insert(report->warnings.end(), attributes.warnings.begin(), attributes.warnings.end());
@@ -141,6 +142,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   h.attributes = attributes.info;
   std::vector<GridPos> q(mesh.positions.size());
   for (size_t v = 0; v < q.size(); ++v) q[v] = h.grid.Quantize(mesh.positions[v]);
+  // The per-corner attributes (domain 1), which the simplifier must respect.
+  std::vector<size_t> corner_attributes;
+  for (size_t a = 0; a < h.attributes.size(); ++a)
+    if (h.attributes[a].per_corner()) corner_attributes.push_back(a);
+  // The integers of value `id` of per-corner attribute a.
+  auto corner_value = [&](size_t a, uint32_t id) { return &attributes.values[a][size_t(h.attributes[a].components) * id]; };
 
   const Partition partition = PartitionMesh(mesh, h.tree);
   report->empty_leaves = partition.empty_leaves;
@@ -170,7 +177,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     std::vector<Triangle> faces;
     for (uint32_t f : leaf_faces[leaf])
       faces.push_back({local[mesh.triangles[f][0]], local[mesh.triangles[f][1]], local[mesh.triangles[f][2]]});
-    plan.simplified = SimplifyLeaf(positions, faces, options.simplify);
+    std::vector<std::vector<uint32_t>> corner_ids(corner_attributes.size());
+    for (size_t i = 0; i < corner_attributes.size(); ++i)
+      for (uint32_t f : leaf_faces[leaf])
+        corner_ids[i].insert(corner_ids[i].end(), &attributes.corner_ids[corner_attributes[i]][3 * size_t(f)],
+                             &attributes.corner_ids[corner_attributes[i]][3 * size_t(f) + 3]);
+    plan.simplified = SimplifyLeaf(positions, faces, options.simplify, corner_ids.empty() ? nullptr : &corner_ids);
     for (const Triangle& t : plan.simplified.base_faces)
       plan.base_faces_global.push_back({plan.vertices[t[0]], plan.vertices[t[1]], plan.vertices[t[2]]});
   });
@@ -224,14 +236,36 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     // Attribute values by local id, for the layers' streams.
     LeafAttributes leaf_attributes;
     leaf_attributes.values.resize(h.attributes.size());
+    leaf_attributes.planned.resize(h.attributes.size());
     for (size_t a = 0; a < h.attributes.size(); ++a)
-      leaf_attributes.values[a].resize(size_t(h.attributes[a].components) * plan.vertices.size());
+      if (!h.attributes[a].per_corner())
+        leaf_attributes.values[a].resize(size_t(h.attributes[a].components) * plan.vertices.size());
     auto set_values = [&](uint32_t local_id, uint32_t global) {
       for (size_t a = 0; a < h.attributes.size(); ++a) {
+        if (h.attributes[a].per_corner()) continue;
         const size_t c = h.attributes[a].components;
         std::copy_n(&attributes.values[a][c * global], c, &leaf_attributes.values[a][c * local_id]);
       }
     };
+    // Per-corner attributes: the base's corners (faces in the base's order),
+    // and each collapse's values of its removed vertex, by tag.
+    for (size_t i = 0; i < corner_attributes.size(); ++i) {
+      const size_t a = corner_attributes[i], c = h.attributes[a].components;
+      for (uint32_t id : plan.simplified.base_corner_ids[i])
+        leaf_attributes.values[a].insert(leaf_attributes.values[a].end(), corner_value(a, id), corner_value(a, id) + c);
+    }
+    auto plan_fan = [&](const Collapse& c) {
+      for (size_t i = 0; i < corner_attributes.size(); ++i) {
+        const size_t a = corner_attributes[i], n = h.attributes[a].components;
+        PlannedFanValues& planned = leaf_attributes.planned[a];
+        planned.fan_start.push_back(static_cast<uint32_t>(planned.fan_values.size()));
+        for (uint32_t k = 0; k < c.fan_size + 2; ++k) {  // the fan's m values, then vl's and vr's
+          const uint32_t id = plan.simplified.fan_ids[c.fan_offset + i * (c.fan_size + 2) + k];
+          planned.fan_values.insert(planned.fan_values.end(), corner_value(a, id), corner_value(a, id) + n);
+        }
+      }
+    };
+    uint32_t next_tag = 0;
     for (size_t input_id = 0; input_id < local.size(); ++input_id)
       if (local[input_id] != UINT32_MAX) set_values(local[input_id], plan.vertices[input_id]);
 
@@ -276,7 +310,10 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
       for (; round < end; ++round) {
         const std::vector<Collapse>& pass = passes[passes.size() - 1 - round];
         std::vector<PlannedSplit> splits;
-        for (const Collapse& c : pass) splits.push_back({local[c.v1], local[c.vl], local[c.vr], q[plan.vertices[c.v0]]});
+        for (const Collapse& c : pass) {
+          splits.push_back({local[c.v1], local[c.vl], local[c.vr], q[plan.vertices[c.v0]], next_tag++});
+          plan_fan(c);
+        }
         // New vertices take ids in the order the decoder applies the splits.
         std::vector<size_t> order(pass.size());
         std::iota(order.begin(), order.end(), 0);
@@ -347,12 +384,21 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
           if (inserted) {
             base.vertices.push_back(key[t[k]]);
             for (size_t a = 0; a < h.attributes.size(); ++a) {
+              if (h.attributes[a].per_corner()) continue;
               const size_t c = h.attributes[a].components;
               base.attributes[a].insert(base.attributes[a].end(), &attributes.values[a][c * t[k]],
                                         &attributes.values[a][c * (t[k] + 1)]);
             }
           }
           local[k] = it->second;
+        }
+        const size_t face_in_leaf = static_cast<size_t>(&t - plans[leaf].base_faces_global.data());
+        for (size_t i = 0; i < corner_attributes.size(); ++i) {
+          const size_t a = corner_attributes[i], c = h.attributes[a].components;
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t id = plans[leaf].simplified.base_corner_ids[i][3 * face_in_leaf + k];
+            base.attributes[a].insert(base.attributes[a].end(), corner_value(a, id), corner_value(a, id) + c);
+          }
         }
         base.faces.push_back(local);
         base.face_leaf.push_back(leaf - first);

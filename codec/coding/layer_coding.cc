@@ -102,7 +102,10 @@ StatusOr<std::vector<uint8_t>> EncodeLayerWith(std::vector<std::vector<PlannedSp
         rc.Tree(m.vl[bits], bits, vl_rank);
       else
         rc.Direct(vl_rank, bits);
-      if (rings) rings->Add(mesh->LastRing());
+      if (rings) {
+        rings->Add(mesh->LastRing());
+        if (rings->with_fans) rings->AddFan(mesh->SplitFan(), mesh->SplitSide(0), mesh->SplitSide(1), s.tag);
+      }
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       const ResidualFrame frame = ResidualFrame::FromRing(mesh->positions(), mesh->LastRing());
       std::array<int64_t, 3> coded = frame.ToCoded(
@@ -198,7 +201,10 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
       uint32_t vr;
       if (!mesh->ApplyPreparedSplit(vl, static_cast<uint32_t>(w), GridPos{0, 0, 0}, &vr))
         return fail("vsplit wedge does not fit the mesh around vertex " + std::to_string(vs));
-      if (rings) rings->Add(mesh->LastRing());
+      if (rings) {
+        rings->Add(mesh->LastRing());
+        if (rings->with_fans) rings->AddFan(mesh->SplitFan(), mesh->SplitSide(0), mesh->SplitSide(1), 0);
+      }
       const GridPos pred = mesh->PredictLastSplit(kPredictors[predictor]);
       if (costs) rc.set_information_sink(&geometry_bits);
       std::array<int64_t, 3> coded;
@@ -266,13 +272,24 @@ StatusOr<std::vector<uint8_t>> EncodeLayerChunk(const std::vector<std::vector<Pl
                                                 LayerModels* models, const std::vector<AttributeInfo>& attributes,
                                                 LeafAttributes* leaf_attributes) {
   LayerRings rings;
+  for (const AttributeInfo& a : attributes) rings.with_fans = rings.with_fans || a.per_corner();
+  if (rings.with_fans) mesh->set_record_fans(true);  // from the leaf's first split on: undoing needs them
   auto geometry = EncodeLayer(rounds, mesh, models, attributes.empty() ? nullptr : &rings);
   if (!geometry.ok() || attributes.empty()) return geometry;
   std::vector<std::vector<uint8_t>> streams{std::move(geometry.value())};
   leaf_attributes->models.resize(attributes.size());
-  for (size_t a = 0; a < attributes.size(); ++a)
-    streams.push_back(EncodeAttributeStream(attributes[a], rings, leaf_attributes->values[a], mesh->positions(),
-                                            &leaf_attributes->models[a]));
+  for (size_t a = 0; a < attributes.size(); ++a) {
+    if (!attributes[a].per_corner()) {
+      streams.push_back(EncodeAttributeStream(attributes[a], rings, leaf_attributes->values[a], mesh->positions(),
+                                              &leaf_attributes->models[a]));
+      continue;
+    }
+    auto stream = EncodeCornerAttributeStream(attributes[a], rings, leaf_attributes->planned[a], mesh->positions(),
+                                              mesh->faces().size(), &leaf_attributes->values[a],
+                                              &leaf_attributes->models[a]);
+    if (!stream.ok()) return stream.status();
+    streams.push_back(std::move(stream.value()));
+  }
   return JoinLayerStreams(streams);
 }
 
@@ -284,6 +301,9 @@ Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::
   if (!streams.ok()) return streams.status();
   const std::vector<LayerStream>& s = streams.value();
   LayerRings rings;
+  for (size_t a = 0; a < attributes.size(); ++a)
+    rings.with_fans = rings.with_fans || (attributes[a].per_corner() && ((decode_mask >> a) & 1));
+  if (rings.with_fans) mesh->set_record_fans(true);  // from the leaf's first split on: undoing needs them
   VDPM_RETURN_IF_ERROR(DecodeLayer(s[0].data, s[0].size, qbits, expected_vertex_count, mesh, models, costs, &rings));
   if (costs) {
     size_t framing = size;  // the stream sizes
@@ -297,8 +317,13 @@ Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::
       if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
       continue;
     }
-    VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
-                                               &leaf_attributes->values[a], &leaf_attributes->models[a]));
+    if (attributes[a].per_corner())
+      VDPM_RETURN_IF_ERROR(DecodeCornerAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings,
+                                                       mesh->positions(), mesh->faces().size(),
+                                                       &leaf_attributes->values[a], &leaf_attributes->models[a]));
+    else
+      VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
+                                                 &leaf_attributes->values[a], &leaf_attributes->models[a]));
     if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
   }
   return Status();

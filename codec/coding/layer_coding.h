@@ -27,6 +27,7 @@ namespace vdpm {
 struct PlannedSplit {
   uint32_t vs = 0, vl = 0, vr = 0;
   GridPos position{0, 0, 0};
+  uint32_t tag = 0;  // the caller's: per-corner attributes find the split's values by it
 };
 
 // The adaptive models of a leaf's layer chunks (spec section 11). Layer 1
@@ -84,8 +85,13 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
 
 // A leaf's attribute values and the models of their streams (version 2).
 struct LeafAttributes {
-  std::vector<std::vector<int32_t>> values;  // per attribute: `components` integers per local id
+  // Per attribute: `components` integers per local id (domain 0), or per
+  // corner 3 f + k of the leaf's faces (domain 1).
+  std::vector<std::vector<int32_t>> values;
   std::vector<AttributeModels> models;        // per attribute, carried from layer to layer
+  // The encoder's, per attribute of domain 1: each planned split's values
+  // of its new vertex, by PlannedSplit::tag.
+  std::vector<PlannedFanValues> planned;
 };
 
 // A layer chunk of a file with attributes (spec/vdpm-format-v2.md section

@@ -61,6 +61,9 @@ bool LeafMesh::Init(std::vector<GridPos> positions, std::vector<Triangle> faces)
   positions_ = std::move(positions);
   faces_ = std::move(faces);
   split_vs_.clear();
+  fan_store_.clear();
+  fan_start_.clear();
+  side_store_.clear();
   prepared_ = false;
   const uint32_t n = static_cast<uint32_t>(positions_.size());
   head_.assign(n, kNone);
@@ -364,11 +367,31 @@ bool LeafMesh::ApplyPreparedSplit(uint32_t vl, uint32_t wedge, const GridPos& po
   face_count_.push_back(0);
   last_ring_.assign(1, vs);
   last_ring_.push_back(vl);
+  const uint32_t fa = static_cast<uint32_t>(faces_.size());  // (vt, vs, vl); fa + 1 is (vs, vt, vr)
+  if (record_fans_) {
+    fan_start_.push_back(static_cast<uint32_t>(fan_store_.size()));
+    fan_store_.push_back(3 * fa);
+  }
   for (uint32_t i = 0; i < wedge; ++i) {
     Corner& c = fan_[WalkCorner(i)];
     faces_[c.face][c.corner % 3] = vt;
     last_ring_.push_back(c.third);
+    if (record_fans_) fan_store_.push_back(c.corner);
     c.face = UINT32_MAX;  // walked
+  }
+  if (record_fans_) {
+    fan_store_.push_back(3 * (fa + 1) + 1);
+    // The faces beside the wedge: (vs, x, vl) and (vs, vr, y), each unique
+    // (no directed edge in two faces), absent where the edge is a border.
+    uint32_t left = kNoCorner, right = kNoCorner;
+    for (uint32_t i = 0; i < fan_size_; ++i) {
+      const Corner& c = fan_[i];
+      if (c.face == UINT32_MAX) continue;
+      if (c.third == vl) left = c.corner;
+      if (c.next == *vr) right = c.corner;
+    }
+    side_store_.push_back(left);
+    side_store_.push_back(right);
   }
   if (OneCycle()) {
     LinkClosedSplit(vs, vt, vl, *vr, wedge);
@@ -468,6 +491,11 @@ VertexSplit LeafMesh::LastSplit() const {
 void LeafMesh::UndoLastSplit() {
   const uint32_t vs = split_vs_.back();
   split_vs_.pop_back();
+  if (record_fans_ && !fan_start_.empty()) {
+    fan_store_.resize(fan_start_.back());
+    fan_start_.pop_back();
+    side_store_.resize(side_store_.size() - 2);
+  }
   const uint32_t vt = static_cast<uint32_t>(positions_.size() - 1);
   const uint32_t fl = static_cast<uint32_t>(faces_.size() - 2);
   for (uint32_t f = fl + 2; f-- > fl;)

@@ -99,6 +99,21 @@ class LeafMesh {
   // The last split's new vertex's neighbours in counterclockwise order: vs,
   // then the walk's vertices b_0 = vl, b_1 .. b_w = vr, all distinct.
   const std::vector<uint32_t>& LastRing() const { return last_ring_; }
+  // Per-corner attributes need each applied split's fan (spec section 22):
+  // with recording on (before the first split), every split keeps its new
+  // vertex's corners in fan order -- in (vt, vs, vl), the wedge's faces from
+  // vl round to vr, (vs, vt, vr) -- and vs's corners in the faces across
+  // vs - vl and vs - vr from the wedge (kNoCorner on the border), until it
+  // is undone.
+  static constexpr uint32_t kNoCorner = UINT32_MAX;
+  void set_record_fans(bool on) { record_fans_ = on; }
+  // The fan of the split `back` places before the last applied (0: the last).
+  VertexRange SplitFan(size_t back = 0) const {
+    const size_t i = fan_start_.size() - 1 - back;
+    const uint32_t* base = fan_store_.data();
+    return {base + fan_start_[i], base + (i + 1 < fan_start_.size() ? fan_start_[i + 1] : fan_store_.size())};
+  }
+  uint32_t SplitSide(int side, size_t back = 0) const { return side_store_[2 * (fan_start_.size() - 1 - back) + side]; }
   // Undoes the most recent split still applied. Needs one.
   void UndoLastSplit();
   // The most recent split still applied. Needs one.
@@ -219,6 +234,8 @@ class LeafMesh {
   std::vector<uint32_t> face_count_;   // per vertex: its corners
   std::vector<uint32_t> corner_next_;  // per corner: the next of its vertex's, or kNone
   std::vector<uint32_t> split_vs_;     // undo stack: per applied split its vs
+  bool record_fans_ = false;
+  std::vector<uint32_t> fan_store_, fan_start_, side_store_;  // see SplitFan
 };
 
 }  // namespace vdpm

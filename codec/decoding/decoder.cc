@@ -24,6 +24,10 @@ struct LeafState {
   // layer - 1: their splits, captured when undone, so that re-applying them
   // needs no decoding. Layers in place keep nothing (the mesh holds them).
   std::vector<std::vector<VertexSplit>> undone;
+  // Per-corner attributes (spec section 22) of those undone layers: per
+  // layer - 1 and attribute, each split's new vertex's values in its fan,
+  // in the order the splits were undone (the layer's last split first).
+  std::vector<std::vector<std::vector<int32_t>>> undone_corners;
   std::vector<uint32_t> applied_splits;            // per applied layer: its split count
   // The layer models as the last decoded layer left them, for the next
   // (spec section 11); held only while layers remain to be decoded.
@@ -136,6 +140,7 @@ struct Decoder::Impl {
       return Status::Error("base of leaf " + std::to_string(leaf) + " has a directed edge in two faces");
     s.base_keys = std::move(base.vertices);
     s.attributes.values = std::move(base.attributes);
+    s.mesh.set_record_fans(!CornerAttributes().empty());  // undoing their splits needs each one's fan
     s.has_base = true;
     return Status();
   }
@@ -244,14 +249,32 @@ struct Decoder::Impl {
   // only this leaf's state, so leaves can be set in parallel; the counts of
   // splits applied and undone go to `applied` and `undone`, and a layer
   // whose chunk failed to `failed_layer`.
+  // The decoded per-corner attributes (record indices).
+  std::vector<size_t> CornerAttributes() const {
+    std::vector<size_t> out;
+    for (size_t a = 0; a < hierarchy.attributes.size(); ++a)
+      if (hierarchy.attributes[a].per_corner() && ((attribute_mask >> a) & 1)) out.push_back(a);
+    return out;
+  }
+
   Status SetLayers(uint32_t leaf, uint32_t target, const std::vector<std::vector<uint8_t>>& chunks, uint64_t* applied,
                    uint64_t* undone, uint32_t* failed_layer) {
     LeafState& s = leaves[leaf];
+    const std::vector<size_t> corner_attributes = CornerAttributes();
+    s.undone_corners.resize(s.undone.size());
     while (s.applied() > target) {
       std::vector<VertexSplit>& kept = s.undone[s.applied() - 1];
+      std::vector<std::vector<int32_t>>& kept_corners = s.undone_corners[s.applied() - 1];
+      kept_corners.assign(corner_attributes.size(), {});
       kept.resize(s.applied_splits.back());
       for (size_t i = kept.size(); i-- > 0;) {
         kept[i] = s.mesh.LastSplit();
+        for (size_t j = 0; j < corner_attributes.size(); ++j) {
+          const VertexRange fan = s.mesh.SplitFan();
+          const size_t a = corner_attributes[j];
+          UndoCornerSplit(hierarchy.attributes[a].components, fan.begin(), size_t(fan.end() - fan.begin()),
+                          &s.attributes.values[a], &kept_corners[j]);
+        }
         s.mesh.UndoLastSplit();
       }
       *undone += s.applied_splits.back();
@@ -266,11 +289,23 @@ struct Decoder::Impl {
       const size_t before = s.mesh.applied_splits();
       if (layer <= s.decoded) {
         std::vector<VertexSplit>& kept = s.undone[layer - 1];
+        std::vector<std::vector<int32_t>>& kept_corners = s.undone_corners[layer - 1];
+        std::vector<size_t> read(corner_attributes.size());  // per attribute: saved values from the end
+        for (size_t j = 0; j < corner_attributes.size(); ++j) read[j] = kept_corners[j].size();
         for (const VertexSplit& v : kept) {
           uint32_t vr;
           s.mesh.ApplySplit(v.vs, v.vl, v.wedge, v.position, &vr);  // applied once before: cannot fail
+          if (corner_attributes.empty()) continue;
+          const VertexRange fan = s.mesh.SplitFan();
+          const size_t m = size_t(fan.end() - fan.begin());
+          for (size_t j = 0; j < corner_attributes.size(); ++j) {
+            const size_t a = corner_attributes[j], c = hierarchy.attributes[a].components;
+            read[j] -= c * (m + 2);  // undone last first: this split's values are the last unread
+            RedoCornerSplit(static_cast<int>(c), fan.begin(), m, kept_corners[j].data() + read[j], &s.attributes.values[a]);
+          }
         }
         std::vector<VertexSplit>().swap(kept);
+        std::vector<std::vector<int32_t>>().swap(kept_corners);
       } else {
         if (next_chunk >= chunks.size()) return Status::Error("internal: layer " + std::to_string(layer) + " not fetched");
         const std::vector<uint8_t>& bytes = chunks[next_chunk++];
@@ -286,6 +321,7 @@ struct Decoder::Impl {
           std::vector<AttributeModels>().swap(s.attributes.models);
         }
         s.undone.resize(s.decoded);
+        s.undone_corners.resize(s.decoded);
       }
       const uint32_t count = static_cast<uint32_t>(s.mesh.applied_splits() - before);
       *applied += count;
@@ -557,6 +593,88 @@ Mesh AsMesh(const DecodedMesh& decoded) {
 
 bool Decoder::has_vertex_map() const { return impl_->vertex_map != nullptr; }
 
+namespace {
+
+// Per-corner attributes (domain 1): a vertex whose corners carry several
+// values is output once per distinct value (as glTF and Draco's decoder
+// have it), each copy with the vertex's position, per-vertex attributes and
+// input vertex. Faces are walked in the order Mesh() wrote them.
+struct CornerKey {
+  uint32_t vertex;
+  std::array<int32_t, 12> values;
+  bool operator==(const CornerKey& o) const { return vertex == o.vertex && values == o.values; }
+};
+struct CornerKeyHash {
+  size_t operator()(const CornerKey& k) const {
+    size_t h = k.vertex * 0x9E3779B97F4A7C15ull;
+    for (int32_t v : k.values) h = (h ^ uint32_t(v)) * 0x100000001B3ull;
+    return h;
+  }
+};
+
+void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vector<AttributeInfo>& attributes,
+                           const std::vector<size_t>& record, const std::vector<std::vector<float>*>& attribute_out,
+                           DecodedMesh* out) {
+  std::vector<size_t> corner;  // indices into attributes of the per-corner ones
+  for (size_t a = 0; a < attributes.size(); ++a)
+    if (attributes[a].per_corner()) corner.push_back(a);
+  if (corner.empty()) return;
+  const size_t vertex_count = out->vertex_count();
+  std::vector<uint8_t> assigned(vertex_count, 0);
+  std::vector<CornerKey> first(vertex_count);
+  std::unordered_map<CornerKey, uint32_t, CornerKeyHash> copies;
+  size_t face = 0;
+  for (size_t leaf = 0; leaf < leaves.size(); ++leaf) {
+    const LeafState& s = leaves[leaf];
+    if (s.selected == Decoder::kAbsent) continue;
+    for (size_t f = 0; f < s.mesh.faces().size(); ++f, ++face)
+      for (int k = 0; k < 3; ++k) {
+        uint32_t& index = out->indices[3 * face + k];
+        CornerKey key{index, {}};
+        size_t at = 0;
+        for (size_t a : corner) {
+          const int c = attributes[a].components;
+          const int32_t* v = &s.attributes.values[record[a]][size_t(c) * (3 * f + k)];
+          for (int i = 0; i < c; ++i) key.values[at++] = v[i];
+        }
+        auto write_values = [&](uint32_t vertex) {
+          at = 0;
+          for (size_t a : corner) {
+            const int c = attributes[a].components;
+            DequantizeAttribute(attributes[a], &key.values[at],
+                                attribute_out[a]->data() + size_t(attributes[a].output_components()) * vertex);
+            at += c;
+          }
+        };
+        if (!assigned[index]) {
+          assigned[index] = 1;
+          first[index] = key;
+          write_values(index);
+          continue;
+        }
+        if (first[index] == key) continue;
+        auto [it, inserted] = copies.emplace(key, 0);
+        if (inserted) {
+          // A copy of the vertex: position, per-vertex attributes, input vertex.
+          const uint32_t from = index, to = static_cast<uint32_t>(out->vertex_count());
+          it->second = to;
+          for (int i = 0; i < 3; ++i) out->positions.push_back(out->positions[3 * size_t(from) + i]);
+          if (!out->input_vertex.empty()) out->input_vertex.push_back(out->input_vertex[from]);
+          for (size_t a = 0; a < attributes.size(); ++a) {
+            std::vector<float>& o = *attribute_out[a];
+            const size_t n = attributes[a].output_components();
+            o.resize(o.size() + n);
+            if (!attributes[a].per_corner()) std::copy_n(o.data() + n * from, n, o.data() + n * to);
+          }
+          write_values(to);
+        }
+        index = it->second;
+      }
+  }
+}
+
+}  // namespace
+
 DecodedMesh Decoder::Mesh() const {
   const Impl& d = *impl_;
   DecodedMesh out;
@@ -603,8 +721,9 @@ DecodedMesh Decoder::Mesh() const {
     for (double c : p) *position_out++ = static_cast<float>(c);
     if (map) out.input_vertex[emitted] = map->InputVertex(leaf, local_id);
     for (size_t a = 0; a < attributes.size(); ++a)
-      DequantizeAttribute(attributes[a], &d.leaves[leaf].attributes.values[record[a]][size_t(attributes[a].components) * local_id],
-                          attribute_out[a]->data() + size_t(attributes[a].output_components()) * emitted);
+      if (!attributes[a].per_corner())
+        DequantizeAttribute(attributes[a], &d.leaves[leaf].attributes.values[record[a]][size_t(attributes[a].components) * local_id],
+                            attribute_out[a]->data() + size_t(attributes[a].output_components()) * emitted);
     return emitted++;
   };
   for (; leaf < d.leaves.size(); ++leaf) {
@@ -627,6 +746,7 @@ DecodedMesh Decoder::Mesh() const {
   out.positions.resize(3 * size_t(emitted));
   if (map) out.input_vertex.resize(emitted);
   for (size_t a = 0; a < attributes.size(); ++a) attribute_out[a]->resize(size_t(attributes[a].output_components()) * emitted);
+  SplitVerticesByCorner(d.leaves, attributes, record, attribute_out, &out);
   return out;
 }
 

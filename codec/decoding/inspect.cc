@@ -110,8 +110,15 @@ std::string FormatInfoText(const FileInfo& info) {
   const double v = static_cast<double>(h.vertex_count);
   s << "vdpm version " << info.index.version << ": " << h.vertex_count << " vertices, " << h.face_count
     << " faces; k=" << h.tree.k << " levels=" << h.tree.levels << " (" << h.tree.leaf_count() << " leaves), qbits="
-    << h.grid.bits << "\n\n";
-  s << "category                      bytes   bits/vertex   share\n";
+    << h.grid.bits << "\n";
+  if (!h.attributes.empty()) {
+    s << "attributes:";
+    for (size_t a = 0; a < h.attributes.size(); ++a)
+      s << (a ? "," : "") << " " << h.attributes[a].name() << " (" << int(h.attributes[a].bits) << " bits, per "
+        << (h.attributes[a].per_corner() ? "corner" : "vertex") << ")";
+    s << "\n";
+  }
+  s << "\ncategory                      bytes   bits/vertex   share\n";
   for (const auto& [name, bytes] : info.categories.bytes) {
     char line[160];
     std::snprintf(line, sizeof line, "%-24s %10llu %13.2f %6.1f%%\n", name.c_str(), (unsigned long long)bytes,
@@ -155,7 +162,11 @@ std::string FormatInfoJson(const FileInfo& info) {
   s << "{\"version\":" << info.index.version << ",\"file_bytes\":" << info.file_bytes << ",\"vertices\":" << h.vertex_count
     << ",\"faces\":" << h.face_count << ",\"k\":" << h.tree.k << ",\"levels\":" << h.tree.levels
     << ",\"qbits\":" << h.grid.bits << ",\"full_transmission_bytes\":" << info.full_transmission_bytes
-    << ",\"categories\":{";
+    << ",\"attributes\":[";
+  for (size_t a = 0; a < h.attributes.size(); ++a)
+    s << (a ? "," : "") << "{\"kind\":\"" << h.attributes[a].name() << "\",\"bits\":" << int(h.attributes[a].bits)
+      << ",\"per_corner\":" << (h.attributes[a].per_corner() ? "true" : "false") << "}";
+  s << "],\"categories\":{";
   bool first = true;
   for (const auto& [name, bytes] : info.categories.bytes) {
     s << (first ? "" : ",") << "\"" << name << "\":" << bytes;

@@ -27,7 +27,8 @@ std::vector<std::string> RepairReport::warnings() const {
   return w;
 }
 
-StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex) {
+StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex,
+                          std::vector<uint32_t>* source_face) {
   *report = RepairReport();
   if (input.triangles.empty()) return Status::Error("empty mesh: no faces");
   // Face sides are numbered 3f + k in 32 bits.
@@ -55,14 +56,17 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<u
   // 2. Drop degenerate and duplicate faces: a face is a duplicate of the
   // first face with the same three vertices (in any order).
   std::vector<Triangle> welded, sorted;
+  std::vector<uint32_t> welded_source;
   welded.reserve(input.triangles.size());
-  for (const Triangle& t : input.triangles) {
+  for (uint32_t f = 0; f < input.triangles.size(); ++f) {
+    const Triangle& t = input.triangles[f];
     Triangle w = {weld[t[0]], weld[t[1]], weld[t[2]]};
     if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
       ++report->degenerate_faces;
       continue;
     }
     welded.push_back(w);
+    welded_source.push_back(f);
     std::sort(w.begin(), w.end());
     sorted.push_back(w);
   }
@@ -75,11 +79,14 @@ StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<u
     if (sorted[by_vertices[i]] == sorted[by_vertices[i - 1]]) duplicate[by_vertices[i]] = true;
   std::vector<Triangle> faces;
   faces.reserve(welded.size());
+  if (source_face) source_face->clear();
   for (size_t i = 0; i < welded.size(); ++i)
-    if (duplicate[i])
+    if (duplicate[i]) {
       ++report->duplicate_faces;
-    else
+    } else {
       faces.push_back(welded[i]);
+      if (source_face) source_face->push_back(welded_source[i]);
+    }
   if (faces.empty()) return Status::Error("empty mesh: every face is degenerate");
 
   // 3. Edges: reject an edge in three or more faces (naming the first face,

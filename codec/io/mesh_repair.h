@@ -30,7 +30,10 @@ struct RepairReport {
 
 // `source_vertex`, if given, receives for each vertex of the result the
 // input vertex it comes from (a welded group's first vertex in input order;
-// every copy of a split pinched vertex names the same input vertex).
-StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex = nullptr);
+// every copy of a split pinched vertex names the same input vertex);
+// `source_face` for each face of the result the input face it is (its
+// corners possibly in another order, when it was flipped).
+StatusOr<Mesh> RepairMesh(const Mesh& input, RepairReport* report, std::vector<uint32_t>* source_vertex = nullptr,
+                          std::vector<uint32_t>* source_face = nullptr);
 
 }  // namespace vdpm

@@ -52,4 +52,41 @@ Mesh Tetrahedron() {
   return m;
 }
 
+constexpr double kPi = 3.14159265358979323846;
+
+Mesh SeamedSphere(int slices, int stacks) {
+  Mesh m = UvSphere(slices, stacks);
+  m.normals.components = 3;
+  m.texcoords.components = 2;
+  for (size_t f = 0; f < m.triangles.size(); ++f) {
+    const Triangle& t = m.triangles[f];
+    double lon[3], centre[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = m.positions[t[k]];
+      lon[k] = std::atan2(p[1], p[0]);
+      for (int i = 0; i < 3; ++i) centre[i] += p[i] / 3;
+    }
+    // Unwrap: corners more than half a turn from the first move by a turn.
+    for (int k = 1; k < 3; ++k) {
+      if (lon[k] - lon[0] > kPi) lon[k] -= 2 * kPi;
+      if (lon[0] - lon[k] > kPi) lon[k] += 2 * kPi;
+    }
+    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    const Vec3 u = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3 n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double n_len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = m.positions[t[k]];
+      const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+      m.texcoords.corners.push_back(static_cast<uint32_t>(m.texcoords.values.size() / 2));
+      m.texcoords.values.push_back(float(lon[k] / (2 * kPi)));
+      m.texcoords.values.push_back(float(0.5 + 0.5 * p[2] / len));
+      m.normals.corners.push_back(static_cast<uint32_t>(m.normals.values.size() / 3));
+      const bool flat = centre[2] > 0 && n_len > 0;
+      for (int i = 0; i < 3; ++i) m.normals.values.push_back(float(flat ? n[i] / n_len : p[i] / len));
+    }
+  }
+  return m;
+}
+
 }  // namespace vdpm::shapes

@@ -15,5 +15,10 @@ Mesh WavyGrid(int n);
 Mesh Join(Mesh a, const Mesh& b, double dx);
 // A tetrahedron: four faces.
 Mesh Tetrahedron();
+// UvSphere with per-corner attributes: texture coordinates with a seam where
+// the longitude wraps (each face's corners take the longitude continuous
+// within the face), and normals smooth in the southern half and flat (each
+// face its own normal: a hard edge everywhere) in the northern half.
+Mesh SeamedSphere(int slices, int stacks);
 
 }  // namespace vdpm::shapes

@@ -46,9 +46,11 @@ double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] *
 
 class Simplifier {
  public:
-  Simplifier(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces)
+  Simplifier(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
+             const std::vector<std::vector<uint32_t>>* corner_ids)
       : pos_(positions), faces_(faces), alive_(faces.size(), true), vf_(positions.size()),
         removed_(positions.size(), false), locked_(positions.size(), false), quadric_(positions.size()) {
+    if (corner_ids) cid_ = *corner_ids;
     for (uint32_t f = 0; f < faces_.size(); ++f)
       for (uint32_t v : faces_[f]) vf_[v].push_back(f);
     // Boundary (and hence locked) vertices: those on an edge with one face.
@@ -97,13 +99,23 @@ class Simplifier {
         std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
           return scored_[a].cost != scored_[b].cost ? scored_[a].cost < scored_[b].cost : a < b;
         });
-        for (uint32_t i : order_)
-          if (Legal(&scored_[i])) {
-            candidates.push_back(scored_[i]);
-            break;
-          }
+        // With per-corner attributes the cheapest that moves the fewest seams.
+        const Collapse* best = nullptr;
+        for (uint32_t i : order_) {
+          if (!Legal(&scored_[i])) continue;
+          if (!best || scored_[i].seam_moves < best->seam_moves) best = &scored_[i];
+          if (best->seam_moves == 0) break;
+        }
+        if (best) candidates.push_back(*best);
       }
       if (candidates.empty()) break;
+      // Seams move only when nothing else is left to collapse.
+      uint32_t fewest_moves = UINT32_MAX;
+      for (const Collapse& c : candidates) fewest_moves = std::min(fewest_moves, c.seam_moves);
+      if (fewest_moves == 0)
+        candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                        [](const Collapse& c) { return c.seam_moves > 0; }),
+                         candidates.end());
       std::sort(candidates.begin(), candidates.end(), [](const Collapse& a, const Collapse& b) {
         return a.cost != b.cost ? a.cost < b.cost : a.v0 < b.v0;
       });
@@ -121,17 +133,24 @@ class Simplifier {
         // what lets a layer chunk skip the flags of a split vertex's
         // neighbours (spec section 11).
         if (touched[c.v0] == pass || touched[c.v1] == pass) continue;
-        Apply(c);
+        Collapse applied = c;
+        Apply(&applied);
         Neighbors(c.v1, &nb0_);
         touched[c.v0] = touched[c.v1] = pass;
         for (uint32_t w : nb0_) touched[w] = pass;
-        accepted.push_back(c);
+        accepted.push_back(applied);
       }
       out.passes.push_back(std::move(accepted));
     }
+    out.base_corner_ids.resize(cid_.size());
     for (uint32_t f = 0; f < faces_.size(); ++f)
-      if (alive_[f]) out.base_faces.push_back(faces_[f]);
+      if (alive_[f]) {
+        out.base_faces.push_back(faces_[f]);
+        for (size_t a = 0; a < cid_.size(); ++a)
+          out.base_corner_ids[a].insert(out.base_corner_ids[a].end(), &cid_[a][3 * f], &cid_[a][3 * f + 3]);
+      }
     out.removed = removed_;
+    out.fan_ids = std::move(fan_ids_);
     return out;
   }
 
@@ -293,6 +312,62 @@ class Simplifier {
     }
     for (uint32_t f : vf_[v0])
       if (f != fl && f != fr && !FaceStaysValid(f, *c)) return false;
+    return cid_.empty() || AttributesAllow(c, fl, fr);
+  }
+
+  // v0's faces in fan order (spec section 22): fl = (v0, v1, vl), then each
+  // face in which v0 is followed by the previous face's third vertex, to
+  // fr = (v1, v0, vr). False if the faces do not close that way.
+  bool FanOrder(uint32_t v0, uint32_t fl, uint32_t fr, std::vector<uint32_t>* fan) {
+    by_next_.clear();
+    for (uint32_t f : vf_[v0]) by_next_.push_back({faces_[f][(CornerOf(faces_[f], v0) + 1) % 3], f});
+    std::sort(by_next_.begin(), by_next_.end());
+    fan->assign(1, fl);
+    uint32_t f = fl;
+    while (f != fr) {
+      if (fan->size() > vf_[v0].size()) return false;
+      const uint32_t third = faces_[f][(CornerOf(faces_[f], v0) + 2) % 3];
+      auto it = std::lower_bound(by_next_.begin(), by_next_.end(), std::make_pair(third, 0u));
+      if (it == by_next_.end() || it->first != third) return false;
+      f = it->second;
+      fan->push_back(f);
+    }
+    return fan->size() == vf_[v0].size();
+  }
+
+  uint32_t Id(size_t a, uint32_t f, uint32_t v) const { return cid_[a][3 * f + CornerOf(faces_[f], v)]; }
+
+  // The per-corner rules (see SimplifyLeaf): the split undoing the collapse
+  // must restore every corner's value, and no seam may be moved off.
+  bool AttributesAllow(Collapse* collapse, uint32_t fl, uint32_t fr) {
+    const Collapse& c = *collapse;
+    collapse->seam_moves = 0;
+    if (!FanOrder(c.v0, fl, fr, &fan_)) return false;
+    const size_t m = fan_.size(), w = m - 2;
+    // (v0, v1, vl) holds v1 -> vl, (v1, v0, vr) vr -> v1: border edges when
+    // no face has them the other way.
+    const bool left_border = FaceWithDirectedEdge(c.vl, c.v1) == UINT32_MAX;
+    const bool right_border = FaceWithDirectedEdge(c.v1, c.vr) == UINT32_MAX;
+    for (size_t a = 0; a < cid_.size(); ++a) {
+      // The split gives vl and vr, in its new faces, their values beside them
+      // or the new vertex's there; only the first along the leaf's border,
+      // so that the values each side of a border edge never change (a
+      // neighbouring leaf at any resolution meets them without a crack).
+      const uint32_t l = Id(a, fl, c.vl), r = Id(a, fr, c.vr);
+      const bool l_beside = l == Id(a, fan_[1], c.vl), r_beside = r == Id(a, fan_[w], c.vr);
+      if (!l_beside && (l != Id(a, fl, c.v0) || left_border)) return false;
+      if (!r_beside && (r != Id(a, fr, c.v0) || right_border)) return false;
+      const uint32_t as = Id(a, fl, c.v1), bs = Id(a, fr, c.v1);
+      if (w == 1 && as != bs) return false;
+      size_t seams = 0, other = 0;
+      for (size_t i = 0; i < m; ++i)
+        if (Id(a, fan_[i == 0 ? m - 1 : i - 1], c.v0) != Id(a, fan_[i], c.v0)) ++seams, other = i ? i : other;
+      if (seams == 0) continue;
+      // On one seam line: along it (v0 - v1 a seam edge at both ends), the
+      // line going on through the wedge.
+      const bool along = Id(a, fr, c.v0) != Id(a, fl, c.v0) && as != bs;
+      if (seams != 2 || !along || other < 2 || other > w) ++collapse->seam_moves;
+    }
     return true;
   }
 
@@ -313,8 +388,34 @@ class Simplifier {
     return d2;
   }
 
-  void Apply(const Collapse& c) {
+  void Apply(Collapse* collapse) {
+    const Collapse& c = *collapse;
     uint32_t fl = FaceWithDirectedEdge(c.v0, c.v1), fr = FaceWithDirectedEdge(c.v1, c.v0);
+    if (!cid_.empty()) {
+      // Record v0's values for its split, then give v1, in the wedge's
+      // faces, the values undoing that split restores (spec section 22).
+      FanOrder(c.v0, fl, fr, &fan_);  // held when the collapse was found legal
+      const size_t m = fan_.size(), w = m - 2;
+      collapse->fan_offset = static_cast<uint32_t>(fan_ids_.size());
+      collapse->fan_size = static_cast<uint32_t>(m);
+      for (size_t a = 0; a < cid_.size(); ++a) {
+        const size_t start = fan_ids_.size();
+        for (uint32_t f : fan_) fan_ids_.push_back(Id(a, f, c.v0));
+        fan_ids_.push_back(Id(a, fl, c.vl));
+        fan_ids_.push_back(Id(a, fr, c.vr));
+        const uint32_t as = Id(a, fl, c.v1), bs = Id(a, fr, c.v1);
+        size_t j = w + 1;  // every wedge face takes as
+        if (as != bs) {
+          j = w;
+          for (size_t i = 2; i <= w; ++i)
+            if (fan_ids_[start + i - 1] != fan_ids_[start + i]) {
+              j = i;
+              break;
+            }
+        }
+        for (size_t i = 1; i <= w; ++i) cid_[a][3 * fan_[i] + CornerOf(faces_[fan_[i]], c.v0)] = i < j ? as : bs;
+      }
+    }
     for (uint32_t f : {fl, fr}) {
       alive_[f] = false;
       for (uint32_t v : faces_[f]) vf_[v].erase(std::find(vf_[v].begin(), vf_[v].end(), f));
@@ -340,13 +441,16 @@ class Simplifier {
   std::vector<uint32_t> order_;
   std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
+  std::vector<std::vector<uint32_t>> cid_;  // per attribute: each corner's value id
+  std::vector<uint32_t> fan_ids_, fan_;
+  std::vector<std::pair<uint32_t, uint32_t>> by_next_;
 };
 
 }  // namespace
 
 SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
-                            const SimplifyOptions& options) {
-  return Simplifier(positions, faces).Run(options);
+                            const SimplifyOptions& options, const std::vector<std::vector<uint32_t>>* corner_ids) {
+  return Simplifier(positions, faces, corner_ids).Run(options);
 }
 
 }  // namespace vdpm

@@ -31,6 +31,15 @@ struct Collapse {
   uint32_t vl = 0, vr = 0;  // third vertices of faces (v0, v1, vl) and (v1, v0, vr)
   double cost = 0;          // quadric error plus the rate term (orders the collapses)
   double error = 0;         // RMS distance to the merged quadric's planes, in grid steps
+  // With per-corner attributes: v0's value ids in its faces, fan order
+  // (spec section 22: (v0, v1, vl), the wedge from vl round to vr,
+  // (v1, v0, vr)), then vl's in (v0, v1, vl) and vr's in (v1, v0, vr):
+  // fan_size + 2 per attribute from fan_offset in SimplifiedLeaf::fan_ids.
+  uint32_t fan_offset = 0, fan_size = 0;
+  // How many per-corner attributes the collapse moves a seam of (a vertex
+  // on a seam collapsing off it, or where seams meet): such collapses wait
+  // until no other is left.
+  uint32_t seam_moves = 0;
 };
 
 struct SimplifyOptions {
@@ -55,9 +64,23 @@ struct SimplifiedLeaf {
   std::vector<std::vector<Collapse>> passes;  // in collapse order
   std::vector<Triangle> base_faces;           // what remains, in the input's vertex ids
   std::vector<bool> removed;                  // per input vertex: collapsed away
+  // Per-corner attributes: per attribute, the value id of each corner of
+  // base_faces (3 f + k); and the collapses' fans (Collapse::fan_offset).
+  std::vector<std::vector<uint32_t>> base_corner_ids;
+  std::vector<uint32_t> fan_ids;
 };
 
+// `corner_ids`, if given, holds per-corner attributes (texture seams, hard
+// edges): per attribute, a value id for each corner 3 f + k of `faces`
+// (equal ids, equal values). Every collapse is one whose split a decoder
+// can restore exactly (spec section 22), and seams are kept while the leaf
+// has other collapses: a vertex off every seam collapses onto any
+// neighbour, a vertex on one seam line along it onto a vertex of the same
+// seam; a pass moves seams (a vertex where seams meet, or one collapsing
+// off its seam) only when no other collapse is left. A collapse gives vs,
+// in the faces it takes over, the values undoing it restores.
 SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
-                            const SimplifyOptions& options);
+                            const SimplifyOptions& options,
+                            const std::vector<std::vector<uint32_t>>* corner_ids = nullptr);
 
 }  // namespace vdpm

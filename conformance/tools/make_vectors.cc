@@ -1542,6 +1542,45 @@ void AttributeVectors() {
   }
 }
 
+// Per-corner attributes (section 22, domain 1): a sphere with a texture
+// seam and flat normals in its northern half, and files breaking the
+// per-corner MUSTs.
+void WedgeVectors() {
+  const Bytes seams = Encode(vdpm::shapes::SeamedSphere(24, 16), 2, 2, 12, 4);
+  Valid("wedges_seam_and_flat_normals.vdpm", seams,
+        "per-corner normals (flat in the northern half: a hard edge at every edge) and texture coordinates "
+        "(a seam where the longitude wraps), K=2 L=2; the mixed selection meets across the seam (section 22, "
+        "domain 1)");
+  Valid("wedges_one_leaf.vdpm", Encode(vdpm::shapes::SeamedSphere(16, 10), 1, 0, 10, 6),
+        "the same with one leaf, six layers, 10-bit grid: every split's seam bits, groups and side bits in one chain");
+  ValidStreams("wedges_seam_and_flat_normals", seams, "streams of wedges_seam_and_flat_normals.vdpm");
+  const Parts p = Split(seams);
+  {
+    Parts q = p;
+    q.hierarchy.attributes[0].domain = 2;
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("wedge_domain_2.vdpm", Rebuild(q), "attribute domain 2",
+            "wedges_seam_and_flat_normals.vdpm with the normal record's domain 2 (0 or 1, section 22)");
+  }
+  {
+    Parts q = p;
+    q.hierarchy.attributes[1].domain = 0;  // per vertex, but the base's Draco points of a seam vertex differ
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("wedge_seam_in_per_vertex_base.vdpm", Rebuild(q), "Draco copies of one base vertex carry different",
+            "wedges_seam_and_flat_normals.vdpm with the texture coordinate record's domain 1 -> 0: the base's "
+            "Draco points of a seam vertex carry different values, which a per-vertex attribute forbids (section 22)");
+  }
+  {
+    const Parts v = Split(Encode(AttributedSphere(true, 0, false), 2, 1, 10, 3));
+    Parts q = v;
+    q.hierarchy.attributes[0].domain = 1;  // per-vertex streams read as per-corner ones
+    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+    Invalid("wedge_domain_1_on_per_vertex_streams.vdpm", Rebuild(q), "",
+            "attributes_normals.vdpm with the normal record's domain 0 -> 1: its layer streams, read as per-corner "
+            "ones (seam bits first), fail a rule of section 22 in every leaf with layers");
+  }
+}
+
 void AdditionsE11() {
   std::filesystem::create_directories(g_out + "/" + g_set + "valid");
   std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
@@ -1995,6 +2034,7 @@ int main(int argc, char** argv) {
     Additions();
     AdditionsE11();
     AttributeVectors();
+    WedgeVectors();
     std::ofstream(g_out + "/valid/no_fallback.txt") << g_no_fallback.str();
     WriteSetFiles(g_out + "/",
                   "# Valid vectors (version " + version + ", draft)\n\nRewritten with each draft revision "

@@ -30,11 +30,13 @@ namespace {
 const char kUsage[] =
     "usage:\n"
     "  vdpm encode INPUT -o OUT.vdpm [--k K] [--levels L] [--qbits B] [--layers R] [--threads N] [--format V]\n"
-    "              [--vertex-map] [--qnormal N] [--qcolor N] [--qtex N] [--no-attributes]\n"
+    "              [--vertex-map] [--qnormal N] [--qcolor N] [--qtex N] [--no-attributes | --per-vertex-attributes]\n"
     "      INPUT: .obj .off .ply .stl .gltf .glb; defaults K=2, L=3, B=12, R=8 (layers per leaf, at most)\n"
-    "      format 2 keeps normals, colours and texture coordinates per vertex, quantized at --qnormal 10\n"
-    "      (octahedral), --qcolor 8, --qtex 12 bits; what it cannot keep (materials, per-corner values at\n"
-    "      seams) is named in a warning on stderr; --no-attributes and format 1 code positions only\n"
+    "      format 2 keeps normals, colours and texture coordinates, quantized at --qnormal 10 (octahedral),\n"
+    "      --qcolor 8, --qtex 12 bits, per corner where a vertex has several values (texture seams, hard\n"
+    "      edges), else per vertex; --per-vertex-attributes keeps one value a vertex (its first corner's);\n"
+    "      what it cannot keep (materials) is named in a warning on stderr; --no-attributes and format 1\n"
+    "      code positions only\n"
     "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
     "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
@@ -134,10 +136,12 @@ int Encode(int argc, char** argv) {
   if (!ParseArgs(argc, argv,
                  {{"-o", true}, {"--k", true}, {"--levels", true}, {"--qbits", true}, {"--layers", true}, {"--threads", true},
                   {"--format", true}, {"--vertex-map", false}, {"--qnormal", true}, {"--qcolor", true}, {"--qtex", true},
-                  {"--no-attributes", false}},
+                  {"--no-attributes", false}, {"--per-vertex-attributes", false}},
                  &args, &error))
     return Fail(error);
   if (!args.flags.count("-o")) return Fail("encode needs -o OUT.vdpm");
+  if (args.flags.count("--no-attributes") && args.flags.count("--per-vertex-attributes"))
+    return Fail("--no-attributes and --per-vertex-attributes exclude each other");
   vdpm::EncodeOptions options;
   long v;
   if (args.flags.count("--k")) {
@@ -170,6 +174,7 @@ int Encode(int argc, char** argv) {
       *bits = static_cast<int>(v);
     }
   options.attributes.keep = !args.flags.count("--no-attributes");
+  options.attributes.per_corner = !args.flags.count("--per-vertex-attributes");
   if (!ParseThreads(args, &options.threads, &error)) return Fail(error);
   vdpm::Status valid = vdpm::ValidateOptions(options);
   if (!valid.ok()) return Fail(valid.message());
