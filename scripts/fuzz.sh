@@ -3,10 +3,13 @@
 # build-fuzz/, seeds them with small valid files and streams, and runs each
 # for FUZZ_SECONDS (default 20). A crash fails the run and leaves the input
 # in .cache/fuzz/crash-*. The corpus grows in .cache/fuzz/<target>/ between
-# runs. For a longer run: FUZZ_SECONDS=3600 scripts/fuzz.sh
+# runs. For a longer run: FUZZ_SECONDS=3600 scripts/fuzz.sh; a campaign run
+# niced beside other work sets FUZZ_TIMEOUT (seconds a unit may take, 10 by
+# default) higher, since libFuzzer times units by the wall clock.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-20}"
+unit_timeout="${FUZZ_TIMEOUT:-10}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVDPM_BUILD_FUZZERS=ON \
   -DVDPM_BUILD_TESTS=OFF -DVDPM_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION" >/dev/null
@@ -23,8 +26,8 @@ printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3
 # Version 1 as well as the default, version 2: the decoder reads both.
 "$vdpm" encode data/cow.off -o "$seeds/container/cow_v1.vdpm" --k 2 --levels 1 --qbits 8 --layers 2 --format 1 >/dev/null 2>&1
 # Format 2 with attributes (spec section 22): the conformance vectors' files.
-cp conformance/vectors/v2/valid/attributes_*.vdpm "$seeds/container/"
-cp conformance/vectors/v2/valid/attributes_all_static.vdps "$seeds/stream/"
+cp conformance/vectors/v2/valid/attributes_*.vdpm conformance/vectors/v2/valid/wedges_*.vdpm "$seeds/container/"
+cp conformance/vectors/v2/valid/attributes_all_static.vdps conformance/vectors/v2/valid/wedges_seam_and_flat_normals_static.vdps "$seeds/stream/"
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 0,0,1 -o "$seeds/stream/s1.vdps" >/dev/null
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 1,0,-1 --mode dynamic --have "$seeds/stream/s1.vdps" \
   -o "$seeds/stream/s2.vdps" >/dev/null
@@ -59,7 +62,7 @@ for target in container stream layer base mesh_read; do
   # Inputs that once failed, kept in the repository, are run first.
   regressions=""; [ -d "conformance/fuzz/regressions/$target" ] && regressions="conformance/fuzz/regressions/$target"
   [ "$target" = base ] && limits=(-rss_limit_mb=512 -malloc_limit_mb=64 -max_len=4096)
-  build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 "${limits[@]}" \
+  build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout="$unit_timeout" -report_slow_units="$unit_timeout" "${limits[@]}" \
     -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" $regressions 2>&1 |
     grep -E "^(stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" || true
   if ls .cache/fuzz/crash-$target-* >/dev/null 2>&1; then
