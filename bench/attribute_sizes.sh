@@ -2,7 +2,8 @@
 # Sizes with attributes (issue 15): per mesh, the .vdpm file and its
 # full-resolution transmission with the attributes the input has, and with
 # positions only (--no-attributes), beside draco_encoder on the same input
-# with the same quantization (-qp 12 -qn 10 -qt 12 -qg 8 -cl 10) and on
+# with the same quantization (-qp 12 -qn 10 -qt 12 -qg 8 -cl 10; an input
+# other than OBJ goes to Draco as an OBJ with every attribute) and on
 # vdpm's own repaired positions (the decoded positions-only mesh, -qp 12
 # -cl 10). Both keep per-corner values at seams (format 2 draft revision 7):
 # in the attributes column, `:c` marks an attribute vdpm codes per corner
@@ -32,7 +33,12 @@ for m in "$cache/assimp/PLY_Wuson.ply" "$cache/assimp/OBJ_spider.obj" "$cache/gl
   attrs="$($vdpm info "$work/a.vdpm" --json | grep -o '"kind":"[a-z ]*","bits":[0-9]*,"per_corner":[a-z]*' |
     sed 's/"kind":"normals"/normals/; s/"kind":"colours"/rgb/; s/"kind":"texture coordinates"/uv/; s/,"bits":[0-9]*//; s/,"per_corner":true/:c/; s/,"per_corner":false//' |
     tr '\n' '+' | sed 's/+$//')"
-  draco="$(draco_size -i "$m" -qp 12 -qn 10 -qt 12 -qg 8 -cl 10)"
+  # Draco reads every attribute of an OBJ, but its PLY reader skips s, t
+  # texture coordinates (PLY_Wuson's): other formats go to Draco as OBJ,
+  # written by mesh_convert with every attribute.
+  draco_input="$m"
+  case "$m" in *.obj) ;; *) build/examples/mesh_convert "$m" "$work/draco_input.obj" >/dev/null 2>&1; draco_input="$work/draco_input.obj" ;; esac
+  draco="$(draco_size -i "$draco_input" -qp 12 -qn 10 -qt 12 -qg 8 -cl 10)"
   $vdpm decode "$work/p.vdpm" -o "$work/p.obj" >/dev/null
   pos_draco="$(draco_size -i "$work/p.obj" -qp 12 -cl 10)"
   printf '%-16s %-24s %8s %9s %9s %7.2f %9s %9s %7.2f %6.1f\n' "$name" "$attrs" "$verts" "$full" "$draco" \

@@ -2,7 +2,10 @@
 // quantization, OpenMesh's progressive mesh and meshoptimizer + zstd, all in
 // one run. Meshes: the bundled cow, the bunny when
 // VDPM_MESH_CACHE points at scripts/fetch-meshes.sh's cache, and the dragon
-// when VDPM_DRAGON names its PLY (bench/README.md says where to get it).
+// when VDPM_DRAGON names its PLY (bench/README.md says where to get it);
+// with attributes (normals, texture coordinates; per corner at seams), from
+// the same cache: wuson (assimp's PLY_Wuson), spider (OBJ_spider) and engine
+// (glTF 2CylinderEngine), beside Draco coding the same attributes.
 // Quote medians (--benchmark_repetitions=5) and the ratios to Draco.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +16,7 @@
 
 #include "codec/decoding/decoder.h"
 #include "codec/coding/encoder.h"
+#include "codec/io/mesh_io.h"
 #include "codec/view/server.h"
 #include "draco/compression/decode.h"
 #include "draco_peer.h"
@@ -31,8 +35,17 @@ struct Fixture {
   std::vector<uint8_t> pm_file, pm_zstd_file;  // OpenMesh .pm, raw and zstd -19; made on first use (slow)
 };
 
+// The meshes with attributes: read as they are (vdpm's encoder repairs its
+// input itself, draco_encoder reads the file as it is).
+const std::map<std::string, std::string> kAttributeMeshes = {
+    {"wuson", "assimp/PLY_Wuson.ply"}, {"spider", "assimp/OBJ_spider.obj"}, {"engine", "gltf/2CylinderEngine/2CylinderEngine.gltf"}};
+
 std::string MeshPath(const std::string& name) {
   if (name == "cow") return std::string(VDPM_SOURCE_DIR) + "/data/cow.off";
+  if (kAttributeMeshes.count(name)) {
+    const char* cache = std::getenv("VDPM_MESH_CACHE");
+    return cache ? std::string(cache) + "/" + kAttributeMeshes.at(name) : "";
+  }
   if (name == "dragon") {
     const char* dragon = std::getenv("VDPM_DRAGON");
     return dragon ? dragon : "";
@@ -47,14 +60,18 @@ Fixture* Get(const std::string& name) {
   if (it != cache.end()) return &it->second;
   std::string path = MeshPath(name);
   if (path.empty()) return nullptr;
-  auto mesh = ReadRepairedMesh(path);
+  const bool attributes = kAttributeMeshes.count(name) > 0;
+  auto mesh = attributes ? vdpm::ReadMeshFile(path) : ReadRepairedMesh(path);
   if (!mesh.ok()) return nullptr;
   Fixture f;
   f.mesh = mesh.value();
   vdpm::EncodeReport report;
-  f.vdpm_file = vdpm::EncodeMesh(f.mesh, vdpm::EncodeOptions(), &report).value();
-  f.draco_file[7] = DracoEncodeMesh(f.mesh, 7, 12);
-  f.draco_file[10] = DracoEncodeMesh(f.mesh, 10, 12);
+  auto encoded = vdpm::EncodeMesh(f.mesh, vdpm::EncodeOptions(), &report);
+  if (!encoded.ok()) return nullptr;
+  f.vdpm_file = std::move(encoded.value());
+  for (int level : {7, 10})
+    f.draco_file[level] = attributes ? DracoEncodeMeshWithAttributes(f.mesh, level, 12) : DracoEncodeMesh(f.mesh, level, 12);
+  if (attributes) return &cache.emplace(name, std::move(f)).first->second;
   f.meshopt_file = MeshoptEncodeMesh(f.mesh, 12);
   return &cache.emplace(name, std::move(f)).first->second;
 }
@@ -86,13 +103,15 @@ void BM_Encode(benchmark::State& state, const std::string& name, unsigned thread
 
 // Full resolution from a memory buffer to mesh arrays.
 // `threads` decoding threads (leaves are independent; Draco uses one).
-void BM_DecodeFull(benchmark::State& state, const std::string& name, unsigned threads) {
+// `attributes` false: positions only (Decoder::set_attributes(false)).
+void BM_DecodeFull(benchmark::State& state, const std::string& name, unsigned threads, bool attributes) {
   Fixture* f = Get(name);
   if (!f) return state.SkipWithError("mesh not available");
   uint64_t splits = 0;
   for (auto _ : state) {
     auto d = vdpm::Decoder::Open(std::make_unique<vdpm::MemorySource>(f->vdpm_file.data(), f->vdpm_file.size()));
     d.value()->set_threads(threads);
+    d.value()->set_attributes(attributes);
     std::vector<int> sel(d.value()->leaf_count());
     for (uint32_t i = 0; i < sel.size(); ++i) sel[i] = d.value()->layer_count(i);
     d.value()->Select(sel);
@@ -199,13 +218,25 @@ void BM_MeshoptDecode(benchmark::State& state, const std::string& name) {
 }
 
 void Register() {
+  // With attributes: full decode with and without them, beside Draco's
+  // decode of a file with the same attributes.
+  for (const auto& [name, path] : kAttributeMeshes) {
+    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u, true)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("DecodeFullPositionsOnly/" + name).c_str(), BM_DecodeFull, name, 1u, false)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("DracoDecode_cl7/" + name).c_str(), BM_DracoDecode, name, 7)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("DracoDecode_cl10/" + name).c_str(), BM_DracoDecode, name, 10)->Unit(benchmark::kMillisecond);
+  }
   for (std::string name : {"cow", "bunny", "dragon"}) {
     benchmark::RegisterBenchmark(("Encode/" + name).c_str(), BM_Encode, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark(("Encode_2threads/" + name).c_str(), BM_Encode, name, 2u)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark(("DecodeFull_2threads/" + name).c_str(), BM_DecodeFull, name, 2u)
+    benchmark::RegisterBenchmark(("DecodeFull/" + name).c_str(), BM_DecodeFull, name, 1u, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("DecodeFull_2threads/" + name).c_str(), BM_DecodeFull, name, 2u, true)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("DecodeBase/" + name).c_str(), BM_DecodeBase, name)->Unit(benchmark::kMillisecond);
