@@ -598,16 +598,13 @@ namespace {
 // Per-corner attributes (domain 1): a vertex whose corners carry several
 // values is output once per distinct value (as glTF and Draco's decoder
 // have it), each copy with the vertex's position, per-vertex attributes and
-// input vertex. Faces are walked in the order Mesh() wrote them.
-struct CornerKey {
-  uint32_t vertex;
-  std::array<int32_t, 12> values;
-  bool operator==(const CornerKey& o) const { return vertex == o.vertex && values == o.values; }
-};
-struct CornerKeyHash {
-  size_t operator()(const CornerKey& k) const {
-    size_t h = k.vertex * 0x9E3779B97F4A7C15ull;
-    for (int32_t v : k.values) h = (h ^ uint32_t(v)) * 0x100000001B3ull;
+// input vertex. Faces are walked in the order Mesh() wrote them. Each
+// output vertex keeps its first corner's values (flat, `width` integers a
+// vertex); only a corner that differs from them looks for a copy.
+struct CopyKeyHash {
+  size_t operator()(const std::vector<int32_t>& k) const {
+    size_t h = 0xcbf29ce484222325ull;
+    for (int32_t v : k) h = (h ^ uint32_t(v)) * 0x100000001B3ull;
     return h;
   }
 };
@@ -616,43 +613,46 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
                            const std::vector<size_t>& record, const std::vector<std::vector<float>*>& attribute_out,
                            DecodedMesh* out) {
   std::vector<size_t> corner;  // indices into attributes of the per-corner ones
+  size_t width = 0;
   for (size_t a = 0; a < attributes.size(); ++a)
-    if (attributes[a].per_corner()) corner.push_back(a);
+    if (attributes[a].per_corner()) corner.push_back(a), width += attributes[a].components;
   if (corner.empty()) return;
   const size_t vertex_count = out->vertex_count();
   std::vector<uint8_t> assigned(vertex_count, 0);
-  std::vector<CornerKey> first(vertex_count);
-  std::unordered_map<CornerKey, uint32_t, CornerKeyHash> copies;
+  std::vector<int32_t> first(width * vertex_count);
+  std::unordered_map<std::vector<int32_t>, uint32_t, CopyKeyHash> copies;  // (vertex, values) -> copy
+  std::vector<int32_t> values(width), key;
+  auto write_values = [&](uint32_t vertex) {
+    size_t at = 0;
+    for (size_t a : corner) {
+      DequantizeAttribute(attributes[a], &values[at], attribute_out[a]->data() + size_t(attributes[a].output_components()) * vertex);
+      at += attributes[a].components;
+    }
+  };
   size_t face = 0;
   for (size_t leaf = 0; leaf < leaves.size(); ++leaf) {
     const LeafState& s = leaves[leaf];
     if (s.selected == Decoder::kAbsent) continue;
-    for (size_t f = 0; f < s.mesh.faces().size(); ++f, ++face)
+    const size_t faces = s.mesh.faces().size();
+    for (size_t f = 0; f < faces; ++f, ++face)
       for (int k = 0; k < 3; ++k) {
         uint32_t& index = out->indices[3 * face + k];
-        CornerKey key{index, {}};
         size_t at = 0;
         for (size_t a : corner) {
-          const int c = attributes[a].components;
-          const int32_t* v = &s.attributes.values[record[a]][size_t(c) * (3 * f + k)];
-          for (int i = 0; i < c; ++i) key.values[at++] = v[i];
+          const size_t c = attributes[a].components;
+          std::copy_n(&s.attributes.values[record[a]][c * (3 * f + k)], c, &values[at]);
+          at += c;
         }
-        auto write_values = [&](uint32_t vertex) {
-          at = 0;
-          for (size_t a : corner) {
-            const int c = attributes[a].components;
-            DequantizeAttribute(attributes[a], &key.values[at],
-                                attribute_out[a]->data() + size_t(attributes[a].output_components()) * vertex);
-            at += c;
-          }
-        };
+        int32_t* mine = &first[width * index];
         if (!assigned[index]) {
           assigned[index] = 1;
-          first[index] = key;
+          std::copy(values.begin(), values.end(), mine);
           write_values(index);
           continue;
         }
-        if (first[index] == key) continue;
+        if (std::equal(values.begin(), values.end(), mine)) continue;
+        key.assign(1, static_cast<int32_t>(index));
+        key.insert(key.end(), values.begin(), values.end());
         auto [it, inserted] = copies.emplace(key, 0);
         if (inserted) {
           // A copy of the vertex: position, per-vertex attributes, input vertex.
