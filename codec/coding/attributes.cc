@@ -513,7 +513,12 @@ namespace {
 template <bool kDecode, class Coder>
 Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRings& rings, const PlannedFanValues* planned,
                         const std::vector<GridPos>& positions, std::vector<int32_t>* corner_values,
-                        AttributeModels* models, Coder& rc) {
+                        AttributeModels* models, Coder& rc, double* seam_bits = nullptr, double* value_bits = nullptr) {
+  // The decoder's information sink, switched between seams and values.
+  auto sink = [&](double* to) {
+    if constexpr (kDecode)
+      if (to) rc.set_information_sink(to);
+  };
   const int c = info.components;
   const int32_t max = info.max_value();
   std::vector<int32_t>& values = *corner_values;
@@ -542,6 +547,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
     for (uint8_t x : ctx) any_context = any_context || x == 1;
     seam.assign(m, 0);
     size_t seams = 0;
+    sink(seam_bits);
     if constexpr (kDecode) {
       if (rc.Bit(models->seam_any[any_context])) {
         for (size_t i = 0; i < m; ++i) seams += seam[i] = static_cast<uint8_t>(rc.Bit(models->seam[SeamModel(i, ctx[i])]));
@@ -555,6 +561,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
         for (size_t i = 0; i < m; ++i) rc.Bit(models->seam[SeamModel(i, ctx[i])], seam[i]);
     }
     FanGroups(seam, m, &groups);
+    sink(value_bits);
     for (const Group& g : groups) {
       GroupRun(g, fan, m, c, values, &run);
       int64_t geometric[3] = {0, 0, 0};
@@ -580,6 +587,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
     // it in the wedge (as SplitCornerRules set it) or, where that differs
     // from vt's own value in the face, vt's if the bit says so (a face of
     // its own value: flat shading).
+    sink(seam_bits);
     for (int side = 0; side < 2; ++side) {
       const uint32_t face_vt = side == 0 ? fan[0] : fan[m - 1];
       const uint32_t corner = side == 0 ? PrevCorner(fan[0]) : NextCorner(fan[m - 1]);
@@ -629,12 +637,15 @@ StatusOr<std::vector<uint8_t>> EncodeCornerAttributeStream(const AttributeInfo& 
 
 Status DecodeCornerAttributeStream(const AttributeInfo& info, const uint8_t* data, size_t size, const LayerRings& rings,
                                    const std::vector<GridPos>& positions, size_t face_count,
-                                   std::vector<int32_t>* corner_values, AttributeModels* models) {
+                                   std::vector<int32_t>* corner_values, AttributeModels* models, double* seam_bits,
+                                   double* value_bits) {
   corner_values->resize(size_t(info.components) * 3 * face_count);
   RangeDecoder rc(data, size);
+  if (value_bits) rc.set_information_sink(value_bits);
   const int predictor = static_cast<int>(rc.Direct(kPredictorBits));
   AttributeModels m = *models;
-  VDPM_RETURN_IF_ERROR(CornerStreamWalk<true>(info, predictor, rings, nullptr, positions, corner_values, &m, rc));
+  VDPM_RETURN_IF_ERROR(
+      CornerStreamWalk<true>(info, predictor, rings, nullptr, positions, corner_values, &m, rc, seam_bits, value_bits));
   if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
   if (!rc.at_end()) return Status::Error(std::string("trailing bytes after the ") + info.name() + " stream");
   *models = m;

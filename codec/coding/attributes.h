@@ -170,9 +170,12 @@ StatusOr<std::vector<uint8_t>> EncodeCornerAttributeStream(const AttributeInfo& 
                                                            const PlannedFanValues& planned,
                                                            const std::vector<GridPos>& positions, size_t face_count,
                                                            std::vector<int32_t>* corner_values, AttributeModels* models);
+// `seam_bits` and `value_bits`, if given, receive the information (in bits)
+// the seam and side bits and the values carried, for `vdpm info`.
 Status DecodeCornerAttributeStream(const AttributeInfo& info, const uint8_t* data, size_t size, const LayerRings& rings,
                                    const std::vector<GridPos>& positions, size_t face_count,
-                                   std::vector<int32_t>* corner_values, AttributeModels* models);
+                                   std::vector<int32_t>* corner_values, AttributeModels* models,
+                                   double* seam_bits = nullptr, double* value_bits = nullptr);
 
 // A split's per-corner bookkeeping outside the streams (spec section 22):
 // SplitCornerRules sets the corners the split gives vs, vl and vr in its

@@ -32,7 +32,10 @@ constexpr const char* kBaseVertexKeys = "base_vertex_keys";  // tie ranks: the D
 constexpr const char* kBaseFaceLeaf = "base_face_leaf";    // leaf of each face in merged bases
 constexpr const char* kEnhancementConnectivity = "enhancement_connectivity";
 constexpr const char* kEnhancementGeometry = "enhancement_geometry";
-constexpr const char* kEnhancementAttributes = "enhancement_attributes";  // version 2's attribute streams
+constexpr const char* kEnhancementAttributes = "enhancement_attributes";  // version 2's attribute streams: values
+// Per-corner attribute streams' seam and side bits (where the new vertex's
+// values change round it), apart from the values.
+constexpr const char* kEnhancementAttributeSeams = "enhancement_attribute_seams";
 constexpr const char* kFraming = "framing";  // length fields inside chunks
 constexpr const char* kVertexMap = "vertex_map";  // the optional vertex map chunk (version 2)
 }  // namespace cost

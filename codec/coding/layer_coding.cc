@@ -317,13 +317,23 @@ Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::
       if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
       continue;
     }
-    if (attributes[a].per_corner())
+    if (attributes[a].per_corner()) {
+      double seam_bits = 0, value_bits = 0;
       VDPM_RETURN_IF_ERROR(DecodeCornerAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings,
                                                        mesh->positions(), mesh->faces().size(),
-                                                       &leaf_attributes->values[a], &leaf_attributes->models[a]));
-    else
-      VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
-                                                 &leaf_attributes->values[a], &leaf_attributes->models[a]));
+                                                       &leaf_attributes->values[a], &leaf_attributes->models[a],
+                                                       costs ? &seam_bits : nullptr, costs ? &value_bits : nullptr));
+      if (costs) {
+        // One range-coded piece: its bytes shared out by the information each part carried.
+        const double total = seam_bits + value_bits;
+        const size_t seams = total > 0 ? static_cast<size_t>(s[a + 1].size * seam_bits / total + 0.5) : 0;
+        costs->Add(cost::kEnhancementAttributeSeams, seams);
+        costs->Add(cost::kEnhancementAttributes, s[a + 1].size - seams);
+      }
+      continue;
+    }
+    VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),
+                                               &leaf_attributes->values[a], &leaf_attributes->models[a]));
     if (costs) costs->Add(cost::kEnhancementAttributes, s[a + 1].size);
   }
   return Status();

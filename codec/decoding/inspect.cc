@@ -118,15 +118,15 @@ std::string FormatInfoText(const FileInfo& info) {
         << (h.attributes[a].per_corner() ? "corner" : "vertex") << ")";
     s << "\n";
   }
-  s << "\ncategory                      bytes   bits/vertex   share\n";
+  s << "\ncategory                          bytes   bits/vertex   share\n";
   for (const auto& [name, bytes] : info.categories.bytes) {
     char line[160];
-    std::snprintf(line, sizeof line, "%-24s %10llu %13.2f %6.1f%%\n", name.c_str(), (unsigned long long)bytes,
+    std::snprintf(line, sizeof line, "%-28s %10llu %13.2f %6.1f%%\n", name.c_str(), (unsigned long long)bytes,
                   v ? bytes * 8.0 / v : 0.0, 100.0 * bytes / info.file_bytes);
     s << line;
   }
   char total[160];
-  std::snprintf(total, sizeof total, "%-24s %10llu %13.2f %6.1f%%\n", "total", (unsigned long long)info.file_bytes,
+  std::snprintf(total, sizeof total, "%-28s %10llu %13.2f %6.1f%%\n", "total", (unsigned long long)info.file_bytes,
                 v ? info.file_bytes * 8.0 / v : 0.0, 100.0);
   s << total << "\nmerged base chunks per level (joint boundaries coded once per node):\n";
   for (size_t l = 0; l < info.base_bytes_by_level.size(); ++l)
