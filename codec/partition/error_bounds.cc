@@ -78,6 +78,19 @@ std::array<Vec3, 3> SortedCorners(const Vec3& a, const Vec3& b, const Vec3& c) {
   return key;
 }
 
+// A position's hash, -0 as +0 (equal positions, equal hashes).
+uint64_t PointHash(const Vec3& p) {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (double x : p) {
+    x += 0.0;
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    h = (h ^ bits) * 0xff51afd7ed558ccdull;
+    h ^= h >> 32;
+  }
+  return h;
+}
+
 uint64_t KeyHash(const std::array<Vec3, 3>& key) {
   uint64_t h = 0x9e3779b97f4a7c15ull;
   for (const Vec3& v : key)
@@ -133,6 +146,24 @@ TriangleBvh::TriangleBvh(const TriangleSurface& surface) : surface_(surface) {
     while (key_table_[h] != UINT32_MAX) h = (h + 1) & (table_size - 1);
     key_table_[h] = f;
   }
+  // Each distinct corner position once, as the first corner (3 f + k) at it.
+  size_t corner_size = 2;
+  while (corner_size < 2 * P.size()) corner_size *= 2;
+  corner_table_.assign(corner_size, UINT32_MAX);
+  for (uint32_t f = 0; f < F.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& q = P[F[f][k]];
+      size_t h = PointHash(q) & (corner_size - 1);
+      bool present = false;
+      for (; corner_table_[h] != UINT32_MAX; h = (h + 1) & (corner_size - 1)) {
+        const uint32_t c = corner_table_[h];
+        if (P[F[c / 3][c % 3]] == q) {
+          present = true;
+          break;
+        }
+      }
+      if (!present) corner_table_[h] = 3 * f + static_cast<uint32_t>(k);
+    }
   if (F.empty()) return;
   std::vector<Vec3> centre(F.size());
   for (size_t f = 0; f < F.size(); ++f) centre[f] = Centroid(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
@@ -267,6 +298,17 @@ TriangleBvh::Hit TriangleBvh::Nearest(const Vec3& p, uint32_t hint) const {
 TriangleBvh::Key TriangleBvh::FaceKey(uint32_t face) const {
   const FaceCorners c = CornersAt(slot_[face]);
   return SortedCorners(c.a, c.b, c.c);
+}
+
+uint32_t TriangleBvh::FaceAtCorner(const Vec3& p) const {
+  const auto& P = surface_.positions;
+  const auto& F = surface_.faces;
+  const size_t mask = corner_table_.size() - 1;
+  for (size_t h = PointHash(p) & mask; corner_table_[h] != UINT32_MAX; h = (h + 1) & mask) {
+    const uint32_t c = corner_table_[h];
+    if (P[F[c / 3][c % 3]] == p) return c / 3;
+  }
+  return UINT32_MAX;
 }
 
 bool TriangleBvh::HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const {
@@ -502,7 +544,9 @@ HausdorffBounds HausdorffDistanceBounds(const TriangleBvh& a_index, const Triang
     for (uint32_t f : open[dir])
       for (uint32_t v : from[dir]->faces[f]) {
         if (corner[dir][v].distance2 >= 0) continue;
-        corner[dir][v] = to[dir]->Nearest(P[v], hint);
+        // A vertex of the other surface is on it: distance 0, no search.
+        const uint32_t at = to[dir]->FaceAtCorner(P[v]);
+        corner[dir][v] = at != UINT32_MAX ? TriangleBvh::Hit{0, at} : to[dir]->Nearest(P[v], hint);
         hint = corner[dir][v].face;
         refiner.SeeDistance(std::sqrt(corner[dir][v].distance2));
       }

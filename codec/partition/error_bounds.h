@@ -66,6 +66,10 @@ class TriangleBvh {
   // Whether some face has exactly the corner positions of {a, b, c} (in
   // any order).
   bool HasFace(const Vec3& a, const Vec3& b, const Vec3& c) const;
+  // A face with a corner at exactly p, or UINT32_MAX: p's nearest face at
+  // distance 0, found without a search (a coarser resolution's vertices are
+  // the full one's, and most full vertices are the coarser one's).
+  uint32_t FaceAtCorner(const Vec3& p) const;
   const TriangleSurface& surface() const { return surface_; }
 
  private:
@@ -102,6 +106,7 @@ class TriangleBvh {
   std::vector<Box> face_boxes_;         // each face's box, in leaf order
   std::vector<NodePair> pairs_;
   std::vector<uint32_t> key_table_;   // hash table of faces by sorted corners; UINT32_MAX: empty
+  std::vector<uint32_t> corner_table_;  // hash table of vertices (as a face with that corner, 3 f + k); UINT32_MAX: empty
 };
 
 struct HausdorffOptions {
