@@ -599,16 +599,9 @@ namespace {
 // values is output once per distinct value (as glTF and Draco's decoder
 // have it), each copy with the vertex's position, per-vertex attributes and
 // input vertex. Faces are walked in the order Mesh() wrote them. Each
-// output vertex keeps its first corner's values (flat, `width` integers a
-// vertex); only a corner that differs from them looks for a copy.
-struct CopyKeyHash {
-  size_t operator()(const std::vector<int32_t>& k) const {
-    size_t h = 0xcbf29ce484222325ull;
-    for (int32_t v : k) h = (h ^ uint32_t(v)) * 0x100000001B3ull;
-    return h;
-  }
-};
-
+// output vertex keeps its values (flat, `width` integers a vertex) and a
+// chain of its copies: a corner walks its vertex's chain (a vertex has few
+// values), without a hash table's cache misses.
 void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vector<AttributeInfo>& attributes,
                            const std::vector<size_t>& record, const std::vector<std::vector<float>*>& attribute_out,
                            DecodedMesh* out) {
@@ -617,11 +610,12 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
   for (size_t a = 0; a < attributes.size(); ++a)
     if (attributes[a].per_corner()) corner.push_back(a), width += attributes[a].components;
   if (corner.empty()) return;
+  constexpr uint32_t kNone = UINT32_MAX;
   const size_t vertex_count = out->vertex_count();
   std::vector<uint8_t> assigned(vertex_count, 0);
-  std::vector<int32_t> first(width * vertex_count);
-  std::unordered_map<std::vector<int32_t>, uint32_t, CopyKeyHash> copies;  // (vertex, values) -> copy
-  std::vector<int32_t> values(width), key;
+  std::vector<int32_t> held(width * vertex_count);      // each output vertex's values
+  std::vector<uint32_t> next_copy(vertex_count, kNone);  // the next copy of the same vertex
+  std::vector<int32_t> values(width);
   auto write_values = [&](uint32_t vertex) {
     size_t at = 0;
     for (size_t a : corner) {
@@ -643,32 +637,32 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
           std::copy_n(&s.attributes.values[record[a]][c * (3 * f + k)], c, &values[at]);
           at += c;
         }
-        int32_t* mine = &first[width * index];
         if (!assigned[index]) {
           assigned[index] = 1;
-          std::copy(values.begin(), values.end(), mine);
+          std::copy(values.begin(), values.end(), &held[width * index]);
           write_values(index);
           continue;
         }
-        if (std::equal(values.begin(), values.end(), mine)) continue;
-        key.assign(1, static_cast<int32_t>(index));
-        key.insert(key.end(), values.begin(), values.end());
-        auto [it, inserted] = copies.emplace(key, 0);
-        if (inserted) {
+        uint32_t v = index, last = index;
+        while (v != kNone && !std::equal(values.begin(), values.end(), &held[width * v])) last = v, v = next_copy[v];
+        if (v == kNone) {
           // A copy of the vertex: position, per-vertex attributes, input vertex.
-          const uint32_t from = index, to = static_cast<uint32_t>(out->vertex_count());
-          it->second = to;
+          const uint32_t from = index;
+          v = static_cast<uint32_t>(out->vertex_count());
+          next_copy[last] = v;
+          next_copy.push_back(kNone);
+          held.insert(held.end(), values.begin(), values.end());
           for (int i = 0; i < 3; ++i) out->positions.push_back(out->positions[3 * size_t(from) + i]);
           if (!out->input_vertex.empty()) out->input_vertex.push_back(out->input_vertex[from]);
           for (size_t a = 0; a < attributes.size(); ++a) {
             std::vector<float>& o = *attribute_out[a];
             const size_t n = attributes[a].output_components();
             o.resize(o.size() + n);
-            if (!attributes[a].per_corner()) std::copy_n(o.data() + n * from, n, o.data() + n * to);
+            if (!attributes[a].per_corner()) std::copy_n(o.data() + n * from, n, o.data() + n * v);
           }
-          write_values(to);
+          write_values(v);
         }
-        index = it->second;
+        index = v;
       }
   }
 }
