@@ -348,6 +348,7 @@ struct Layer {
 enum AttributeKind { kNormal = 1, kColour = 2, kTexCoord = 3 };
 struct Attribute {
   int kind, components, bits;
+  bool per_corner = false;     // domain 1 ("wedges"): a value per face corner, not per vertex
   int64_t max;                 // largest component value: 2^bits - 2 for a normal, else 2^bits - 1
   float origin[2] = {0, 0};    // texture coordinates only
   float range = 0;             // texture coordinates only
@@ -411,7 +412,8 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
       if (a.kind == kColour && a.components != 3 && a.components != 4) Reject("hierarchy: colours with " + std::to_string(a.components) + " components (3 or 4)");
       if (a.kind == kTexCoord && a.components != 2) Reject("hierarchy: texture coordinates with " + std::to_string(a.components) + " components (2)");
       if (a.bits < (a.kind == kNormal ? 2 : 1) || a.bits > 16) Reject("hierarchy: attribute bits out of range");
-      if (domain != 0) Reject("hierarchy: attribute domain not 0 (per vertex)");
+      if (domain > 1) Reject("hierarchy: attribute domain " + std::to_string(domain) + " (0 per vertex, 1 per corner)");
+      a.per_corner = domain == 1;
       a.max = (int64_t(1) << a.bits) - (a.kind == kNormal ? 2 : 1);
       if (a.kind == kTexCoord) {
         a.origin[0] = r.f32();
@@ -515,7 +517,10 @@ using Tri = std::array<uint32_t, 3>;
 struct LeafBase {
   std::vector<Key> keys;  // sorted: local id = index
   std::vector<Tri> faces;
-  std::vector<std::vector<Value>> values;  // v2 section 22: [attribute][local id]
+  std::vector<std::vector<Value>> values;  // v2 section 22: [attribute][local id], per-vertex attributes
+  // v2 section 22, domain 1: [attribute][face] the values of the face's
+  // corners, in the order of the face's vertices (per-corner attributes).
+  std::vector<std::vector<std::array<Value, 3>>> corners;
 };
 
 // v2 section 22: one component of a Draco integer attribute value, of any of
@@ -631,10 +636,11 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     }
   }
   if (!r.done()) Reject("base chunk: trailing bytes");
-  // v2 section 22: a vertex's value; its Draco points (copies) must agree.
+  // v2 section 22: a vertex's value; its Draco points (copies) must agree
+  // for a per-vertex attribute (a per-corner one may differ: a seam).
   std::vector<std::map<Key, Value>> key_values(attribute_count);
   for (size_t a = 0; a < attribute_count; ++a)
-    for (uint32_t i = 0; i < points; ++i) {
+    for (uint32_t i = 0; i < points && !h.attributes[a].per_corner; ++i) {
       auto [it, fresh] = key_values[a].insert({key[i], point_values[a][i]});
       if (!fresh && it->second != point_values[a][i]) Reject("base chunk: two Draco points of one vertex carry different attribute values");
     }
@@ -646,15 +652,23 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     Reject("base chunk: counts differ from the hierarchy");
   std::vector<LeafBase> out(leaves);
   std::vector<std::vector<std::array<Key, 3>>> leaf_faces(leaves);
+  // v2 section 22, per corner: each corner takes the value of the Draco
+  // point that corner of the Draco face names; [leaf][attribute][face].
+  std::vector<std::vector<std::vector<std::array<Value, 3>>>> leaf_corners(
+      leaves, std::vector<std::vector<std::array<Value, 3>>>(attribute_count));
   for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
     std::array<Key, 3> t;
+    std::array<uint32_t, 3> point;
     for (int c = 0; c < 3; ++c) {
-      const uint32_t pi = mesh.face(draco::FaceIndex(f))[c].value();
-      if (pi >= points) Reject("base chunk: face names no point");
-      t[c] = key[pi];
+      point[c] = mesh.face(draco::FaceIndex(f))[c].value();
+      if (point[c] >= points) Reject("base chunk: face names no point");
+      t[c] = key[point[c]];
     }
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) Reject("base chunk: face repeats a vertex");
     leaf_faces[face_leaf[f]].push_back(t);
+    for (size_t a = 0; a < attribute_count; ++a)
+      if (h.attributes[a].per_corner)
+        leaf_corners[face_leaf[f]][a].push_back({point_values[a][point[0]], point_values[a][point[1]], point_values[a][point[2]]});
   }
   // No directed edge (a key followed by a key, cyclically) in two faces.
   std::set<std::pair<Key, Key>> directed;
@@ -676,7 +690,9 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     }
     out[l].values.resize(attribute_count);
     for (size_t a = 0; a < attribute_count; ++a)
-      for (const Key& k : out[l].keys) out[l].values[a].push_back(key_values[a].at(k));
+      if (!h.attributes[a].per_corner)
+        for (const Key& k : out[l].keys) out[l].values[a].push_back(key_values[a].at(k));
+    out[l].corners = std::move(leaf_corners[l]);
     const Layer& want = h.layers[first + l][0];
     if (out[l].keys.size() != want.vertices || out[l].faces.size() != want.faces)
       Reject("base chunk: a leaf's counts differ from the hierarchy");
@@ -697,20 +713,44 @@ struct Leaf {
     TreeProbs vl[5];
     SIntProbs wedge[4], tangent, normal;
   } models;
-  // v2 section 22: every vertex's value of each attribute, [attribute][local
-  // id], and each attribute stream's models component[0..3], carried from
-  // layer to layer like the models above.
+  // v2 section 22: every vertex's value of each per-vertex attribute,
+  // [attribute][local id]; every face corner's value of each per-corner
+  // attribute, [attribute][face] (faces as in `faces`, corners in their
+  // order); and each attribute stream's models, carried from layer to layer
+  // like the models above.
   std::vector<std::vector<Value>> values;
-  std::vector<std::array<SIntProbs, 4>> attribute_models;
+  std::vector<std::vector<std::array<Value, 3>>> corners;
+  struct AttributeModels {
+    SIntProbs component[4];
+    Prob seam_any[2], seam[5], side[2];  // per-corner attributes only
+  };
+  std::vector<AttributeModels> attribute_models;
+};
+
+// v2 section 22, "Per-corner values in layer chunks": face phi_i of a split's
+// fan as an index into Leaf::faces and the slot of vt in it; the face holds
+// vt, r_i and r_(i+1) at slots rot, rot + 1 and rot + 2 (mod 3). Slots keep
+// their corner values when a later split renames their vertex, so a slot
+// recorded while the geometry stream is decoded names the same corner when
+// the attribute stream reaches the split.
+struct FanFace {
+  uint32_t face;
+  int rot;
 };
 
 // v2 section 22: what an attribute stream needs of split j: the split
-// vertex, its ring b_0 = vl, b_1 .. b_w = vr (section 11, step 7), and the
-// ring's Newell normal on grid positions (predictor row 3 of a normal).
+// vertex vs, the new vertex vt, its ring b_0 = vl, b_1 .. b_w = vr (section
+// 11, step 7), the ring's Newell normal on grid positions (predictor row 3
+// of a normal); for per-corner attributes, the fan phi_0 .. phi_(m-1) and
+// the faces S_L (holding vl -> vs) and S_R (holding vs -> vr) with vs's
+// slot in them (face -1: the edge is on the leaf's border).
 struct SplitRing {
-  uint32_t vs;
+  uint32_t vs, vt;
   std::vector<uint32_t> b;
   int64_t newell[3];
+  std::vector<FanFace> fan;
+  long left = -1, right = -1;
+  int left_slot = 0, right_slot = 0;
 };
 
 std::vector<uint32_t> Neighbours(const Leaf& m, uint32_t v) {
@@ -751,9 +791,8 @@ bool Walk(const Leaf& m, uint32_t vs, uint32_t vl, uint64_t w, std::vector<long>
   return next != vl;
 }
 
-// Returns the walk's vertices b_1 .. b_w.
-std::vector<uint32_t> Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w) {
-  std::vector<long> wedge;
+// Returns the walk's vertices b_1 .. b_w; `wedge` gets the faces f_1 .. f_w.
+std::vector<uint32_t> Split(Leaf& m, uint32_t vs, uint32_t vl, uint64_t w, std::vector<long>& wedge) {
   std::vector<uint32_t> thirds;
   if (!Walk(m, vs, vl, w, &wedge, &thirds)) Reject("vsplit: the wedge does not fit");
   const uint32_t vr = thirds.back();
@@ -844,7 +883,8 @@ void DecodeGeometry(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const La
       const uint32_t vl_rank = b <= 4 ? DecodeTree(d, vl[b], b) : d.direct(b);
       if (vl_rank >= nb.size()) reject("layer chunk: vl_rank names no neighbour");
       const uint32_t vl = nb[vl_rank];
-      const std::vector<uint32_t> walk = Split(m, vs, vl, static_cast<uint64_t>(w));  // step 6
+      std::vector<long> wedge_faces;
+      const std::vector<uint32_t> walk = Split(m, vs, vl, static_cast<uint64_t>(w), wedge_faces);  // step 6
       const uint32_t vt = static_cast<uint32_t>(m.q.size() - 1);
       const uint64_t half = static_cast<uint64_t>(w) / 2;          // step 7
       const uint32_t across = half == 0 ? vl : walk[half - 1];
@@ -886,8 +926,24 @@ void DecodeGeometry(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const La
       const int64_t n_a = floor_div(N[ax], t), n_b = floor_div(N[bx], t);
       int64_t nd = floor_div(N[dom], t);
       int64_t coded[3];
-      rings->push_back({vs, {}, {N[0], N[1], N[2]}});
-      rings->back().b.assign(ring.begin() + 1, ring.end());
+      rings->push_back({vs, vt, {}, {N[0], N[1], N[2]}, {}});
+      SplitRing& record = rings->back();
+      record.b.assign(ring.begin() + 1, ring.end());
+      // v2 section 22, the fan: phi_0 = (vt, vs, vl), the wedge (vt in vs's
+      // place), phi_(m-1) = (vs, vt, vr), the last two faces added.
+      const uint32_t added = static_cast<uint32_t>(m.faces.size() - 2);
+      record.fan.push_back({added, 0});
+      for (long f : wedge_faces) {
+        int rot = 0;
+        while (m.faces[f][rot] != vt) ++rot;
+        record.fan.push_back({static_cast<uint32_t>(f), rot});
+      }
+      record.fan.push_back({added + 1, 1});
+      // S_L and S_R: after the split, the only faces with vl -> vs and vs -> vr.
+      record.left = FaceWhereFollows(m, vl, vs);
+      record.right = FaceWhereFollows(m, vs, walk.back());
+      if (record.left >= 0) record.left_slot = (std::find(m.faces[record.left].begin(), m.faces[record.left].end(), vs) - m.faces[record.left].begin());
+      if (record.right >= 0) record.right_slot = (std::find(m.faces[record.right].begin(), m.faces[record.right].end(), vs) - m.faces[record.right].begin());
       for (int c = 0; c < 3; ++c) coded[c] = DecodeSInt(d, c < 2 ? tangent : normal);  // c_0, c_1, c_2
       if (m.q[vs][ax] < pred[ax]) coded[0] = -coded[0];  // oriented by where vs lies
       if (m.q[vs][bx] < pred[bx]) coded[1] = -coded[1];
@@ -950,52 +1006,166 @@ Value OctahedralValue(const std::array<__int128, 3>& unscaled, int64_t h) {
   return {static_cast<int64_t>(a + h), static_cast<int64_t>(b + h), 0, 0};
 }
 
-// v2 section 22: one attribute stream of a layer: a value for each split's
-// new vertex, in the order the geometry stream applied the splits.
-void DecodeAttributeStream(const uint8_t* p, size_t n, const Attribute& rec, const std::vector<SplitRing>& rings,
-                           std::vector<Value>& values, std::array<SIntProbs, 4>& models, const Leaf& m) {
+// v2 section 22: the prediction of a value from a run of ring positions
+// (for a per-vertex attribute, or a per-corner attribute's whole fan: vs,
+// b_0 .. b_w): `s` the value of its first position, `o` that of position
+// 1 + floor((L - 2) / 2), `others` those of positions 1 .. L - 1 (n of them);
+// `newell` is N for a normal's predictor row 3.
+Value Predict(const Attribute& rec, int row, const Value& s, const Value& o, const std::vector<Value>& others,
+              const std::array<__int128, 3>& newell) {
   static const int64_t kWeights[4][3] = {{4, 1, 5}, {5, 5, 0}, {5, 2, 3}, {3, 1, 6}};
+  const int64_t A = kWeights[row][0], B = kWeights[row][1], C = kWeights[row][2];
+  const int64_t count = static_cast<int64_t>(others.size());
+  const int64_t half = rec.max / 2;
+  Value prediction{0, 0, 0, 0};
+  if (rec.kind == kNormal) {
+    std::array<__int128, 3> N = newell;
+    if (row != 3) {
+      const auto vs = OctahedralVector(s, half), vo = OctahedralVector(o, half);
+      std::array<int64_t, 3> sum{0, 0, 0};
+      for (const Value& x : others) {
+        const auto vx = OctahedralVector(x, half);
+        for (int c = 0; c < 3; ++c) sum[c] += vx[c];
+      }
+      for (int c = 0; c < 3; ++c) N[c] = (A * vs[c] + B * vo[c]) * count + C * sum[c];
+    }
+    // "When N = 0, it is vs's value": for a run, its first position's (s).
+    return (N[0] == 0 && N[1] == 0 && N[2] == 0) ? s : OctahedralValue(N, half);
+  }
+  for (int c = 0; c < rec.components; ++c) {
+    int64_t sum = 0;
+    for (const Value& x : others) sum += x[c];
+    prediction[c] = ((A * s[c] + B * o[c]) * count + C * sum + 5 * count) / (10 * count);
+  }
+  return prediction;
+}
+
+// v2 section 22: a value, prediction + sint(component[k]) per component,
+// each in 0 .. max.
+Value DecodeValue(RangeData& d, const Attribute& rec, const Value& prediction, Leaf::AttributeModels& models) {
+  Value value{0, 0, 0, 0};
+  for (int c = 0; c < rec.components; ++c) {
+    value[c] = prediction[c] + DecodeSInt(d, models.component[c]);
+    if (value[c] < 0 || value[c] > rec.max) {
+      if (d.overrun()) Reject("read beyond its end");
+      Reject("a value outside 0 .. " + std::to_string(rec.max));
+    }
+  }
+  return value;
+}
+
+// v2 section 22, "Per-corner values in layer chunks": steps 1 to 6 of one
+// split, on the corner values of the faces as the splits before it left
+// them (`corners`, [face] -> the values at the face's three slots).
+void DecodeCornerSplit(RangeData& d, const Attribute& rec, int row, const SplitRing& split,
+                       std::vector<std::array<Value, 3>>& corners, Leaf::AttributeModels& models, const Leaf& m) {
+  const size_t fan = split.fan.size();  // m = w + 2
+  const size_t w = fan - 2;
+  // at(i, 0) = V(phi_i, vt), at(i, 1) = V(phi_i, r_i), at(i, 2) = V(phi_i, r_(i+1)).
+  auto at = [&](size_t i, int k) -> Value& {
+    const FanFace& f = split.fan[i];
+    return corners[f.face][(f.rot + k) % 3];
+  };
+  std::vector<uint32_t> r{split.vs};  // the ring r_0 = vs, r_i = b_(i-1)
+  r.insert(r.end(), split.b.begin(), split.b.end());
+  // V(phi_i, vt) before, i = 1 .. w: vs's values in the wedge before the split.
+  std::vector<Value> before(fan);
+  for (size_t i = 1; i <= w; ++i) before[i] = at(i, 0);
+  const Value a_s = before[1], b_s = before[w];
+  // Step 1: the rules.
+  at(0, 1) = a_s;
+  at(fan - 1, 2) = b_s;
+  at(0, 2) = at(1, 1);
+  at(fan - 1, 1) = at(w, 2);
+  // Step 2: seam contexts, from the values before the split.
+  std::vector<int> context(fan);
+  context[0] = a_s != b_s;
+  context[1] = split.left < 0 ? 2 : corners[split.left][split.left_slot] != a_s;
+  for (size_t i = 2; i + 2 <= fan; ++i) context[i] = before[i - 1] != before[i];
+  context[fan - 1] = split.right < 0 ? 2 : corners[split.right][split.right_slot] != b_s;
+  // Step 3: seams.
+  const bool some_one = std::find(context.begin(), context.end(), 1) != context.end();
+  const bool any = d.bit(models.seam_any[some_one ? 1 : 0]);
+  std::vector<size_t> starts;  // the seam edges e_i, in increasing order
+  if (any) {
+    for (size_t i = 0; i < fan; ++i)
+      if (d.bit(models.seam[i == 0 ? 3 + context[0] : context[i]])) starts.push_back(i);
+    if (starts.size() < 2) {
+      if (d.overrun()) Reject("read beyond its end");
+      Reject("a split with " + std::to_string(starts.size()) + " seam edge (a seam needs at least two)");
+    }
+  }
+  // Step 4: groups, each with its run of ring positions and one value.
+  const bool whole = !any;
+  if (whole) starts = {0};
+  for (size_t g = 0; g < starts.size(); ++g) {
+    const size_t a = starts[g];
+    const size_t faces = whole ? fan : (starts[(g + 1) % starts.size()] + fan - a) % fan;
+    const size_t length = whole ? fan : faces + 1;  // L, the run's positions
+    std::vector<Value> run;
+    for (size_t k = 0; k < length; ++k) {
+      const size_t p = (a + k) % fan;
+      const bool last = !whole && k + 1 == length;
+      run.push_back(p == 1 ? at(1, 1) : p == fan - 1 ? at(w, 2) : last ? at((p + fan - 1) % fan, 2) : at(p, 1));
+    }
+    std::array<__int128, 3> N{0, 0, 0};
+    if (rec.kind == kNormal && row == 3 && fan <= 32768) {
+      const auto& t = m.q[split.vt];
+      for (size_t k = 0; k < faces; ++k) {
+        const auto& p = m.q[r[(a + k) % fan]];
+        const auto& q = m.q[r[(a + k + 1) % fan]];
+        const int64_t u[3] = {p[0] - t[0], p[1] - t[1], p[2] - t[2]}, v[3] = {q[0] - t[0], q[1] - t[1], q[2] - t[2]};
+        N[0] += u[1] * v[2] - u[2] * v[1];
+        N[1] += u[2] * v[0] - u[0] * v[2];
+        N[2] += u[0] * v[1] - u[1] * v[0];
+      }
+    }
+    const std::vector<Value> others(run.begin() + 1, run.end());
+    const Value value = DecodeValue(d, rec, Predict(rec, row, run[0], run[1 + (length - 2) / 2], others, N), models);
+    for (size_t k = 0; k < faces; ++k) at((a + k) % fan, 0) = value;
+  }
+  // Step 5: the sides, vl's corner of phi_0 and vr's of phi_(m-1).
+  if (at(0, 2) != at(0, 0) && d.bit(models.side[0])) at(0, 2) = at(0, 0);
+  if (at(fan - 1, 1) != at(fan - 1, 0) && d.bit(models.side[1])) at(fan - 1, 1) = at(fan - 1, 0);
+  // Step 6: undoing the split must give vs back its values in the wedge.
+  const Value a2 = at(0, 1), b2 = at(fan - 1, 2);
+  size_t J = w;
+  for (size_t i = 2; i <= w; ++i)
+    if (at(i - 1, 0) != at(i, 0)) {
+      J = i;
+      break;
+    }
+  for (size_t i = 1; i <= w; ++i) {
+    const Value& restored = (a2 == b2 || i < J) ? a2 : b2;
+    if (restored != before[i]) {
+      if (d.overrun()) Reject("read beyond its end");
+      Reject("undoing a split would not restore vs's value in wedge face " + std::to_string(i) + " of " + std::to_string(w));
+    }
+  }
+}
+
+// v2 section 22: one attribute stream of a layer: for each split, in the
+// order the geometry stream applied them, a value for its new vertex (per
+// vertex) or its fan's corners (per corner).
+void DecodeAttributeStream(const uint8_t* p, size_t n, const Attribute& rec, const std::vector<SplitRing>& rings,
+                           std::vector<Value>& values, std::vector<std::array<Value, 3>>& corners,
+                           Leaf::AttributeModels& models, const Leaf& m) {
   RangeData d(p, n);
   const int row = static_cast<int>(d.direct(2));
-  const int64_t A = kWeights[row][0], B = kWeights[row][1], C = kWeights[row][2];
-  const int64_t half = rec.max / 2;
+  if (rec.per_corner) corners.resize(m.faces.size(), {Value{0, 0, 0, 0}, Value{0, 0, 0, 0}, Value{0, 0, 0, 0}});
   for (const SplitRing& split : rings) {
-    const int64_t count = static_cast<int64_t>(split.b.size());  // n = w + 1
-    const uint32_t across = split.b[(split.b.size() - 1) / 2];     // b_floor(w/2)
-    Value prediction{0, 0, 0, 0};
-    if (rec.kind == kNormal) {
-      std::array<__int128, 3> N{0, 0, 0};
-      if (row == 3) {
-        for (int c = 0; c < 3; ++c) N[c] = split.newell[c];
-      } else {
-        const auto vs = OctahedralVector(values[split.vs], half), vo = OctahedralVector(values[across], half);
-        std::array<int64_t, 3> sum{0, 0, 0};
-        for (uint32_t x : split.b) {
-          const auto vx = OctahedralVector(values[x], half);
-          for (int c = 0; c < 3; ++c) sum[c] += vx[c];
-        }
-        for (int c = 0; c < 3; ++c) N[c] = (A * vs[c] + B * vo[c]) * count + C * sum[c];
-      }
-      prediction = (N[0] == 0 && N[1] == 0 && N[2] == 0) ? values[split.vs] : OctahedralValue(N, half);
+    if (rec.per_corner) {
+      DecodeCornerSplit(d, rec, row, split, corners, models, m);
     } else {
-      for (int c = 0; c < rec.components; ++c) {
-        int64_t sum = 0;
-        for (uint32_t x : split.b) sum += values[x][c];
-        prediction[c] = ((A * values[split.vs][c] + B * values[across][c]) * count + C * sum + 5 * count) / (10 * count);
-      }
+      std::vector<Value> others;
+      for (uint32_t x : split.b) others.push_back(values[x]);
+      std::array<__int128, 3> N{split.newell[0], split.newell[1], split.newell[2]};
+      const uint32_t across = split.b[(split.b.size() - 1) / 2];  // b_floor(w/2)
+      values.push_back(DecodeValue(d, rec, Predict(rec, row, values[split.vs], values[across], others, N), models));
     }
-    Value value{0, 0, 0, 0};
-    for (int c = 0; c < rec.components; ++c) {
-      value[c] = prediction[c] + DecodeSInt(d, models[c]);
-      if (value[c] < 0 || value[c] > rec.max) {
-        if (d.overrun()) Reject("read beyond its end");
-        Reject("a value outside 0 .. " + std::to_string(rec.max));
-      }
-    }
-    values.push_back(value);
     if (d.overrun()) Reject("read beyond its end");
   }
-  if (values.size() != m.q.size()) Reject("values and vertices disagree");
+  if (!rec.per_corner && values.size() != m.q.size()) Reject("values and vertices disagree");
   d.end();
 }
 
@@ -1027,7 +1197,8 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
   static const char* const kKindNames[] = {"", "normal", "colour", "texture coordinate"};
   for (size_t a = 0; a < h.attributes.size(); ++a) {
     try {
-      DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.attribute_models[a], m);
+      DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.corners[a],
+                            m.attribute_models[a], m);
     } catch (const Rejected& r) {
       Reject(std::string(kKindNames[h.attributes[a].kind]) + " stream: " + r.why);
     }
@@ -1076,8 +1247,11 @@ std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vect
       for (int k = 0; k < 3; ++k) {
         for (int a = 0; a < 3; ++a)
           c[k].push_back(bits(static_cast<float>(h.origin[a] + static_cast<double>(m.q[t[k]][a]) * h.step)));
-        for (size_t a = 0; a < h.attributes.size(); ++a)
-          for (float f : DecodedValue(h.attributes[a], m.values[a][t[k]])) c[k].push_back(bits(f));
+        for (size_t a = 0; a < h.attributes.size(); ++a) {
+          // A per-corner attribute's value at this corner (face, slot k).
+          const Value& value = h.attributes[a].per_corner ? m.corners[a][&t - m.faces.data()][k] : m.values[a][t[k]];
+          for (float f : DecodedValue(h.attributes[a], value)) c[k].push_back(bits(f));
+        }
       }
       std::array<std::vector<uint32_t>, 3> best = c;
       for (int r = 1; r < 3; ++r) best = std::min(best, {c[r], c[(r + 1) % 3], c[(r + 2) % 3]});
@@ -1164,6 +1338,7 @@ bool InstallBases(const Source& s, uint64_t node, const std::vector<int>& select
     m.faces = bases[i].faces;
     m.base_faces = bases[i].faces;
     m.values = bases[i].values;
+    m.corners = bases[i].corners;
     has[first + i] = true;
   }
   return true;
