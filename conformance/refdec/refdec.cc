@@ -5,7 +5,7 @@
 // production decoder (codec/, bitstream/). It uses Draco only where the spec
 // does: for base meshes (section 10) and their attributes (v2 section 22),
 // and for symbol streams (section 5.1). Spec passages it had to read one way
-// of several are in FINDINGS.md (issue 15).
+// of several are in findings-*.md (issue 15).
 //
 // It aims at clarity, not speed: it decodes a selection and prints the
 // canonical hash of the result (section 13).
