@@ -1554,6 +1554,28 @@ void WedgeVectors() {
   Valid("wedges_one_leaf.vdpm", Encode(vdpm::shapes::SeamedSphere(16, 10), 1, 0, 10, 6),
         "the same with one leaf, six layers, 10-bit grid: every split's seam bits, groups and side bits in one chain");
   ValidStreams("wedges_seam_and_flat_normals", seams, "streams of wedges_seam_and_flat_normals.vdpm");
+  {
+    // RGBA colours per corner: each face of the northern half one colour of
+    // its own (from its index), the southern half smooth.
+    vdpm::Mesh m = vdpm::shapes::SeamedSphere(20, 12);
+    m.normals = {};
+    m.colors.components = 4;
+    for (size_t f = 0; f < m.triangles.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const vdpm::Vec3& p = m.positions[m.triangles[f][k]];
+        double z = 0;
+        for (int j = 0; j < 3; ++j) z += m.positions[m.triangles[f][j]][2] / 3;
+        m.colors.corners.push_back(static_cast<uint32_t>(m.colors.values.size() / 4));
+        const bool flat = z > 0;
+        m.colors.values.push_back(float(flat ? (f % 7) / 6.0 : 0.5 + 0.5 * p[0]));
+        m.colors.values.push_back(float(flat ? (f % 5) / 4.0 : 0.5 + 0.5 * p[1]));
+        m.colors.values.push_back(float(flat ? (f % 3) / 2.0 : 0.5 + 0.5 * p[2]));
+        m.colors.values.push_back(0.75f);
+      }
+    Valid("wedges_colours.vdpm", Encode(m, 2, 1, 11, 4),
+          "per-corner RGBA colours (a colour of its own per face in the northern half) and texture coordinates with "
+          "a seam, K=2 L=1, 11-bit grid");
+  }
   const Parts p = Split(seams);
   {
     Parts q = p;
