@@ -527,6 +527,8 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
   std::vector<const int32_t*> run;
   std::vector<int32_t> coarse, group_value;
   int32_t pred[4];
+  CornerStreamFault fault = planned ? planned->fault : CornerStreamFault::kNone;
+  bool faulted = false;  // the fault is written: the encoder's own checks stop
   auto fail = [&](const std::string& what) -> Status {
     if constexpr (kDecode)
       if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
@@ -556,6 +558,22 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
     } else {
       for (size_t i = 0; i < m; ++i)
         seams += seam[i] = !SameValue(fine + size_t(c) * (i == 0 ? m - 1 : i - 1), fine + size_t(c) * i, c);
+      if (fault == CornerStreamFault::kOneSeam) {  // a vector writer's: one seam only
+        seam.assign(m, 0);
+        seam[0] = 1;
+        seams = 1;
+        fault = CornerStreamFault::kNone, faulted = true;
+      } else if (fault == CornerStreamFault::kUndoMismatch && m >= 5 &&
+                 !SameValue(At(values, c, fan[1]), At(values, c, fan[m - 2]), c)) {
+        // A seam at e_2 or e_3 moved to the other: vt's values in the wedge
+        // then put the undo's boundary J elsewhere than vs had it.
+        const size_t j = seam[2] != seam[3] ? (seam[2] ? 2 : 3) : 0;
+        if (j) {
+          seam[j] = 0;
+          seam[j == 2 ? 3 : 2] = 1;
+          fault = CornerStreamFault::kNone, faulted = true;
+        }
+      }
       rc.Bit(models->seam_any[any_context], seams > 0);
       if (seams)
         for (size_t i = 0; i < m; ++i) rc.Bit(models->seam[SeamModel(i, ctx[i])], seam[i]);
@@ -602,7 +620,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       }
       if (take_vt) std::copy_n(At(values, c, face_vt), c, At(values, c, corner));
     }
-    if (!UndoRestores(c, fan, m, values, coarse))
+    if (!faulted && !UndoRestores(c, fan, m, values, coarse))
       return fail(std::string(info.name()) + ": the values a split leaves at vs are not those undoing it restores");
   }
   return Status();

@@ -162,9 +162,15 @@ void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings
 // vertex's values in its fan's faces (fan order, `components` integers
 // each), then vl's value in (vt, vs, vl) and vr's in (vs, vt, vr):
 // `fan_values[fan_start[tag] ..]`, m + 2 values.
+// For writing invalid conformance vectors only: a rule of section 22 the
+// stream breaks at its first split where it can (kOneSeam: `any` then one
+// seam bit; kUndoMismatch: a seam moved inside the wedge, so that undoing
+// the split would not restore vs's values).
+enum class CornerStreamFault { kNone, kOneSeam, kUndoMismatch };
 struct PlannedFanValues {
   std::vector<uint32_t> fan_start;
   std::vector<int32_t> fan_values;
+  CornerStreamFault fault = CornerStreamFault::kNone;
 };
 StatusOr<std::vector<uint8_t>> EncodeCornerAttributeStream(const AttributeInfo& info, const LayerRings& rings,
                                                            const PlannedFanValues& planned,

@@ -265,6 +265,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
         }
       }
     };
+    if (!corner_attributes.empty()) leaf_attributes.planned[corner_attributes[0]].fault = options.corner_fault;
     uint32_t next_tag = 0;
     for (size_t input_id = 0; input_id < local.size(); ++input_id)
       if (local[input_id] != UINT32_MAX) set_values(local[input_id], plan.vertices[input_id]);

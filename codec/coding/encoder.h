@@ -53,6 +53,9 @@ struct EncodeOptions {
   // way), to compare with its estimates. Version 2 always computes the
   // bounds: its errors are them.
   bool compute_error_bounds = false;
+  // For writing invalid conformance vectors only: the first per-corner
+  // attribute's layer streams break a rule of section 22 (attributes.h).
+  CornerStreamFault corner_fault = CornerStreamFault::kNone;
 };
 
 struct EncodeReport {

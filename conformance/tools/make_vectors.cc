@@ -1592,6 +1592,34 @@ void WedgeVectors() {
             "wedges_seam_and_flat_normals.vdpm with the texture coordinate record's domain 1 -> 0: the base's "
             "Draco points of a seam vertex carry different values, which a per-vertex attribute forbids (section 22)");
   }
+  // Section 22's two per-corner MUSTs, each alone: streams an encoder
+  // writes with the rule broken at one split of each layer.
+  struct Fault {
+    const char* name;
+    vdpm::CornerStreamFault fault;
+    const char* error;
+    const char* what;
+  };
+  const Fault faults[] = {
+      {"wedge_one_seam.vdpm", vdpm::CornerStreamFault::kOneSeam, "fewer than two seams",
+       "a split whose normals stream says `any` then sets one seam bit only (section 22, step 3: fewer than two "
+       "seams round a closed fan)"},
+      {"wedge_undo_mismatch.vdpm", vdpm::CornerStreamFault::kUndoMismatch, "not those undoing it restores",
+       "a split whose new vertex's seam inside the wedge is moved by one face, so that undoing it would give vs "
+       "other values than it had (section 22, step 6)"},
+  };
+  for (const Fault& f : faults) {
+    vdpm::EncodeOptions o;
+    o.format_version = g_version;
+    o.k = 2;
+    o.levels = 2;
+    o.max_layers = 4;
+    o.corner_fault = f.fault;
+    vdpm::EncodeReport report;
+    auto bytes = vdpm::EncodeMesh(vdpm::shapes::SeamedSphere(24, 16), o, &report);
+    if (!bytes.ok()) Die(bytes.status().message());
+    Invalid(f.name, bytes.value(), f.error, std::string("wedges_seam_and_flat_normals.vdpm's mesh with ") + f.what);
+  }
   {
     const Parts v = Split(Encode(AttributedSphere(true, 0, false), 2, 1, 10, 3));
     Parts q = v;
