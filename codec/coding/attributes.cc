@@ -478,11 +478,11 @@ bool UndoRestores(int c, const uint32_t* fan, size_t m, std::vector<int32_t>& va
 void SplitCornerRules(int c, const uint32_t* fan, size_t m, std::vector<int32_t>* values) {
   std::vector<int32_t>& v = *values;
   // vs in (vt, vs, vl) and (vs, vt, vr): vs's values in the first and last wedge faces.
-  std::copy_n(At(v, c, fan[1]), c, At(v, c, NextCorner(fan[0])));
-  std::copy_n(At(v, c, fan[m - 2]), c, At(v, c, PrevCorner(fan[m - 1])));
+  CopyValue(At(v, c, fan[1]), c, At(v, c, NextCorner(fan[0])));
+  CopyValue(At(v, c, fan[m - 2]), c, At(v, c, PrevCorner(fan[m - 1])));
   // vl in (vt, vs, vl): vl's in the first wedge face; vr likewise in the last.
-  std::copy_n(At(v, c, NextCorner(fan[1])), c, At(v, c, PrevCorner(fan[0])));
-  std::copy_n(At(v, c, PrevCorner(fan[m - 2])), c, At(v, c, NextCorner(fan[m - 1])));
+  CopyValue(At(v, c, NextCorner(fan[1])), c, At(v, c, PrevCorner(fan[0])));
+  CopyValue(At(v, c, PrevCorner(fan[m - 2])), c, At(v, c, NextCorner(fan[m - 1])));
 }
 
 void UndoCornerSplit(int c, const uint32_t* fan, size_t m, std::vector<int32_t>* values, std::vector<int32_t>* saved) {
@@ -492,18 +492,18 @@ void UndoCornerSplit(int c, const uint32_t* fan, size_t m, std::vector<int32_t>*
     saved->insert(saved->end(), At(v, c, corner), At(v, c, corner) + c);
   const int32_t* fine = saved->data() + saved->size() - size_t(c) * (m + 2);
   int32_t a_s[4], b_s[4];
-  std::copy_n(At(v, c, NextCorner(fan[0])), c, a_s);
-  std::copy_n(At(v, c, PrevCorner(fan[m - 1])), c, b_s);
+  CopyValue(At(v, c, NextCorner(fan[0])), c, a_s);
+  CopyValue(At(v, c, PrevCorner(fan[m - 1])), c, b_s);
   CoarseWedgeValues(
       c, m, a_s, b_s, [&](size_t i) { return fine + size_t(c) * i; },
-      [&](size_t i, const int32_t* value) { std::copy_n(value, c, At(v, c, fan[i])); });
+      [&](size_t i, const int32_t* value) { CopyValue(value, c, At(v, c, fan[i])); });
 }
 
 void RedoCornerSplit(int c, const uint32_t* fan, size_t m, const int32_t* saved, std::vector<int32_t>* values) {
   SplitCornerRules(c, fan, m, values);
-  for (size_t i = 0; i < m; ++i) std::copy_n(saved + size_t(c) * i, c, At(*values, c, fan[i]));
-  std::copy_n(saved + size_t(c) * m, c, At(*values, c, PrevCorner(fan[0])));
-  std::copy_n(saved + size_t(c) * (m + 1), c, At(*values, c, NextCorner(fan[m - 1])));
+  for (size_t i = 0; i < m; ++i) CopyValue(saved + size_t(c) * i, c, At(*values, c, fan[i]));
+  CopyValue(saved + size_t(c) * m, c, At(*values, c, PrevCorner(fan[0])));
+  CopyValue(saved + size_t(c) * (m + 1), c, At(*values, c, NextCorner(fan[m - 1])));
 }
 
 namespace {
@@ -542,8 +542,8 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
     const int32_t* fine = nullptr;  // encoder: vt's values, fan order
     if constexpr (!kDecode) fine = planned->fan_values.data() + planned->fan_start[rings.tags[j]];
     SplitCornerRules(c, fan, m, corner_values);
-    coarse.clear();
-    for (size_t i = 1; i + 1 < m; ++i) coarse.insert(coarse.end(), At(values, c, fan[i]), At(values, c, fan[i]) + c);
+    coarse.resize(size_t(c) * (m - 2));
+    for (size_t i = 1; i + 1 < m; ++i) CopyValue(At(values, c, fan[i]), c, &coarse[size_t(c) * (i - 1)]);
     SeamContexts(c, fan, m, rings.side_corners[2 * j], rings.side_corners[2 * j + 1], values, &ctx);
     bool any_context = false;
     for (uint8_t x : ctx) any_context = any_context || x == 1;
@@ -599,7 +599,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
         const int32_t* want = fine + size_t(c) * g.first;
         for (int k = 0; k < c; ++k) rc.SInt(models->component[k], want[k] - pred[k]), value[k] = want[k];
       }
-      for (size_t t = 0; t < g.faces; ++t) std::copy_n(value, c, At(values, c, fan[(g.first + t) % m]));
+      for (size_t t = 0; t < g.faces; ++t) CopyValue(value, c, At(values, c, fan[(g.first + t) % m]));
     }
     // vl's corner in (vt, vs, vl), and vr's in (vs, vt, vr): the value beside
     // it in the wedge (as SplitCornerRules set it) or, where that differs
@@ -618,7 +618,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
         take_vt = !SameValue(want, At(values, c, corner), c);
         rc.Bit(models->side[side], take_vt);
       }
-      if (take_vt) std::copy_n(At(values, c, face_vt), c, At(values, c, corner));
+      if (take_vt) CopyValue(At(values, c, face_vt), c, At(values, c, corner));
     }
     if (!faulted && !UndoRestores(c, fan, m, values, coarse))
       return fail(std::string(info.name()) + ": the values a split leaves at vs are not those undoing it restores");

@@ -74,6 +74,24 @@ void DequantizeAttribute(const AttributeInfo& info, const int32_t* coded, float*
 // (range: the larger side; 1 when every value is equal).
 AttributeInfo FitTexCoords(const std::vector<float>& uv, int bits);
 
+// A value's integers copied and compared (at most 4 components): unrolled,
+// since a per-split copy of 2 to 4 integers through memmove or memcmp costs
+// more than the work it serves (the engine's decode: 6% of it).
+inline void CopyValue(const int32_t* from, int components, int32_t* to) {
+  switch (components) {
+    case 4: to[3] = from[3]; [[fallthrough]];
+    case 3: to[2] = from[2]; [[fallthrough]];
+    case 2: to[1] = from[1]; [[fallthrough]];
+    case 1: to[0] = from[0]; [[fallthrough]];
+    default: break;
+  }
+}
+inline bool SameIntegers(const int32_t* a, const int32_t* b, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
 // Octahedral mapping in exact integers (spec section 22): a nonzero integer
 // vector to (u, v) in 0 .. M (M even), and (u, v) to the integer vector
 // with |x| + |y| + |z| = M / 2 it stands for.

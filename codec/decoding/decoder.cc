@@ -634,7 +634,7 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
         size_t at = 0;
         for (size_t a : corner) {
           const size_t c = attributes[a].components;
-          std::copy_n(&s.attributes.values[record[a]][c * (3 * f + k)], c, &values[at]);
+          CopyValue(&s.attributes.values[record[a]][c * (3 * f + k)], static_cast<int>(c), &values[at]);
           at += c;
         }
         if (!assigned[index]) {
@@ -644,7 +644,7 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
           continue;
         }
         uint32_t v = index, last = index;
-        while (v != kNone && !std::equal(values.begin(), values.end(), &held[width * v])) last = v, v = next_copy[v];
+        while (v != kNone && !SameIntegers(values.data(), &held[width * v], width)) last = v, v = next_copy[v];
         if (v == kNone) {
           // A copy of the vertex: position, per-vertex attributes, input vertex.
           const uint32_t from = index;
