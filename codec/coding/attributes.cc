@@ -609,16 +609,41 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
     for (int side = 0; side < 2; ++side) {
       const uint32_t face_vt = side == 0 ? fan[0] : fan[m - 1];
       const uint32_t corner = side == 0 ? PrevCorner(fan[0]) : NextCorner(fan[m - 1]);
-      if (SameValue(At(values, c, corner), At(values, c, face_vt), c)) continue;
-      uint32_t take_vt;
+      const int32_t* beside = At(values, c, corner);  // step 1's: the wedge face's value beside it
+      // The alternatives, in order: the value across the edge from vs in
+      // S_L (S_R), then vt's own in the face; each only if it differs from
+      // those before it.
+      const int32_t* alternative[2];
+      int alternatives = 0;
+      const uint32_t across = rings.side_corners[2 * j + side];
+      if (across != LayerRings::kNoCorner) {
+        const int32_t* x = At(values, c, side == 0 ? PrevCorner(across) : NextCorner(across));
+        if (!SameValue(x, beside, c)) alternative[alternatives++] = x;
+      }
+      const int32_t* own = At(values, c, face_vt);
+      if (!SameValue(own, beside, c) && (alternatives == 0 || !SameValue(own, alternative[0], c)))
+        alternative[alternatives++] = own;
+      if (alternatives == 0) continue;
+      uint32_t change, pick = 0;
       if constexpr (kDecode) {
-        take_vt = rc.Bit(models->side[side]);
+        change = rc.Bit(models->side[side]);
+        if (change && alternatives == 2) pick = rc.Bit(models->side_which[side]);
       } else {
         const int32_t* want = planned->fan_values.data() + planned->fan_start[rings.tags[j]] + size_t(c) * (m + side);
-        take_vt = !SameValue(want, At(values, c, corner), c);
-        rc.Bit(models->side[side], take_vt);
+        change = !SameValue(want, beside, c);
+        rc.Bit(models->side[side], change);
+        if (change) {
+          pick = SameValue(want, alternative[0], c) ? 0 : 1;
+          if (pick == 1 && (alternatives < 2 || !SameValue(want, alternative[1], c))) {
+            // Past a vector writer's fault the values are not the planned
+            // ones: anything decodable will do.
+            if (!faulted) return Status::Error(std::string(info.name()) + ": a split's side value is none the format can code");
+            pick = 0;
+          }
+          if (alternatives == 2) rc.Bit(models->side_which[side], pick);
+        }
       }
-      if (take_vt) CopyValue(At(values, c, face_vt), c, At(values, c, corner));
+      if (change) CopyValue(alternative[pick], c, At(values, c, corner));
     }
     if (!faulted && !UndoRestores(c, fan, m, values, coarse))
       return fail(std::string(info.name()) + ": the values a split leaves at vs are not those undoing it restores");

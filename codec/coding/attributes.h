@@ -108,9 +108,11 @@ struct AttributeModels {
   // on the leaf's border), models 3 and 4 for the edge vt - vs.
   BitModel seam_any[2];
   BitModel seam[5];
-  // Whether vl (side 0) and vr (side 1) take, in the split's new faces, the
-  // new vertex's value there rather than the one beside them.
+  // Whether vl (side 0) and vr (side 1) take, in the split's new faces,
+  // another value than the one beside them in the wedge; and which, where
+  // there are two (the one across from vs, or the new vertex's own).
   BitModel side[2];
+  BitModel side_which[2];
 };
 
 // The splits of one layer as the attribute streams see them: for split i,

@@ -346,17 +346,20 @@ class Simplifier {
     const size_t m = fan_.size(), w = m - 2;
     // (v0, v1, vl) holds v1 -> vl, (v1, v0, vr) vr -> v1: border edges when
     // no face has them the other way.
-    const bool left_border = FaceWithDirectedEdge(c.vl, c.v1) == UINT32_MAX;
-    const bool right_border = FaceWithDirectedEdge(c.v1, c.vr) == UINT32_MAX;
+    const uint32_t left_face = FaceWithDirectedEdge(c.vl, c.v1), right_face = FaceWithDirectedEdge(c.v1, c.vr);
+    const bool left_border = left_face == UINT32_MAX, right_border = right_face == UINT32_MAX;
     for (size_t a = 0; a < cid_.size(); ++a) {
       // The split gives vl and vr, in its new faces, their values beside them
-      // or the new vertex's there; only the first along the leaf's border,
-      // so that the values each side of a border edge never change (a
-      // neighbouring leaf at any resolution meets them without a crack).
+      // in the wedge, across from vs, or the new vertex's there; only the
+      // first along the leaf's border, so that the values each side of a
+      // border edge never change (a neighbouring leaf at any resolution
+      // meets them without a crack).
       const uint32_t l = Id(a, fl, c.vl), r = Id(a, fr, c.vr);
-      const bool l_beside = l == Id(a, fan_[1], c.vl), r_beside = r == Id(a, fan_[w], c.vr);
-      if (!l_beside && (l != Id(a, fl, c.v0) || left_border)) return false;
-      if (!r_beside && (r != Id(a, fr, c.v0) || right_border)) return false;
+      const bool l_ok = l == Id(a, fan_[1], c.vl) ||
+                        (!left_border && (l == Id(a, left_face, c.vl) || l == Id(a, fl, c.v0)));
+      const bool r_ok = r == Id(a, fan_[w], c.vr) ||
+                        (!right_border && (r == Id(a, right_face, c.vr) || r == Id(a, fr, c.v0)));
+      if (!l_ok || !r_ok) return false;
       const uint32_t as = Id(a, fl, c.v1), bs = Id(a, fr, c.v1);
       if (w == 1 && as != bs) return false;
       size_t seams = 0, other = 0;

@@ -722,7 +722,7 @@ struct Leaf {
   std::vector<std::vector<std::array<Value, 3>>> corners;
   struct AttributeModels {
     SIntProbs component[4];
-    Prob seam_any[2], seam[5], side[2];  // per-corner attributes only
+    Prob seam_any[2], seam[5], side[2], side_which[2];  // per-corner attributes only
   };
   std::vector<AttributeModels> attribute_models;
 };
@@ -1124,9 +1124,25 @@ void DecodeCornerSplit(RangeData& d, const Attribute& rec, int row, const SplitR
     const Value value = DecodeValue(d, rec, Predict(rec, row, run[0], run[1 + (length - 2) / 2], others, N), models);
     for (size_t k = 0; k < faces; ++k) at((a + k) % fan, 0) = value;
   }
-  // Step 5: the sides, vl's corner of phi_0 and vr's of phi_(m-1).
-  if (at(0, 2) != at(0, 0) && d.bit(models.side[0])) at(0, 2) = at(0, 0);
-  if (at(fan - 1, 1) != at(fan - 1, 0) && d.bit(models.side[1])) at(fan - 1, 1) = at(fan - 1, 0);
+  // Step 5: the sides, vl's corner of phi_0 and vr's of phi_(m-1). The
+  // alternatives to D (step 1's value): X, the value across from vs in
+  // S_L (vl's slot follows x's) or S_R (vr's slot follows vs's), then Y,
+  // vt's own in the face; each only if it differs from those before it.
+  for (int side = 0; side < 2; ++side) {
+    Value& corner = side == 0 ? at(0, 2) : at(fan - 1, 1);
+    const Value D = corner, own = side == 0 ? at(0, 0) : at(fan - 1, 0);
+    std::vector<Value> alternatives;
+    const int face = side == 0 ? split.left : split.right;
+    if (face >= 0) {
+      const int slot = side == 0 ? (split.left_slot + 2) % 3 : (split.right_slot + 1) % 3;
+      const Value X = corners[face][slot];
+      if (X != D) alternatives.push_back(X);
+    }
+    if (own != D && (alternatives.empty() || own != alternatives[0])) alternatives.push_back(own);
+    if (alternatives.empty() || !d.bit(models.side[side])) continue;
+    const size_t pick = alternatives.size() == 2 ? d.bit(models.side_which[side]) : 0;
+    corner = alternatives[pick];
+  }
   // Step 6: undoing the split must give vs back its values in the wedge.
   const Value a2 = at(0, 1), b2 = at(fan - 1, 2);
   size_t J = w;
