@@ -207,3 +207,65 @@ TEST(Wedges, PerVertexOnRequestKeepsTheFirstCornerAndWarns) {
 
 }  // namespace
 }  // namespace vdpm
+
+namespace vdpm {
+namespace {
+
+TEST(Wedges, AVertexWithAValuePerFaceIsOutputOncePerValue) {
+  // A cone's apex in 200 faces, each of its corners there a texture
+  // coordinate of its own: past the decoder's chain of 16 copies a vertex's
+  // further copies are found in a table (linear work, one output vertex
+  // per distinct value all the same).
+  constexpr int kFaces = 200;
+  Mesh m;
+  m.positions.push_back({0, 0, 1});
+  m.positions.push_back({0, 0, -1});
+  for (int i = 0; i < kFaces; ++i) {
+    const double a = 2 * 3.14159265358979 * i / kFaces;
+    m.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  m.texcoords.components = 2;
+  auto corner = [&](float u, float v) {
+    m.texcoords.corners.push_back(static_cast<uint32_t>(m.texcoords.values.size() / 2));
+    m.texcoords.values.push_back(u);
+    m.texcoords.values.push_back(v);
+  };
+  for (int i = 0; i < kFaces; ++i) {
+    const uint32_t a = 2 + i, b = 2 + (i + 1) % kFaces;
+    m.triangles.push_back({0, a, b});  // apex: a value per face
+    corner(float(i) / kFaces, 1);
+    corner(float(i) / kFaces, 0.5f);
+    corner(float(i + 1) / kFaces, 0.5f);
+    m.triangles.push_back({1, b, a});  // the other apex: one value
+    corner(0.5f, 0);
+    corner(float(i + 1) / kFaces, 0.5f);
+    corner(float(i) / kFaces, 0.5f);
+  }
+  EncodeOptions options;
+  options.k = 1;
+  options.levels = 0;
+  options.simplify.max_passes = 0;  // everything in the base
+  EncodeReport report;
+  auto file = EncodeMesh(m, options, &report);
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  auto dec = Decoder::Open(std::make_unique<MemorySource>(file->data(), file->size()));
+  ASSERT_TRUE(dec.ok());
+  ASSERT_TRUE(dec.value()->Select({0}).ok());
+  const DecodedMesh out = dec.value()->Mesh();
+  // The apex once per face; the other apex once; each rim vertex once per
+  // distinct value its corners have (u = i / kFaces at v = 0.5, the same in
+  // all four of its corners, except where the wrap makes u = 1 vs 0).
+  size_t apex = 0;
+  std::set<std::vector<float>> distinct;
+  for (size_t v = 0; v < out.vertex_count(); ++v) {
+    apex += out.positions[3 * v + 2] > 0.5f;
+    distinct.insert({out.positions[3 * v], out.positions[3 * v + 1], out.positions[3 * v + 2], out.texcoords[2 * v],
+                     out.texcoords[2 * v + 1]});
+  }
+  EXPECT_EQ(apex, size_t(kFaces));
+  EXPECT_EQ(distinct.size(), out.vertex_count());
+  EXPECT_EQ(out.face_count(), size_t(2 * kFaces));
+}
+
+}  // namespace
+}  // namespace vdpm

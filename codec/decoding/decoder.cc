@@ -615,6 +615,8 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
   std::vector<uint8_t> assigned(vertex_count, 0);
   std::vector<int32_t> held(width * vertex_count);      // each output vertex's values
   std::vector<uint32_t> next_copy(vertex_count, kNone);  // the next copy of the same vertex
+  constexpr size_t kChainCopies = 16;
+  std::map<std::vector<int32_t>, uint32_t> far_copies;  // (vertex, values) -> copy, past a chain's kChainCopies
   std::vector<int32_t> values(width);
   auto write_values = [&](uint32_t vertex) {
     size_t at = 0;
@@ -643,13 +645,32 @@ void SplitVerticesByCorner(const std::vector<LeafState>& leaves, const std::vect
           write_values(index);
           continue;
         }
-        uint32_t v = index, last = index;
-        while (v != kNone && !SameIntegers(values.data(), &held[width * v], width)) last = v, v = next_copy[v];
+        // The chain holds up to kChainCopies copies; a vertex with more (a
+        // hostile base can give one vertex of many faces a value per face)
+        // goes on in a table, so that the work stays linear in the corners.
+        uint32_t v = kNone, last = index;
+        size_t nodes = 0;
+        for (uint32_t u = index; u != kNone; u = next_copy[u], ++nodes) {
+          if (SameIntegers(values.data(), &held[width * u], width)) {
+            v = u;
+            break;
+          }
+          last = u;
+        }
+        const bool in_table = v == kNone && nodes > kChainCopies;
+        std::vector<int32_t> key;
+        if (in_table) {
+          key.assign(1, static_cast<int32_t>(index));
+          key.insert(key.end(), values.begin(), values.end());
+          auto found = far_copies.find(key);
+          if (found != far_copies.end()) v = found->second;
+        }
         if (v == kNone) {
           // A copy of the vertex: position, per-vertex attributes, input vertex.
           const uint32_t from = index;
           v = static_cast<uint32_t>(out->vertex_count());
-          next_copy[last] = v;
+          if (in_table) far_copies.emplace(key, v);
+          else next_copy[last] = v;
           next_copy.push_back(kNone);
           held.insert(held.end(), values.begin(), values.end());
           for (int i = 0; i < 3; ++i) out->positions.push_back(out->positions[3 * size_t(from) + i]);
