@@ -38,6 +38,12 @@ target_link_libraries(thesis_tables PRIVATE vdpm_codec)
 add_executable(error_bounds error_bounds.cc)
 target_link_libraries(error_bounds PRIVATE vdpm_surface_distance)
 
+# Each layer's attribute error beside its geometric bound (issue 15).
+add_library(vdpm_attribute_distance STATIC attribute_distance.cc)
+target_link_libraries(vdpm_attribute_distance PUBLIC vdpm_codec)
+add_executable(attribute_error attribute_error.cc)
+target_link_libraries(attribute_error PRIVATE vdpm_attribute_distance)
+
 # Surface distance where the viewer looks, for thesis_experiment.sh.
 add_executable(view_quality view_quality.cc)
 target_link_libraries(view_quality PRIVATE vdpm_surface_distance)
@@ -66,6 +72,9 @@ if(VDPM_BUILD_TESTS)
   target_link_libraries(bench_peer_tests PRIVATE vdpm_openmesh_peer vdpm_repaired_input GTest::gtest_main)
   target_compile_definitions(bench_peer_tests PRIVATE VDPM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(bench_peer_tests DISCOVERY_TIMEOUT 60)
+  add_executable(bench_attribute_tests attribute_distance_test.cc)
+  target_link_libraries(bench_attribute_tests PRIVATE vdpm_attribute_distance GTest::gtest_main)
+  gtest_discover_tests(bench_attribute_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # Encode time and peak memory, one process per encode (bench/encode_cost.sh).
