@@ -8,17 +8,21 @@
 // Per mesh, one row per layer count l (the leaves that have more than l
 // layers, each at l layers; then "full", every leaf at full resolution,
 // which measures 0): leaves, vertices (summed over those leaves: a vertex
-// of a joint boundary once per leaf), the geometric bound (the
-// largest leaf's error_q, in grid steps), and per attribute the largest
-// error and the RMS over all samples of those leaves. Then a summary over
-// the rows below full: the median and the largest of each attribute's
-// per-row max and RMS.
+// of a joint boundary once per leaf), the geometric bound (the leaves'
+// error_q, in grid steps: the largest and the mean), and per attribute the
+// largest error and the RMS over all samples of those leaves. Then a
+// summary over the rows below full: the mean bound over every leaf's
+// layers, and the median and the largest of each attribute's per-row max
+// and RMS.
 //
-// usage: attribute_error [--csv] [NAME=]MESH ...
-//   --csv: mesh,layer,leaves,vertices,bound_steps,attribute,per_corner,samples,max,rms
+// usage: attribute_error [--csv] [--normal-weight W] [--color-weight W]
+//                        [--texcoord-weight W] [NAME=]MESH ...
+//   --*-weight: SimplifyOptions' attribute weights instead of the defaults
+//   --csv: mesh,layer,leaves,vertices,bound_steps,bound_mean_steps,attribute,per_corner,samples,max,rms
 //          (one line per layer and attribute; layer "full" last)
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -37,7 +41,8 @@ struct Row {
   std::string layer;  // "0", "1", ..., "full"
   uint32_t leaves = 0;
   uint64_t vertices = 0;
-  double bound_steps = 0;
+  double bound_steps = 0;      // the largest leaf's
+  double bound_steps_sum = 0;  // over the leaves, for their mean
   std::vector<AttributeError> errors;
 };
 
@@ -61,21 +66,35 @@ int Fail(const std::string& what) {
 int main(int argc, char** argv) {
   bool csv = false;
   std::vector<std::string> inputs;
+  vdpm::EncodeOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--csv") csv = true;
-    else if (!arg.empty() && arg[0] == '-') return Fail("unknown option " + arg);
-    else inputs.push_back(arg);
+    double* weight = arg == "--normal-weight"     ? &options.simplify.normal_weight
+                     : arg == "--color-weight"    ? &options.simplify.color_weight
+                     : arg == "--texcoord-weight" ? &options.simplify.texcoord_weight
+                                                  : nullptr;
+    if (arg == "--csv") {
+      csv = true;
+    } else if (weight) {
+      char* end = nullptr;
+      if (i + 1 == argc || (*weight = std::strtod(argv[i + 1], &end), end == argv[i + 1] || *end || !(*weight >= 0)))
+        return Fail(arg + " needs a number >= 0");
+      ++i;
+    } else if (!arg.empty() && arg[0] == '-') {
+      return Fail("unknown option " + arg);
+    } else {
+      inputs.push_back(arg);
+    }
   }
-  if (inputs.empty()) return std::fprintf(stderr, "usage: attribute_error [--csv] [NAME=]MESH ...\n"), 1;
-  if (csv) std::printf("mesh,layer,leaves,vertices,bound_steps,attribute,per_corner,samples,max,rms\n");
+  if (inputs.empty())
+    return std::fprintf(stderr, "usage: attribute_error [--csv] [--normal-weight W] [--color-weight W] [--texcoord-weight W] [NAME=]MESH ...\n"), 1;
+  if (csv) std::printf("mesh,layer,leaves,vertices,bound_steps,bound_mean_steps,attribute,per_corner,samples,max,rms\n");
   for (const std::string& arg : inputs) {
     const size_t eq = arg.find('=');
     const std::string path = eq == std::string::npos ? arg : arg.substr(eq + 1);
     std::string name = eq == std::string::npos ? path.substr(path.find_last_of('/') + 1) : arg.substr(0, eq);
     auto mesh = vdpm::ReadMeshFile(path);
     if (!mesh.ok()) return Fail(path + ": " + mesh.status().message());
-    vdpm::EncodeOptions options;
     vdpm::EncodeReport report;
     auto encoded = vdpm::EncodeMesh(mesh.value(), options, &report);
     if (!encoded.ok()) return Fail(path + ": " + encoded.status().message());
@@ -115,7 +134,9 @@ int main(int argc, char** argv) {
         const std::vector<AttributeError> errors = vdpm::bench::MeasureAttributeErrors(full, l < layers ? coarse : full, h.attributes, min_double_area);
         ++row.leaves;
         row.vertices += h.leaf_layers[leaf][l].vertex_count;
-        row.bound_steps = std::max(row.bound_steps, h.leaf_layers[leaf][l].error_q / vdpm::kErrorUnitsPerStep);
+        const double bound = h.leaf_layers[leaf][l].error_q / vdpm::kErrorUnitsPerStep;
+        row.bound_steps = std::max(row.bound_steps, bound);
+        row.bound_steps_sum += bound;
         for (size_t a = 0; a < errors.size(); ++a) row.errors[a].Add(errors[a]);
       }
       selection[leaf] = vdpm::Decoder::kAbsent;
@@ -124,8 +145,8 @@ int main(int argc, char** argv) {
     if (csv) {
       for (const Row& r : rows)
         for (size_t a = 0; a < r.errors.size(); ++a)
-          std::printf("%s,%s,%u,%llu,%.4f,%s,%d,%zu,%.4f,%.4f\n", name.c_str(), r.layer.c_str(), r.leaves,
-                      static_cast<unsigned long long>(r.vertices), r.bound_steps, Short(r.errors[a].kind),
+          std::printf("%s,%s,%u,%llu,%.4f,%.4f,%s,%d,%zu,%.4f,%.4f\n", name.c_str(), r.layer.c_str(), r.leaves,
+                      static_cast<unsigned long long>(r.vertices), r.bound_steps, r.bound_steps_sum / r.leaves, Short(r.errors[a].kind),
                       h.attributes[a].per_corner() ? 1 : 0, r.errors[a].samples, r.errors[a].max, r.errors[a].rms());
       continue;
     }
@@ -133,18 +154,24 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(report.vertices), static_cast<unsigned long long>(report.faces),
                 dec.leaf_count(), bytes.size(),
                 static_cast<unsigned long long>(info.value().full_transmission_bytes));
-    std::printf("%6s %6s %9s %11s", "layer", "leaves", "vertices", "bound_step");
+    std::printf("%6s %6s %9s %10s %10s", "layer", "leaves", "vertices", "bound_max", "bound_mean");
     for (const vdpm::AttributeInfo& a : h.attributes) {
       const std::string label = std::string(Short(a.kind)) + (a.per_corner() ? ":c" : "");
       std::printf(" %14s %14s", (label + "_max").c_str(), (label + "_rms").c_str());
     }
     std::printf("\n");
     for (const Row& r : rows) {
-      std::printf("%6s %6u %9llu %11.3f", r.layer.c_str(), r.leaves, static_cast<unsigned long long>(r.vertices), r.bound_steps);
+      std::printf("%6s %6u %9llu %10.3f %10.3f", r.layer.c_str(), r.leaves, static_cast<unsigned long long>(r.vertices),
+                  r.bound_steps, r.bound_steps_sum / r.leaves);
       for (const AttributeError& e : r.errors) std::printf(" %14.3f %14.3f", e.max, e.rms());
       std::printf("\n");
     }
     // Over the rows below full.
+    double bound_sum = 0;
+    uint32_t bound_count = 0;
+    for (uint32_t l = 0; l < most_layers; ++l) bound_sum += rows[l].bound_steps_sum, bound_count += rows[l].leaves;
+    std::printf("  bound over %u leaf layers below full: mean %.3f grid steps\n", bound_count,
+                bound_count ? bound_sum / bound_count : 0.0);
     for (size_t a = 0; a < h.attributes.size(); ++a) {
       std::vector<double> maxima, rms;
       for (uint32_t l = 0; l < most_layers; ++l) maxima.push_back(rows[l].errors[a].max), rms.push_back(rows[l].errors[a].rms());

@@ -19,6 +19,27 @@
 namespace vdpm {
 namespace {
 
+// The values of an attribute as the simplifier's cost weighs them: unit
+// normals (3 per value), colours and texture coordinates as q / max.
+std::vector<double> NormalizedAttributeValues(const AttributeInfo& info, const std::vector<int32_t>& coded) {
+  std::vector<double> out;
+  const size_t n = info.components, values = coded.size() / n;
+  const double max = info.max_value();
+  out.reserve(values * (info.kind == AttributeKind::kNormal ? 3 : n));
+  for (size_t i = 0; i < values; ++i) {
+    const int32_t* q = &coded[n * i];
+    if (info.kind == AttributeKind::kNormal) {
+      int64_t v[3];
+      OctahedralToVector(q, info.max_value(), v);
+      const double len = std::sqrt(double(v[0]) * double(v[0]) + double(v[1]) * double(v[1]) + double(v[2]) * double(v[2]));
+      for (int k = 0; k < 3; ++k) out.push_back(len > 0 ? double(v[k]) / len : 0);
+    } else {
+      for (size_t k = 0; k < n; ++k) out.push_back(q[k] / max);
+    }
+  }
+  return out;
+}
+
 // What the encoder knows about one leaf after simplification.
 struct LeafPlan {
   std::vector<uint32_t> vertices;  // leaf-input id -> global vertex id
@@ -148,6 +169,20 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     if (h.attributes[a].per_corner()) corner_attributes.push_back(a);
   // The integers of value `id` of per-corner attribute a.
   auto corner_value = [&](size_t a, uint32_t id) { return &attributes.values[a][size_t(h.attributes[a].components) * id]; };
+  // The simplifier's view of each attribute's values (SimplifyAttribute):
+  // unit normals, colours and texture coordinates over their range; a
+  // weight per kind, per squared grid extent.
+  std::vector<double> attribute_weight(h.attributes.size());
+  std::vector<std::vector<double>> normalized(h.attributes.size());
+  for (size_t a = 0; a < h.attributes.size(); ++a) {
+    const AttributeInfo& info = h.attributes[a];
+    const double kind_weight = info.kind == AttributeKind::kNormal  ? options.simplify.normal_weight
+                               : info.kind == AttributeKind::kColor ? options.simplify.color_weight
+                                                                    : options.simplify.texcoord_weight;
+    const double extent = double(h.grid.max_value()) + 1;
+    attribute_weight[a] = kind_weight * extent * extent;
+    if (attribute_weight[a] > 0) normalized[a] = NormalizedAttributeValues(info, attributes.values[a]);
+  }
 
   const Partition partition = PartitionMesh(mesh, h.tree);
   report->empty_leaves = partition.empty_leaves;
@@ -177,12 +212,29 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
     std::vector<Triangle> faces;
     for (uint32_t f : leaf_faces[leaf])
       faces.push_back({local[mesh.triangles[f][0]], local[mesh.triangles[f][1]], local[mesh.triangles[f][2]]});
-    std::vector<std::vector<uint32_t>> corner_ids(corner_attributes.size());
-    for (size_t i = 0; i < corner_attributes.size(); ++i)
-      for (uint32_t f : leaf_faces[leaf])
-        corner_ids[i].insert(corner_ids[i].end(), &attributes.corner_ids[corner_attributes[i]][3 * size_t(f)],
-                             &attributes.corner_ids[corner_attributes[i]][3 * size_t(f) + 3]);
-    plan.simplified = SimplifyLeaf(positions, faces, options.simplify, corner_ids.empty() ? nullptr : &corner_ids);
+    // Per attribute: per corner, the leaf's corners' value ids (into the
+    // file's table); per vertex, the leaf's vertices' values.
+    std::vector<std::vector<uint32_t>> corner_ids(h.attributes.size());
+    std::vector<std::vector<double>> vertex_values(h.attributes.size());
+    std::vector<SimplifyAttribute> simplify_attributes(h.attributes.size());
+    for (size_t a = 0; a < h.attributes.size(); ++a) {
+      SimplifyAttribute& sa = simplify_attributes[a];
+      sa.components = h.attributes[a].kind == AttributeKind::kNormal ? 3 : h.attributes[a].components;
+      sa.weight = attribute_weight[a];
+      if (h.attributes[a].per_corner()) {
+        for (uint32_t f : leaf_faces[leaf])
+          corner_ids[a].insert(corner_ids[a].end(), &attributes.corner_ids[a][3 * size_t(f)],
+                               &attributes.corner_ids[a][3 * size_t(f) + 3]);
+        sa.corner_ids = &corner_ids[a];
+        if (sa.weight > 0) sa.values = &normalized[a];
+      } else if (sa.weight > 0) {
+        for (uint32_t v : plan.vertices)
+          vertex_values[a].insert(vertex_values[a].end(), &normalized[a][size_t(sa.components) * v],
+                                  &normalized[a][size_t(sa.components) * (v + 1)]);
+        sa.values = &vertex_values[a];
+      }
+    }
+    plan.simplified = SimplifyLeaf(positions, faces, options.simplify, simplify_attributes);
     for (const Triangle& t : plan.simplified.base_faces)
       plan.base_faces_global.push_back({plan.vertices[t[0]], plan.vertices[t[1]], plan.vertices[t[2]]});
   });

@@ -47,10 +47,15 @@ double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] *
 class Simplifier {
  public:
   Simplifier(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
-             const std::vector<std::vector<uint32_t>>* corner_ids)
+             const std::vector<SimplifyAttribute>& attributes)
       : pos_(positions), faces_(faces), alive_(faces.size(), true), vf_(positions.size()),
         removed_(positions.size(), false), locked_(positions.size(), false), quadric_(positions.size()) {
-    if (corner_ids) cid_ = *corner_ids;
+    for (const SimplifyAttribute& a : attributes) {
+      const int corner_index = a.per_corner() ? static_cast<int>(cid_.size()) : -1;
+      if (a.per_corner()) cid_.push_back(*a.corner_ids);
+      if (a.weight > 0 && a.values && a.components > 0) weighted_.push_back({&a, corner_index});
+    }
+    wedge_start_.resize(weighted_.size() + 1);
     for (uint32_t f = 0; f < faces_.size(); ++f)
       for (uint32_t v : faces_[f]) vf_[v].push_back(f);
     // Boundary (and hence locked) vertices: those on an edge with one face.
@@ -89,6 +94,7 @@ class Simplifier {
         // so far, which at a cone's apex tested most of them at O(valence)
         // each).
         const Ring ring = RingOf(v0);
+        if (!weighted_.empty()) FitWedges(v0);
         scored_.clear();
         for (uint32_t v1 : Cached(v0)) {
           scored_.emplace_back();
@@ -155,6 +161,21 @@ class Simplifier {
   }
 
  private:
+  // The attributes with a cost term, and their per-corner index in cid_ (-1: per vertex).
+  struct WeightedAttribute {
+    const SimplifyAttribute* attribute;
+    int corner_index;
+  };
+  std::vector<WeightedAttribute> weighted_;
+  // FitWedges: v0's wedges, attribute i's from wedge_start_[i], and v0's tangent plane.
+  struct Wedge {
+    uint32_t id = 0;
+    double area = 0;
+    double s0[4] = {0, 0, 0, 0};
+    double m[3] = {0, 0, 0};  // sums of u u, u v, v v
+    double r[4][2] = {};      // sums of (u, v) (s - s0)
+    double g[4][2] = {};      // the gradient per component, in tangent coordinates
+  };
   void Neighbors(uint32_t v, std::vector<uint32_t>* out) const {
     out->clear();
     for (uint32_t f : vf_[v])
@@ -226,6 +247,7 @@ class Simplifier {
     const double x[3] = {target[0], target[1], target[2]};
     const double quadric_error = q.Eval(x);
     c->cost = quadric_error + rate_weight_ * q.weight * PredictionError2(v0, v1, ring);
+    if (!weighted_.empty()) c->cost += AttributeCost(v0, v1);
     // RMS distance to the planes the kept vertex now stands for.
     c->error = q.weight > 0 ? std::sqrt(quadric_error / q.weight) : 0;
   }
@@ -388,6 +410,150 @@ class Simplifier {
     return d2;
   }
 
+  // The value of attribute `a` (weighted_) at vertex x in face f.
+  const double* Value(const WeightedAttribute& a, uint32_t f, uint32_t x) const {
+    const size_t id = a.corner_index < 0 ? x : cid_[a.corner_index][3 * f + CornerOf(faces_[f], x)];
+    return a.attribute->values->data() + size_t(a.attribute->components) * id;
+  }
+
+  // v0's wedges (SimplifyLeaf): per weighted attribute, v0's faces grouped
+  // by v0's value id (one group for a per-vertex attribute), each with its
+  // area and the least-squares gradient, in the tangent plane of v0's area
+  // normal, of its values at its faces' other corners through v0's value.
+  void FitWedges(uint32_t v0) {
+    const V3 p0 = ToV3(pos_[v0]);
+    V3 n{0, 0, 0};
+    for (uint32_t f : vf_[v0]) {
+      const Triangle& t = faces_[f];
+      const V3 a = ToV3(pos_[t[0]]), b = ToV3(pos_[t[1]]), c = ToV3(pos_[t[2]]);
+      const V3 m = Cross(Sub(b, a), Sub(c, a));
+      for (int k = 0; k < 3; ++k) n[k] += m[k];
+    }
+    const double len = std::sqrt(Dot(n, n));
+    tangent_ok_ = len > 0;
+    if (tangent_ok_) {
+      for (double& x : n) x /= len;
+      // Any unit vector across n, then n x it.
+      const V3 seed = std::fabs(n[0]) < 0.6 ? V3{1, 0, 0} : V3{0, 1, 0};
+      tangent_[0] = Cross(n, seed);
+      const double t = std::sqrt(Dot(tangent_[0], tangent_[0]));
+      for (double& x : tangent_[0]) x /= t;
+      tangent_[1] = Cross(n, tangent_[0]);
+    }
+    wedges_.clear();
+    for (size_t i = 0; i < weighted_.size(); ++i) {
+      const WeightedAttribute& a = weighted_[i];
+      const int components = a.attribute->components;
+      wedge_start_[i] = static_cast<uint32_t>(wedges_.size());
+      for (uint32_t f : vf_[v0]) {
+        const Triangle& t = faces_[f];
+        const uint32_t id = a.corner_index < 0 ? 0 : cid_[a.corner_index][3 * f + CornerOf(t, v0)];
+        size_t w = wedge_start_[i];
+        while (w < wedges_.size() && wedges_[w].id != id) ++w;
+        if (w == wedges_.size()) {
+          wedges_.emplace_back();
+          wedges_.back().id = id;
+          std::copy_n(Value(a, f, v0), components, wedges_.back().s0);
+        }
+        Wedge& wedge = wedges_[w];
+        const V3 a0 = ToV3(pos_[t[0]]), a1 = ToV3(pos_[t[1]]), a2 = ToV3(pos_[t[2]]);
+        const V3 m = Cross(Sub(a1, a0), Sub(a2, a0));
+        wedge.area += std::sqrt(Dot(m, m)) / 2;
+        if (!tangent_ok_) continue;
+        for (uint32_t x : t) {
+          if (x == v0) continue;
+          const V3 d = Sub(ToV3(pos_[x]), p0);
+          const double u = Dot(d, tangent_[0]), v = Dot(d, tangent_[1]);
+          wedge.m[0] += u * u, wedge.m[1] += u * v, wedge.m[2] += v * v;
+          const double* s = Value(a, f, x);
+          for (int k = 0; k < components; ++k) {
+            wedge.r[k][0] += u * (s[k] - wedge.s0[k]);
+            wedge.r[k][1] += v * (s[k] - wedge.s0[k]);
+          }
+        }
+      }
+      for (size_t w = wedge_start_[i]; w < wedges_.size(); ++w) {
+        Wedge& wedge = wedges_[w];
+        const double det = wedge.m[0] * wedge.m[2] - wedge.m[1] * wedge.m[1];
+        const double scale = wedge.m[0] + wedge.m[2];
+        // Ring points on one line (or none) fix no gradient: 0.
+        if (!(det > 1e-9 * scale * scale)) continue;
+        for (int k = 0; k < components; ++k) {
+          wedge.g[k][0] = (wedge.m[2] * wedge.r[k][0] - wedge.m[1] * wedge.r[k][1]) / det;
+          wedge.g[k][1] = (wedge.m[0] * wedge.r[k][1] - wedge.m[1] * wedge.r[k][0]) / det;
+        }
+      }
+    }
+    wedge_start_[weighted_.size()] = static_cast<uint32_t>(wedges_.size());
+  }
+
+  // The squared difference between `target` and the wedge's fit at v0 + e
+  // (e in tangent coordinates).
+  static double Deviation2(const Wedge& wedge, const double* target, int components, double eu, double ev) {
+    double d2 = 0;
+    for (int k = 0; k < components; ++k) {
+      const double d = target[k] - wedge.s0[k] - wedge.g[k][0] * eu - wedge.g[k][1] * ev;
+      d2 += d * d;
+    }
+    return d2;
+  }
+
+  double FaceArea(uint32_t f) const {
+    const Triangle& t = faces_[f];
+    const V3 a = ToV3(pos_[t[0]]), b = ToV3(pos_[t[1]]), c = ToV3(pos_[t[2]]);
+    const V3 m = Cross(Sub(b, a), Sub(c, a));
+    return std::sqrt(Dot(m, m)) / 2;
+  }
+
+  // The attribute term of collapsing v0 onto v1 (FitWedges(v0) done): each
+  // of v0's wedges against the value its faces take at v1, which for a
+  // per-corner attribute follows Apply's rule: every face v1's value in
+  // (v0, v1, vl), as, when v1 has the same in (v1, v0, vr), bs; otherwise
+  // the faces of the run after (v0, v1, vl) as and the rest bs (for a v0
+  // off every seam: all but the face before (v1, v0, vr)).
+  double AttributeCost(uint32_t v0, uint32_t v1) const {
+    const V3 e = Sub(ToV3(pos_[v1]), ToV3(pos_[v0]));
+    const double eu = tangent_ok_ ? Dot(e, tangent_[0]) : 0, ev = tangent_ok_ ? Dot(e, tangent_[1]) : 0;
+    uint32_t fl = UINT32_MAX, fr = UINT32_MAX, first = UINT32_MAX, last = UINT32_MAX;
+    double total = 0;
+    for (size_t i = 0; i < weighted_.size(); ++i) {
+      const WeightedAttribute& a = weighted_[i];
+      const int components = a.attribute->components;
+      const double weight = a.attribute->weight;
+      if (a.corner_index < 0) {
+        const double* target = a.attribute->values->data() + size_t(components) * v1;
+        const Wedge& wedge = wedges_[wedge_start_[i]];
+        total += weight * wedge.area * Deviation2(wedge, target, components, eu, ev);
+        continue;
+      }
+      if (fl == UINT32_MAX) {
+        fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
+        if (fl == UINT32_MAX || fr == UINT32_MAX) return total;  // not a legal collapse anyway
+        first = FaceWithDirectedEdge(v0, Third(faces_[fl], v0, v1));  // the wedge's first face
+        last = FaceWithDirectedEdge(Third(faces_[fr], v0, v1), v0);   // and its last
+      }
+      const double* as = Value(a, fl, v1);
+      const double* bs = Value(a, fr, v1);
+      const bool one_value = std::equal(as, as + components, bs);
+      const uint32_t first_id = cid_[a.corner_index][3 * (first != UINT32_MAX ? first : fl) +
+                                                     CornerOf(faces_[first != UINT32_MAX ? first : fl], v0)];
+      const uint32_t begin = wedge_start_[i], end = wedge_start_[i + 1];
+      for (uint32_t w = begin; w < end; ++w) {
+        const Wedge& wedge = wedges_[w];
+        if (one_value) {
+          total += weight * wedge.area * Deviation2(wedge, as, components, eu, ev);
+        } else if (end - begin == 1) {
+          const double last_area = last != UINT32_MAX ? FaceArea(last) : 0;
+          total += weight * ((wedge.area - last_area) * Deviation2(wedge, as, components, eu, ev) +
+                             last_area * Deviation2(wedge, bs, components, eu, ev));
+        } else {
+          total += weight * wedge.area * Deviation2(wedge, wedge.id == first_id ? as : bs, components, eu, ev);
+        }
+      }
+    }
+    return total;
+  }
+
   void Apply(Collapse* collapse) {
     const Collapse& c = *collapse;
     uint32_t fl = FaceWithDirectedEdge(c.v0, c.v1), fr = FaceWithDirectedEdge(c.v1, c.v0);
@@ -441,7 +607,11 @@ class Simplifier {
   std::vector<uint32_t> order_;
   std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
-  std::vector<std::vector<uint32_t>> cid_;  // per attribute: each corner's value id
+  std::vector<std::vector<uint32_t>> cid_;  // per per-corner attribute: each corner's value id
+  std::vector<Wedge> wedges_;
+  std::vector<uint32_t> wedge_start_;
+  V3 tangent_[2] = {};
+  bool tangent_ok_ = false;
   std::vector<uint32_t> fan_ids_, fan_;
   std::vector<std::pair<uint32_t, uint32_t>> by_next_;
 };
@@ -449,8 +619,8 @@ class Simplifier {
 }  // namespace
 
 SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
-                            const SimplifyOptions& options, const std::vector<std::vector<uint32_t>>* corner_ids) {
-  return Simplifier(positions, faces, corner_ids).Run(options);
+                            const SimplifyOptions& options, const std::vector<SimplifyAttribute>& attributes) {
+  return Simplifier(positions, faces, attributes).Run(options);
 }
 
 }  // namespace vdpm

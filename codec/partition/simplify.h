@@ -58,29 +58,69 @@ struct SimplifyOptions {
   // gains the cow 1.6% but raises its RMS error by up to 40% in the last
   // layers.
   double rate_weight = 0.005;
+  // Weights of the attribute term in a collapse's cost, per kind (the
+  // encoder turns them into SimplifyAttribute::weight): a collapse costs,
+  // per attribute, weight x area x (grid extent x d)^2 for the attribute
+  // change d it causes (SimplifyLeaf), d in unit normals, and colours and
+  // texture coordinates in their range (0 .. 1), so that a change of d
+  // over an area costs what moving that area d of the grid's extent off
+  // its plane would, times the weight.
+  double normal_weight = 0;
+  double color_weight = 0;
+  double texcoord_weight = 0;
+};
+
+// One attribute as SimplifyLeaf sees it. `values` holds `components`
+// doubles per value, in the space the cost measures changes in; per vertex
+// (corner_ids null) value v is vertex v's, per corner (corner_ids set)
+// corner 3 f + k of `faces` takes value (*corner_ids)[3 f + k] (equal ids,
+// equal values: a seam is where they differ). Both must outlive the call.
+struct SimplifyAttribute {
+  int components = 0;  // 1 .. 4
+  double weight = 0;   // cost per area (grid steps squared) and squared unit of value
+  const std::vector<double>* values = nullptr;
+  const std::vector<uint32_t>* corner_ids = nullptr;
+  bool per_corner() const { return corner_ids != nullptr; }
 };
 
 struct SimplifiedLeaf {
   std::vector<std::vector<Collapse>> passes;  // in collapse order
   std::vector<Triangle> base_faces;           // what remains, in the input's vertex ids
   std::vector<bool> removed;                  // per input vertex: collapsed away
-  // Per-corner attributes: per attribute, the value id of each corner of
-  // base_faces (3 f + k); and the collapses' fans (Collapse::fan_offset).
+  // Per-corner attributes, in the order given: per attribute, the value id
+  // of each corner of base_faces (3 f + k); and the collapses' fans
+  // (Collapse::fan_offset).
   std::vector<std::vector<uint32_t>> base_corner_ids;
   std::vector<uint32_t> fan_ids;
 };
 
-// `corner_ids`, if given, holds per-corner attributes (texture seams, hard
-// edges): per attribute, a value id for each corner 3 f + k of `faces`
-// (equal ids, equal values). Every collapse is one whose split a decoder
-// can restore exactly (spec section 22), and seams are kept while the leaf
-// has other collapses: a vertex off every seam collapses onto any
-// neighbour, a vertex on one seam line along it onto a vertex of the same
-// seam; a pass moves seams (a vertex where seams meet, or one collapsing
-// off its seam) only when no other collapse is left. A collapse gives vs,
-// in the faces it takes over, the values undoing it restores.
+// `attributes` (none, or one of each kind the file keeps) are the leaf's
+// normals, colours and texture coordinates.
+//
+// Per-corner attributes (texture seams, hard edges) constrain the
+// collapses: every collapse is one whose split a decoder can restore
+// exactly (spec section 22), and seams are kept while the leaf has other
+// collapses: a vertex off every seam collapses onto any neighbour, a
+// vertex on one seam line along it onto a vertex of the same seam; a pass
+// moves seams (a vertex where seams meet, or one collapsing off its seam)
+// only when no other collapse is left. A collapse gives vs, in the faces it
+// takes over, the values undoing it restores. Collapse::fan_offset and the
+// SimplifiedLeaf's corner ids count the per-corner attributes only, in the
+// order given.
+//
+// Every attribute with a weight (and values) adds to a collapse's cost an
+// estimate of the change it makes to the values the surface shows: per
+// wedge of v0 (its faces of one value; all of them for a per-vertex
+// attribute), the wedge's area times the squared difference between the
+// value v0's faces take at v1 after the collapse and the value the
+// wedge's own linear fit (a least-squares gradient in v0's tangent plane,
+// through v0's value) predicts there, times the weight. Values linear over
+// the surface so cost nothing; a collapse across a colour edge, a crease
+// of smooth normals or a stretch of the texture mapping costs what it
+// changes. Without attributes, or with weights 0, the collapses are the
+// geometry's alone (the same as before the term existed). Values must be
+// finite.
 SimplifiedLeaf SimplifyLeaf(const std::vector<GridPos>& positions, const std::vector<Triangle>& faces,
-                            const SimplifyOptions& options,
-                            const std::vector<std::vector<uint32_t>>* corner_ids = nullptr);
+                            const SimplifyOptions& options, const std::vector<SimplifyAttribute>& attributes = {});
 
 }  // namespace vdpm

@@ -98,5 +98,88 @@ TEST(Simplify, KeptVerticesOfAPassAreNotNeighbours) {
   EXPECT_GT(checked, 0u);
 }
 
+// A flat n x n grid of cells on the grid points (128 x, 128 y, 0): every
+// collapse is free geometrically, so the attribute term alone tells them
+// apart. Vertex v is column v % (n + 1), row v / (n + 1).
+void FlatGrid(int n, std::vector<GridPos>* q, std::vector<Triangle>* faces) {
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) q->push_back({128 * i, 128 * j, 0});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      faces->push_back({a, b, c});
+      faces->push_back({a, c, d});
+    }
+}
+
+// Whether two simplifications made the same collapses in the same passes.
+bool SameCollapses(const SimplifiedLeaf& a, const SimplifiedLeaf& b) {
+  if (a.passes.size() != b.passes.size()) return false;
+  for (size_t p = 0; p < a.passes.size(); ++p) {
+    if (a.passes[p].size() != b.passes[p].size()) return false;
+    for (size_t i = 0; i < a.passes[p].size(); ++i)
+      if (a.passes[p][i].v0 != b.passes[p][i].v0 || a.passes[p][i].v1 != b.passes[p][i].v1) return false;
+  }
+  return a.base_faces == b.base_faces;
+}
+
+TEST(Simplify, AttributesWithoutWeightChangeNothing) {
+  std::vector<GridPos> q;
+  std::vector<Triangle> faces;
+  FlatGrid(12, &q, &faces);
+  std::vector<double> values;
+  for (size_t v = 0; v < q.size(); ++v) values.push_back(v % 7 == 0);
+  SimplifyAttribute colour;
+  colour.components = 1;
+  colour.values = &values;
+  EXPECT_TRUE(SameCollapses(SimplifyLeaf(q, faces, SimplifyOptions(), {colour}), SimplifyLeaf(q, faces, SimplifyOptions())));
+  colour.weight = 1;
+  EXPECT_FALSE(SameCollapses(SimplifyLeaf(q, faces, SimplifyOptions(), {colour}), SimplifyLeaf(q, faces, SimplifyOptions())));
+}
+
+// Values linear in position cost nothing, so the collapses of a plane stay
+// the geometry's (dyadic values and positions: the fit is exact). A
+// colour edge along the grid's diagonal edges (0 where x <= y, 1 beyond)
+// makes each vertex beside it collapse along it, not across, while it
+// can: geometry alone takes either. Both through the per-vertex path and the per-corner one (a value
+// id per vertex: no seams).
+TEST(Simplify, CollapsesKeepToAColourEdge) {
+  const int n = 16;
+  std::vector<GridPos> q;
+  std::vector<Triangle> faces;
+  FlatGrid(n, &q, &faces);
+  std::vector<double> linear, edge;
+  for (size_t v = 0; v < q.size(); ++v) {
+    const int x = int(v % (n + 1)), y = int(v / (n + 1));
+    linear.insert(linear.end(), {x / 128.0 + y / 64.0, y / 32.0});
+    edge.push_back(x > y);
+  }
+  std::vector<uint32_t> vertex_ids;
+  for (const Triangle& t : faces) vertex_ids.insert(vertex_ids.end(), t.begin(), t.end());
+  // Collapses across the edge in the first half of the passes.
+  auto across = [&](const SimplifiedLeaf& s) {
+    size_t count = 0;
+    for (size_t p = 0; p < s.passes.size() / 2; ++p)
+      for (const Collapse& c : s.passes[p]) count += edge[c.v0] != edge[c.v1];
+    return count;
+  };
+  const SimplifiedLeaf plain = SimplifyLeaf(q, faces, SimplifyOptions());
+  EXPECT_GT(across(plain), 9u);
+  for (bool per_corner : {false, true}) {
+    SimplifyAttribute a;
+    a.components = 2;
+    a.weight = 1e3;
+    a.values = &linear;
+    if (per_corner) a.corner_ids = &vertex_ids;
+    EXPECT_TRUE(SameCollapses(SimplifyLeaf(q, faces, SimplifyOptions(), {a}), plain)) << per_corner;
+    a.components = 1;
+    a.values = &edge;
+    const SimplifiedLeaf aware = SimplifyLeaf(q, faces, SimplifyOptions(), {a});
+    // Measured: 15 across without the term, 1 with it (a vertex whose
+    // neighbours along the edge went earlier).
+    EXPECT_LE(5 * across(aware), across(plain)) << per_corner;
+    EXPECT_LT(aware.base_faces.size(), faces.size() / 4) << per_corner;  // the leaf still simplifies
+  }
+}
 }  // namespace
 }  // namespace vdpm
