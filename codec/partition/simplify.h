@@ -64,10 +64,19 @@ struct SimplifyOptions {
   // change d it causes (SimplifyLeaf), d in unit normals, and colours and
   // texture coordinates in their range (0 .. 1), so that a change of d
   // over an area costs what moving that area d of the grid's extent off
-  // its plane would, times the weight.
-  double normal_weight = 0;
-  double color_weight = 0;
-  double texcoord_weight = 0;
+  // its plane would, times the weight. Measured against 0
+  // (bench/attribute_error, 12-bit, K=2, L=3; the leaves' mean bound per
+  // layer, geometric mean of the ratios): the bunny with 12 bands of
+  // vertex colour across its height (made for the measurement),
+  // colour RMS (median over layers) -57%, bound +9%, full transmission
+  // -6.4%; its smooth vertex normals, normal RMS -24%, bound +7%, +0.6%;
+  // the assimp and glTF meshes of bench/attribute_sizes.sh within their
+  // noise (bound 0.92 .. 1.04, bytes -0.4 .. +1.1%). 3e-4 gains little
+  // more and raises the bounds 12 .. 19%; texture coordinates showed no
+  // effect either way (their seams are kept by the per-corner rules).
+  double normal_weight = 1e-4;
+  double color_weight = 1e-4;
+  double texcoord_weight = 1e-4;
 };
 
 // One attribute as SimplifyLeaf sees it. `values` holds `components`
