@@ -440,6 +440,12 @@ class Simplifier {
       for (double& x : tangent_[0]) x /= t;
       tangent_[1] = Cross(n, tangent_[0]);
     }
+    // Each face's vertices before and after v0, for AttributeCost's lookups.
+    around_.clear();
+    for (uint32_t f : vf_[v0]) {
+      const int k = CornerOf(faces_[f], v0);
+      around_.push_back({faces_[f][(k + 2) % 3], faces_[f][(k + 1) % 3], f});
+    }
     wedges_.clear();
     for (size_t i = 0; i < weighted_.size(); ++i) {
       const WeightedAttribute& a = weighted_[i];
@@ -527,10 +533,17 @@ class Simplifier {
         continue;
       }
       if (fl == UINT32_MAX) {
-        fl = FaceWithDirectedEdge(v0, v1), fr = FaceWithDirectedEdge(v1, v0);
+        // (v0, v1, vl), (v1, v0, vr), and the wedge's first and last faces,
+        // (v0, vl, ..) and (.., vr, v0), from v0's faces (FitWedges).
+        uint32_t vl = UINT32_MAX, vr = UINT32_MAX;
+        for (const Around& a : around_)
+          if (a.next == v1) fl = a.face, vl = a.prev;
+          else if (a.prev == v1) fr = a.face, vr = a.next;
         if (fl == UINT32_MAX || fr == UINT32_MAX) return total;  // not a legal collapse anyway
-        first = FaceWithDirectedEdge(v0, Third(faces_[fl], v0, v1));  // the wedge's first face
-        last = FaceWithDirectedEdge(Third(faces_[fr], v0, v1), v0);   // and its last
+        for (const Around& a : around_) {
+          if (a.next == vl) first = a.face;
+          if (a.prev == vr) last = a.face;
+        }
       }
       const double* as = Value(a, fl, v1);
       const double* bs = Value(a, fr, v1);
@@ -609,6 +622,10 @@ class Simplifier {
   double rate_weight_ = 0;
   std::vector<std::vector<uint32_t>> cid_;  // per per-corner attribute: each corner's value id
   std::vector<Wedge> wedges_;
+  struct Around {
+    uint32_t prev, next, face;  // face (v0, next, .., prev) of v0
+  };
+  std::vector<Around> around_;
   std::vector<uint32_t> wedge_start_;
   V3 tangent_[2] = {};
   bool tangent_ok_ = false;
