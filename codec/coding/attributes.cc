@@ -341,32 +341,15 @@ namespace {
 uint32_t NextCorner(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
 uint32_t PrevCorner(uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
 
-bool SameValue(const int32_t* a, const int32_t* b, int c) {
-  for (int k = 0; k < c; ++k)
-    if (a[k] != b[k]) return false;
-  return true;
-}
-
 int32_t* At(std::vector<int32_t>& v, int c, uint32_t corner) { return v.data() + size_t(c) * corner; }
 
 // The values vs had in the wedge's faces before the split, from the values
-// after it: vs's values in the two new faces, a_s in (vt, vs, vl) and b_s
-// in (vs, vt, vr); where they differ, faces phi_1 .. phi_(j-1) had a_s and
-// phi_j .. phi_(m-2) had b_s, j the first of 2 .. m - 2 where vt's values in
-// phi_(j-1) and phi_j differ, else m - 2 (spec section 22, "Undoing").
+// after it (UndoBoundary): a_s in (vt, vs, vl) and b_s in (vs, vt, vr).
 template <class VtValue, class Out>
 void CoarseWedgeValues(int c, size_t m, const int32_t* a_s, const int32_t* b_s, VtValue&& vt_value, Out&& out) {
   const size_t w = m - 2;
-  size_t j = w;
-  if (!SameValue(a_s, b_s, c)) {
-    for (size_t i = 2; i <= w; ++i)
-      if (!SameValue(vt_value(i - 1), vt_value(i), c)) {
-        j = i;
-        break;
-      }
-  } else {
-    j = w + 1;  // every wedge face had a_s
-  }
+  const size_t j = UndoBoundary(w, SameIntegers(a_s, b_s, c),
+                                [&](size_t i) { return !SameIntegers(vt_value(i - 1), vt_value(i), c); });
   for (size_t i = 1; i <= w; ++i) out(i, i < j ? a_s : b_s);
 }
 
@@ -424,7 +407,7 @@ void GroupRun(const Group& g, const uint32_t* fan, size_t m, int c, std::vector<
 
 // Row 3's N for a group: the sum over its faces of (r_p - vt) x (r_(p+1) -
 // vt), on grid positions; a whole fan's is the ring's Newell normal.
-void GroupNormal(const Group& g, const uint32_t* fan, size_t m, const uint32_t* ring, uint32_t vt,
+void GroupNormal(const Group& g, size_t m, const uint32_t* ring, uint32_t vt,
                  const std::vector<GridPos>& positions, int64_t n[3]) {
   n[0] = n[1] = n[2] = 0;
   if (m > kMaxNormalRing) return;
@@ -443,7 +426,6 @@ void GroupNormal(const Group& g, const uint32_t* fan, size_t m, const uint32_t* 
     n[1] += a[2] * b[0] - a[0] * b[2];
     n[2] += a[0] * b[1] - a[1] * b[0];
   }
-  (void)fan;
 }
 
 // The seam contexts of a split's fan edges, from the values before its
@@ -454,10 +436,10 @@ void SeamContexts(int c, const uint32_t* fan, size_t m, uint32_t left, uint32_t 
   ctx->assign(m, 0);
   const int32_t* a_s = At(values, c, fan[1]);
   const int32_t* b_s = At(values, c, fan[m - 2]);
-  (*ctx)[0] = !SameValue(a_s, b_s, c);
-  (*ctx)[1] = left == LayerRings::kNoCorner ? 2 : !SameValue(At(values, c, left), a_s, c);
-  for (size_t i = 2; i + 1 < m; ++i) (*ctx)[i] = !SameValue(At(values, c, fan[i - 1]), At(values, c, fan[i]), c);
-  (*ctx)[m - 1] = right == LayerRings::kNoCorner ? 2 : !SameValue(At(values, c, right), b_s, c);
+  (*ctx)[0] = !SameIntegers(a_s, b_s, c);
+  (*ctx)[1] = left == LayerRings::kNoCorner ? 2 : !SameIntegers(At(values, c, left), a_s, c);
+  for (size_t i = 2; i + 1 < m; ++i) (*ctx)[i] = !SameIntegers(At(values, c, fan[i - 1]), At(values, c, fan[i]), c);
+  (*ctx)[m - 1] = right == LayerRings::kNoCorner ? 2 : !SameIntegers(At(values, c, right), b_s, c);
 }
 
 int SeamModel(size_t i, uint8_t ctx) { return i == 0 ? 3 + ctx : ctx; }
@@ -469,7 +451,7 @@ bool UndoRestores(int c, const uint32_t* fan, size_t m, std::vector<int32_t>& va
   CoarseWedgeValues(
       c, m, At(values, c, NextCorner(fan[0])), At(values, c, PrevCorner(fan[m - 1])),
       [&](size_t i) { return At(values, c, fan[i]); },
-      [&](size_t i, const int32_t* v) { same = same && SameValue(v, &coarse[size_t(c) * (i - 1)], c); });
+      [&](size_t i, const int32_t* v) { same = same && SameIntegers(v, &coarse[size_t(c) * (i - 1)], c); });
   return same;
 }
 
@@ -525,7 +507,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
   std::vector<uint8_t> ctx, seam;
   std::vector<Group> groups;
   std::vector<const int32_t*> run;
-  std::vector<int32_t> coarse, group_value;
+  std::vector<int32_t> coarse;
   int32_t pred[4];
   CornerStreamFault fault = planned ? planned->fault : CornerStreamFault::kNone;
   bool faulted = false;  // the fault is written: the encoder's own checks stop
@@ -557,14 +539,14 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       }
     } else {
       for (size_t i = 0; i < m; ++i)
-        seams += seam[i] = !SameValue(fine + size_t(c) * (i == 0 ? m - 1 : i - 1), fine + size_t(c) * i, c);
+        seams += seam[i] = !SameIntegers(fine + size_t(c) * (i == 0 ? m - 1 : i - 1), fine + size_t(c) * i, c);
       if (fault == CornerStreamFault::kOneSeam) {  // a vector writer's: one seam only
         seam.assign(m, 0);
         seam[0] = 1;
         seams = 1;
         fault = CornerStreamFault::kNone, faulted = true;
       } else if (fault == CornerStreamFault::kUndoMismatch && m >= 5 &&
-                 !SameValue(At(values, c, fan[1]), At(values, c, fan[m - 2]), c)) {
+                 !SameIntegers(At(values, c, fan[1]), At(values, c, fan[m - 2]), c)) {
         // A seam at e_2 or e_3 moved to the other: vt's values in the wedge
         // then put the undo's boundary J elsewhere than vs had it.
         const size_t j = seam[2] != seam[3] ? (seam[2] ? 2 : 3) : 0;
@@ -584,7 +566,7 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       GroupRun(g, fan, m, c, values, &run);
       int64_t geometric[3] = {0, 0, 0};
       if (info.kind == AttributeKind::kNormal && predictor == kGeometricNormal)
-        GroupNormal(g, fan, m, ring, vt, positions, geometric);
+        GroupNormal(g, m, ring, vt, positions, geometric);
       PredictFromRun(info, predictor, run.data(), run.size(), geometric, pred);
       int32_t value[4];
       if constexpr (kDecode) {
@@ -618,10 +600,10 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       const uint32_t across = rings.side_corners[2 * j + side];
       if (across != LayerRings::kNoCorner) {
         const int32_t* x = At(values, c, side == 0 ? PrevCorner(across) : NextCorner(across));
-        if (!SameValue(x, beside, c)) alternative[alternatives++] = x;
+        if (!SameIntegers(x, beside, c)) alternative[alternatives++] = x;
       }
       const int32_t* own = At(values, c, face_vt);
-      if (!SameValue(own, beside, c) && (alternatives == 0 || !SameValue(own, alternative[0], c)))
+      if (!SameIntegers(own, beside, c) && (alternatives == 0 || !SameIntegers(own, alternative[0], c)))
         alternative[alternatives++] = own;
       if (alternatives == 0) continue;
       uint32_t change, pick = 0;
@@ -630,11 +612,11 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
         if (change && alternatives == 2) pick = rc.Bit(models->side_which[side]);
       } else {
         const int32_t* want = planned->fan_values.data() + planned->fan_start[rings.tags[j]] + size_t(c) * (m + side);
-        change = !SameValue(want, beside, c);
+        change = !SameIntegers(want, beside, c);
         rc.Bit(models->side[side], change);
         if (change) {
-          pick = SameValue(want, alternative[0], c) ? 0 : 1;
-          if (pick == 1 && (alternatives < 2 || !SameValue(want, alternative[1], c))) {
+          pick = SameIntegers(want, alternative[0], c) ? 0 : 1;
+          if (pick == 1 && (alternatives < 2 || !SameIntegers(want, alternative[1], c))) {
             // Past a vector writer's fault the values are not the planned
             // ones: anything decodable will do.
             if (!faulted) return Status::Error(std::string(info.name()) + ": a split's side value is none the format can code");

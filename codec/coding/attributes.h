@@ -92,6 +92,19 @@ inline bool SameIntegers(const int32_t* a, const int32_t* b, size_t n) {
   return true;
 }
 
+// Undoing a split (spec section 22, step 6) gives the wedge's faces phi_1
+// .. phi_w back to vs with a_s for i < J and b_s for i >= J: J = w + 1
+// (every face a_s) when a_s equals b_s, else the first i of 2 .. w where
+// `vt_differs(i)` (vt's values in phi_(i-1) and phi_i differ), else w.
+// The encoder's collapses and the decoders' undoing share this rule.
+template <class VtDiffers>
+size_t UndoBoundary(size_t w, bool ends_equal, VtDiffers&& vt_differs) {
+  if (ends_equal) return w + 1;
+  for (size_t i = 2; i <= w; ++i)
+    if (vt_differs(i)) return i;
+  return w;
+}
+
 // Octahedral mapping in exact integers (spec section 22): a nonzero integer
 // vector to (u, v) in 0 .. M (M even), and (u, v) to the integer vector
 // with |x| + |y| + |z| = M / 2 it stands for.

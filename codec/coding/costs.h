@@ -14,6 +14,16 @@ struct ByteCosts {
   void Add(const ByteCosts& o) {
     for (const auto& [k, v] : o.bytes) bytes[k] += v;
   }
+  // Two parts interleaved in one range-coded piece of `bytes`: the bytes
+  // shared out by the information (bits) each carried, `first` to the
+  // first category, the rest to the second.
+  void AddShared(const std::string& first, double first_bits, const std::string& second, double second_bits,
+                 uint64_t bytes) {
+    const double total = first_bits + second_bits;
+    const uint64_t share = total > 0 ? static_cast<uint64_t>(double(bytes) * first_bits / total + 0.5) : 0;
+    Add(first, share);
+    Add(second, bytes - share);
+  }
   uint64_t total() const {
     uint64_t t = 0;
     for (const auto& [k, v] : bytes) t += v;

@@ -228,12 +228,8 @@ Status DecodeLayer(const uint8_t* data, size_t size, int qbits, uint32_t expecte
   if (!rc.at_end())
     return fail("trailing bytes after the layer's range-coded data");
   if (costs) {
-    // Connectivity and geometry are interleaved in one range-coded piece:
-    // its bytes are shared out by the information each part carried.
-    const double total = connectivity_bits + geometry_bits;
-    const size_t geometry = total > 0 ? static_cast<size_t>(size * geometry_bits / total + 0.5) : 0;
-    costs->Add(cost::kEnhancementConnectivity, size - geometry);
-    costs->Add(cost::kEnhancementGeometry, geometry);
+    // Connectivity and geometry are interleaved in one range-coded piece.
+    costs->AddShared(cost::kEnhancementGeometry, geometry_bits, cost::kEnhancementConnectivity, connectivity_bits, size);
   }
   *models = m;
   return Status();
@@ -323,13 +319,8 @@ Status DecodeLayerChunk(const uint8_t* data, size_t size, int qbits, const std::
                                                        mesh->positions(), mesh->faces().size(),
                                                        &leaf_attributes->values[a], &leaf_attributes->models[a],
                                                        costs ? &seam_bits : nullptr, costs ? &value_bits : nullptr));
-      if (costs) {
-        // One range-coded piece: its bytes shared out by the information each part carried.
-        const double total = seam_bits + value_bits;
-        const size_t seams = total > 0 ? static_cast<size_t>(s[a + 1].size * seam_bits / total + 0.5) : 0;
-        costs->Add(cost::kEnhancementAttributeSeams, seams);
-        costs->Add(cost::kEnhancementAttributes, s[a + 1].size - seams);
-      }
+      if (costs)  // seams and values interleaved in one range-coded piece
+        costs->AddShared(cost::kEnhancementAttributeSeams, seam_bits, cost::kEnhancementAttributes, value_bits, s[a + 1].size);
       continue;
     }
     VDPM_RETURN_IF_ERROR(DecodeAttributeStream(attributes[a], s[a + 1].data, s[a + 1].size, rings, mesh->positions(),

@@ -66,7 +66,9 @@ struct DecodedMesh {
   std::vector<uint32_t> input_vertex;
   // A version-2 file's attributes (spec/vdpm-format-v2.md section 22), per
   // output vertex, each empty when the file has none or the decoder skips
-  // them (Decoder::set_attributes): unit normals (3 floats), colours
+  // them (Decoder::set_attributes). A vertex whose corners carry several
+  // values of a per-corner attribute (a seam) is output once per distinct
+  // value, each copy with the same position and input_vertex: unit normals (3 floats), colours
   // (color_components floats in 0 .. 1, RGB or RGBA), texture coordinates
   // (u, v; v up, as OBJ and PLY have them).
   std::vector<float> normals;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "codec/coding/attributes.h"
 #include "codec/coding/layer_coding.h"
 
 namespace vdpm {
@@ -586,15 +587,7 @@ class Simplifier {
         fan_ids_.push_back(Id(a, fl, c.vl));
         fan_ids_.push_back(Id(a, fr, c.vr));
         const uint32_t as = Id(a, fl, c.v1), bs = Id(a, fr, c.v1);
-        size_t j = w + 1;  // every wedge face takes as
-        if (as != bs) {
-          j = w;
-          for (size_t i = 2; i <= w; ++i)
-            if (fan_ids_[start + i - 1] != fan_ids_[start + i]) {
-              j = i;
-              break;
-            }
-        }
+        const size_t j = UndoBoundary(w, as == bs, [&](size_t i) { return fan_ids_[start + i - 1] != fan_ids_[start + i]; });
         for (size_t i = 1; i <= w; ++i) cid_[a][3 * fan_[i] + CornerOf(faces_[fan_[i]], c.v0)] = i < j ? as : bs;
       }
     }

@@ -1409,6 +1409,16 @@ void WriteSetFiles(const std::string& dir, const std::string& valid_intro, const
 // Errata E11 (issue 14): a grid past the binary32 range, cut from the
 // frozen invalid/_source.vdpm with only the hierarchy's origin and step
 // changed (every checksum recomputed).
+// An invalid vector: `p`'s file with its hierarchy changed by `edit` (every
+// checksum recomputed).
+void InvalidHierarchy(const Parts& p, const std::string& name, const std::function<void(vdpm::Hierarchy&)>& edit,
+                      const std::string& error, const std::string& what) {
+  Parts q = p;
+  edit(q.hierarchy);
+  q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
+  Invalid(name, Rebuild(q), error, what);
+}
+
 // Version 2's attributes (spec/vdpm-format-v2.md section 22): a sphere with
 // smooth normals, colours and texture coordinates (functions of the
 // position), each kind alone and together, and files breaking section 22's
@@ -1441,35 +1451,22 @@ void AttributeVectors() {
         "texture coordinates alone, one leaf, five layers");
   ValidStreams("attributes_all", all, "streams of attributes_all.vdpm");
   const Parts p = Split(all);
-  {
-    Parts q = p;
-    q.hierarchy.attributes[1].bits = 4;  // colours claimed at 4 bits: the base's 8-bit values are out of range
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("attribute_value_past_its_bits.vdpm", Rebuild(q), "value outside",
-            "attributes_all.vdpm with the colour record's bits 8 -> 4: base colour values above 15 (section 22)");
-  }
-  {
-    Parts q = p;
-    q.hierarchy.attributes.pop_back();  // the hierarchy declares two attributes; the chunks carry three
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("attribute_count_short_of_draco.vdpm", Rebuild(q), "attributes; the hierarchy says",
-            "attributes_all.vdpm with its last attribute record removed: the base chunks' Draco meshes carry one "
-            "attribute more than the hierarchy declares (section 22)");
-  }
-  {
-    Parts q = p;
-    std::swap(q.hierarchy.attributes[0], q.hierarchy.attributes[1]);
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("attribute_kinds_out_of_order.vdpm", Rebuild(q), "increasing order",
-            "attributes_all.vdpm with the normal and colour records swapped: kinds must strictly increase (section 22)");
-  }
-  {
-    Parts q = p;
-    q.hierarchy.attributes[0].components = 3;
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("attribute_normal_of_3.vdpm", Rebuild(q), "normals with 3 components",
-            "attributes_all.vdpm with the normal record's components 2 -> 3 (section 22: 2, octahedral)");
-  }
+  // Colours claimed at 4 bits: the base's 8-bit values are out of range.
+  InvalidHierarchy(p, "attribute_value_past_its_bits.vdpm", [](vdpm::Hierarchy& h) { h.attributes[1].bits = 4; },
+                   "value outside",
+                   "attributes_all.vdpm with the colour record's bits 8 -> 4: base colour values above 15 (section 22)");
+  // The hierarchy declares two attributes; the chunks carry three.
+  InvalidHierarchy(p, "attribute_count_short_of_draco.vdpm", [](vdpm::Hierarchy& h) { h.attributes.pop_back(); },
+                   "attributes; the hierarchy says",
+                   "attributes_all.vdpm with its last attribute record removed: the base chunks' Draco meshes carry "
+                   "one attribute more than the hierarchy declares (section 22)");
+  InvalidHierarchy(p, "attribute_kinds_out_of_order.vdpm",
+                   [](vdpm::Hierarchy& h) { std::swap(h.attributes[0], h.attributes[1]); }, "increasing order",
+                   "attributes_all.vdpm with the normal and colour records swapped: kinds must strictly increase "
+                   "(section 22)");
+  InvalidHierarchy(p, "attribute_normal_of_3.vdpm", [](vdpm::Hierarchy& h) { h.attributes[0].components = 3; },
+                   "normals with 3 components",
+                   "attributes_all.vdpm with the normal record's components 2 -> 3 (section 22: 2, octahedral)");
   {
     // The first layer chunk's last (texture coordinate) stream cut by two
     // bytes: it ends before the layer's last split has its value.
@@ -1534,12 +1531,9 @@ void AttributeVectors() {
       {"attribute_normal_bits_17.vdpm", "quantized at 17 bits", "the normal record's bits 17 (2 to 16)",
        [](auto& a) { a[0].bits = 17; }},
   };
-  for (const RecordEdit& e : edits) {
-    Parts q = p;
-    e.edit(q.hierarchy.attributes);
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid(e.name, Rebuild(q), e.error, std::string("attributes_all.vdpm with ") + e.what + " (section 22)");
-  }
+  for (const RecordEdit& e : edits)
+    InvalidHierarchy(p, e.name, [&](vdpm::Hierarchy& h) { e.edit(h.attributes); }, e.error,
+                     std::string("attributes_all.vdpm with ") + e.what + " (section 22)");
 }
 
 // Per-corner attributes (section 22, domain 1): a sphere with a texture
@@ -1577,21 +1571,15 @@ void WedgeVectors() {
           "a seam, K=2 L=1, 11-bit grid");
   }
   const Parts p = Split(seams);
-  {
-    Parts q = p;
-    q.hierarchy.attributes[0].domain = 2;
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("wedge_domain_2.vdpm", Rebuild(q), "attribute domain 2",
-            "wedges_seam_and_flat_normals.vdpm with the normal record's domain 2 (0 or 1, section 22)");
-  }
-  {
-    Parts q = p;
-    q.hierarchy.attributes[1].domain = 0;  // per vertex, but the base's Draco points of a seam vertex differ
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("wedge_seam_in_per_vertex_base.vdpm", Rebuild(q), "Draco copies of one base vertex carry different",
-            "wedges_seam_and_flat_normals.vdpm with the texture coordinate record's domain 1 -> 0: the base's "
-            "Draco points of a seam vertex carry different values, which a per-vertex attribute forbids (section 22)");
-  }
+  InvalidHierarchy(p, "wedge_domain_2.vdpm", [](vdpm::Hierarchy& h) { h.attributes[0].domain = 2; },
+                   "attribute domain 2",
+                   "wedges_seam_and_flat_normals.vdpm with the normal record's domain 2 (0 or 1, section 22)");
+  // Per vertex, but the base's Draco points of a seam vertex differ.
+  InvalidHierarchy(p, "wedge_seam_in_per_vertex_base.vdpm", [](vdpm::Hierarchy& h) { h.attributes[1].domain = 0; },
+                   "Draco copies of one base vertex carry different",
+                   "wedges_seam_and_flat_normals.vdpm with the texture coordinate record's domain 1 -> 0: the base's "
+                   "Draco points of a seam vertex carry different values, which a per-vertex attribute forbids "
+                   "(section 22)");
   // Section 22's two per-corner MUSTs, each alone: streams an encoder
   // writes with the rule broken at one split of each layer.
   struct Fault {
@@ -1620,15 +1608,11 @@ void WedgeVectors() {
     if (!bytes.ok()) Die(bytes.status().message());
     Invalid(f.name, bytes.value(), f.error, std::string("wedges_seam_and_flat_normals.vdpm's mesh with ") + f.what);
   }
-  {
-    const Parts v = Split(Encode(AttributedSphere(true, 0, false), 2, 1, 10, 3));
-    Parts q = v;
-    q.hierarchy.attributes[0].domain = 1;  // per-vertex streams read as per-corner ones
-    q.payloads[0] = vdpm::WriteHierarchy(q.hierarchy);
-    Invalid("wedge_domain_1_on_per_vertex_streams.vdpm", Rebuild(q), "",
-            "attributes_normals.vdpm with the normal record's domain 0 -> 1: its layer streams, read as per-corner "
-            "ones (seam bits first), fail a rule of section 22 in every leaf with layers");
-  }
+  // Per-vertex streams read as per-corner ones.
+  InvalidHierarchy(Split(Encode(AttributedSphere(true, 0, false), 2, 1, 10, 3)),
+                   "wedge_domain_1_on_per_vertex_streams.vdpm", [](vdpm::Hierarchy& h) { h.attributes[0].domain = 1; }, "",
+                   "attributes_normals.vdpm with the normal record's domain 0 -> 1: its layer streams, read as "
+                   "per-corner ones (seam bits first), fail a rule of section 22 in every leaf with layers");
 }
 
 void AdditionsE11() {
