@@ -34,6 +34,11 @@ const std::vector<float>& Values(const DecodedMesh& m, AttributeKind kind, int* 
       return m.colors;
     case AttributeKind::kTexCoord:
       break;
+    case AttributeKind::kMaterial: {  // per face, not measured here
+      static const std::vector<float> kNone;
+      *components = 0;
+      return kNone;
+    }
   }
   *components = m.texcoords.empty() ? 0 : 2;
   return m.texcoords;

@@ -31,7 +31,7 @@ for m in "$cache/assimp/PLY_Wuson.ply" "$cache/assimp/OBJ_spider.obj" "$cache/gl
   verts="$($vdpm info "$work/a.vdpm" --json | json_field vertices)"
   # The records from info's JSON: "normals", "colours", "texture coordinates", each per corner or not.
   attrs="$($vdpm info "$work/a.vdpm" --json | grep -o '"kind":"[a-z ]*","bits":[0-9]*,"per_corner":[a-z]*' |
-    sed 's/"kind":"normals"/normals/; s/"kind":"colours"/rgb/; s/"kind":"texture coordinates"/uv/; s/,"bits":[0-9]*//; s/,"per_corner":true/:c/; s/,"per_corner":false//' |
+    sed 's/"kind":"normals"/normals/; s/"kind":"colours"/rgb/; s/"kind":"texture coordinates"/uv/; s/"kind":"materials"/mat/; s/,"bits":[0-9]*//; s/,"per_corner":true/:c/; s/,"per_corner":false//' |
     tr '\n' '+' | sed 's/+$//')"
   # Draco reads every attribute of an OBJ, but its PLY reader skips s, t
   # texture coordinates (PLY_Wuson's): other formats go to Draco as OBJ,

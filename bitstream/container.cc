@@ -24,6 +24,7 @@ const char* ChunkKindName(ChunkKind kind) {
     case ChunkKind::kBase: return "base";
     case ChunkKind::kLayer: return "layer";
     case ChunkKind::kVertexMap: return "vertex map";
+    case ChunkKind::kImage: return "image";
     case ChunkKind::kUnnamed: return "unnamed";
   }
   return "unknown";

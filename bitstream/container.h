@@ -30,6 +30,7 @@ enum class ChunkKind : uint8_t {
   kBase = 2,       // node = the node whose merged base layer it holds, layer 0
   kLayer = 3,      // node = a leaf node, layer = 1..layer_count
   kVertexMap = 4,  // node 0, layer 0; version 2, only when the hierarchy says so
+  kImage = 5,      // node 0, layer = the image's index; version 2, one per image of the material table
 };
 const char* ChunkKindName(ChunkKind kind);
 

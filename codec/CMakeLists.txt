@@ -23,6 +23,7 @@ add_library(vdpm_codec STATIC
   coding/base_layer.cc
   coding/layer_coding.cc
   coding/hierarchy.cc
+  coding/materials.cc
   coding/vertex_map.cc
   coding/encoder.cc
   # decoding/: files and streams back into meshes, inspection, canonical form
@@ -73,6 +74,7 @@ if(VDPM_BUILD_TESTS)
     coding/codec_test.cc
     coding/attributes_test.cc
     coding/wedges_test.cc
+    coding/materials_test.cc
     decoding/decoder_test.cc
     view/selection_test.cc
     view/transmission_test.cc

@@ -53,10 +53,12 @@ echo "$report" | sed 's|^.*/||'
 # value of several; format 1 and --no-attributes name each attribute as
 # dropped; a glTF input says what it merged.
 "$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode spider: $(cat "$work/enc.err")"
-grep -qF "materials dropped: the format does not code them yet" "$work/enc.err" && ok || bad "no material warning: $(cat "$work/enc.err")"
+grep -qE "dropped(:| as asked)" "$work/enc.err" && bad "something dropped: $(cat "$work/enc.err")" || ok
 grep -q "carry several values" "$work/enc.err" && bad "a seam warning with per-corner values: $(cat "$work/enc.err")" || ok
-"$vdpm" info "$work/spider.vdpm" | grep -qF "attributes: normals (10 bits, per corner), texture coordinates (12 bits, per corner)" && ok ||
+"$vdpm" info "$work/spider.vdpm" | grep -qF "attributes: normals (10 bits, per corner), texture coordinates (12 bits, per corner), materials (2 bits, per corner)" && ok ||
   bad "spider's attributes are not per corner: $("$vdpm" info "$work/spider.vdpm" | head -3)"
+"$vdpm" info "$work/spider.vdpm" | grep -qF "materials: 4 ('HLeibTex', 'Skin', 'BeinTex', 'Augentex'), 0 images" && ok ||
+  bad "spider's materials: $("$vdpm" info "$work/spider.vdpm" | head -4)"
 "$vdpm" encode "$corpus/OBJ_spider.obj" -o "$work/spider_pv.vdpm" --per-vertex-attributes >/dev/null 2>"$work/enc.err" && ok || bad "encode spider per vertex"
 for w in "normals: 156 vertices carry several values (texture seams or hard edges)" \
          "texture coordinates: 164 vertices carry several values (texture seams or hard edges)"; do
@@ -76,7 +78,40 @@ mkdir -p "$work/decoded"
 "$vdpm" decode "$work/spider.vdpm" -o "$work/decoded/spider.glb" >/dev/null && ok || bad "decode to glb"
 "$vdpm" decode "$work/spider.vdpm" --select base -o "$work/decoded/spider_base.glb" >/dev/null && ok || bad "decode base to glb"
 report="$(cd "$validator" && node validate.mjs "$work"/decoded/*.glb)" && ok || bad "validator (decoded): $report"
-"$convert" "$work/decoded/spider.glb" "$work/decoded/spider.ply" > "$work/dec.txt" 2>&1 && grep -q "normals (per vertex), texture coordinates (per vertex)" "$work/dec.txt" && ok || bad "decoded spider reads back as: $(cat "$work/dec.txt")"
+"$convert" "$work/decoded/spider.glb" "$work/decoded/spider.ply" > "$work/dec.txt" 2>&1 && grep -q "normals (per vertex), texture coordinates (per vertex), material indices (4 materials)" "$work/dec.txt" && ok || bad "decoded spider reads back as: $(cat "$work/dec.txt")"
+# Materials and textures through the format: glTF's BoxTextured (one
+# material, a PNG base colour texture) comes back with its image, the
+# spider's four materials per face as the input had them.
+boxtex="${VDPM_MESH_CACHE:-$src/.cache/meshes}/gltf/BoxTextured/BoxTextured.gltf"
+"$vdpm" encode "$boxtex" -o "$work/box.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode BoxTextured: $(cat "$work/enc.err")"
+"$vdpm" info "$work/box.vdpm" | grep -qF "materials: 1 ('Texture'), 1 images" && ok || bad "BoxTextured's materials: $("$vdpm" info "$work/box.vdpm" | head -4)"
+"$vdpm" decode "$work/box.vdpm" -o "$work/decoded/box.glb" >/dev/null && ok || bad "decode BoxTextured"
+png_in="$(md5sum < "${boxtex%/*}/CesiumLogoFlat.png")"
+"$convert" "$work/decoded/box.glb" "$work/box_again.glb" > "$work/box.txt" 2>&1 && grep -q "material indices (1 materials, 1 textures)" "$work/box.txt" && ok || bad "BoxTextured decoded: $(cat "$work/box.txt")"
+python3 - "$work/decoded/box.glb" "$png_in" <<'PY' && ok || bad "BoxTextured's texture did not come back byte for byte"
+import hashlib, json, struct, sys
+b = open(sys.argv[1], 'rb').read()
+n = struct.unpack('<I', b[12:16])[0]
+doc = json.loads(b[20:20 + n])
+binary = b[20 + n + 8:]
+view = doc['bufferViews'][doc['images'][0]['bufferView']]
+png = binary[view.get('byteOffset', 0):view.get('byteOffset', 0) + view['byteLength']]
+assert doc['materials'][0]['pbrMetallicRoughness']['baseColorTexture']['index'] == 0
+sys.exit(0 if hashlib.md5(png).hexdigest() + '  -' == sys.argv[2] else 1)
+PY
+"$vdpm" decode "$work/spider.vdpm" -o "$work/spider_out.obj" >/dev/null && ok || bad "decode spider to obj"
+"$convert" "$corpus/OBJ_spider.obj" "$work/spider_in.obj" >/dev/null 2>&1
+# Faces per material: the input's less those the repair dropped (56
+# degenerate faces: encode's warning), none moved to another material.
+count() { awk -v m="$2" '/^usemtl /{on = ($2 == m)} on && /^f /{n++} END{print n + 0}' "$1"; }
+lost=0
+for m in HLeibTex Skin BeinTex Augentex; do
+  i="$(count "$work/spider_in.obj" "$m")"; o="$(count "$work/spider_out.obj" "$m")"
+  [ "$o" -gt 0 ] && [ "$o" -le "$i" ] && ok || bad "material $m: $i faces in, $o out"
+  lost=$((lost + i - o))
+done
+[ "$lost" = 56 ] && ok || bad "faces lost across materials: $lost, want the 56 degenerate ones"
+report="$(cd "$validator" && node validate.mjs "$work"/decoded/box.glb)" && ok || bad "validator (BoxTextured): $report"
 "$vdpm" encode "$work/PLY_Wuson.glb" -o "$work/wuson.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode glb: $(cat "$work/enc.err")"
 grep -qF "vdpm: note: $work/PLY_Wuson.glb: glTF: one mesh instance, 1 triangle primitive(s)" "$work/enc.err" && ok || bad "no glTF note: $(cat "$work/enc.err")"
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow2.vdpm" >/dev/null 2>"$work/enc.err"; grep -q "dropped" "$work/enc.err" && bad "warning for a mesh without attributes" || ok

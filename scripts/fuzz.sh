@@ -26,8 +26,8 @@ printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3
 # Version 1 as well as the default, version 2: the decoder reads both.
 "$vdpm" encode data/cow.off -o "$seeds/container/cow_v1.vdpm" --k 2 --levels 1 --qbits 8 --layers 2 --format 1 >/dev/null 2>&1
 # Format 2 with attributes (spec section 22): the conformance vectors' files.
-cp conformance/vectors/v2/valid/attributes_*.vdpm conformance/vectors/v2/valid/wedges_*.vdpm "$seeds/container/"
-cp conformance/vectors/v2/valid/attributes_all_static.vdps conformance/vectors/v2/valid/wedges_seam_and_flat_normals_static.vdps "$seeds/stream/"
+cp conformance/vectors/v2/valid/attributes_*.vdpm conformance/vectors/v2/valid/wedges_*.vdpm conformance/vectors/v2/valid/materials_*.vdpm "$seeds/container/"
+cp conformance/vectors/v2/valid/attributes_all_static.vdps conformance/vectors/v2/valid/wedges_seam_and_flat_normals_static.vdps conformance/vectors/v2/valid/materials_bands_static.vdps "$seeds/stream/"
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 0,0,1 -o "$seeds/stream/s1.vdps" >/dev/null
 "$vdpm" stream "$seeds/container/cow.vdpm" --view 1,0,-1 --mode dynamic --have "$seeds/stream/s1.vdps" \
   -o "$seeds/stream/s2.vdps" >/dev/null

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <string>
 
 namespace vdpm {
 
@@ -38,8 +39,65 @@ StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& re
   }
   if (input.texcoords.present())
     sources.push_back({&input.texcoords, FitTexCoords(input.texcoords.values, options.texcoord_bits)});
-  if (!input.face_material.empty())
-    out.warnings.push_back("materials dropped: the format does not code them yet (per-face material indices)");
+  // Materials: the used ones, in input order, then (for faces naming none)
+  // a default one; a material attribute when faces differ.
+  MeshAttribute material_source;
+  if ((!input.materials.empty() || !input.face_material.empty()) && !options.materials) {
+    out.warnings.push_back(std::to_string(std::max<size_t>(input.materials.size(), 1)) +
+                           " materials dropped, as asked (--no-materials)");
+  } else if (!input.materials.empty() || !input.face_material.empty()) {
+    const size_t input_materials = input.materials.size();
+    std::vector<uint32_t> face_input(input.triangles.size(), 0);  // input face -> input material (input_materials: none)
+    for (size_t f = 0; f < face_input.size(); ++f)
+      face_input[f] = input.face_material.empty() ? 0
+                      : input.face_material[f] < input_materials ? input.face_material[f]
+                                                                 : static_cast<uint32_t>(input_materials);
+    if (input_materials == 0) face_input.assign(face_input.size(), 0);
+    std::vector<uint32_t> renumbered(input_materials + 1, UINT32_MAX);
+    std::vector<uint8_t> used(input_materials + 1, 0);
+    for (uint32_t m : face_input) used[m] = 1;
+    std::vector<int> image_of(input.textures.size(), -1);
+    for (uint32_t m = 0; m <= input_materials; ++m) {
+      if (!used[m]) continue;
+      renumbered[m] = static_cast<uint32_t>(out.materials.materials.size());
+      Material material = m < input_materials ? input.materials[m] : Material{};
+      if (m == input_materials) material.name = "default";
+      const int t = material.base_color_texture;
+      material.base_color_texture = -1;
+      if (t >= 0 && size_t(t) < input.textures.size()) {
+        const MeshTexture& image = input.textures[t];
+        if (image.mime_type != "image/png" && image.mime_type != "image/jpeg") {
+          out.warnings.push_back("material '" + material.name + "': texture of type '" + image.mime_type +
+                                 "' dropped (the format keeps PNG and JPEG)");
+        } else {
+          if (image_of[t] < 0) {
+            image_of[t] = static_cast<int>(out.images.size());
+            out.images.push_back(image);
+          }
+          material.base_color_texture = image_of[t];
+        }
+      }
+      SanitizeMaterial(&material, static_cast<uint32_t>(out.images.size()), &out.warnings);
+      out.materials.materials.push_back(std::move(material));
+    }
+    out.materials.image_count = static_cast<uint32_t>(out.images.size());
+    if (out.materials.materials.size() > kMaxMaterials) return Status::Error("more than 65536 materials");
+    if (out.materials.materials.size() >= 2) {
+      AttributeInfo info;
+      info.kind = AttributeKind::kMaterial;
+      info.components = 1;
+      info.domain = 1;
+      info.material_count = static_cast<uint32_t>(out.materials.materials.size());
+      info.bits = 1;
+      while ((uint64_t(1) << info.bits) < info.material_count) ++info.bits;
+      material_source.components = 1;
+      for (uint32_t m = 0; m < info.material_count; ++m) material_source.values.push_back(static_cast<float>(m));
+      material_source.corners.resize(3 * input.triangles.size());
+      for (size_t f = 0; f < face_input.size(); ++f)
+        for (int k = 0; k < 3; ++k) material_source.corners[3 * f + k] = renumbered[face_input[f]];
+      sources.push_back({&material_source, info});
+    }
+  }
   if (sources.empty()) return out;
 
   for (const Source& src : sources) {
@@ -76,7 +134,9 @@ StatusOr<PreparedAttributes> PrepareAttributes(const Mesh& input, const Mesh& re
     size_t disagreeing = 0;
     for (uint8_t st : state) disagreeing += st == 2;
     std::vector<uint32_t> ids;
-    if (disagreeing && options.per_corner) {
+    // A material is always per corner (every corner its face's).
+    const bool per_face = info.kind == AttributeKind::kMaterial;
+    if ((disagreeing && options.per_corner) || per_face) {
       // Per corner: a table of the distinct values, each corner its index.
       info.domain = 1;
       std::map<std::vector<int32_t>, uint32_t> id_of;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "codec/coding/attributes.h"
+#include "codec/coding/materials.h"
 #include "codec/io/mesh.h"
 
 namespace vdpm {
@@ -28,6 +29,7 @@ struct AttributeOptions {
   int color_bits = 8;
   int texcoord_bits = 12;
   bool per_corner = true;  // false: one value per vertex even at seams (a warning counts them)
+  bool materials = true;   // false: no material table (a warning names the materials dropped)
 };
 
 struct PreparedAttributes {
@@ -39,9 +41,17 @@ struct PreparedAttributes {
   // Per attribute: empty for domain 0; for domain 1 the value of each
   // corner 3 f + k of the repaired mesh, as an index into `values`.
   std::vector<std::vector<uint32_t>> corner_ids;
+  // The materials the faces use (in input order; unused ones left out),
+  // their images (the used ones, renumbered), and, with two or more, a
+  // material attribute (kind 4, per corner) last in `info`.
+  MaterialTable materials;
+  std::vector<MeshTexture> images;
   std::vector<std::string> warnings;
 };
 
+// Materials: an input with materials keeps those its faces use, each made
+// valid for the format (SanitizeMaterial, with warnings); a face without
+// one (an index past the input's materials) gets a default material.
 // `input` as read, `repaired` what RepairMesh made of it (welds identical
 // positions, so a repaired vertex is found by its position) and
 // `source_face` its input face of each repaired face. Fails only on bits

@@ -48,6 +48,7 @@ const char* AttributeInfo::name() const {
     case AttributeKind::kNormal: return "normals";
     case AttributeKind::kColor: return "colours";
     case AttributeKind::kTexCoord: return "texture coordinates";
+    case AttributeKind::kMaterial: return "materials";
   }
   return "attribute";
 }
@@ -68,11 +69,13 @@ StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in) {
   AttributeInfo info;
   const uint8_t kind = in.U8(), components = in.U8(), bits = in.U8(), domain = in.U8();
   if (!in.ok()) return Status::Error(in.error());
-  if (kind < 1 || kind > 3) return Status::Error("attribute kind " + std::to_string(kind) + " is not 1 to 3");
+  if (kind < 1 || kind > 4) return Status::Error("attribute kind " + std::to_string(kind) + " is not 1 to 4");
   info.kind = static_cast<AttributeKind>(kind);
   info.components = components;
   info.bits = bits;
-  const bool components_ok = info.kind == AttributeKind::kColor ? (components == 3 || components == 4) : components == 2;
+  const bool components_ok = info.kind == AttributeKind::kColor      ? (components == 3 || components == 4)
+                             : info.kind == AttributeKind::kMaterial ? components == 1
+                                                                     : components == 2;
   if (!components_ok)
     return Status::Error(std::string(info.name()) + " with " + std::to_string(components) + " components");
   const int min_bits = info.kind == AttributeKind::kNormal ? 2 : 1;
@@ -82,6 +85,8 @@ StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in) {
   if (domain > 1)
     return Status::Error("attribute domain " + std::to_string(domain) + " is not 0 (per vertex) or 1 (per corner)");
   info.domain = domain;
+  if (info.kind == AttributeKind::kMaterial && domain != 1)
+    return Status::Error("materials not per corner (domain " + std::to_string(domain) + ")");
   if (info.kind == AttributeKind::kTexCoord) {
     info.origin[0] = in.F32();
     info.origin[1] = in.F32();
@@ -166,6 +171,9 @@ void QuantizeAttribute(const AttributeInfo& info, const float* value, int32_t* c
         coded[k] = static_cast<int32_t>(std::clamp<double>(std::llround(std::isfinite(t) ? t : 0), 0, max));
       }
       return;
+    case AttributeKind::kMaterial:
+      coded[0] = static_cast<int32_t>(std::clamp<double>(std::isfinite(value[0]) ? value[0] : 0, 0, max));
+      return;
   }
 }
 
@@ -185,6 +193,9 @@ void DequantizeAttribute(const AttributeInfo& info, const int32_t* coded, float*
     case AttributeKind::kTexCoord:
       for (int k = 0; k < 2; ++k)
         value[k] = static_cast<float>(double(info.origin[k]) + double(coded[k]) * double(info.range) / max);
+      return;
+    case AttributeKind::kMaterial:
+      value[0] = static_cast<float>(coded[0]);  // the index, exact below 2^24
       return;
   }
 }
@@ -510,7 +521,10 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
   std::vector<int32_t> coarse;
   int32_t pred[4];
   CornerStreamFault fault = planned ? planned->fault : CornerStreamFault::kNone;
-  bool faulted = false;  // the fault is written: the encoder's own checks stop
+  // The fault is written: the encoder's own checks stop. A material corner
+  // fault changes a value that later layers of the leaf build on: from its
+  // leaf's first stream on.
+  bool faulted = fault == CornerStreamFault::kMaterialCorner;
   auto fail = [&](const std::string& what) -> Status {
     if constexpr (kDecode)
       if (rc.overrun()) return Status::Error(std::string(info.name()) + " stream truncated: range-coded data ends early");
@@ -613,6 +627,15 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       } else {
         const int32_t* want = planned->fan_values.data() + planned->fan_start[rings.tags[j]] + size_t(c) * (m + side);
         change = !SameIntegers(want, beside, c);
+        if (fault == CornerStreamFault::kMaterialCorner && !change) {
+          // A vector writer's: one corner of a new face takes another value
+          // than its face's (a material's corners must agree, section 23).
+          rc.Bit(models->side[side], 1);
+          if (alternatives == 2) rc.Bit(models->side_which[side], 0);
+          CopyValue(alternative[0], c, At(values, c, corner));
+          fault = CornerStreamFault::kNone, faulted = true;
+          continue;
+        }
         rc.Bit(models->side[side], change);
         if (change) {
           pick = SameIntegers(want, alternative[0], c) ? 0 : 1;
@@ -627,6 +650,14 @@ Status CornerStreamWalk(const AttributeInfo& info, int predictor, const LayerRin
       }
       if (change) CopyValue(alternative[pick], c, At(values, c, corner));
     }
+    // A material is the face's (spec section 23): the fan's faces are the
+    // ones the split gave values to.
+    if (info.kind == AttributeKind::kMaterial && !faulted)
+      for (size_t i = 0; i < m; ++i) {
+        const size_t f = fan[i] / 3;
+        if (values[3 * f] != values[3 * f + 1] || values[3 * f] != values[3 * f + 2])
+          return fail("materials: a split leaves a face with corners of different materials");
+      }
     if (!faulted && !UndoRestores(c, fan, m, values, coarse))
       return fail(std::string(info.name()) + ": the values a split leaves at vs are not those undoing it restores");
   }

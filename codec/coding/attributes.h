@@ -30,34 +30,45 @@
 
 namespace vdpm {
 
-enum class AttributeKind : uint8_t { kNormal = 1, kColor = 2, kTexCoord = 3 };
+// kMaterial: a face's material (an index into the hierarchy's material
+// table, materials.h), per corner, every corner of a face the face's.
+enum class AttributeKind : uint8_t { kNormal = 1, kColor = 2, kTexCoord = 3, kMaterial = 4 };
 
 // One attribute as the hierarchy chunk describes it (spec section 22).
 struct AttributeInfo {
   AttributeKind kind = AttributeKind::kNormal;
-  uint8_t components = 2;  // coded components: normal 2, colour 3 or 4, texcoord 2
-  uint8_t bits = 10;       // normal 2 .. 16, colour and texcoord 1 .. 16
+  uint8_t components = 2;  // coded components: normal 2, colour 3 or 4, texcoord 2, material 1
+  uint8_t bits = 10;       // normal 2 .. 16, the others 1 .. 16
   uint8_t domain = 0;      // 0: a value per vertex; 1: a value per corner (wedges)
   // Texture coordinates only: the dequantization (binary32, finite; range > 0).
   float origin[2] = {0, 0};
   float range = 1;
+  // Materials only: the material table's count (not in the record: the
+  // hierarchy sets it once it has read the table).
+  uint32_t material_count = 1;
 
-  // The largest coded value of a component: 2^bits - 2 for normals, 2^bits - 1 otherwise.
-  int32_t max_value() const { return (int32_t(1) << bits) - (kind == AttributeKind::kNormal ? 2 : 1); }
-  // Floats per vertex a decoder outputs: 3 for normals, else `components`.
+  // The largest coded value of a component: 2^bits - 2 for normals, the
+  // last material for materials, 2^bits - 1 otherwise.
+  int32_t max_value() const {
+    if (kind == AttributeKind::kMaterial) return static_cast<int32_t>(material_count) - 1;
+    return (int32_t(1) << bits) - (kind == AttributeKind::kNormal ? 2 : 1);
+  }
+  // Floats per vertex a decoder outputs: 3 for normals, else `components`
+  // (a material is output per face, not per vertex: DecodedMesh::face_material).
   int output_components() const { return kind == AttributeKind::kNormal ? 3 : components; }
-  const char* name() const;  // "normals", "colours", "texture coordinates"
+  const char* name() const;  // "normals", "colours", "texture coordinates", "materials"
   bool per_corner() const { return domain == 1; }
 };
 
 // The most attributes a file may carry (one of each kind, in kind order),
 // and the quantization limit.
-constexpr uint32_t kMaxAttributes = 3;
+constexpr uint32_t kMaxAttributes = 4;
 constexpr int kMaxAttributeBits = 16;
 
 // Hierarchy chunk fields (spec section 22): kind, components, bits, domain
 // (0: per vertex, 1: per corner), then for texture coordinates origin and
-// range. Read checks every range.
+// range. Read checks every range (a material: 1 component, per corner; its
+// bits against the material count are the hierarchy's to check).
 void WriteAttributeInfo(const AttributeInfo& info, ByteWriter& out);
 StatusOr<AttributeInfo> ReadAttributeInfo(ByteReader& in);
 
@@ -199,7 +210,7 @@ void PredictAttribute(const AttributeInfo& info, int predictor, const LayerRings
 // stream breaks at its first split where it can (kOneSeam: `any` then one
 // seam bit; kUndoMismatch: a seam moved inside the wedge, so that undoing
 // the split would not restore vs's values).
-enum class CornerStreamFault { kNone, kOneSeam, kUndoMismatch };
+enum class CornerStreamFault { kNone, kOneSeam, kUndoMismatch, kMaterialCorner };
 struct PlannedFanValues {
   std::vector<uint32_t> fan_start;
   std::vector<int32_t> fan_values;

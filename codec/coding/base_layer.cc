@@ -42,6 +42,9 @@ draco::GeometryAttribute::Type DracoType(AttributeKind kind) {
     case AttributeKind::kNormal: return draco::GeometryAttribute::GENERIC;
     case AttributeKind::kColor: return draco::GeometryAttribute::COLOR;
     case AttributeKind::kTexCoord: return draco::GeometryAttribute::TEX_COORD;
+    // Draco's MATERIAL type exists only in its transcoder builds (1.5.6:
+    // not in the bitstream stock decoders read): GENERIC, one component.
+    case AttributeKind::kMaterial: return draco::GeometryAttribute::GENERIC;
   }
   return draco::GeometryAttribute::GENERIC;
 }
@@ -451,6 +454,11 @@ Status ReadDracoAttributes(const draco::Mesh& mesh, uint16_t format_version, con
             out[c * (3 * f + k) + i] = v[i];
           }
         }
+      // A material is the face's: every corner of a face carries it (spec section 23).
+      if (info.kind == AttributeKind::kMaterial)
+        for (uint32_t f = 0; f < mesh.num_faces(); ++f)
+          if (out[3 * f] != out[3 * f + 1] || out[3 * f] != out[3 * f + 2])
+            return Status::Error("base face " + std::to_string(f) + " has corners of different materials");
       continue;
     }
     out.assign(c * vertices, 0);

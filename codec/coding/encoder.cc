@@ -161,6 +161,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   h.vertex_count = mesh.positions.size();
   h.face_count = mesh.triangles.size();
   h.attributes = attributes.info;
+  h.materials = attributes.materials;
   std::vector<GridPos> q(mesh.positions.size());
   for (size_t v = 0; v < q.size(); ++v) q[v] = h.grid.Quantize(mesh.positions[v]);
   // The per-corner attributes (domain 1), which the simplifier must respect.
@@ -176,9 +177,12 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   std::vector<std::vector<double>> normalized(h.attributes.size());
   for (size_t a = 0; a < h.attributes.size(); ++a) {
     const AttributeInfo& info = h.attributes[a];
-    const double kind_weight = info.kind == AttributeKind::kNormal  ? options.simplify.normal_weight
-                               : info.kind == AttributeKind::kColor ? options.simplify.color_weight
-                                                                    : options.simplify.texcoord_weight;
+    // Materials have no cost term: their boundaries are seams, which the
+    // per-corner rules keep in place.
+    const double kind_weight = info.kind == AttributeKind::kNormal     ? options.simplify.normal_weight
+                               : info.kind == AttributeKind::kColor    ? options.simplify.color_weight
+                               : info.kind == AttributeKind::kTexCoord ? options.simplify.texcoord_weight
+                                                                       : 0.0;
     const double extent = double(h.grid.max_value()) + 1;
     attribute_weight[a] = kind_weight * extent * extent;
     if (attribute_weight[a] > 0) normalized[a] = NormalizedAttributeValues(info, attributes.values[a]);
@@ -221,6 +225,7 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
       SimplifyAttribute& sa = simplify_attributes[a];
       sa.components = h.attributes[a].kind == AttributeKind::kNormal ? 3 : h.attributes[a].components;
       sa.weight = attribute_weight[a];
+      sa.per_face = h.attributes[a].kind == AttributeKind::kMaterial;
       if (h.attributes[a].per_corner()) {
         for (uint32_t f : leaf_faces[leaf])
           corner_ids[a].insert(corner_ids[a].end(), &attributes.corner_ids[a][3 * size_t(f)],
@@ -489,6 +494,10 @@ StatusOr<std::vector<uint8_t>> EncodeMesh(const Mesh& input, const EncodeOptions
   }
   container.AddChunk(ChunkKind::kHierarchy, 0, 0, WriteHierarchy(h));
   for (const ChunkId& id : ImpliedChunks(h)) {
+    if (id.kind == ChunkKind::kImage) {
+      container.AddChunk(id.kind, id.node, id.layer, WriteImageChunk(attributes.images[id.layer]));
+      continue;
+    }
     std::vector<uint8_t>& payload =
         id.kind == ChunkKind::kVertexMap ? vertex_map
         : id.kind == ChunkKind::kBase    ? base_payloads[id.node]

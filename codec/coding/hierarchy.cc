@@ -18,6 +18,11 @@ uint32_t QuantizeError(const Grid& g, double error) {
   return q <= 0 ? 0 : q >= double(UINT32_MAX) ? UINT32_MAX : static_cast<uint32_t>(q);
 }
 
+namespace {
+// Version 2's hierarchy flags (the byte after attribute_count).
+constexpr uint8_t kFlagVertexMap = 1, kFlagMaterials = 2;
+}  // namespace
+
 std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   ByteWriter w;
   w.Varint(h.tree.k);
@@ -29,8 +34,9 @@ std::vector<uint8_t> WriteHierarchy(const Hierarchy& h) {
   w.Varint(h.face_count);
   if (h.format_version >= 2) {
     w.Varint(h.attributes.size());
-    w.U8(h.vertex_map ? 1 : 0);
+    w.U8((h.vertex_map ? kFlagVertexMap : 0) | (h.materials.materials.empty() ? 0 : kFlagMaterials));
     for (const AttributeInfo& a : h.attributes) WriteAttributeInfo(a, w);
+    if (!h.materials.materials.empty()) WriteMaterialTable(h.materials, w);
   }
   for (const NodeInfo& n : h.nodes) {
     for (uint32_t c : n.center_q) w.Varint(c);
@@ -80,15 +86,29 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
   h.face_count = r.VarintAtMost(UINT32_MAX, "face_count");
   if (version >= 2) {
     const uint64_t attribute_count = r.VarintAtMost(kMaxAttributes, "attribute_count");
-    const uint8_t vertex_map = r.U8();
-    if (r.ok() && vertex_map > 1) r.Fail("vertex_map flag above 1");
-    h.vertex_map = vertex_map == 1;
+    const uint8_t flags = r.U8();
+    if (r.ok() && (flags & ~(kFlagVertexMap | kFlagMaterials)) != 0) r.Fail("hierarchy flags with reserved bits set");
+    h.vertex_map = (flags & kFlagVertexMap) != 0;
     for (uint64_t i = 0; i < attribute_count && r.ok(); ++i) {
       auto info = ReadAttributeInfo(r);
       if (!info.ok()) return info.status().Context("hierarchy: attribute " + std::to_string(i));
       if (!h.attributes.empty() && info->kind <= h.attributes.back().kind)
         return Status::Error("hierarchy: attribute kinds not in increasing order (one of each at most)");
       h.attributes.push_back(info.value());
+    }
+    if (r.ok() && (flags & kFlagMaterials)) {
+      auto table = ReadMaterialTable(r);
+      if (!table.ok()) return table.status().Context("hierarchy");
+      h.materials = std::move(table.value());
+    }
+    // A material attribute indexes the table: it needs one, and bits to hold its indices.
+    for (AttributeInfo& a : h.attributes) {
+      if (a.kind != AttributeKind::kMaterial) continue;
+      if (h.materials.materials.empty()) return Status::Error("hierarchy: a material attribute but no material table");
+      a.material_count = static_cast<uint32_t>(h.materials.materials.size());
+      if ((uint64_t(1) << a.bits) < a.material_count)
+        return Status::Error("hierarchy: material attribute of " + std::to_string(a.bits) + " bits for " +
+                             std::to_string(a.material_count) + " materials");
     }
   }
   const uint32_t node_count = h.tree.node_count();
@@ -196,6 +216,7 @@ std::vector<ChunkId> ImpliedChunks(const Hierarchy& h) {
     for (uint32_t leaf = 0; leaf < h.tree.leaf_count(); ++leaf)
       if (l <= h.layer_count(leaf)) ids.push_back({ChunkKind::kLayer, h.tree.LeafNode(leaf), l});
   if (h.vertex_map) ids.push_back({ChunkKind::kVertexMap, 0, 0});
+  for (uint32_t i = 0; i < h.materials.image_count; ++i) ids.push_back({ChunkKind::kImage, 0, i});
   return ids;
 }
 

@@ -11,6 +11,7 @@
 #include "bitstream/status.h"
 #include "codec/coding/attributes.h"
 #include "codec/coding/grid.h"
+#include "codec/coding/materials.h"
 #include "codec/partition/node_visibility.h"
 #include "codec/partition/tree.h"
 
@@ -80,6 +81,9 @@ struct Hierarchy {
   // Version 2: the per-vertex attributes every base and layer chunk carries
   // (attributes.h), in the order of their streams.
   std::vector<AttributeInfo> attributes;
+  // Version 2: the material table (materials.h); no materials when empty.
+  // Its images are the image chunks, after the vertex map chunk.
+  MaterialTable materials;
   // 0: no visibility data (a v1 file); else the octahedral cells per side
   // of every leaf node's NodeInfo::visibility.
   uint32_t visibility_resolution = 0;
@@ -107,7 +111,7 @@ StatusOr<Hierarchy> ReadHierarchy(const uint8_t* data, size_t size, uint16_t ver
 // The chunks after the hierarchy chunk that `h` declares, in the directory's
 // order (spec section 4): base chunks of the nodes with base faces by node,
 // then layer chunks by layer and, within a layer, by leaf node, then the
-// vertex map chunk if h.vertex_map (version 2).
+// vertex map chunk if h.vertex_map and the image chunks (version 2).
 std::vector<ChunkId> ImpliedChunks(const Hierarchy& h);
 
 }  // namespace vdpm

@@ -71,7 +71,7 @@ TEST(Hierarchy, Version2DeclaresItsAttributesAfterTheVertexMapFlag) {
   // A count with no records after it: the node records are read as records.
   v2[at] = 1;
   EXPECT_FALSE(ReadHierarchy(v2.data(), v2.size(), 2).ok());
-  v2[at] = 4;  // more than one of each kind
+  v2[at] = 5;  // more than one of each kind
   auto back = ReadHierarchy(v2.data(), v2.size(), 2);
   ASSERT_FALSE(back.ok());
   EXPECT_NE(back.status().message().find("attribute_count"), std::string::npos) << back.status().message();
@@ -104,10 +104,21 @@ TEST(Hierarchy, Version2VertexMapFlagNamesTheLastChunk) {
   ASSERT_FALSE(ids.empty());
   EXPECT_EQ(ids.back().kind, ChunkKind::kVertexMap);
   EXPECT_EQ(ImpliedChunks(Small()).size() + 1, ids.size());
-  bytes[38] = 2;
+  bytes[38] = 1 | 4;  // bit 2: reserved
   auto bad = ReadHierarchy(bytes.data(), bytes.size(), 2);
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("vertex_map"), std::string::npos) << bad.status().message();
+  EXPECT_NE(bad.status().message().find("flags with reserved bits"), std::string::npos) << bad.status().message();
+  // Bit 1: a material table follows the attribute records.
+  h.materials.materials.resize(2);
+  h.materials.materials[1].name = "second";
+  bytes = WriteHierarchy(h);
+  EXPECT_EQ(bytes[38], 1 | 2);
+  back = ReadHierarchy(bytes.data(), bytes.size(), 2);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  ASSERT_EQ(back->materials.materials.size(), 2u);
+  EXPECT_EQ(back->materials.materials[1].name, "second");
+  bytes[38] = 1;  // the table's bytes then read as node records
+  EXPECT_FALSE(ReadHierarchy(bytes.data(), bytes.size(), 2).ok());
 }
 
 TEST(Hierarchy, Version2ErrorsAreBoundsNonIncreasingToZero) {

@@ -9,7 +9,8 @@
 namespace vdpm {
 
 std::string CanonicalHash(const DecodedMesh& mesh) {
-  // One record per face: leaf, then the three corners, each its position's
+  // One record per face: leaf (then its material, when materials are
+  // output), then the three corners, each its position's
   // float32 bit patterns followed by its attributes' (normals, colours,
   // texture coordinates; version 2, spec/vdpm-format-v2.md section 22),
   // rotated so the corner sequence is lexicographically smallest (comparing
@@ -46,8 +47,9 @@ std::string CanonicalHash(const DecodedMesh& mesh) {
     Record best = rotated(0);
     for (int r = 1; r < 3; ++r) best = std::min(best, rotated(r));
     Record& rec = records[f];
-    rec.reserve(1 + 3 * width);
+    rec.reserve(2 + 3 * width);
     rec.push_back(mesh.face_leaf[f]);
+    if (!mesh.face_material.empty()) rec.push_back(mesh.face_material[f]);  // version 2, section 23
     rec.insert(rec.end(), best.begin(), best.end());
   }
   std::sort(records.begin(), records.end());

@@ -15,6 +15,11 @@
 namespace vdpm {
 namespace {
 
+// Impl::attribute_mask's bit for the per-face materials of a file with a
+// material table but no material attribute (attribute records take bits
+// 0 .. 3).
+constexpr uint32_t kMaterialsWanted = 1u << 31;
+
 struct LeafState {
   bool has_base = false;
   std::vector<VertexKey> base_keys;
@@ -418,6 +423,12 @@ void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
 namespace {
 // Leaves decoded under one mask keep its values only: a later change would
 // leave them without the values the new mask asks for.
+bool HasMaterialAttribute(const Hierarchy& h) {
+  for (const AttributeInfo& a : h.attributes)
+    if (a.kind == AttributeKind::kMaterial) return true;
+  return false;
+}
+
 bool AnyLeafDecoded(const std::vector<LeafState>& leaves) {
   for (const LeafState& s : leaves)
     if (s.has_base) return true;
@@ -428,14 +439,15 @@ bool AnyLeafDecoded(const std::vector<LeafState>& leaves) {
 void Decoder::set_attributes(bool decode) {
   if (!AnyLeafDecoded(impl_->leaves)) impl_->attribute_mask = decode ? ~0u : 0u;
 }
-void Decoder::set_attributes(bool normals, bool colors, bool texcoords) {
+void Decoder::set_attributes(bool normals, bool colors, bool texcoords, bool materials) {
   if (AnyLeafDecoded(impl_->leaves)) return;
   uint32_t mask = 0;
   const std::vector<AttributeInfo>& a = impl_->hierarchy.attributes;
   for (size_t i = 0; i < a.size(); ++i)
     if ((a[i].kind == AttributeKind::kNormal && normals) || (a[i].kind == AttributeKind::kColor && colors) ||
-        (a[i].kind == AttributeKind::kTexCoord && texcoords))
+        (a[i].kind == AttributeKind::kTexCoord && texcoords) || (a[i].kind == AttributeKind::kMaterial && materials))
       mask |= 1u << i;
+  if (materials) mask |= kMaterialsWanted;
   impl_->attribute_mask = mask;
 }
 
@@ -572,7 +584,7 @@ Status Decoder::LoadVertexMap() {
   return Status();
 }
 
-Mesh AsMesh(const DecodedMesh& decoded) {
+Mesh AsMesh(const DecodedMesh& decoded, const MaterialTable* materials, const std::vector<MeshTexture>* images) {
   Mesh mesh;
   mesh.positions.resize(decoded.vertex_count());
   for (size_t v = 0; v < mesh.positions.size(); ++v)
@@ -588,7 +600,37 @@ Mesh AsMesh(const DecodedMesh& decoded) {
   mesh.normals = attribute(decoded.normals, 3);
   mesh.colors = attribute(decoded.colors, decoded.color_components);
   mesh.texcoords = attribute(decoded.texcoords, 2);
+  if (materials && !decoded.face_material.empty()) {
+    mesh.face_material = decoded.face_material;
+    mesh.materials = materials->materials;
+    // Materials whose image is missing lose their texture, not the mesh.
+    for (Material& m : mesh.materials)
+      if (m.base_color_texture >= 0 && (!images || size_t(m.base_color_texture) >= images->size() ||
+                                        (*images)[m.base_color_texture].encoded.empty()))
+        m.base_color_texture = -1;
+    if (images) mesh.textures = *images;
+  }
   return mesh;
+}
+
+std::vector<MeshTexture> Decoder::LoadImages(std::vector<std::string>* problems) {
+  Impl& d = *impl_;
+  std::vector<MeshTexture> images(d.hierarchy.materials.image_count);
+  for (uint32_t i = 0; i < images.size(); ++i) {
+    auto bytes = d.Fetch(ChunkKind::kImage, 0, i);
+    if (!bytes.ok()) {
+      problems->push_back(bytes.status().message());
+      continue;
+    }
+    auto image = ReadImageChunk(bytes->data(), bytes->size());
+    if (!image.ok()) {
+      d.Reject(ChunkKind::kImage, 0, i, image.status().message());
+      problems->push_back("image " + std::to_string(i) + ": " + image.status().message());
+      continue;
+    }
+    images[i] = std::move(image.value());
+  }
+  return images;
 }
 
 bool Decoder::has_vertex_map() const { return impl_->vertex_map != nullptr; }
@@ -717,10 +759,20 @@ DecodedMesh Decoder::Mesh() const {
   if (map) out.input_vertex.resize(vertices);
   // Attributes: each kind's output array, when decoded.
   // The decoded attributes (record indices) and each one's output array.
+  // A material (kind 4) is output per face, not per vertex: apart.
   std::vector<AttributeInfo> attributes;
   std::vector<size_t> record;
-  for (size_t i = 0; i < d.hierarchy.attributes.size(); ++i)
-    if ((d.attribute_mask >> i) & 1) attributes.push_back(d.hierarchy.attributes[i]), record.push_back(i);
+  size_t material_record = SIZE_MAX;
+  for (size_t i = 0; i < d.hierarchy.attributes.size(); ++i) {
+    if (!((d.attribute_mask >> i) & 1)) continue;
+    if (d.hierarchy.attributes[i].kind == AttributeKind::kMaterial) material_record = i;
+    else attributes.push_back(d.hierarchy.attributes[i]), record.push_back(i);
+  }
+  // Materials: every face's when the file has a table and they are decoded
+  // (material 0 for all without a material attribute).
+  const bool materials = !d.hierarchy.materials.materials.empty() &&
+                         (material_record != SIZE_MAX || (!HasMaterialAttribute(d.hierarchy) && (d.attribute_mask & kMaterialsWanted)));
+  if (materials) out.face_material.resize(faces);
   std::vector<std::vector<float>*> attribute_out;
   for (const AttributeInfo& a : attributes) {
     std::vector<float>* target = a.kind == AttributeKind::kNormal  ? &out.normals
@@ -753,9 +805,14 @@ DecodedMesh Decoder::Mesh() const {
       remap[v] = it->second;
     }
     for (uint32_t v = base_count; v < positions.size(); ++v) remap[v] = emit(positions[v], v);
+    const size_t first_face = size_t(leaf_out - out.face_leaf.data());
     for (const Triangle& t : s.mesh.faces()) {
       for (uint32_t v : t) *index_out++ = remap[v];
       *leaf_out++ = leaf;
+    }
+    if (materials && material_record != SIZE_MAX) {
+      const std::vector<int32_t>& corners = s.attributes.values[material_record];  // every corner of a face alike
+      for (size_t f = 0; f < s.mesh.faces().size(); ++f) out.face_material[first_face + f] = static_cast<uint32_t>(corners[3 * f]);
     }
   }
   out.positions.resize(3 * size_t(emitted));

@@ -75,13 +75,21 @@ struct DecodedMesh {
   std::vector<float> colors;
   int color_components = 0;
   std::vector<float> texcoords;
+  // A version-2 file with a material table (spec section 23): each face's
+  // material, an index into Decoder::hierarchy().materials (0 for every
+  // face when the file has one material and no material attribute); empty
+  // without a table or when the decoder skips materials.
+  std::vector<uint32_t> face_material;
   size_t vertex_count() const { return positions.size() / 3; }
   size_t face_count() const { return indices.size() / 3; }
   bool has_attributes() const { return !normals.empty() || !colors.empty() || !texcoords.empty(); }
 };
 
-// The decoded mesh as a Mesh (per-vertex attributes), e.g. for WriteMesh.
-Mesh AsMesh(const DecodedMesh& decoded);
+// The decoded mesh as a Mesh (per-vertex attributes), e.g. for WriteMesh;
+// with `materials` (the file's table) and `images` (Decoder::LoadImages)
+// also its faces' materials and their textures.
+Mesh AsMesh(const DecodedMesh& decoded, const MaterialTable* materials = nullptr,
+            const std::vector<MeshTexture>* images = nullptr);
 
 // Where the decoder's chunk bytes come from: a file's byte ranges, or the
 // packets of a stream received so far (stream_decoder.h). Fetch returns the
@@ -158,6 +166,12 @@ class Decoder {
   Status LoadVertexMap();
   bool has_vertex_map() const;
 
+  // Fetches the file's image chunks (spec section 23), in the material
+  // table's image order. An image whose chunk is missing, damaged or invalid
+  // comes back empty (no bytes), with a line in *problems; the meshes never
+  // depend on it. Images are not part of streams (section 16).
+  std::vector<MeshTexture> LoadImages(std::vector<std::string>* problems);
+
   const Stats& stats() const;
 
   // Threads for decoding leaves' layers (leaves are independent): 1 (the
@@ -176,8 +190,9 @@ class Decoder {
   // or by kind. A skipped attribute's streams are not decoded (their
   // framing is still checked) and DecodedMesh leaves its array empty. Takes
   // effect only before the first Select (later calls change nothing).
+  // Materials (per-face indices) count as an attribute here.
   void set_attributes(bool decode);
-  void set_attributes(bool normals, bool colors, bool texcoords);
+  void set_attributes(bool normals, bool colors, bool texcoords, bool materials = true);
 
  private:
   struct Impl;

@@ -62,6 +62,13 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
       info.categories.Add(cost::kVertexMap, e.length);
       continue;
     }
+    if (e.kind == ChunkKind::kImage) {
+      // Fetched by a client that draws the textures, apart from any view.
+      auto image = ReadImageChunk(data + e.offset, e.length);
+      if (!image.ok()) return image.status().Context("image chunk " + std::to_string(e.layer));
+      info.categories.Add(cost::kImages, e.length);
+      continue;
+    }
     if (e.kind == ChunkKind::kLayer || e.node == 0) info.full_transmission_bytes += e.length;
     if (e.kind == ChunkKind::kBase) {
       // Every check the decoder makes of a base chunk (the hierarchy's
@@ -117,6 +124,13 @@ std::string FormatInfoText(const FileInfo& info) {
       s << (a ? "," : "") << " " << h.attributes[a].name() << " (" << int(h.attributes[a].bits) << " bits, per "
         << (h.attributes[a].per_corner() ? "corner" : "vertex") << ")";
     s << "\n";
+  }
+  if (!h.materials.materials.empty()) {
+    s << "materials: " << h.materials.materials.size() << " (";
+    for (size_t m = 0; m < h.materials.materials.size() && m < 8; ++m)
+      s << (m ? ", " : "") << "'" << h.materials.materials[m].name << "'";
+    if (h.materials.materials.size() > 8) s << ", ...";
+    s << "), " << h.materials.image_count << " images\n";
   }
   s << "\ncategory                          bytes   bits/vertex   share\n";
   for (const auto& [name, bytes] : info.categories.bytes) {

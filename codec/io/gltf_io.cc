@@ -649,6 +649,12 @@ StatusOr<Mesh> ParseGltf(const std::string& input, const std::string& base_dir, 
       m.double_sided = gm.doubleSided;
       m.alpha_mode = gm.alphaMode.empty() ? "OPAQUE" : gm.alphaMode;
       m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
+      // Only the base colour texture is kept (spec v2 section 23): name the others.
+      for (const auto& [what, index] : {std::pair{"metallic-roughness", pbr.metallicRoughnessTexture.index},
+                                        std::pair{"normal", gm.normalTexture.index},
+                                        std::pair{"occlusion", gm.occlusionTexture.index},
+                                        std::pair{"emissive", gm.emissiveTexture.index}})
+        if (index >= 0) warning("material '" + gm.name + "': " + what + " texture left out (only base colour textures are kept)");
       const int tex = pbr.baseColorTexture.index;
       if (tex >= 0) {
         if (pbr.baseColorTexture.texCoord != 0) {

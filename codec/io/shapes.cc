@@ -89,4 +89,25 @@ Mesh SeamedSphere(int slices, int stacks) {
   return m;
 }
 
+Mesh BandedSphere(int slices, int stacks) {
+  Mesh m = UvSphere(slices, stacks);
+  m.materials.resize(3);
+  m.materials[0].name = "north";
+  m.materials[0].base_color = {1, 0, 0, 1};
+  m.materials[1].name = "belt";
+  m.materials[1].roughness = 0.25f;
+  m.materials[1].base_color_texture = 0;
+  m.materials[1].double_sided = true;
+  m.materials[2].name = "south";
+  m.materials[2].alpha_mode = "MASK";
+  m.materials[2].alpha_cutoff = 0.3f;
+  m.textures.push_back({"image/png", {0x89, 'P', 'N', 'G', 13, 10, 26, 10, 1, 2, 3}});
+  for (const Triangle& t : m.triangles) {
+    double z = 0;
+    for (uint32_t v : t) z += m.positions[v][2] / 3;
+    m.face_material.push_back(z > 0.35 ? 0 : z < -0.35 ? 2 : 1);
+  }
+  return m;
+}
+
 }  // namespace vdpm::shapes

@@ -20,5 +20,9 @@ Mesh Tetrahedron();
 // within the face), and normals smooth in the southern half and flat (each
 // face its own normal: a hard edge everywhere) in the northern half.
 Mesh SeamedSphere(int slices, int stacks);
+// UvSphere in three bands of material by each face's centroid height: 0
+// "north" (z > 0.35, red), 1 "belt" (a base colour texture: a stand-in PNG
+// of a few bytes, double sided), 2 "south" (below -0.35, alpha mode MASK).
+Mesh BandedSphere(int slices, int stacks);
 
 }  // namespace vdpm::shapes

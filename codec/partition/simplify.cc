@@ -53,7 +53,7 @@ class Simplifier {
         removed_(positions.size(), false), locked_(positions.size(), false), quadric_(positions.size()) {
     for (const SimplifyAttribute& a : attributes) {
       const int corner_index = a.per_corner() ? static_cast<int>(cid_.size()) : -1;
-      if (a.per_corner()) cid_.push_back(*a.corner_ids);
+      if (a.per_corner()) cid_.push_back(*a.corner_ids), per_face_.push_back(a.per_face);
       if (a.weight > 0 && a.values && a.components > 0) weighted_.push_back({&a, corner_index});
     }
     wedge_start_.resize(weighted_.size() + 1);
@@ -385,6 +385,13 @@ class Simplifier {
       if (!l_ok || !r_ok) return false;
       const uint32_t as = Id(a, fl, c.v1), bs = Id(a, fr, c.v1);
       if (w == 1 && as != bs) return false;
+      if (per_face_[a]) {
+        // The wedge's faces take v1's values as the undo rule gives them
+        // (Apply): each must be the face's own, its other corners' value.
+        const size_t j = UndoBoundary(w, as == bs, [&](size_t i) { return Id(a, fan_[i - 1], c.v0) != Id(a, fan_[i], c.v0); });
+        for (size_t i = 1; i <= w; ++i)
+          if ((i < j ? as : bs) != Id(a, fan_[i], c.v0)) return false;
+      }
       size_t seams = 0, other = 0;
       for (size_t i = 0; i < m; ++i)
         if (Id(a, fan_[i == 0 ? m - 1 : i - 1], c.v0) != Id(a, fan_[i], c.v0)) ++seams, other = i ? i : other;
@@ -617,6 +624,7 @@ class Simplifier {
   std::vector<uint32_t> cached_, cached_start_;  // CacheNeighbors: vertex v's list is [start[v], start[v+1])
   double rate_weight_ = 0;
   std::vector<std::vector<uint32_t>> cid_;  // per per-corner attribute: each corner's value id
+  std::vector<bool> per_face_;              // per per-corner attribute: SimplifyAttribute::per_face
   std::vector<Wedge> wedges_;
   struct Around {
     uint32_t prev, next, face;  // face (v0, next, .., prev) of v0

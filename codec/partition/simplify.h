@@ -89,6 +89,9 @@ struct SimplifyAttribute {
   double weight = 0;   // cost per area (grid steps squared) and squared unit of value
   const std::vector<double>* values = nullptr;
   const std::vector<uint32_t>* corner_ids = nullptr;
+  // Per corner with every face's corners alike (a face's material): each
+  // face keeps one value at every resolution too.
+  bool per_face = false;
   bool per_corner() const { return corner_ids != nullptr; }
 };
 

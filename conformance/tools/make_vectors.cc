@@ -1615,6 +1615,59 @@ void WedgeVectors() {
                    "per-corner ones (seam bits first), fail a rule of section 22 in every leaf with layers");
 }
 
+// Materials (section 23, revision 8): three bands of faces, one material
+// with an image chunk; one material and no material attribute; files
+// breaking the table's and the material attribute's rules.
+void MaterialVectors() {
+  const Bytes bands = Encode(vdpm::shapes::BandedSphere(24, 16), 2, 2, 12, 4);
+  Valid("materials_bands.vdpm", bands,
+        "three materials in bands (each face's material a per-corner attribute of kind 4: the bands' borders are "
+        "seams), one with a base colour image in an image chunk (kind 5), K=2 L=2 (section 23)");
+  ValidStreams("materials_bands", bands, "streams of materials_bands.vdpm (the hierarchy carries the table)");
+  {
+    vdpm::Mesh one = vdpm::shapes::BandedSphere(16, 10);
+    for (uint32_t& m : one.face_material) m = 2;  // only "south": the others are left out
+    Valid("materials_one.vdpm", Encode(one, 2, 1, 10, 3),
+          "a material table of one material and no material attribute: every face has material 0 (section 23)");
+  }
+  const Parts p = Split(bands);
+  // The material attribute is the last record.
+  auto material = [](vdpm::Hierarchy& h) -> vdpm::AttributeInfo& { return h.attributes.back(); };
+  InvalidHierarchy(p, "material_without_table.vdpm", [](vdpm::Hierarchy& h) { h.materials.materials.clear(); },
+                   "no material table",
+                   "materials_bands.vdpm with the hierarchy's flags bit 1 clear and no table: a material attribute "
+                   "needs one (section 22)");
+  InvalidHierarchy(p, "material_bits_short.vdpm", [&](vdpm::Hierarchy& h) { material(h).bits = 1; },
+                   "material attribute of 1 bits for 3 materials",
+                   "materials_bands.vdpm with the material record's bits 2 -> 1: 2^bits below material_count 3 "
+                   "(section 22)");
+  InvalidHierarchy(p, "material_per_vertex.vdpm", [&](vdpm::Hierarchy& h) { material(h).domain = 0; },
+                   "materials not per corner",
+                   "materials_bands.vdpm with the material record's domain 1 -> 0 (a material is per corner, "
+                   "section 22)");
+  InvalidHierarchy(p, "material_colour_past_one.vdpm",
+                   [](vdpm::Hierarchy& h) { h.materials.materials[0].base_color[1] = 1.5f; }, "outside 0 .. 1",
+                   "materials_bands.vdpm with material 0's base colour green 1.5 (each 0 .. 1, section 23)");
+  InvalidHierarchy(p, "material_image_past_count.vdpm",
+                   [](vdpm::Hierarchy& h) { h.materials.materials[2].base_color_texture = 1; }, "past the 1 images",
+                   "materials_bands.vdpm with material 2's base_color_image 2 in a table of one image (section 23)");
+  {
+    vdpm::EncodeOptions o;
+    o.format_version = g_version;
+    o.k = 2;
+    o.levels = 2;
+    o.max_layers = 4;
+    o.corner_fault = vdpm::CornerStreamFault::kMaterialCorner;
+    vdpm::EncodeReport report;
+    auto bytes = vdpm::EncodeMesh(vdpm::shapes::BandedSphere(24, 16), o, &report);
+    if (!bytes.ok()) Die(bytes.status().message());
+    Invalid("material_corners_differ.vdpm", bytes.value(), "corners of different materials",
+            "materials_bands.vdpm's mesh with a split per layer whose side bit gives vl's corner in a new face the "
+            "material across the edge, not its face's (every corner of a face carries the face's material, "
+            "section 22)");
+  }
+}
+
 void AdditionsE11() {
   std::filesystem::create_directories(g_out + "/" + g_set + "valid");
   std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
@@ -2069,6 +2122,7 @@ int main(int argc, char** argv) {
     AdditionsE11();
     AttributeVectors();
     WedgeVectors();
+    MaterialVectors();
     std::ofstream(g_out + "/valid/no_fallback.txt") << g_no_fallback.str();
     WriteSetFiles(g_out + "/",
                   "# Valid vectors (version " + version + ", draft)\n\nRewritten with each draft revision "

@@ -35,12 +35,12 @@ const char kUsage[] =
     "      format 2 keeps normals, colours and texture coordinates, quantized at --qnormal 10 (octahedral),\n"
     "      --qcolor 8, --qtex 12 bits, per corner where a vertex has several values (texture seams, hard\n"
     "      edges), else per vertex; --per-vertex-attributes keeps one value a vertex (its first corner's);\n"
-    "      what it cannot keep (materials) is named in a warning on stderr; --no-attributes and format 1\n"
-    "      code positions only\n"
+    "      and materials (a material table with PNG/JPEG base colour textures, and each face's material);\n"
+    "      what it cannot keep is named in a warning on stderr; --no-attributes and format 1 code positions only\n"
     "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
     "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
-    "              [--vertex-map MAP.txt] [--no-attributes | --attributes normals,colours,texcoords]\n"
+    "              [--vertex-map MAP.txt] [--no-attributes | --attributes normals,colours,texcoords,materials]\n"
     "      --vertex-map: write the input vertex index of each output vertex, one per line (files encoded with it)\n"
     "      --no-attributes: skip the file's attribute streams (positions only, faster); --attributes: decode only\n"
     "      those listed\n"
@@ -208,10 +208,13 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 }
 
 // Writes the mesh to `out` (if given) and with `hash` prints its canonical hash.
-int Emit(const vdpm::DecodedMesh& mesh, const std::string& out, bool hash) {
+// With `materials` (a file's table) and `images`, the faces' materials too.
+int Emit(const vdpm::DecodedMesh& mesh, const std::string& out, bool hash, const vdpm::MaterialTable* materials = nullptr,
+         const std::vector<vdpm::MeshTexture>* images = nullptr) {
   if (!out.empty()) {
-    vdpm::Status st = mesh.has_attributes() ? vdpm::WriteMesh(out, vdpm::AsMesh(mesh), mesh.face_leaf)
-                                            : vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf);
+    const bool plain = !mesh.has_attributes() && mesh.face_material.empty();
+    vdpm::Status st = plain ? vdpm::WriteMeshFile(out, mesh.positions, mesh.indices, mesh.face_leaf)
+                            : vdpm::WriteMesh(out, vdpm::AsMesh(mesh, materials, images), mesh.face_leaf);
     if (!st.ok()) return Fail(st.message());
   }
   if (hash) std::printf("%s\n", vdpm::CanonicalHash(mesh).c_str());
@@ -241,7 +244,8 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
   for (const std::string& p : decoder.problems()) std::fprintf(stderr, "vdpm: warning: %s\n", p.c_str());
   if (!decoder.has_header()) return Fail("no stream header packet in the input (the first stream of a file starts with one)");
   vdpm::DecodedMesh mesh = decoder.Mesh();
-  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
+  // Streams carry no image chunks: materials without their textures.
+  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash, &decoder.decoder().hierarchy().materials));
   if (!hash)
     std::fprintf(SummaryTo(out), "%zu stream(s): %zu vertices, %zu faces -> %s (%zu packets rejected, %zu leaves not decodable)\n",
                  args.inputs.size(), mesh.vertex_count(), mesh.face_count(), out.c_str(), decoder.packets_rejected(),
@@ -290,7 +294,7 @@ int Decode(int argc, char** argv) {
   if (args.flags.count("--no-attributes") && args.flags.count("--attributes"))
     return Fail("--no-attributes and --attributes exclude each other");
   if (args.flags.count("--attributes")) {
-    bool want[3] = {false, false, false};  // normals, colours, texture coordinates
+    bool want[4] = {false, false, false, false};  // normals, colours, texture coordinates, materials
     std::string list = args.flags["--attributes"];
     for (size_t start = 0; start <= list.size();) {
       const size_t comma = std::min(list.find(',', start), list.size());
@@ -298,10 +302,11 @@ int Decode(int argc, char** argv) {
       if (name == "normals") want[0] = true;
       else if (name == "colours" || name == "colors") want[1] = true;
       else if (name == "texcoords") want[2] = true;
-      else return Fail("--attributes: '" + name + "' is not normals, colours or texcoords");
+      else if (name == "materials") want[3] = true;
+      else return Fail("--attributes: '" + name + "' is not normals, colours, texcoords or materials");
       start = comma + 1;
     }
-    decoder.value()->set_attributes(want[0], want[1], want[2]);
+    decoder.value()->set_attributes(want[0], want[1], want[2], want[3]);
   } else {
     decoder.value()->set_attributes(!args.flags.count("--no-attributes"));
   }
@@ -317,7 +322,15 @@ int Decode(int argc, char** argv) {
     if (!loaded.ok()) return Fail(args.input + ": " + loaded.message());
   }
   vdpm::DecodedMesh mesh = decoder.value()->Mesh();
-  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash));
+  // Images only for a file written out with its materials (the hash needs none).
+  std::vector<vdpm::MeshTexture> images;
+  if (!out.empty() && !mesh.face_material.empty()) {
+    std::vector<std::string> problems;
+    images = decoder.value()->LoadImages(&problems);
+    for (const std::string& p : problems)
+      std::fprintf(stderr, "vdpm: warning: %s: %s (its material is written without the texture)\n", args.input.c_str(), p.c_str());
+  }
+  VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash, &decoder.value()->hierarchy().materials, &images));
   if (!map_out.empty()) {
     std::string text;
     for (uint32_t v : mesh.input_vertex) text += std::to_string(v) + "\n";
