@@ -1664,7 +1664,49 @@ void MaterialVectors() {
     Invalid("material_corners_differ.vdpm", bytes.value(), "corners of different materials",
             "materials_bands.vdpm's mesh with a split per layer whose side bit gives vl's corner in a new face the "
             "material across the edge, not its face's (every corner of a face carries the face's material, "
-            "section 22)");
+            "section 22; a decoder without that check rejects the file at a later split, by step 6)");
+  }
+  // The base chunks' material rules: leaf 0's own base re-encoded with one
+  // rule broken. The leaf then takes its base from an ancestor's merged
+  // base (section 13), so these are valid files whose `0:0` is the
+  // original's; without fallback it is rejected.
+  {
+    const uint32_t leaf_node = p.hierarchy.tree.LeafNode(0);
+    size_t at = SIZE_MAX;
+    for (size_t i = 0; i < p.index.chunks.size(); ++i)
+      if (p.index.chunks[i].kind == vdpm::ChunkKind::kBase && p.index.chunks[i].node == leaf_node) at = i;
+    if (at == SIZE_MAX) Die("materials_bands has no base chunk for leaf 0");
+    const uint32_t faces = p.hierarchy.nodes[leaf_node].base_face_count;
+    auto base = vdpm::DecodeBaseChunk(p.payloads[at].data(), p.payloads[at].size(), 1, p.hierarchy.grid.bits, faces,
+                                      g_version, nullptr, p.hierarchy.attributes);
+    if (!base.ok()) Die("materials_bands leaf 0 base: " + base.status().message());
+    const size_t m = p.hierarchy.attributes.size() - 1;  // the material record, the last
+    std::vector<int> only0(p.hierarchy.tree.leaf_count(), vdpm::Decoder::kAbsent);
+    only0[0] = 0;
+    const std::string hash = HashOf(bands, only0);
+    auto mutant = [&](const std::string& name, const std::function<void(std::vector<int32_t>&)>& edit,
+                      const std::string& what) {
+      vdpm::BaseMesh b = base.value();
+      edit(b.attributes[m]);
+      auto payload = vdpm::EncodeBaseChunk(b, 1, p.hierarchy.grid.bits, g_version);
+      if (!payload.ok()) Die(name + ": " + payload.status().message());
+      Parts q = p;
+      q.payloads[at] = std::move(payload.value());
+      const Bytes file = Rebuild(q);
+      Write("valid/" + name, file);
+      g_valid_expected << name << " 0:0 " << hash << "\n";
+      g_valid_readme << "| `" << name << "` | " << file.size() << " | " << what << " |\n";
+      g_no_fallback << name << " 0:0 reject\n";
+    };
+    mutant("materials_leaf0_base_mixed_face.vdpm",
+           [](std::vector<int32_t>& v) { v[1] = v[0] == 0 ? 1 : 0; },
+           "materials_bands.vdpm with leaf 0's own base re-encoded so that its face 0 has corners of two materials "
+           "(a base chunk a decoder MUST reject, section 22): `0:0` takes leaf 0's base from an ancestor's merged "
+           "base; without fallback it is rejected");
+    mutant("materials_leaf0_base_material_3.vdpm",
+           [](std::vector<int32_t>& v) { v[0] = v[1] = v[2] = 3; },
+           "the same with face 0's three corners material 3: within 2 bits, but past material_count - 1 = 2 "
+           "(section 22's max for a material)");
   }
 }
 
@@ -1792,13 +1834,15 @@ int main(int argc, char** argv) {
     head.Varint(p.hierarchy.vertex_count);
     head.Varint(p.hierarchy.face_count);
     if (p.payloads[0][head.size()] != 0) Die("attribute_count is not where version 2 puts it");
-    p.payloads[0][head.size()] = 4;
-    Invalid("attribute_count_4.vdpm", Rebuild(p), "attribute_count",
-            "the hierarchy's attribute_count is 4 (version 2: at most 3, one of each kind, section 22)");
+    p.payloads[0][head.size()] = 5;
+    Invalid("attribute_count_5.vdpm", Rebuild(p), "attribute_count",
+            "the hierarchy's attribute_count is 5 (version 2: at most 4, one of each kind, section 22)");
     p = parts;
     if (p.payloads[0][head.size() + 1] != 0) Die("vertex_map is not where version 2 puts it");
-    p.payloads[0][head.size() + 1] = 2;
-    Invalid("vertex_map_2.vdpm", Rebuild(p), "vertex_map", "the hierarchy's vertex_map flag is 2 (version 2: 0 or 1)");
+    p.payloads[0][head.size() + 1] = 4;
+    Invalid("hierarchy_flags_reserved.vdpm", Rebuild(p), "reserved bits",
+            "the hierarchy's flags byte is 4: bit 2 is reserved (version 2: bits 2 .. 7 zero, section 8; bit 1, a "
+            "material table, and bit 0, the vertex map, are the flags' only bits)");
     // The visibility data ends the chunk (version 2, sections 8 and 21).
     vdpm::Hierarchy none = parts.hierarchy;
     none.visibility_resolution = 0;
