@@ -345,11 +345,12 @@ struct Layer {
 };
 
 // v2 section 22: an attribute record of the hierarchy.
-enum AttributeKind { kNormal = 1, kColour = 2, kTexCoord = 3 };
+enum AttributeKind { kNormal = 1, kColour = 2, kTexCoord = 3, kMaterial = 4 };
 struct Attribute {
   int kind, components, bits;
   bool per_corner = false;     // domain 1 ("wedges"): a value per face corner, not per vertex
-  int64_t max;                 // largest component value: 2^bits - 2 for a normal, else 2^bits - 1
+  int64_t max;                 // largest component value: 2^bits - 2 for a normal, material_count - 1 for
+                               // a material (v2 section 23), else 2^bits - 1
   float origin[2] = {0, 0};    // texture coordinates only
   float range = 0;             // texture coordinates only
 };
@@ -357,14 +358,66 @@ using Value = std::array<int64_t, 4>;  // an attribute value's components (unuse
 
 struct Hier {
   uint16_t version;
-  bool vertex_map = false;  // v2: a vertex map chunk ends the directory
+  bool vertex_map = false;  // v2: a vertex map chunk follows the layer chunks (flags bit 0)
   std::vector<Attribute> attributes;  // v2 section 22, in record order
+  // v2 section 23: flags bit 1, a material table after the attribute
+  // records. The records are checked, not kept: the canonical hash needs
+  // only each face's material index, and refdec outputs no materials.
+  bool material_table = false;
+  uint64_t material_count = 0, image_count = 0;
+  int material_attribute = -1;  // the index of the kind-4 record, or -1 (every face has material 0)
   Shape shape;
   int qbits;
   double origin[3], step;
   std::vector<uint64_t> base_vertices, base_faces;  // per node
   std::vector<std::vector<Layer>> layers;           // per leaf, [0] base
 };
+
+// v2 section 23: the material table, after the attribute records. Every
+// record's fields are range-checked; then the material record's bits and
+// max, which depend on material_count.
+void ReadMaterialTable(Reader& r, Hier& h) {
+  h.material_count = r.varint(1, 65536, "material_count");
+  h.image_count = r.varint(0, h.material_count, "image_count (0 .. material_count)");
+  // Before reading (or allocating for) the records: each is at least 3
+  // bytes (name_length, present, base_color_image).
+  if (h.material_count * 3 > r.left())
+    Reject("hierarchy: " + std::to_string(h.material_count) + " materials cannot fit in the " + std::to_string(r.left()) +
+           " bytes left");
+  for (uint64_t i = 0; i < h.material_count; ++i) {
+    const std::string which = "hierarchy: material " + std::to_string(i);
+    const uint64_t name_length = r.varint(0, 1024, "material name_length");
+    r.take(name_length);  // meant as UTF-8, not checked (section 23)
+    const uint8_t present = r.u8();
+    // A NaN fails every comparison, so it is outside every range.
+    auto unit = [&](const char* field) {
+      const float f = r.f32();
+      if (!(f >= 0.0f && f <= 1.0f)) Reject(which + ": " + field + " outside 0 .. 1");
+    };
+    if (present & 1)
+      for (const char* c : {"base_color red", "base_color green", "base_color blue", "base_color alpha"}) unit(c);
+    if (present & 2) unit("metallic");
+    if (present & 4) unit("roughness");
+    if (present & 8)
+      for (const char* c : {"emissive red", "emissive green", "emissive blue"}) unit(c);
+    if (present & 16) {
+      const float cutoff = r.f32();
+      if (!(std::isfinite(cutoff) && cutoff >= 0.0f)) Reject(which + ": alpha_cutoff not finite and >= 0");
+    }
+    // Bit 5, double sided, has no field; bits 6 .. 7 are the alpha mode.
+    if ((present >> 6) == 3) Reject(which + ": alpha mode 3 (0 OPAQUE, 1 MASK, 2 BLEND)");
+    const uint64_t image = r.varint();
+    if (image > h.image_count)
+      Reject(which + ": base_color_image " + std::to_string(image) + " past the " + std::to_string(h.image_count) + " images");
+  }
+  if (h.material_attribute >= 0) {
+    Attribute& a = h.attributes[h.material_attribute];
+    if ((uint64_t(1) << a.bits) < h.material_count)
+      Reject("hierarchy: material attribute of " + std::to_string(a.bits) + " bits for " + std::to_string(h.material_count) +
+             " materials");
+    a.max = static_cast<int64_t>(h.material_count) - 1;
+  }
+}
 
 Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   Reader r(p, n, "hierarchy");
@@ -394,25 +447,32 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
   r.varint(0, 0xFFFFFFFFu, "vertex_count");
   const uint64_t face_count = r.varint(0, 0xFFFFFFFFu, "face_count");
   if (version >= 2) {  // v2 section 8
-    const uint64_t attribute_count = r.varint(0, 3, "attribute_count");
-    const uint8_t vertex_map = r.u8();
-    if (vertex_map > 1) Reject("hierarchy: vertex_map above 1");
-    h.vertex_map = vertex_map == 1;
-    // v2 section 22: the attribute records, after vertex_map.
+    const uint64_t attribute_count = r.varint(0, 4, "attribute_count");
+    // v2 section 8 (revision 8): the flags byte, formerly vertex_map.
+    const uint8_t flags = r.u8();
+    if (flags & 0xFC) Reject("hierarchy: flags with reserved bits 2 .. 7 set (" + std::to_string(flags) + ")");
+    h.vertex_map = flags & 1;
+    h.material_table = flags & 2;
+    // v2 section 22: the attribute records, after the flags.
     for (uint64_t i = 0; i < attribute_count; ++i) {
       Attribute a;
       a.kind = r.u8();
       a.components = r.u8();
       a.bits = r.u8();
       const int domain = r.u8();
-      if (a.kind < kNormal || a.kind > kTexCoord) Reject("hierarchy: attribute kind out of range");
+      if (a.kind < kNormal || a.kind > kMaterial) Reject("hierarchy: attribute kind out of range");
       if (!h.attributes.empty() && a.kind <= h.attributes.back().kind)
         Reject("hierarchy: attribute kinds not in strictly increasing order");
       if (a.kind == kNormal && a.components != 2) Reject("hierarchy: normals with " + std::to_string(a.components) + " components (2, octahedral)");
       if (a.kind == kColour && a.components != 3 && a.components != 4) Reject("hierarchy: colours with " + std::to_string(a.components) + " components (3 or 4)");
       if (a.kind == kTexCoord && a.components != 2) Reject("hierarchy: texture coordinates with " + std::to_string(a.components) + " components (2)");
+      if (a.kind == kMaterial && a.components != 1) Reject("hierarchy: materials with " + std::to_string(a.components) + " components (1)");
       if (a.bits < (a.kind == kNormal ? 2 : 1) || a.bits > 16) Reject("hierarchy: attribute bits out of range");
       if (domain > 1) Reject("hierarchy: attribute domain " + std::to_string(domain) + " (0 per vertex, 1 per corner)");
+      if (a.kind == kMaterial && domain != 1) Reject("hierarchy: materials not per corner (domain " + std::to_string(domain) + ", must be 1)");
+      // A material record needs the table, which follows the records.
+      if (a.kind == kMaterial && !h.material_table) Reject("hierarchy: a material attribute but no material table (flags bit 1 clear)");
+      if (a.kind == kMaterial) h.material_attribute = static_cast<int>(h.attributes.size());
       a.per_corner = domain == 1;
       a.max = (int64_t(1) << a.bits) - (a.kind == kNormal ? 2 : 1);
       if (a.kind == kTexCoord) {
@@ -426,6 +486,7 @@ Hier ReadHierarchy(const uint8_t* p, size_t n, uint16_t version) {
       }
       h.attributes.push_back(a);
     }
+    if (h.material_table) ReadMaterialTable(r, h);
   }
   const uint64_t nodes = h.shape.nodes();
   // Node records: center, radius, cone_axis, cone_cos, base_vertex_count.
@@ -576,9 +637,10 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     for (size_t a = 0; a < attribute_count; ++a) {
       const Attribute& rec = h.attributes[a];
       const draco::PointAttribute* att = mesh.attribute(static_cast<int>(1 + a));
-      const draco::GeometryAttribute::Type want = rec.kind == kNormal   ? draco::GeometryAttribute::GENERIC
-                                                  : rec.kind == kColour ? draco::GeometryAttribute::COLOR
-                                                                        : draco::GeometryAttribute::TEX_COORD;
+      // GENERIC for a normal and for a material (v2 section 22).
+      const draco::GeometryAttribute::Type want = rec.kind == kColour     ? draco::GeometryAttribute::COLOR
+                                                  : rec.kind == kTexCoord ? draco::GeometryAttribute::TEX_COORD
+                                                                          : draco::GeometryAttribute::GENERIC;
       if (att->attribute_type() != want) Reject("base chunk: Draco attribute " + std::to_string(1 + a) + " of another type than its record's");
       if (att->num_components() != rec.components)
         Reject("base chunk: Draco attribute " + std::to_string(1 + a) + " with another component count than its record's");
@@ -669,6 +731,12 @@ std::vector<LeafBase> ReadBase(const uint8_t* p, size_t n, const Hier& h, uint64
     for (size_t a = 0; a < attribute_count; ++a)
       if (h.attributes[a].per_corner)
         leaf_corners[face_leaf[f]][a].push_back({point_values[a][point[0]], point_values[a][point[1]], point_values[a][point[2]]});
+    // v2 section 22: every corner of a face carries the face's material.
+    if (h.material_attribute >= 0) {
+      const auto& v = point_values[h.material_attribute];
+      if (v[point[0]] != v[point[1]] || v[point[1]] != v[point[2]])
+        Reject("base chunk: face " + std::to_string(f) + " has corners of different materials");
+    }
   }
   // No directed edge (a key followed by a key, cyclically) in two faces.
   std::set<std::pair<Key, Key>> directed;
@@ -1158,6 +1226,14 @@ void DecodeCornerSplit(RangeData& d, const Attribute& rec, int row, const SplitR
       Reject("undoing a split would not restore vs's value in wedge face " + std::to_string(i) + " of " + std::to_string(w));
     }
   }
+  // v2 section 22, materials: after steps 1 to 6 every face of the fan has
+  // one material at its three corners.
+  if (rec.kind == kMaterial)
+    for (size_t i = 0; i < fan; ++i)
+      if (at(i, 0) != at(i, 1) || at(i, 1) != at(i, 2)) {
+        if (d.overrun()) Reject("read beyond its end");
+        Reject("a split leaves face phi_" + std::to_string(i) + " of its fan with corners of different materials");
+      }
 }
 
 // v2 section 22: one attribute stream of a layer: for each split, in the
@@ -1210,7 +1286,7 @@ void ApplyLayer(const uint8_t* p, size_t n, const Hier& h, Leaf& m, const Layer&
     Reject("geometry stream: " + r.why);
   }
   if (m.attribute_models.size() != h.attributes.size()) m.attribute_models.resize(h.attributes.size());
-  static const char* const kKindNames[] = {"", "normal", "colour", "texture coordinate"};
+  static const char* const kKindNames[] = {"", "normal", "colour", "texture coordinate", "material"};
   for (size_t a = 0; a < h.attributes.size(); ++a) {
     try {
       DecodeAttributeStream(streams[a].first, streams[a].second, h.attributes[a], rings, m.values[a], m.corners[a],
@@ -1243,8 +1319,10 @@ std::vector<float> DecodedValue(const Attribute& rec, const Value& q) {
   return out;
 }
 
-// Section 13 (v2 amended): each face a record of its leaf, then per corner
-// its position's binary32 bit patterns followed by its attributes'; the
+// Section 13 (v2 amended): each face a record of its leaf, then its material
+// (v2 section 23: only in a file with a material table; 0 without a material
+// attribute), then per corner its position's binary32 bit patterns followed
+// by its attributes' (the material not among them); the
 // corners rotated so that their sequence, each corner compared as a whole
 // tuple, is lexicographically smallest.
 std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vector<int>& present) {
@@ -1264,6 +1342,7 @@ std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vect
         for (int a = 0; a < 3; ++a)
           c[k].push_back(bits(static_cast<float>(h.origin[a] + static_cast<double>(m.q[t[k]][a]) * h.step)));
         for (size_t a = 0; a < h.attributes.size(); ++a) {
+          if (h.attributes[a].kind == kMaterial) continue;  // the face's, after the leaf
           // A per-corner attribute's value at this corner (face, slot k).
           const Value& value = h.attributes[a].per_corner ? m.corners[a][&t - m.faces.data()][k] : m.values[a][t[k]];
           for (float f : DecodedValue(h.attributes[a], value)) c[k].push_back(bits(f));
@@ -1272,6 +1351,10 @@ std::string Hash(const Hier& h, const std::vector<Leaf>& leaves, const std::vect
       std::array<std::vector<uint32_t>, 3> best = c;
       for (int r = 1; r < 3; ++r) best = std::min(best, {c[r], c[(r + 1) % 3], c[(r + 2) % 3]});
       Record rec{static_cast<uint32_t>(leaf)};
+      if (h.material_table)
+        rec.push_back(h.material_attribute < 0
+                          ? 0u
+                          : static_cast<uint32_t>(m.corners[h.material_attribute][&t - m.faces.data()][0][0]));
       for (int k = 0; k < 3; ++k) rec.insert(rec.end(), best[k].begin(), best[k].end());
       records.push_back(rec);
     }
@@ -1320,9 +1403,14 @@ Source Prepare(const Index& index, const uint8_t* hierarchy, size_t length) {
   for (uint64_t l = 1; l <= most_layers; ++l)
     for (uint64_t leaf = 0; leaf < s.h.shape.leaves(); ++leaf)
       if (l < s.h.layers[leaf].size()) names.push_back({3, s.h.shape.leaf_node(leaf), l});
-  // v2: the vertex map chunk, last. A decoder that outputs no vertex map need
+  // v2: the vertex map chunk, after the layer chunks. A decoder that outputs no vertex map need
   // not read it (v2, "Vertex map chunk"); this one does not.
   if (s.h.vertex_map) names.push_back({4, 0, 0});
+  // v2 sections 4 and 23: then the image chunks, layer i for image i. They
+  // are named and checksummed as any chunk; refdec outputs no textures, so
+  // it does not read them (a damaged or unusable image never makes a
+  // selection undecodable).
+  for (uint64_t i = 0; i < s.h.image_count; ++i) names.push_back({5, 0, i});
   if (names.size() + 1 != s.index.entries.size()) Reject("directory: chunk_count differs from the chunks the hierarchy declares");
   for (size_t i = 0; i < names.size(); ++i)
     std::tie(s.index.entries[i + 1].kind, s.index.entries[i + 1].node, s.index.entries[i + 1].layer) = names[i];
