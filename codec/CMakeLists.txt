@@ -5,6 +5,7 @@ add_library(vdpm_codec STATIC
   io/file_io.cc
   io/byte_source.cc
   io/mesh_io.cc
+  io/mtl_io.cc
   io/gltf_io.cc
   io/mesh_repair.cc
   io/shapes.cc

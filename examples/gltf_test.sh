@@ -112,6 +112,29 @@ for m in HLeibTex Skin BeinTex Augentex; do
 done
 [ "$lost" = 56 ] && ok || bad "faces lost across materials: $lost, want the 56 degenerate ones"
 report="$(cd "$validator" && node validate.mjs "$work"/decoded/box.glb)" && ok || bad "validator (BoxTextured): $report"
+# An OBJ with its material library and JPEG textures beside it (the
+# spider as assimp ships it): each used material's map_Kd comes back in
+# the glb, byte for byte.
+objdir="${VDPM_MESH_CACHE:-$src/.cache/meshes}/obj/spider"
+"$vdpm" encode "$objdir/spider.obj" -o "$work/spider_tex.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode textured spider: $(cat "$work/enc.err")"
+grep -qE "not read|left out" "$work/enc.err" && bad "textured spider lost something: $(cat "$work/enc.err")" || ok
+"$vdpm" info "$work/spider_tex.vdpm" | grep -qF "materials: 4 ('HLeibTex', 'Skin', 'BeinTex', 'Augentex'), 4 images" && ok ||
+  bad "textured spider's materials: $("$vdpm" info "$work/spider_tex.vdpm" | sed -n 3p)"
+"$vdpm" decode "$work/spider_tex.vdpm" -o "$work/decoded/spider_tex.glb" >/dev/null && ok || bad "decode textured spider"
+python3 - "$work/decoded/spider_tex.glb" "$objdir" <<'PY' && ok || bad "textured spider's images are not the input's JPEGs"
+import json, struct, sys
+b = open(sys.argv[1], 'rb').read()
+n = struct.unpack('<I', b[12:16])[0]
+doc = json.loads(b[20:20 + n])
+binary = b[20 + n + 8:]
+want = {'HLeibTex': 'SpiderTex.jpg', 'Skin': 'wal67ar_small.jpg', 'BeinTex': 'drkwood2.jpg', 'Augentex': 'engineflare1.jpg'}
+for m in doc['materials']:
+    image = doc['images'][doc['textures'][m['pbrMetallicRoughness']['baseColorTexture']['index']]['source']]
+    view = doc['bufferViews'][image['bufferView']]
+    got = binary[view.get('byteOffset', 0):view.get('byteOffset', 0) + view['byteLength']]
+    assert image['mimeType'] == 'image/jpeg' and got == open(sys.argv[2] + '/' + want[m['name']], 'rb').read(), m['name']
+PY
+report="$(cd "$validator" && node validate.mjs "$work"/decoded/spider_tex.glb)" && ok || bad "validator (textured spider): $report"
 "$vdpm" encode "$work/PLY_Wuson.glb" -o "$work/wuson.vdpm" >/dev/null 2>"$work/enc.err" && ok || bad "encode glb: $(cat "$work/enc.err")"
 grep -qF "vdpm: note: $work/PLY_Wuson.glb: glTF: one mesh instance, 1 triangle primitive(s)" "$work/enc.err" && ok || bad "no glTF note: $(cat "$work/enc.err")"
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow2.vdpm" >/dev/null 2>"$work/enc.err"; grep -q "dropped" "$work/enc.err" && bad "warning for a mesh without attributes" || ok

@@ -60,6 +60,19 @@ if [ ! -d "$cache/gltf" ]; then
   cp -r "$work/x/usr/share/assimp/models/glTF2/BoxTextured-glTF" "$cache/gltf.part/BoxTextured"
   mv "$cache/gltf.part" "$cache/gltf"
 fi
+# An OBJ as exporters write it, with its material library and textures
+# beside it: assimp-testmodels' spider (spider.mtl, four JPEG map_Kd), for
+# examples/gltf_test.sh.
+if [ ! -s "$cache/obj/spider/spider.mtl" ]; then
+  (cd "$work" && apt-get download assimp-testmodels >/dev/null)
+  rm -rf "$work/x"
+  dpkg -x "$work"/assimp-testmodels_*.deb "$work/x"
+  mkdir -p "$cache/obj/spider.part"
+  src="$work/x/usr/share/assimp/models/OBJ"
+  cp "$src/spider.obj" "$src/spider.mtl" "$src"/*.jpg "$cache/obj/spider.part/"
+  rm -rf "$cache/obj/spider"
+  mv "$cache/obj/spider.part" "$cache/obj/spider"
+fi
 # The dragon, for the size table's third row (bench/check_sizes.sh).
 if [ ! -s "$cache/dragon.ply" ]; then
   if ! command -v npm >/dev/null; then

@@ -29,6 +29,7 @@
 #include <tiny_gltf.h>
 
 #include "draco/compression/decode.h"
+#include "codec/io/mtl_io.h"
 
 namespace vdpm {
 namespace {
@@ -318,12 +319,6 @@ bool KeepEncodedImage(tinygltf::Image* image, const int, std::string*, std::stri
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
-}
-
-std::string SniffMimeType(const std::vector<unsigned char>& b) {
-  if (b.size() >= 8 && std::memcmp(b.data(), "\x89PNG", 4) == 0) return "image/png";
-  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8) return "image/jpeg";
-  return "";
 }
 
 std::string FirstLine(std::string s) {
@@ -669,7 +664,7 @@ StatusOr<Mesh> ParseGltf(const std::string& input, const std::string& base_dir, 
             m.base_color_texture = known->second;
           } else if (!image.image.empty()) {
             MeshTexture t;
-            t.mime_type = image.mimeType.empty() ? SniffMimeType(image.image) : image.mimeType;
+            t.mime_type = image.mimeType.empty() ? ImageMediaType(image.image) : image.mimeType;
             t.encoded.assign(image.image.begin(), image.image.end());
             if (t.mime_type.empty()) {
               warning("material '" + gm.name + "': texture of unknown image type left out");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "codec/io/gltf_io.h"
+#include "codec/io/mtl_io.h"
 
 namespace vdpm {
 namespace {
@@ -176,19 +177,18 @@ StatusOr<Mesh> ReadMeshFile(const std::string& path, ReadReport* report) {
   if (!bytes.ok()) return bytes.status();
   std::string data(bytes->begin(), bytes->end());
   StatusOr<Mesh> mesh = Status::Error("");
-  if (ext == ".obj") mesh = ParseObj(data, report);
+  const size_t slash = path.find_last_of('/');
+  const std::string directory = slash == std::string::npos ? "." : path.substr(0, slash);
+  if (ext == ".obj") mesh = ParseObj(data, report, &directory);
   else if (ext == ".off") mesh = ParseOff(data);
   else if (ext == ".ply") mesh = ParsePly(data, report);
   else if (ext == ".stl") mesh = ParseStl(data);
-  else {
-    const size_t slash = path.find_last_of('/');
-    mesh = ParseGltf(data, slash == std::string::npos ? "." : path.substr(0, slash), report);
-  }
+  else mesh = ParseGltf(data, directory, report);
   if (!mesh.ok()) return mesh.status().Context(path);
   return mesh;
 }
 
-StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
+StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report, const std::string* directory) {
   Mesh mesh;
   std::istringstream in(text);
   std::string line;
@@ -205,6 +205,7 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
   int64_t material = -1;  // -1: before the first usemtl
   bool any_usemtl = false;
   std::vector<int64_t> face_material;
+  std::vector<std::string> libraries;  // mtllib names
   NonFinite bad_color, bad_texcoord, bad_normal;
   while (std::getline(in, line)) {
     ++line_number;
@@ -254,6 +255,11 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
       bad_normal.Check(f, 3, where);
       mesh.normals.values.insert(mesh.normals.values.end(), f, f + 3);
       ++normal_count;
+    } else if (tag == "mtllib") {
+      std::string name;
+      std::getline(ls >> std::ws, name);
+      while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+      if (!name.empty()) libraries.push_back(name);
     } else if (tag == "usemtl") {
       std::string name;
       std::getline(ls >> std::ws, name);
@@ -325,6 +331,18 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report) {
     mesh.face_material.reserve(face_material.size());
     for (int64_t m : face_material)
       mesh.face_material.push_back(m < 0 ? static_cast<uint32_t>(mesh.materials.size() - 1) : static_cast<uint32_t>(m));
+    for (const std::string& library : libraries) {
+      if (!directory) break;
+      std::string file = library;
+      std::replace(file.begin(), file.end(), '\\', '/');
+      auto bytes = ReadFileBytes(*directory + "/" + file);
+      if (!bytes.ok()) {
+        if (report) report->warnings.push_back("material library '" + library + "' not read (" + bytes.status().message() +
+                                               "): materials keep their names only");
+        continue;
+      }
+      ApplyMtlLibrary(std::string(bytes->begin(), bytes->end()), *directory, &mesh, report);
+    }
   }
   return mesh;
 }

@@ -50,7 +50,10 @@ struct ReadReport {
 StatusOr<Mesh> ReadMeshFile(const std::string& path, ReadReport* report = nullptr);
 
 // Parsers on in-memory file contents, one per format (glTF: gltf_io.h).
-StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report = nullptr);
+// With `directory` (the OBJ's own, as ReadMeshFile gives it), the material
+// libraries its `mtllib` lines name are read from there (mtl_io.h); without,
+// materials keep their `usemtl` names only and nothing is read from disk.
+StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report = nullptr, const std::string* directory = nullptr);
 StatusOr<Mesh> ParseOff(const std::string& text);
 StatusOr<Mesh> ParsePly(const std::string& bytes, ReadReport* report = nullptr);
 StatusOr<Mesh> ParseStl(const std::string& bytes);

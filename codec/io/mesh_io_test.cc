@@ -4,6 +4,12 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "codec/io/mtl_io.h"
 
 namespace vdpm {
 namespace {
@@ -157,6 +163,49 @@ void ExpectSameCorners(const Mesh& a, const Mesh& b, const std::string& what) {
       }
   }
   EXPECT_EQ(a.face_material, b.face_material) << what;
+}
+
+// OBJ material libraries (mtl_io.h): factors and a base colour texture read
+// from the OBJ's directory; what glTF's model cannot hold is named.
+TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("vdpm_mtl_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "tex");
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest";
+  std::ofstream(dir / "tex" / "red.png", std::ios::binary) << png;
+  std::ofstream(dir / "tex" / "notes.txt") << "not an image";
+  std::ofstream(dir / "two.mtl") << "newmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\nmap_Kd -s 1 1 1 .\\tex\\red.png\n"
+                                 << "map_Bump tex/red.png\n"
+                                 << "newmtl blue\nKd 0 0 1\nd 0.5\nKe 0.25\nPr 0.5\nmap_Kd tex/notes.txt\n"
+                                 << "newmtl unused\nKd 0 1 0\n";
+  std::ofstream(dir / "quad.obj") << "mtllib two.mtl\nmtllib missing.mtl\n" << kSeamObj;
+  ReadReport report;
+  auto m = ReadMeshFile((dir / "quad.obj").string(), &report);
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->materials.size(), 2u);
+  const Material &red = m->materials[0], &blue = m->materials[1];
+  EXPECT_EQ(red.name, "red");
+  EXPECT_EQ(red.base_color, (std::array<float, 4>{1, 0, 0, 1}));
+  EXPECT_EQ(red.metallic, 0.0f);  // a Phong material is no metal
+  ASSERT_EQ(red.base_color_texture, 0);
+  ASSERT_EQ(m->textures.size(), 1u);
+  EXPECT_EQ(m->textures[0].mime_type, "image/png");
+  EXPECT_EQ(std::string(m->textures[0].encoded.begin(), m->textures[0].encoded.end()), png);
+  EXPECT_EQ(blue.base_color, (std::array<float, 4>{0, 0, 1, 0.5f}));
+  EXPECT_EQ(blue.alpha_mode, "BLEND");
+  EXPECT_EQ(blue.emissive, (std::array<float, 3>{0.25f, 0.25f, 0.25f}));
+  EXPECT_EQ(blue.roughness, 0.5f);
+  EXPECT_EQ(blue.base_color_texture, -1);
+  std::string warnings;
+  for (const std::string& w : report.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("material library 'missing.mtl' not read"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("texture 'tex/notes.txt' is neither PNG nor JPEG"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("map_Bump, specular colour (Ks) left out"), std::string::npos) << warnings;
+  // From memory (no directory): names only, nothing read from disk.
+  auto names_only = ParseObj("mtllib two.mtl\n" + std::string(kSeamObj));
+  ASSERT_TRUE(names_only.ok());
+  EXPECT_EQ(names_only->materials[0].base_color, (std::array<float, 4>{1, 1, 1, 1}));
+  EXPECT_TRUE(names_only->textures.empty());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MeshIo, EveryAttributeRoundTripsThroughPlyAndObj) {

@@ -1,0 +1,34 @@
+// OBJ material libraries (.mtl, Wavefront's MTL format): the materials an
+// OBJ's `usemtl` names, mapped onto glTF's metallic-roughness model as
+// codec/io/mesh.h's Material keeps it.
+//
+//   Kd r g b     -> base colour (RGB)
+//   d a / Tr t   -> base colour alpha (a, or 1 - t); below 1: alpha mode BLEND
+//   Ke r g b     -> emissive
+//   map_Kd file  -> base colour texture (PNG or JPEG, read as it is)
+//   Pr r / Pm m  -> roughness / metallic (the PBR extension of MTL)
+// A material the library defines has metallic 0 unless Pm says otherwise
+// (MTL's Phong materials are not metals; glTF's default is 1). What has no
+// place in the model (specular Ks/Ns, other texture maps) is named in a
+// warning, once per library.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "codec/io/mesh.h"
+#include "codec/io/mesh_io.h"
+
+namespace vdpm {
+
+// "image/png", "image/jpeg", or "" for bytes that are neither.
+std::string ImageMediaType(const std::vector<uint8_t>& bytes);
+
+// Applies library `text` to the materials of `mesh` with the names it
+// defines (others are left as they are; definitions no face uses are
+// ignored). Texture files are read relative to `directory`; a missing or
+// unknown one leaves its material untextured, with a warning.
+void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh* mesh, ReadReport* report);
+
+}  // namespace vdpm
