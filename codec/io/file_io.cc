@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <climits>
+#include <cstdlib>
 #include <cerrno>
 #include <cstring>
 #include <random>
@@ -143,6 +145,20 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
   ::close(fd);
   if (error) return Status::Error("cannot read " + path + ": " + Errno(error));
   return bytes;
+}
+
+StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, const std::string& name) {
+  char buf[PATH_MAX];
+  const std::string root = realpath(directory.empty() ? "." : directory.c_str(), buf) ? buf : "";
+  if (root.empty() || name.empty() || name[0] == '/') return Status::Error(name + " is not inside the document's directory");
+  char resolved_buf[PATH_MAX];
+  if (!realpath((root + "/" + name).c_str(), resolved_buf)) return Status::Error(name + " not found");
+  const std::string resolved = resolved_buf;
+  struct stat st;
+  if (resolved.compare(0, root.size() + 1, root + "/") != 0 || ::stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    return Status::Error(name + " is not a regular file inside the document's directory");
+  if (st.st_size > (1ll << 30)) return Status::Error(name + " is larger than 1 GiB");
+  return ReadFileBytes(resolved);
 }
 
 StatusOr<TemporaryFile> TemporaryFile::CreateBeside(const std::string& target) {

@@ -31,6 +31,12 @@ namespace vdpm {
 // Reads a whole file (a regular file, a FIFO or a device); a directory or an
 // unreadable file is an error naming `path`, never an exception.
 StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path);
+// A file that a document (a glTF's buffer or image, an OBJ's material
+// library or texture) names by the relative path `name`: read only when it
+// is a regular file inside `directory` (symbolic links and ".." resolved
+// first), at most 1 GiB, so that an untrusted document reads nothing else
+// (no /dev/zero, no FIFO, nothing outside). The error says which rule failed.
+StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, const std::string& name);
 
 Status WriteOutputFile(const std::string& path, const std::vector<uint8_t>& bytes);
 // Ok if WriteOutputFile(path, ...) would write, and `path` is none of

@@ -422,8 +422,6 @@ std::string Base64(const std::string& bytes) {
 // files inside the document's directory (links and ".." resolved), at most
 // 1 GiB each: an untrusted document reads nothing else.
 Status InlineExternalFiles(nlohmann::json& doc, const std::string& base_dir) {
-  char buf[PATH_MAX];
-  const std::string root = realpath(base_dir.empty() ? "." : base_dir.c_str(), buf) ? buf : "";
   for (const char* list : {"buffers", "images"}) {
     if (!doc.contains(list) || !doc[list].is_array()) continue;
     for (auto& item : doc[list]) {
@@ -440,21 +438,10 @@ Status InlineExternalFiles(nlohmann::json& doc, const std::string& base_dir) {
           path += uri[i];
         }
       }
-      const std::string what = std::string(list == std::string("buffers") ? "buffer" : "image") + " file " + uri;
-      if (root.empty() || path.empty() || path[0] == '/') return Status::Error("glTF: " + what + " is not inside the document's directory");
-      char resolved_buf[PATH_MAX];
-      if (!realpath((root + "/" + path).c_str(), resolved_buf)) return Status::Error("glTF: " + what + " not found");
-      const std::string resolved = resolved_buf;
-      struct stat st;
-      if (resolved.compare(0, root.size() + 1, root + "/") != 0 || stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
-        return Status::Error("glTF: " + what + " is not a regular file inside the document's directory");
-      if (st.st_size > (1ll << 30)) return Status::Error("glTF: " + what + " is larger than 1 GiB");
-      std::FILE* f = std::fopen(resolved.c_str(), "rb");
-      if (!f) return Status::Error("glTF: cannot open " + what);
-      std::string data(static_cast<size_t>(st.st_size), '\0');
-      const size_t n = data.empty() ? 0 : std::fread(&data[0], 1, data.size(), f);
-      std::fclose(f);
-      if (n != data.size()) return Status::Error("glTF: cannot read " + what);
+      const std::string what = std::string(list == std::string("buffers") ? "buffer" : "image") + " file ";
+      auto bytes = ReadFileInside(base_dir, path);
+      if (!bytes.ok()) return Status::Error("glTF: " + what + bytes.status().message());
+      const std::string data(bytes->begin(), bytes->end());
       std::string mime = "application/octet-stream";
       if (list == std::string("images")) {
         if (item.contains("mimeType") && item["mimeType"].is_string()) mime = item["mimeType"].get<std::string>();

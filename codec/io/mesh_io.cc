@@ -335,7 +335,7 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report, const std::
       if (!directory) break;
       std::string file = library;
       std::replace(file.begin(), file.end(), '\\', '/');
-      auto bytes = ReadFileBytes(*directory + "/" + file);
+      auto bytes = ReadFileInside(*directory, file);
       if (!bytes.ok()) {
         if (report) report->warnings.push_back("material library '" + library + "' not read (" + bytes.status().message() +
                                                "): materials keep their names only");

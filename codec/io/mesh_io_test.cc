@@ -177,7 +177,11 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
                                  << "map_Bump tex/red.png\n"
                                  << "newmtl blue\nKd 0 0 1\nd 0.5\nKe 0.25\nPr 0.5\nmap_Kd tex/notes.txt\n"
                                  << "newmtl unused\nKd 0 1 0\n";
-  std::ofstream(dir / "quad.obj") << "mtllib two.mtl\nmtllib missing.mtl\n" << kSeamObj;
+  // Libraries and textures outside the OBJ's directory, or not regular
+  // files, are never read (an untrusted OBJ could name /dev/zero).
+  std::ofstream(dir / "hostile.mtl") << "newmtl red\nmap_Kd /dev/zero\nnewmtl blue\nmap_Kd ../../etc/passwd\n";
+  std::ofstream(dir / "quad.obj") << "mtllib two.mtl\nmtllib missing.mtl\nmtllib /dev/zero\nmtllib hostile.mtl\n"
+                                  << kSeamObj;
   ReadReport report;
   auto m = ReadMeshFile((dir / "quad.obj").string(), &report);
   ASSERT_TRUE(m.ok()) << m.status().message();
@@ -200,6 +204,9 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
   EXPECT_NE(warnings.find("material library 'missing.mtl' not read"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("texture 'tex/notes.txt' is neither PNG nor JPEG"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("map_Bump, specular colour (Ks) left out"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("material library '/dev/zero' not read (/dev/zero is not inside the document's directory)"),
+            std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("texture '../../etc/passwd' not read"), std::string::npos) << warnings;
   // From memory (no directory): names only, nothing read from disk.
   auto names_only = ParseObj("mtllib two.mtl\n" + std::string(kSeamObj));
   ASSERT_TRUE(names_only.ok());

@@ -88,8 +88,7 @@ void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh
         current->base_color_texture = known->second;
         continue;
       }
-      const std::string path = directory.empty() ? file : directory + "/" + file;
-      auto bytes = file.empty() ? StatusOr<std::vector<uint8_t>>(Status::Error("no file named")) : ReadFileBytes(path);
+      auto bytes = ReadFileInside(directory, file);
       if (!bytes.ok()) {
         warn("material '" + current->name + "': texture '" + file + "' not read (" + bytes.status().message() + "), left out");
         continue;
