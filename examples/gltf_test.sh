@@ -120,6 +120,7 @@ objdir="${VDPM_MESH_CACHE:-$src/.cache/meshes}/obj/spider"
 grep -qE "not read|left out" "$work/enc.err" && bad "textured spider lost something: $(cat "$work/enc.err")" || ok
 "$vdpm" info "$work/spider_tex.vdpm" | grep -qF "materials: 4 ('HLeibTex', 'Skin', 'BeinTex', 'Augentex'), 4 images" && ok ||
   bad "textured spider's materials: $("$vdpm" info "$work/spider_tex.vdpm" | sed -n 3p)"
+"$vdpm" info "$work/spider_tex.vdpm" --json | grep -qF '"materials":4,"images":4' && ok || bad "info --json lacks the material counts"
 "$vdpm" decode "$work/spider_tex.vdpm" -o "$work/decoded/spider_tex.glb" >/dev/null && ok || bad "decode textured spider"
 python3 - "$work/decoded/spider_tex.glb" "$objdir" <<'PY' && ok || bad "textured spider's images are not the input's JPEGs"
 import json, struct, sys

@@ -180,7 +180,9 @@ std::string FormatInfoJson(const FileInfo& info) {
   for (size_t a = 0; a < h.attributes.size(); ++a)
     s << (a ? "," : "") << "{\"kind\":\"" << h.attributes[a].name() << "\",\"bits\":" << int(h.attributes[a].bits)
       << ",\"per_corner\":" << (h.attributes[a].per_corner() ? "true" : "false") << "}";
-  s << "],\"categories\":{";
+  // Counts only: names are the file's bytes, not necessarily valid JSON strings.
+  s << "],\"materials\":" << h.materials.materials.size() << ",\"images\":" << h.materials.image_count;
+  s << ",\"categories\":{";
   bool first = true;
   for (const auto& [name, bytes] : info.categories.bytes) {
     s << (first ? "" : ",") << "\"" << name << "\":" << bytes;
