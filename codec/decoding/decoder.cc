@@ -421,14 +421,14 @@ const Decoder::Stats& Decoder::stats() const { return impl_->stats; }
 void Decoder::set_threads(unsigned threads) { impl_->threads = threads; }
 void Decoder::set_fallback(bool fallback) { impl_->fallback = fallback; }
 namespace {
-// Leaves decoded under one mask keep its values only: a later change would
-// leave them without the values the new mask asks for.
 bool HasMaterialAttribute(const Hierarchy& h) {
   for (const AttributeInfo& a : h.attributes)
     if (a.kind == AttributeKind::kMaterial) return true;
   return false;
 }
 
+// Leaves decoded under one mask keep its values only: a later change would
+// leave them without the values the new mask asks for.
 bool AnyLeafDecoded(const std::vector<LeafState>& leaves) {
   for (const LeafState& s : leaves)
     if (s.has_base) return true;
@@ -757,9 +757,8 @@ DecodedMesh Decoder::Mesh() const {
   const Grid& grid = d.hierarchy.grid;
   const VertexMap* map = d.vertex_map.get();
   if (map) out.input_vertex.resize(vertices);
-  // Attributes: each kind's output array, when decoded.
-  // The decoded attributes (record indices) and each one's output array.
-  // A material (kind 4) is output per face, not per vertex: apart.
+  // The decoded attributes (record indices) and each one's output array; a
+  // material (kind 4) is output per face, not per vertex: apart.
   std::vector<AttributeInfo> attributes;
   std::vector<size_t> record;
   size_t material_record = SIZE_MAX;
