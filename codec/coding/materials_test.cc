@@ -4,14 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <set>
 
+#include "bitstream/container.h"
 #include "codec/coding/encoder.h"
 #include "codec/coding/materials.h"
 #include "codec/decoding/canonical.h"
 #include "codec/decoding/decoder.h"
 #include "codec/io/byte_source.h"
+#include "codec/io/mesh_io.h"
 #include "codec/io/shapes.h"
 #include "codec/testing/test_support.h"
 
@@ -180,6 +184,96 @@ TEST(Materials, OneMaterialNeedsNoAttributeAndUnusedOnesAreLeftOut) {
   ASSERT_TRUE(dec.value()->Select(std::vector<int>(dec.value()->leaf_count(), 0)).ok());
   const DecodedMesh out = dec.value()->Mesh();
   EXPECT_EQ(out.face_material, std::vector<uint32_t>(out.face_count(), 0));
+}
+
+// Crafted files (every checksum valid) for issue 14's promises on the
+// material paths: each decodes its mesh, and its .glb is written. With
+// VDPM_CRAFT_DIR set the files are written there for the CLI
+// (bench/hostile_check.sh's material lines run them).
+void KeepCrafted(const std::string& name, const std::vector<uint8_t>& file) {
+  const char* dir = std::getenv("VDPM_CRAFT_DIR");
+  if (!dir) return;
+  std::ofstream(std::string(dir) + "/" + name, std::ios::binary)
+      .write(reinterpret_cast<const char*>(file.data()), std::streamsize(file.size()));
+}
+
+struct Opened {
+  DecodedMesh mesh;
+  std::vector<MeshTexture> images;
+  std::vector<std::string> problems;
+  std::string glb_error;  // empty: the .glb was written
+  Mesh as_mesh;
+};
+
+Opened OpenAll(const std::vector<uint8_t>& file) {
+  Opened o;
+  auto dec = Decoder::Open(std::make_unique<MemorySource>(file.data(), file.size()));
+  EXPECT_TRUE(dec.ok()) << dec.status().message();
+  if (!dec.ok()) return o;
+  std::vector<int> full(dec.value()->leaf_count());
+  for (uint32_t l = 0; l < full.size(); ++l) full[l] = int(dec.value()->layer_count(l));
+  EXPECT_TRUE(dec.value()->Select(full).ok());
+  o.mesh = dec.value()->Mesh();
+  o.images = dec.value()->LoadImages(&o.problems);
+  o.as_mesh = AsMesh(o.mesh, &dec.value()->hierarchy().materials, &o.images);
+  auto glb = FormatMesh(".glb", o.as_mesh, o.mesh.face_leaf);
+  if (!glb.ok()) o.glb_error = glb.status().message();
+  return o;
+}
+
+TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
+  Mesh mesh = BandedSphere();
+  const Encoded e = Encode(mesh);
+  auto index = ParseContainerIndex(e.file.data(), e.file.size(), e.file.size());
+  ASSERT_TRUE(index.ok());
+  const size_t image_chunk = index->chunks.size() - 1;  // image chunks come last
+  ASSERT_EQ(index->chunks[image_chunk].kind, ChunkKind::kImage);
+  KeepCrafted("materials_ok.vdpm", e.file);
+  const std::vector<std::pair<std::string, std::vector<uint8_t>>> payloads = {
+      {"image_empty", {}},
+      {"image_type_0", {0}},
+      {"image_type_33", [] { std::vector<uint8_t> p = {33}; p.resize(34 + 8, 'a'); return p; }()},
+      {"image_type_past_end", {20, 'i', 'm'}},
+      {"image_webp", [] { std::vector<uint8_t> p = {10}; for (char c : std::string("image/webpRIFF")) p.push_back(uint8_t(c)); return p; }()},
+      {"image_png_no_bytes", [] { std::vector<uint8_t> p = {9}; for (char c : std::string("image/png")) p.push_back(uint8_t(c)); return p; }()},
+      {"image_png_junk", [] { std::vector<uint8_t> p = {9}; for (char c : std::string("image/pngjunkjunk")) p.push_back(uint8_t(c)); return p; }()},
+  };
+  for (const auto& [name, payload] : payloads) {
+    const std::vector<uint8_t> file = test::Recrafted(e.file, [](Hierarchy&) {}, image_chunk, [&](std::vector<uint8_t>& p) { p = payload; });
+    ASSERT_FALSE(file.empty()) << name;
+    KeepCrafted(name + ".vdpm", file);
+    const Opened o = OpenAll(file);
+    EXPECT_EQ(o.mesh.face_material.size(), o.mesh.face_count()) << name;
+    EXPECT_TRUE(o.glb_error.empty()) << name << ": " << o.glb_error;
+    // Whatever the image chunk holds, no material of the output names an
+    // image it cannot use.
+    for (const Material& m : o.as_mesh.materials)
+      if (m.base_color_texture >= 0) {
+        ASSERT_LT(size_t(m.base_color_texture), o.as_mesh.textures.size()) << name;
+        EXPECT_FALSE(o.as_mesh.textures[m.base_color_texture].encoded.empty()) << name;
+      }
+  }
+}
+
+TEST(Materials, CraftedTablesAtTheirLimitsDecode) {
+  const Encoded e = Encode(BandedSphere());
+  // 65536 materials (the most), the material attribute at 16 bits, image
+  // count 1; then names of 1024 bytes that are not UTF-8.
+  for (const bool long_names : {false, true}) {
+    const std::vector<uint8_t> file = test::Recrafted(e.file, [&](Hierarchy& h) {
+      h.materials.materials.resize(long_names ? 4096 : kMaxMaterials);
+      for (size_t m = 0; m < h.materials.materials.size(); ++m)
+        h.materials.materials[m].name = long_names ? std::string(kMaxMaterialNameBytes, char(0xC0 + m % 64)) : "m" + std::to_string(m);
+      for (AttributeInfo& a : h.attributes)
+        if (a.kind == AttributeKind::kMaterial) a.bits = 16;
+    });
+    ASSERT_FALSE(file.empty());
+    KeepCrafted(long_names ? "materials_long_names.vdpm" : "materials_65536.vdpm", file);
+    const Opened o = OpenAll(file);
+    EXPECT_EQ(o.mesh.face_material.size(), o.mesh.face_count());
+    EXPECT_TRUE(o.problems.empty());
+    EXPECT_TRUE(o.glb_error.empty()) << o.glb_error;
+  }
 }
 
 TEST(Materials, TableRoundTripsAndEveryBadFieldIsRejected) {

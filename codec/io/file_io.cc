@@ -147,7 +147,7 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
   return bytes;
 }
 
-StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, const std::string& name) {
+StatusOr<std::string> ResolveFileInside(const std::string& directory, const std::string& name) {
   char buf[PATH_MAX];
   const std::string root = realpath(directory.empty() ? "." : directory.c_str(), buf) ? buf : "";
   if (root.empty() || name.empty() || name[0] == '/') return Status::Error(name + " is not inside the document's directory");
@@ -158,7 +158,13 @@ StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, cons
   if (resolved.compare(0, root.size() + 1, root + "/") != 0 || ::stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
     return Status::Error(name + " is not a regular file inside the document's directory");
   if (st.st_size > (1ll << 30)) return Status::Error(name + " is larger than 1 GiB");
-  return ReadFileBytes(resolved);
+  return resolved;
+}
+
+StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, const std::string& name) {
+  auto resolved = ResolveFileInside(directory, name);
+  if (!resolved.ok()) return resolved.status();
+  return ReadFileBytes(resolved.value());
 }
 
 StatusOr<TemporaryFile> TemporaryFile::CreateBeside(const std::string& target) {

@@ -37,6 +37,11 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path);
 // first), at most 1 GiB, so that an untrusted document reads nothing else
 // (no /dev/zero, no FIFO, nothing outside). The error says which rule failed.
 StatusOr<std::vector<uint8_t>> ReadFileInside(const std::string& directory, const std::string& name);
+// The checks of ReadFileInside without the read: the file's resolved path
+// (links and ".." resolved), so that a reader can tell two names of one file
+// apart and read it once (an OBJ naming one texture a thousand ways must
+// not hold a thousand copies).
+StatusOr<std::string> ResolveFileInside(const std::string& directory, const std::string& name);
 
 Status WriteOutputFile(const std::string& path, const std::vector<uint8_t>& bytes);
 // Ok if WriteOutputFile(path, ...) would write, and `path` is none of

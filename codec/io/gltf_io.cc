@@ -420,8 +420,10 @@ std::string Base64(const std::string& bytes) {
 // The files a document names by relative URI (buffers, images), read here
 // and put in as data URIs: tinygltf never opens a file itself. Only regular
 // files inside the document's directory (links and ".." resolved), at most
-// 1 GiB each: an untrusted document reads nothing else.
+// 1 GiB each and in all: an untrusted document reads nothing else.
 Status InlineExternalFiles(nlohmann::json& doc, const std::string& base_dir) {
+  constexpr uint64_t kMaxInlinedBytes = uint64_t(1) << 30;
+  uint64_t inlined = 0;
   for (const char* list : {"buffers", "images"}) {
     if (!doc.contains(list) || !doc[list].is_array()) continue;
     for (auto& item : doc[list]) {
@@ -441,6 +443,10 @@ Status InlineExternalFiles(nlohmann::json& doc, const std::string& base_dir) {
       const std::string what = std::string(list == std::string("buffers") ? "buffer" : "image") + " file ";
       auto bytes = ReadFileInside(base_dir, path);
       if (!bytes.ok()) return Status::Error("glTF: " + what + bytes.status().message());
+      // Each URI is inlined where it stands: a document naming one file a
+      // thousand times would hold a thousand copies. 1 GiB in all, as for one file.
+      inlined += bytes->size();
+      if (inlined > kMaxInlinedBytes) return Status::Error("glTF: the files the document names total more than 1 GiB");
       const std::string data(bytes->begin(), bytes->end());
       std::string mime = "application/octet-stream";
       if (list == std::string("images")) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "codec/io/gltf_io.h"
@@ -331,17 +332,23 @@ StatusOr<Mesh> ParseObj(const std::string& text, ReadReport* report, const std::
     mesh.face_material.reserve(face_material.size());
     for (int64_t m : face_material)
       mesh.face_material.push_back(m < 0 ? static_cast<uint32_t>(mesh.materials.size() - 1) : static_cast<uint32_t>(m));
+    std::set<std::string> libraries_read;
+    std::map<std::string, int> texture_of_path;
     for (const std::string& library : libraries) {
       if (!directory) break;
       std::string file = library;
       std::replace(file.begin(), file.end(), '\\', '/');
-      auto bytes = ReadFileInside(*directory, file);
+      auto resolved = ResolveFileInside(*directory, file);
+      // Each library (and texture) once: a thousand `mtllib` lines naming one
+      // file must not read it, and its textures, a thousand times.
+      if (resolved.ok() && !libraries_read.insert(resolved.value()).second) continue;
+      auto bytes = resolved.ok() ? ReadFileBytes(resolved.value()) : StatusOr<std::vector<uint8_t>>(resolved.status());
       if (!bytes.ok()) {
         if (report) report->warnings.push_back("material library '" + library + "' not read (" + bytes.status().message() +
                                                "): materials keep their names only");
         continue;
       }
-      ApplyMtlLibrary(std::string(bytes->begin(), bytes->end()), *directory, &mesh, report);
+      ApplyMtlLibrary(std::string(bytes->begin(), bytes->end()), *directory, &mesh, report, &texture_of_path);
     }
   }
   return mesh;

@@ -215,6 +215,33 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 14's memory promise for documents that name files: a library named
+// by 1000 `mtllib` lines and a texture named several ways (links and ".."
+// resolved) are each read once. Before: every line re-read the library and
+// its textures, so a 31 KB OBJ naming a 34-byte library with a 10 MB PNG
+// 2000 times ran out of memory at 4 GiB.
+TEST(MeshIo, ObjReadsEachLibraryAndTextureOnceHoweverOftenNamed) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("vdpm_mtl_once_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "sub");
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest";
+  std::ofstream(dir / "red.png", std::ios::binary) << png;
+  std::filesystem::create_symlink("red.png", dir / "link.png");
+  std::ofstream(dir / "a.mtl") << "newmtl red\nmap_Kd red.png\nnewmtl blue\nmap_Kd sub/../sub/../red.png\n";
+  std::ofstream(dir / "b.mtl") << "newmtl blue\nmap_Kd link.png\n";
+  std::string obj;
+  for (int i = 0; i < 1000; ++i) obj += i % 2 ? "mtllib a.mtl\n" : "mtllib sub/../a.mtl\n";
+  obj += "mtllib b.mtl\n";
+  std::ofstream(dir / "quad.obj") << obj << kSeamObj;
+  ReadReport report;
+  auto m = ReadMeshFile((dir / "quad.obj").string(), &report);
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->materials.size(), 2u);
+  EXPECT_EQ(m->textures.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_color_texture, 0);
+  EXPECT_EQ(m->materials[1].base_color_texture, 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MeshIo, EveryAttributeRoundTripsThroughPlyAndObj) {
   auto m = ParseObj(kSeamObj);
   ASSERT_TRUE(m.ok());

@@ -39,10 +39,12 @@ bool ReadFloats(std::istringstream& ls, float* out, int n) {
 
 }  // namespace
 
-void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh* mesh, ReadReport* report) {
+void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh* mesh, ReadReport* report,
+                     std::map<std::string, int>* texture_of_path) {
+  std::map<std::string, int> own_textures;
+  if (!texture_of_path) texture_of_path = &own_textures;
   std::map<std::string, size_t> by_name;
   for (size_t m = 0; m < mesh->materials.size(); ++m) by_name.emplace(mesh->materials[m].name, m);
-  std::map<std::string, int> texture_of_file;
   std::set<std::string> left_out;
   Material* current = nullptr;
   bool has_alpha = false;
@@ -83,12 +85,17 @@ void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh
       if (ReadFloats(ls, v, 1)) current->metallic = v[0];
     } else if (tag == "map_Kd") {
       const std::string file = MapFile(ls);
-      auto known = texture_of_file.find(file);
-      if (known != texture_of_file.end()) {
+      auto resolved = ResolveFileInside(directory, file);
+      if (!resolved.ok()) {
+        warn("material '" + current->name + "': texture '" + file + "' not read (" + resolved.status().message() + "), left out");
+        continue;
+      }
+      auto known = texture_of_path->find(resolved.value());
+      if (known != texture_of_path->end()) {
         current->base_color_texture = known->second;
         continue;
       }
-      auto bytes = ReadFileInside(directory, file);
+      auto bytes = ReadFileBytes(resolved.value());
       if (!bytes.ok()) {
         warn("material '" + current->name + "': texture '" + file + "' not read (" + bytes.status().message() + "), left out");
         continue;
@@ -100,7 +107,7 @@ void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh
         continue;
       }
       t.encoded = std::move(bytes.value());
-      current->base_color_texture = texture_of_file[file] = static_cast<int>(mesh->textures.size());
+      current->base_color_texture = (*texture_of_path)[resolved.value()] = static_cast<int>(mesh->textures.size());
       mesh->textures.push_back(std::move(t));
     } else if (tag == "Ks") {
       if (ReadFloats(ls, v, 3) && (v[0] > 0 || v[1] > 0 || v[2] > 0)) left_out.insert("specular colour (Ks)");

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,11 @@ std::string ImageMediaType(const std::vector<uint8_t>& bytes);
 // Applies library `text` to the materials of `mesh` with the names it
 // defines (others are left as they are; definitions no face uses are
 // ignored). Texture files are read relative to `directory`; a missing or
-// unknown one leaves its material untextured, with a warning.
-void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh* mesh, ReadReport* report);
+// unknown one leaves its material untextured, with a warning. Each texture
+// file is read once however many names or libraries give it:
+// `texture_of_path` (resolved path -> index in mesh->textures) carries what
+// was read from one library to the next; null: this library's own.
+void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh* mesh, ReadReport* report,
+                     std::map<std::string, int>* texture_of_path = nullptr);
 
 }  // namespace vdpm
