@@ -16,6 +16,7 @@
 #include "codec/decoding/decoder.h"
 #include "codec/io/byte_source.h"
 #include "codec/io/mesh_io.h"
+#include "codec/io/mtl_io.h"
 #include "codec/io/shapes.h"
 #include "codec/testing/test_support.h"
 
@@ -250,7 +251,8 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
     for (const Material& m : o.as_mesh.materials)
       if (m.base_color_texture >= 0) {
         ASSERT_LT(size_t(m.base_color_texture), o.as_mesh.textures.size()) << name;
-        EXPECT_FALSE(o.as_mesh.textures[m.base_color_texture].encoded.empty()) << name;
+        const MeshTexture& t = o.as_mesh.textures[m.base_color_texture];
+        EXPECT_EQ(ImageMediaType(t.encoded), t.mime_type) << name;
       }
   }
 }

@@ -11,6 +11,7 @@
 #include "codec/coding/leaf_mesh.h"
 #include "codec/coding/parallel.h"
 #include "codec/coding/vertex_map.h"
+#include "codec/io/mtl_io.h"
 
 namespace vdpm {
 namespace {
@@ -603,12 +604,19 @@ Mesh AsMesh(const DecodedMesh& decoded, const MaterialTable* materials, const st
   if (materials && !decoded.face_material.empty()) {
     mesh.face_material = decoded.face_material;
     mesh.materials = materials->materials;
-    // Materials whose image is missing lose their texture, not the mesh.
+    // Materials whose image is missing lose their texture, not the mesh; so
+    // do those whose image is not the PNG or JPEG its media type says (the
+    // spec does not decode images, but a .glb naming one fails validation).
+    // Only the images kept are attached.
+    std::vector<int> kept(images ? images->size() : 0, -1);
+    for (size_t i = 0; i < kept.size(); ++i) {
+      const MeshTexture& image = (*images)[i];
+      if (image.encoded.empty() || ImageMediaType(image.encoded) != image.mime_type) continue;
+      kept[i] = static_cast<int>(mesh.textures.size());
+      mesh.textures.push_back(image);
+    }
     for (Material& m : mesh.materials)
-      if (m.base_color_texture >= 0 && (!images || size_t(m.base_color_texture) >= images->size() ||
-                                        (*images)[m.base_color_texture].encoded.empty()))
-        m.base_color_texture = -1;
-    if (images) mesh.textures = *images;
+      m.base_color_texture = m.base_color_texture >= 0 && size_t(m.base_color_texture) < kept.size() ? kept[m.base_color_texture] : -1;
   }
   return mesh;
 }

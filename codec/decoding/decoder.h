@@ -87,7 +87,9 @@ struct DecodedMesh {
 
 // The decoded mesh as a Mesh (per-vertex attributes), e.g. for WriteMesh;
 // with `materials` (the file's table) and `images` (Decoder::LoadImages)
-// also its faces' materials and their textures.
+// also its faces' materials and their textures: only the images that are
+// what their media type says (PNG, JPEG, not empty) are attached, and a
+// material whose image is not loses its texture.
 Mesh AsMesh(const DecodedMesh& decoded, const MaterialTable* materials = nullptr,
             const std::vector<MeshTexture>* images = nullptr);
 

@@ -951,6 +951,20 @@ void PutNumber(std::ostringstream& s, double v) {
   s << v;
 }
 
+// A material's name as one `usemtl` statement reads it back: a name from an
+// untrusted file may hold a line break (which would start a statement of its
+// own) or other control characters, replaced by '_'; an empty name, or one of
+// spaces only (a PLY's materials have none), becomes material_N, so that
+// materials stay apart.
+std::string ObjMaterialName(const std::string& name, size_t index) {
+  std::string out = name;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+  const size_t first = out.find_first_not_of(' ');
+  if (first == std::string::npos) return "material_" + std::to_string(index);
+  return out.substr(first, out.find_last_not_of(' ') - first + 1);
+}
+
 std::string FormatObj(const Mesh& mesh, const std::vector<uint32_t>& face_leaf) {
   const SplitVertices sv = SplitWedges(mesh, false, true, false);
   const size_t nv = sv.source.size(), nf = mesh.triangles.size();
@@ -990,7 +1004,7 @@ std::string FormatObj(const Mesh& mesh, const std::vector<uint32_t>& face_leaf) 
     }
     if (!mesh.face_material.empty() && mesh.face_material[f] != material) {
       material = mesh.face_material[f];
-      s << "usemtl " << mesh.materials[material].name << '\n';
+      s << "usemtl " << ObjMaterialName(mesh.materials[material].name, size_t(material)) << '\n';
     }
     s << 'f';
     for (int k = 0; k < 3; ++k) {

@@ -225,9 +225,9 @@ TEST(MeshIo, ObjReadsEachLibraryAndTextureOnceHoweverOftenNamed) {
   std::filesystem::create_directories(dir / "sub");
   const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest";
   std::ofstream(dir / "red.png", std::ios::binary) << png;
-  std::filesystem::create_symlink("red.png", dir / "link.png");
+  std::filesystem::create_symlink("red.png", dir / "my link.png");  // a name with a space, after options
   std::ofstream(dir / "a.mtl") << "newmtl red\nmap_Kd red.png\nnewmtl blue\nmap_Kd sub/../sub/../red.png\n";
-  std::ofstream(dir / "b.mtl") << "newmtl blue\nmap_Kd link.png\n";
+  std::ofstream(dir / "b.mtl") << "newmtl blue\nmap_Kd -s 1 1 -clamp on  my link.png \n";
   std::string obj;
   for (int i = 0; i < 1000; ++i) obj += i % 2 ? "mtllib a.mtl\n" : "mtllib sub/../a.mtl\n";
   obj += "mtllib b.mtl\n";
@@ -239,7 +239,31 @@ TEST(MeshIo, ObjReadsEachLibraryAndTextureOnceHoweverOftenNamed) {
   EXPECT_EQ(m->textures.size(), 1u);
   EXPECT_EQ(m->materials[0].base_color_texture, 0);
   EXPECT_EQ(m->materials[1].base_color_texture, 0);
+  for (const std::string& w : report.warnings) EXPECT_EQ(w.find("not read"), std::string::npos) << w;
   std::filesystem::remove_all(dir);
+}
+
+// A material name from an untrusted file (a .vdpm's table does not check
+// names) written as OBJ: a line break in it must not start a statement of
+// its own, and nameless materials (a PLY's) must stay apart.
+TEST(MeshIo, ObjMaterialNamesCannotInjectStatementsOrMerge) {
+  auto m = ParseObj(kSeamObj);
+  ASSERT_TRUE(m.ok());
+  m->materials[0].name = "red\nv 9 9 9\nf 1 2 5";
+  m->materials[1].name = "";
+  Mesh nameless = m.value();
+  nameless.materials[0].name = " ";
+  for (const Mesh* mesh : {&m.value(), &nameless}) {
+    auto text = FormatMesh(".obj", *mesh, {});
+    ASSERT_TRUE(text.ok()) << text.status().message();
+    auto back = ParseObj(text.value());
+    ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << text.value();
+    EXPECT_EQ(back->positions.size(), m->positions.size()) << text.value();
+    EXPECT_EQ(back->triangles.size(), m->triangles.size()) << text.value();
+    ASSERT_EQ(back->materials.size(), 2u) << text.value();
+    EXPECT_NE(back->materials[0].name, back->materials[1].name);
+    EXPECT_EQ(back->face_material, m->face_material);
+  }
 }
 
 TEST(MeshIo, EveryAttributeRoundTripsThroughPlyAndObj) {

@@ -1,6 +1,7 @@
 #include "codec/io/mtl_io.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <set>
@@ -18,14 +19,45 @@ std::string ImageMediaType(const std::vector<uint8_t>& b) {
 
 namespace {
 
-// A map statement's file: its last token (options such as `-s 1 1 1` come
-// first), with Windows separators and a leading "./" dropped.
+// A map statement's file: what follows its options (`-s 1 1 1`, `-clamp on`,
+// ...) to the end of the line, so that a name may hold spaces, with Windows
+// separators and a leading "./" dropped.
 std::string MapFile(std::istringstream& ls) {
-  std::string token, last;
-  while (ls >> token) last = token;
-  std::replace(last.begin(), last.end(), '\\', '/');
-  while (last.rfind("./", 0) == 0) last = last.substr(2);
-  return last;
+  std::string rest;
+  std::getline(ls >> std::ws, rest);
+  size_t at = 0;
+  auto next_token = [&](size_t from, size_t* end) {
+    const size_t start = rest.find_first_not_of(" \t", from);
+    if (start == std::string::npos) return std::string::npos;
+    *end = std::min(rest.find_first_of(" \t", start), rest.size());
+    return start;
+  };
+  for (;;) {
+    size_t end = 0;
+    const size_t start = next_token(at, &end);
+    if (start == std::string::npos || rest[start] != '-') break;
+    const std::string option = rest.substr(start, end - start);
+    at = end;
+    // -o, -s, -t take one to three numbers; -mm two; the others one.
+    const bool vector = option == "-o" || option == "-s" || option == "-t";
+    const int args = vector ? 3 : option == "-mm" ? 2 : 1;
+    for (int a = 0; a < args; ++a) {
+      const size_t arg = next_token(at, &end);
+      if (arg == std::string::npos) break;
+      if (vector && a > 0) {
+        char* stop = nullptr;
+        const std::string token = rest.substr(arg, end - arg);
+        std::strtod(token.c_str(), &stop);
+        if (stop != token.c_str() + token.size()) break;  // not a number: the file name
+      }
+      at = end;
+    }
+  }
+  std::string file = rest.substr(std::min(rest.find_first_not_of(" \t", at), rest.size()));
+  while (!file.empty() && std::isspace(static_cast<unsigned char>(file.back()))) file.pop_back();
+  std::replace(file.begin(), file.end(), '\\', '/');
+  while (file.rfind("./", 0) == 0) file = file.substr(2);
+  return file;
 }
 
 // Up to n floats; one value given for a colour stands for all three.
