@@ -227,8 +227,11 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
   const Encoded e = Encode(mesh);
   auto index = ParseContainerIndex(e.file.data(), e.file.size(), e.file.size());
   ASSERT_TRUE(index.ok());
-  const size_t image_chunk = index->chunks.size() - 1;  // image chunks come last
-  ASSERT_EQ(index->chunks[image_chunk].kind, ChunkKind::kImage);
+  ASSERT_TRUE(NameChunks(ImpliedChunks(e.report.hierarchy), &index.value()).ok());
+  size_t image_chunk = 0;
+  for (size_t i = 0; i < index->chunks.size(); ++i)
+    if (index->chunks[i].kind == ChunkKind::kImage) image_chunk = i;
+  ASSERT_NE(image_chunk, 0u);
   KeepCrafted("materials_ok.vdpm", e.file);
   const std::vector<std::pair<std::string, std::vector<uint8_t>>> payloads = {
       {"image_empty", {}},
@@ -239,7 +242,9 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
       {"image_png_no_bytes", [] { std::vector<uint8_t> p = {9}; for (char c : std::string("image/png")) p.push_back(uint8_t(c)); return p; }()},
       {"image_png_junk", [] { std::vector<uint8_t> p = {9}; for (char c : std::string("image/pngjunkjunk")) p.push_back(uint8_t(c)); return p; }()},
   };
-  for (const auto& [name, payload] : payloads) {
+  for (const auto& entry : payloads) {
+    const std::string& name = entry.first;
+    const std::vector<uint8_t>& payload = entry.second;
     const std::vector<uint8_t> file = test::Recrafted(e.file, [](Hierarchy&) {}, image_chunk, [&](std::vector<uint8_t>& p) { p = payload; });
     ASSERT_FALSE(file.empty()) << name;
     KeepCrafted(name + ".vdpm", file);

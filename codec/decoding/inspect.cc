@@ -13,6 +13,19 @@
 namespace vdpm {
 namespace {
 
+// A material name from the file as text for a terminal: control characters
+// (line breaks, escape sequences an untrusted file could plant) as '?'.
+std::string PrintableName(const std::string& name) {
+  std::string out = name;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
 std::string Fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -128,7 +141,7 @@ std::string FormatInfoText(const FileInfo& info) {
   if (!h.materials.materials.empty()) {
     s << "materials: " << h.materials.materials.size() << " (";
     for (size_t m = 0; m < h.materials.materials.size() && m < 8; ++m)
-      s << (m ? ", " : "") << "'" << h.materials.materials[m].name << "'";
+      s << (m ? ", " : "") << "'" << PrintableName(h.materials.materials[m].name) << "'";
     if (h.materials.materials.size() > 8) s << ", ...";
     s << "), " << h.materials.image_count << " images\n";
   }
