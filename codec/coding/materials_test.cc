@@ -224,6 +224,12 @@ Opened OpenAll(const std::vector<uint8_t>& file) {
 
 TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
   Mesh mesh = BandedSphere();
+  // Texture coordinates, so that the .glb carries the textures.
+  mesh.texcoords.components = 2;
+  for (const Vec3& p : mesh.positions) {
+    mesh.texcoords.values.push_back(float(p[0] * 0.5 + 0.5));
+    mesh.texcoords.values.push_back(float(p[1] * 0.5 + 0.5));
+  }
   const Encoded e = Encode(mesh);
   auto index = ParseContainerIndex(e.file.data(), e.file.size(), e.file.size());
   ASSERT_TRUE(index.ok());
@@ -251,6 +257,7 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
     const Opened o = OpenAll(file);
     EXPECT_EQ(o.mesh.face_material.size(), o.mesh.face_count()) << name;
     EXPECT_TRUE(o.glb_error.empty()) << name << ": " << o.glb_error;
+    EXPECT_FALSE(o.mesh.texcoords.empty()) << name;
     // Whatever the image chunk holds, no material of the output names an
     // image it cannot use.
     for (const Material& m : o.as_mesh.materials)

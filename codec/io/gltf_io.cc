@@ -657,7 +657,9 @@ StatusOr<Mesh> ParseGltf(const std::string& input, const std::string& base_dir, 
             m.base_color_texture = known->second;
           } else if (!image.image.empty()) {
             MeshTexture t;
-            t.mime_type = image.mimeType.empty() ? ImageMediaType(image.image) : image.mimeType;
+            // The bytes say what they are: a declared type is not trusted (a
+            // .glb naming PNG bytes image/jpeg fails validation).
+            t.mime_type = ImageMediaType(image.image);
             t.encoded.assign(image.image.begin(), image.image.end());
             if (t.mime_type.empty()) {
               warning("material '" + gm.name + "': texture of unknown image type left out");

@@ -14,7 +14,8 @@ for (const file of process.argv.slice(2)) {
   try {
     const report = await validator.validateBytes(new Uint8Array(fs.readFileSync(file)), {
       uri: path.basename(file),
-      maxIssues: 100,
+      // No limit: with one, infos (unused materials) past it hide the errors that follow.
+      maxIssues: 0,
       externalResourceFunction: (uri) =>
         Promise.resolve(new Uint8Array(fs.readFileSync(path.resolve(path.dirname(file), decodeURIComponent(uri))))),
     });
