@@ -215,6 +215,57 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 14's memory promise for documents that name files: a library named
+// by 1000 `mtllib` lines and a texture named several ways (links and ".."
+// resolved) are each read once. Before: every line re-read the library and
+// its textures, so a 31 KB OBJ naming a 34-byte library with a 10 MB PNG
+// 2000 times ran out of memory at 4 GiB.
+TEST(MeshIo, ObjReadsEachLibraryAndTextureOnceHoweverOftenNamed) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("vdpm_mtl_once_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "sub");
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest";
+  std::ofstream(dir / "red.png", std::ios::binary) << png;
+  std::filesystem::create_symlink("red.png", dir / "my link.png");  // a name with a space, after options
+  std::ofstream(dir / "a.mtl") << "newmtl red\nmap_Kd red.png\nnewmtl blue\nmap_Kd sub/../sub/../red.png\n";
+  std::ofstream(dir / "b.mtl") << "newmtl blue\nmap_Kd -s 1 1 -clamp on  my link.png \n";
+  std::string obj;
+  for (int i = 0; i < 1000; ++i) obj += i % 2 ? "mtllib a.mtl\n" : "mtllib sub/../a.mtl\n";
+  obj += "mtllib b.mtl\n";
+  std::ofstream(dir / "quad.obj") << obj << kSeamObj;
+  ReadReport report;
+  auto m = ReadMeshFile((dir / "quad.obj").string(), &report);
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  ASSERT_EQ(m->materials.size(), 2u);
+  EXPECT_EQ(m->textures.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_color_texture, 0);
+  EXPECT_EQ(m->materials[1].base_color_texture, 0);
+  for (const std::string& w : report.warnings) EXPECT_EQ(w.find("not read"), std::string::npos) << w;
+  std::filesystem::remove_all(dir);
+}
+
+// A material name from an untrusted file (a .vdpm's table does not check
+// names) written as OBJ: a line break in it must not start a statement of
+// its own, and nameless materials (a PLY's) must stay apart.
+TEST(MeshIo, ObjMaterialNamesCannotInjectStatementsOrMerge) {
+  auto m = ParseObj(kSeamObj);
+  ASSERT_TRUE(m.ok());
+  m->materials[0].name = "red\nv 9 9 9\nf 1 2 5";
+  m->materials[1].name = "";
+  Mesh nameless = m.value();
+  nameless.materials[0].name = " ";
+  for (const Mesh* mesh : {&m.value(), &nameless}) {
+    auto text = FormatMesh(".obj", *mesh, {});
+    ASSERT_TRUE(text.ok()) << text.status().message();
+    auto back = ParseObj(text.value());
+    ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << text.value();
+    EXPECT_EQ(back->positions.size(), m->positions.size()) << text.value();
+    EXPECT_EQ(back->triangles.size(), m->triangles.size()) << text.value();
+    ASSERT_EQ(back->materials.size(), 2u) << text.value();
+    EXPECT_NE(back->materials[0].name, back->materials[1].name);
+    EXPECT_EQ(back->face_material, m->face_material);
+  }
+}
+
 TEST(MeshIo, EveryAttributeRoundTripsThroughPlyAndObj) {
   auto m = ParseObj(kSeamObj);
   ASSERT_TRUE(m.ok());
