@@ -14,6 +14,7 @@
 #include "codec/coding/materials.h"
 #include "codec/decoding/canonical.h"
 #include "codec/decoding/decoder.h"
+#include "codec/decoding/inspect.h"
 #include "codec/io/byte_source.h"
 #include "codec/io/mesh_io.h"
 #include "codec/io/mtl_io.h"
@@ -258,6 +259,12 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
     EXPECT_EQ(o.mesh.face_material.size(), o.mesh.face_count()) << name;
     EXPECT_TRUE(o.glb_error.empty()) << name << ": " << o.glb_error;
     EXPECT_FALSE(o.mesh.texcoords.empty()) << name;
+    // `info` keeps the file valid and names the image a decoder must not use
+    // (its media type: section 23; the bytes themselves are not checked).
+    auto info = InspectFile(file.data(), file.size());
+    ASSERT_TRUE(info.ok()) << name << ": " << info.status().message();
+    const bool bad_type = name != "image_png_no_bytes" && name != "image_png_junk";
+    EXPECT_EQ(info->unusable_images.size(), bad_type ? 1u : 0u) << name;
     // Whatever the image chunk holds, no material of the output names an
     // image it cannot use.
     for (const Material& m : o.as_mesh.materials)

@@ -78,7 +78,7 @@ StatusOr<FileInfo> Inspect(const uint8_t* data, size_t size) {
     if (e.kind == ChunkKind::kImage) {
       // Fetched by a client that draws the textures, apart from any view.
       auto image = ReadImageChunk(data + e.offset, e.length);
-      if (!image.ok()) return image.status().Context("image chunk " + std::to_string(e.layer));
+      if (!image.ok()) info.unusable_images.push_back("image " + std::to_string(e.layer) + ": " + image.status().message());
       info.categories.Add(cost::kImages, e.length);
       continue;
     }
@@ -144,6 +144,8 @@ std::string FormatInfoText(const FileInfo& info) {
       s << (m ? ", " : "") << "'" << PrintableName(h.materials.materials[m].name) << "'";
     if (h.materials.materials.size() > 8) s << ", ...";
     s << "), " << h.materials.image_count << " images\n";
+    for (const std::string& why : info.unusable_images)
+      s << "unusable (its materials are drawn without it): " << PrintableName(why) << "\n";
   }
   s << "\ncategory                          bytes   bits/vertex   share\n";
   for (const auto& [name, bytes] : info.categories.bytes) {
@@ -194,7 +196,8 @@ std::string FormatInfoJson(const FileInfo& info) {
     s << (a ? "," : "") << "{\"kind\":\"" << h.attributes[a].name() << "\",\"bits\":" << int(h.attributes[a].bits)
       << ",\"per_corner\":" << (h.attributes[a].per_corner() ? "true" : "false") << "}";
   // Counts only: names are the file's bytes, not necessarily valid JSON strings.
-  s << "],\"materials\":" << h.materials.materials.size() << ",\"images\":" << h.materials.image_count;
+  s << "],\"materials\":" << h.materials.materials.size() << ",\"images\":" << h.materials.image_count
+    << ",\"unusable_images\":" << info.unusable_images.size();
   s << ",\"categories\":{";
   bool first = true;
   for (const auto& [name, bytes] : info.categories.bytes) {

@@ -31,6 +31,10 @@ struct FileInfo {
   // Per directory entry: the bytes of the layer chunk's attribute streams
   // (version 2 with attributes; 0 for other chunks).
   std::vector<uint64_t> chunk_attribute_bytes;
+  // Image chunks a decoder must treat as unusable (spec v2 section 23: a
+  // media type it does not know, or cut): the file is valid, those
+  // materials lose their texture. One line each.
+  std::vector<std::string> unusable_images;
 };
 
 StatusOr<FileInfo> InspectFile(const uint8_t* data, size_t size);

@@ -173,7 +173,7 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
   const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "rest";
   std::ofstream(dir / "tex" / "red.png", std::ios::binary) << png;
   std::ofstream(dir / "tex" / "notes.txt") << "not an image";
-  std::ofstream(dir / "two.mtl") << "newmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\nmap_Kd -s 1 1 1 .\\tex\\red.png\n"
+  std::ofstream(dir / "two.mtl") << "newmtl red\nKd 1 0 0\nKe x y z\nKs 0.5 0.5 0.5\nmap_Kd -s 1 1 1 .\\tex\\red.png\n"
                                  << "map_Bump tex/red.png\n"
                                  << "newmtl blue\nKd 0 0 1\nd 0.5\nKe 0.25\nPr 0.5\nmap_Kd tex/notes.txt\n"
                                  << "newmtl unused\nKd 0 1 0\n";
@@ -204,6 +204,7 @@ TEST(MeshIo, ObjReadsItsMaterialLibraryAndTextures) {
   EXPECT_NE(warnings.find("material library 'missing.mtl' not read"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("texture 'tex/notes.txt' is neither PNG nor JPEG"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("map_Bump, specular colour (Ks) left out"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("material 'red': unreadable Ke line ignored"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("material library '/dev/zero' not read (/dev/zero is not inside the document's directory)"),
             std::string::npos) << warnings;
   EXPECT_NE(warnings.find("texture '../../etc/passwd' not read"), std::string::npos) << warnings;

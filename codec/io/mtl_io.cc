@@ -101,20 +101,26 @@ void ApplyMtlLibrary(const std::string& text, const std::string& directory, Mesh
     }
     if (!current) continue;  // a material no face uses
     float v[3] = {0, 0, 0};
+    // A value that does not read is ignored, and said.
+    auto read = [&](int n) {
+      if (ReadFloats(ls, v, n)) return true;
+      warn("material '" + current->name + "': unreadable " + tag + " line ignored");
+      return false;
+    };
     if (tag == "Kd") {
-      if (ReadFloats(ls, v, 3)) std::copy(v, v + 3, current->base_color.begin());
+      if (read(3)) std::copy(v, v + 3, current->base_color.begin());
     } else if (tag == "Ke") {
-      if (ReadFloats(ls, v, 3)) std::copy(v, v + 3, current->emissive.begin());
+      if (read(3)) std::copy(v, v + 3, current->emissive.begin());
     } else if (tag == "d" || (tag == "Tr" && !has_alpha)) {
-      if (ReadFloats(ls, v, 1)) {
+      if (read(1)) {
         current->base_color[3] = tag == "d" ? v[0] : 1 - v[0];
         has_alpha = has_alpha || tag == "d";
         current->alpha_mode = current->base_color[3] < 1 ? "BLEND" : "OPAQUE";
       }
     } else if (tag == "Pr") {
-      if (ReadFloats(ls, v, 1)) current->roughness = v[0];
+      if (read(1)) current->roughness = v[0];
     } else if (tag == "Pm") {
-      if (ReadFloats(ls, v, 1)) current->metallic = v[0];
+      if (read(1)) current->metallic = v[0];
     } else if (tag == "map_Kd") {
       const std::string file = MapFile(ls);
       auto resolved = ResolveFileInside(directory, file);
