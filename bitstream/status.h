@@ -9,6 +9,15 @@
 
 namespace vdpm {
 
+// Text from a file (a material name, a path) as a message prints it:
+// control characters (line breaks, terminal escapes an untrusted file
+// could plant) become '?', so that one message stays one line.
+inline std::string Printable(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+
 class Status {
  public:
   Status() = default;

@@ -36,21 +36,7 @@ FaceKey Key(const Point (&p)[3]) {
 
 Mesh BandedSphere() { return shapes::BandedSphere(40, 24); }
 
-struct Encoded {
-  std::vector<uint8_t> file;
-  EncodeReport report;
-};
-
-Encoded Encode(const Mesh& mesh) {
-  EncodeOptions options;
-  options.k = 2;
-  options.levels = 2;
-  Encoded e;
-  auto file = EncodeMesh(mesh, options, &e.report);
-  EXPECT_TRUE(file.ok()) << file.status().message();
-  if (file.ok()) e.file = std::move(file.value());
-  return e;
-}
+test::Encoded Encode(const Mesh& mesh) { return test::EncodeReported(mesh, 2, 2); }
 
 // Each input face's material by its corners' decoded positions.
 std::map<FaceKey, uint32_t> ExpectedMaterials(const Mesh& mesh, const Hierarchy& h) {
@@ -81,7 +67,7 @@ std::map<FaceKey, uint32_t> DecodedMaterials(const DecodedMesh& d) {
 
 TEST(Materials, EveryFaceKeepsItsMaterialAndTheTableAndImageComeBack) {
   const Mesh mesh = BandedSphere();
-  const Encoded e = Encode(mesh);
+  const test::Encoded e = Encode(mesh);
   const Hierarchy& h = e.report.hierarchy;
   EXPECT_TRUE(e.report.warnings.empty()) << e.report.warnings[0];
   ASSERT_EQ(h.attributes.size(), 1u);
@@ -129,7 +115,7 @@ TEST(Materials, EveryFaceKeepsItsMaterialAndTheTableAndImageComeBack) {
 
 TEST(Materials, EveryMixOfLeavesKeepsTheBandsAndUpAndDownAgree) {
   const Mesh mesh = BandedSphere();
-  const Encoded e = Encode(mesh);
+  const test::Encoded e = Encode(mesh);
   auto dec = Decoder::Open(std::make_unique<MemorySource>(e.file.data(), e.file.size()));
   ASSERT_TRUE(dec.ok()) << dec.status().message();
   Decoder& d = *dec.value();
@@ -175,7 +161,7 @@ TEST(Materials, EveryMixOfLeavesKeepsTheBandsAndUpAndDownAgree) {
 TEST(Materials, OneMaterialNeedsNoAttributeAndUnusedOnesAreLeftOut) {
   Mesh mesh = BandedSphere();
   for (uint32_t& m : mesh.face_material) m = 1;  // only the belt's
-  const Encoded e = Encode(mesh);
+  const test::Encoded e = Encode(mesh);
   const Hierarchy& h = e.report.hierarchy;
   EXPECT_TRUE(h.attributes.empty());
   ASSERT_EQ(h.materials.materials.size(), 1u);
@@ -231,7 +217,7 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
     mesh.texcoords.values.push_back(float(p[0] * 0.5 + 0.5));
     mesh.texcoords.values.push_back(float(p[1] * 0.5 + 0.5));
   }
-  const Encoded e = Encode(mesh);
+  const test::Encoded e = Encode(mesh);
   auto index = ParseContainerIndex(e.file.data(), e.file.size(), e.file.size());
   ASSERT_TRUE(index.ok());
   ASSERT_TRUE(NameChunks(ImpliedChunks(e.report.hierarchy), &index.value()).ok());
@@ -277,7 +263,7 @@ TEST(Materials, CraftedImageChunksAreUnusableNeverFatal) {
 }
 
 TEST(Materials, CraftedTablesAtTheirLimitsDecode) {
-  const Encoded e = Encode(BandedSphere());
+  const test::Encoded e = Encode(BandedSphere());
   // 65536 materials (the most), the material attribute at 16 bits, image
   // count 1; then names of 1024 bytes that are not UTF-8.
   for (const bool long_names : {false, true}) {
@@ -368,7 +354,7 @@ TEST(Materials, TableRoundTripsAndEveryBadFieldIsRejected) {
 }
 
 TEST(Materials, HierarchyRefusesAMaterialAttributeWithoutATableOrBits) {
-  const Encoded e = Encode(BandedSphere());
+  const test::Encoded e = Encode(BandedSphere());
   auto check = [&](const std::function<void(Hierarchy&)>& edit, const std::string& needle) {
     const std::vector<uint8_t> file = test::Recrafted(e.file, edit);
     auto dec = Decoder::Open(std::make_unique<MemorySource>(file.data(), file.size()));

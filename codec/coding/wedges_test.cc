@@ -78,25 +78,11 @@ std::map<FaceKey, CornerValues> DecodedCorners(const DecodedMesh& d) {
   return out;
 }
 
-struct Encoded {
-  std::vector<uint8_t> file;
-  EncodeReport report;
-};
-
-Encoded EncodeSeamed(const Mesh& mesh) {
-  EncodeOptions options;
-  options.k = 2;
-  options.levels = 2;
-  Encoded e;
-  auto file = EncodeMesh(mesh, options, &e.report);
-  EXPECT_TRUE(file.ok()) << file.status().message();
-  if (file.ok()) e.file = std::move(file.value());
-  return e;
-}
+test::Encoded EncodeSeamed(const Mesh& mesh) { return test::EncodeReported(mesh, 2, 2); }
 
 TEST(Wedges, SeamsAreCodedPerCornerAndComeBackExactlyAtFullResolution) {
   const Mesh mesh = SeamedSphere();
-  const Encoded e = EncodeSeamed(mesh);
+  const test::Encoded e = EncodeSeamed(mesh);
   const Hierarchy& h = e.report.hierarchy;
   ASSERT_EQ(h.attributes.size(), 2u);
   EXPECT_EQ(h.attributes[0].domain, 1);  // normals: flat in the north
@@ -130,7 +116,7 @@ TEST(Wedges, SeamsAreCodedPerCornerAndComeBackExactlyAtFullResolution) {
 
 TEST(Wedges, EveryMixOfLeavesIsCrackFreeAndUpAndDownAgree) {
   const Mesh mesh = SeamedSphere();
-  const Encoded e = EncodeSeamed(mesh);
+  const test::Encoded e = EncodeSeamed(mesh);
   const std::map<FaceKey, CornerValues> expected = ExpectedCorners(mesh, e.report.hierarchy);
   // At full resolution, the values each side of every edge: (edge's
   // vertex, the face on the edge's left) -> that corner's values.

@@ -13,19 +13,6 @@
 namespace vdpm {
 namespace {
 
-// A material name from the file as text for a terminal: control characters
-// (line breaks, escape sequences an untrusted file could plant) as '?'.
-std::string PrintableName(const std::string& name) {
-  std::string out = name;
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return out;
-}
-
-}  // namespace
-
-namespace {
-
 std::string Fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -141,11 +128,11 @@ std::string FormatInfoText(const FileInfo& info) {
   if (!h.materials.materials.empty()) {
     s << "materials: " << h.materials.materials.size() << " (";
     for (size_t m = 0; m < h.materials.materials.size() && m < 8; ++m)
-      s << (m ? ", " : "") << "'" << PrintableName(h.materials.materials[m].name) << "'";
+      s << (m ? ", " : "") << "'" << Printable(h.materials.materials[m].name) << "'";
     if (h.materials.materials.size() > 8) s << ", ...";
     s << "), " << h.materials.image_count << " images\n";
     for (const std::string& why : info.unusable_images)
-      s << "unusable (its materials are drawn without it): " << PrintableName(why) << "\n";
+      s << "unusable (its materials are drawn without it): " << Printable(why) << "\n";
   }
   s << "\ncategory                          bytes   bits/vertex   share\n";
   for (const auto& [name, bytes] : info.categories.bytes) {

@@ -57,15 +57,20 @@ EdgeUse CountEdgeUse(const DecodedMesh& mesh) {
   return e;
 }
 
-std::vector<uint8_t> EncodeOrDie(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits) {
+Encoded EncodeReported(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits) {
   EncodeOptions options;
   options.k = k;
   options.levels = levels;
   options.qbits = qbits;
-  EncodeReport report;
-  auto bytes = EncodeMesh(mesh, options, &report);
+  Encoded e;
+  auto bytes = EncodeMesh(mesh, options, &e.report);
   EXPECT_TRUE(bytes.ok()) << bytes.status().message();
-  return bytes.ok() ? bytes.value() : std::vector<uint8_t>();
+  if (bytes.ok()) e.file = std::move(bytes.value());
+  return e;
+}
+
+std::vector<uint8_t> EncodeOrDie(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits) {
+  return EncodeReported(mesh, k, levels, qbits).file;
 }
 
 std::vector<uint8_t> Recrafted(const std::vector<uint8_t>& file, const std::function<void(Hierarchy&)>& edit,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/coding/encoder.h"
 #include "codec/decoding/decoder.h"
 #include "codec/coding/hierarchy.h"
 #include "codec/io/mesh.h"
@@ -38,6 +39,13 @@ struct EdgeUse {
 EdgeUse CountEdgeUse(const DecodedMesh& mesh);
 
 std::vector<uint8_t> EncodeOrDie(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits = 12);
+// The same at the default grid, with the encoder's report (its hierarchy,
+// its warnings).
+struct Encoded {
+  std::vector<uint8_t> file;
+  EncodeReport report;
+};
+Encoded EncodeReported(const Mesh& mesh, uint32_t k, uint32_t levels, int qbits = 12);
 
 // `file` (a valid .vdpm) with its hierarchy changed by `edit` and every
 // checksum recomputed: a crafted file that passes the integrity checks.

@@ -58,17 +58,9 @@ const char kUsage[] =
     "  -o: a new or regular file is replaced only when complete; a device or FIFO (/dev/stdout, a pipe) is\n"
     "      written directly; a directory, symbolic link, other special file or an input file is refused\n";
 
-// Messages quote what files hold (material names, paths): control
-// characters (line breaks, terminal escapes an untrusted file could plant)
-// are printed as '?', so that one message stays one line.
-std::string Printable(std::string text) {
-  for (char& c : text)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return text;
-}
-
+// Messages quote what files hold (material names, paths): vdpm::Printable.
 int Fail(const std::string& message) {
-  std::fprintf(stderr, "vdpm: %s\n", Printable(message).c_str());
+  std::fprintf(stderr, "vdpm: %s\n", vdpm::Printable(message).c_str());
   return 1;
 }
 
@@ -197,13 +189,13 @@ int Encode(int argc, char** argv) {
   auto bytes = vdpm::EncodeMesh(mesh.value(), options, &report);
   if (!bytes.ok()) return Fail(args.input + ": " + bytes.status().message());
   // Printed once the encode succeeded, so that an error stays one line.
-  for (const std::string& n : read_report.notes) std::fprintf(stderr, "vdpm: note: %s: %s\n", args.input.c_str(), Printable(n).c_str());
-  for (const std::string& w : read_report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), Printable(w).c_str());
+  for (const std::string& n : read_report.notes) std::fprintf(stderr, "vdpm: note: %s: %s\n", args.input.c_str(), vdpm::Printable(n).c_str());
+  for (const std::string& w : read_report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), vdpm::Printable(w).c_str());
   if (options.format_version < 2 || !options.attributes.keep)
     for (const std::string& a : vdpm::AttributeNames(mesh.value()))
       std::fprintf(stderr, "vdpm: warning: %s: %s dropped: %s\n", args.input.c_str(), a.c_str(),
                    options.format_version < 2 ? "format 1 codes positions and faces only" : "--no-attributes");
-  for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), Printable(w).c_str());
+  for (const std::string& w : report.warnings) std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), vdpm::Printable(w).c_str());
   vdpm::Status written = vdpm::WriteOutputFile(out, bytes.value());
   if (!written.ok()) return Fail(written.message());
   std::fprintf(SummaryTo(out), "%s: %llu vertices, %llu faces -> %s: %zu bytes (%.2f bits/vertex)\n", args.input.c_str(),
@@ -250,7 +242,7 @@ int DecodeStreams(const Args& args, const std::string& out, bool hash) {
     decoder.Finish();
     if (!decoder.status().ok()) return Fail(path + ": " + decoder.status().message());
   }
-  for (const std::string& p : decoder.problems()) std::fprintf(stderr, "vdpm: warning: %s\n", Printable(p).c_str());
+  for (const std::string& p : decoder.problems()) std::fprintf(stderr, "vdpm: warning: %s\n", vdpm::Printable(p).c_str());
   if (!decoder.has_header()) return Fail("no stream header packet in the input (the first stream of a file starts with one)");
   vdpm::DecodedMesh mesh = decoder.Mesh();
   // Streams carry no image chunks: materials without their textures.
@@ -325,7 +317,7 @@ int Decode(int argc, char** argv) {
   vdpm::Status st = decoder.value()->Select(selection.value());
   if (!st.ok()) return Fail(args.input + ": " + st.message());
   for (const std::string& w : decoder.value()->warnings())
-    std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), Printable(w).c_str());
+    std::fprintf(stderr, "vdpm: warning: %s: %s\n", args.input.c_str(), vdpm::Printable(w).c_str());
   if (!map_out.empty()) {
     vdpm::Status loaded = decoder.value()->LoadVertexMap();
     if (!loaded.ok()) return Fail(args.input + ": " + loaded.message());
@@ -337,7 +329,7 @@ int Decode(int argc, char** argv) {
     std::vector<std::string> problems;
     images = decoder.value()->LoadImages(&problems);
     for (const std::string& p : problems)
-      std::fprintf(stderr, "vdpm: warning: %s: %s (its material is written without the texture)\n", args.input.c_str(), Printable(p).c_str());
+      std::fprintf(stderr, "vdpm: warning: %s: %s (its material is written without the texture)\n", args.input.c_str(), vdpm::Printable(p).c_str());
   }
   VDPM_RETURN_IF_FAILED(Emit(mesh, out, hash, &decoder.value()->hierarchy().materials, &images));
   if (!map_out.empty()) {
