@@ -31,6 +31,7 @@
 #include "codec/coding/hierarchy.h"
 #include "codec/coding/layer_coding.h"
 #include "codec/coding/leaf_mesh.h"
+#include "codec/coding/materials.h"
 #include "codec/io/mesh_io.h"
 #include "codec/coding/residual_frame.h"
 #include "codec/view/server.h"
@@ -504,6 +505,7 @@ Bytes WithFloatBases(const Bytes& file) {
 
 constexpr const char* kAdditions = "added-2026-12-18";
 constexpr const char* kAdditionsE11 = "added-2026-12-18-e11";
+constexpr const char* kAdditionsE12 = "added-2026-12-18-e12";
 std::ostringstream g_no_fallback;
 
 std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
@@ -645,7 +647,7 @@ std::string g_src;
 
 // A frozen v1 vector, read from the source tree: the additions are cut from
 // the frozen files (which every decoder decodes), not from today's encoder.
-// For a later version (a draft, written whole each time) the same cuts are
+// For version 2 (whose release set was written whole) the same cuts are
 // made from the files of its main set, written before the additions.
 Bytes Frozen(const std::string& path) {
   std::ifstream in(g_version == 1 ? g_src + "/conformance/vectors/v1/" + path : g_out + "/" + path, std::ios::binary);
@@ -1664,6 +1666,44 @@ void MaterialVectors() {
   InvalidHierarchy(p, "material_image_past_count.vdpm",
                    [](vdpm::Hierarchy& h) { h.materials.materials[2].base_color_texture = 1; }, "past the 1 images",
                    "materials_bands.vdpm with material 2's base_color_image 2 in a table of one image (section 23)");
+  // The table's counts and a record's present byte, patched in the hierarchy's
+  // bytes (the writer writes only valid tables): the table is found in the
+  // hierarchy payload as WriteMaterialTable writes it.
+  const auto patched_table = [&](const std::string& name, const std::function<void(Bytes&)>& patch,
+                                 const std::string& error, const std::string& what) {
+    vdpm::ByteWriter w;
+    vdpm::WriteMaterialTable(p.hierarchy.materials, w);
+    const Bytes table = w.Take();
+    Parts q = p;
+    Bytes& payload = q.payloads[0];
+    const auto at = std::search(payload.begin(), payload.end(), table.begin(), table.end());
+    if (at == payload.end() || std::search(at + 1, payload.end(), table.begin(), table.end()) != payload.end())
+      Die("the material table is not once in the hierarchy");
+    Bytes changed = table;
+    patch(changed);
+    const size_t offset = static_cast<size_t>(at - payload.begin());
+    payload.erase(payload.begin() + offset, payload.begin() + offset + table.size());
+    payload.insert(payload.begin() + offset, changed.begin(), changed.end());
+    Invalid(name, Rebuild(q), error, what);
+  };
+  // The table starts with material_count (3) and image_count (1), one byte each.
+  patched_table("material_count_0.vdpm", [](Bytes& t) { t[0] = 0; }, "no materials",
+                "materials_bands.vdpm with the table's material_count 0 (1 .. 65536, section 23)");
+  patched_table("material_count_65537.vdpm", [](Bytes& t) { t.erase(t.begin()); t.insert(t.begin(), {0x81, 0x80, 0x04}); },
+                "material_count", "materials_bands.vdpm with the table's material_count 65537 (1 .. 65536, section 23)");
+  patched_table("material_images_past_materials.vdpm", [](Bytes& t) { t[1] = 4; }, "more images",
+                "materials_bands.vdpm with the table's image_count 4, above its material_count 3 (section 23)");
+  patched_table("material_records_past_chunk.vdpm", [](Bytes& t) { t.erase(t.begin()); t.insert(t.begin(), {0xe0, 0xd4, 0x03}); },
+                "truncated material records",
+                "materials_bands.vdpm with the table's material_count 60000: 3 bytes a record at least, more than the "
+                "hierarchy chunk holds after image_count; rejected before allocating for them (section 23)");
+  {
+    // Material 0's present byte follows the counts, its name_length and its name.
+    const size_t present = 2 + 1 + p.hierarchy.materials.materials[0].name.size();
+    if (p.hierarchy.materials.materials[0].name.size() > 127) Die("material name too long for this cut");
+    patched_table("material_alpha_mode_3.vdpm", [present](Bytes& t) { t[present] |= 3 << 6; }, "alpha mode 3",
+                  "materials_bands.vdpm with material 0's alpha mode 3 (0 OPAQUE, 1 MASK, 2 BLEND; section 23)");
+  }
   {
     vdpm::EncodeOptions o;
     o.format_version = g_version;
@@ -1733,6 +1773,20 @@ void AdditionsE11() {
   Invalid("grid_past_float.vdpm", Rebuild(p), "past the float range",
           "origin 1e308 and step 1e305: grid points past the largest binary32, which would decode to infinite "
           "coordinates (section 8, errata E11)");
+}
+
+// Errata E12: the rule that a damaged hierarchy chunk rejects the file had
+// no vector (truncated_hierarchy.vdpm ends the file instead).
+void AdditionsE12() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  Bytes bytes = Frozen("invalid/_source.vdpm");
+  const Parts p = Split(bytes);
+  const auto& hc = p.index.chunks[0];
+  bytes[hc.offset + hc.length / 2] ^= 0x10;
+  Invalid("hierarchy_checksum.vdpm", bytes, "checksum mismatch",
+          "a bit flipped inside the hierarchy chunk, the directory intact: no chunk can be named without the "
+          "hierarchy, so the file is rejected (section 4, errata E12)");
 }
 
 int main(int argc, char** argv) {
@@ -2198,22 +2252,25 @@ int main(int argc, char** argv) {
   }
 
   if (g_version >= 2) {
-    // A draft version's vectors are one set: the additions' cuts go in with
-    // the rest (Frozen reads them from this set).
+    // Version 2's release set is one set: version 1's additions' cuts went in
+    // with the rest (Frozen reads them from this set). It is frozen
+    // (vectors/v2/FROZEN): vectors added later go in a dated set of their
+    // own after it, as version 1's below.
     g_src = src;
     Additions();
     AdditionsE11();
+    AdditionsE12();
     AttributeVectors();
     WedgeVectors();
     MaterialVectors();
     std::ofstream(g_out + "/valid/no_fallback.txt") << g_no_fallback.str();
     WriteSetFiles(g_out + "/",
-                  "# Valid vectors (version " + version + ", draft)\n\nRewritten with each draft revision "
-                  "(spec/vdpm-format-v2.md). A decoder MUST decode these. `expected.txt` gives, per line, a file (or "
+                  "# Valid vectors (version " + version + ")\n\nVersion " + version + " was released on 2026-12-18 "
+                  "(spec/vdpm-format-v2.md) and these files are frozen (`../FROZEN`). A decoder MUST decode these. `expected.txt` gives, per line, a file (or "
                   "streams joined by `+`, decoded in order), a selection (`all`, `base`, a `LEAF:LAYERS` list, or `-` for "
                   "streams: what they carry) and the canonical hash of the decoded mesh (spec section 13); a line may "
                   "want `reject`. `no_fallback.txt` gives the lines whose outcome differs without fallback.",
-                  "# Invalid vectors (version " + version + ", draft)\n\nA decoder MUST reject these (decoding the full "
+                  "# Invalid vectors (version " + version + ")\n\nFrozen with version " + version + "'s release (`../FROZEN`). A decoder MUST reject these (decoding the full "
                   "selection, or the streams). `expected.txt` gives each file and the text the reference CLI's error "
                   "contains (empty: any error). `_source.vdpm` is the valid file most others are cut from.");
     return 0;
@@ -2249,5 +2306,13 @@ int main(int argc, char** argv) {
   WriteSetFiles(g_out + "/" + g_set, "",
                 "# Invalid vectors (version 1, added 2026-12-18 with errata E11)\n\nAdded beside the frozen set (spec "
                 "section 19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.");
+
+  // ---- additions of errata E12 (found by the second decoder written from the
+  // text alone, spec section 19), a set of their own.
+  g_set = std::string(kAdditionsE12) + "/";
+  AdditionsE12();
+  WriteSetFiles(g_out + "/" + g_set, "",
+                "# Invalid vectors (version 1, added 2026-12-18 with errata E12)\n\nAdded beside the frozen set (spec "
+                "section 19, errata E12). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.");
   return 0;
 }
