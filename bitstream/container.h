@@ -17,8 +17,8 @@
 namespace vdpm {
 
 constexpr uint8_t kMagic[4] = {'V', 'D', 'P', 'M'};
-// Format versions this library reads (spec section 3). Version 1 is frozen;
-// version 2 is the draft the encoder writes by default.
+// Format versions this library reads (spec section 3). Both are released and
+// frozen; the encoder writes version 2 by default.
 constexpr uint16_t kOldestFormatVersion = 1;
 constexpr uint16_t kLatestFormatVersion = 2;
 inline bool IsKnownFormatVersion(uint16_t v) { return v >= kOldestFormatVersion && v <= kLatestFormatVersion; }

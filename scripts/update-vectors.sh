@@ -3,15 +3,17 @@
 # (conformance/vectors/v<N>/) with conformance/tools/make_vectors: files from
 # the encoder and from writers that follow the spec's syntax.
 #
-# A released version's vectors are frozen (a FROZEN file in their directory):
-# they are never rewritten, since every decoder must go on decoding them as
-# they are. The set may grow: vectors added later (spec section 19, errata)
-# go into a new dated directory beside them, written once. The script then writes to a scratch directory and says whether
+# A released version's vectors are frozen (a FROZEN file in their directory,
+# FROZEN.sha256 beside it): they are never rewritten, since every decoder
+# must go on decoding them as they are. Versions 1 and 2 are released. The
+# set may grow: vectors added later (spec section 19, errata) go into a new
+# dated directory beside them, written once, with its own SHA256SUMS. The script then writes to a scratch directory and says whether
 # today's tools would write the same files; after an intended change to the
 # encoder they will not, which is harmless (the frozen files remain valid
 # files of their version). A format change is a new version: it raises
 # kLatestFormatVersion and gets its own directory, keeping the old ones; a
-# draft version's directory is rewritten whole on every run.
+# draft version's directory (one without FROZEN) is rewritten whole on every
+# run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh >/dev/null
@@ -32,11 +34,15 @@ if [ -e "$dir/FROZEN" ]; then
     for d in $set; do [ -e "$dir/$d" ] || present=0; done
     if [ $present = 1 ]; then
       same=1
-      for d in $set; do diff -rq "$dir/$d" "$scratch/$d" >/dev/null || same=0; done
+      for d in $set; do diff -rq -x SHA256SUMS "$dir/$d" "$scratch/$d" >/dev/null || same=0; done
       if [ $same = 1 ]; then echo "$dir/{${set// /,}} is frozen; today's tools write the same files"
       else echo "$dir/{${set// /,}} is frozen and left as it is; today's tools would write different files ($scratch)"; fi
     else
-      for d in $set; do cp -r "$scratch/$d" "$dir/$d"; done
+      for d in $set; do
+        cp -r "$scratch/$d" "$dir/$d"
+        # Its checksums, which conformance/coverage checks from now on.
+        (cd "$dir/$d" && find . -type f ! -name SHA256SUMS | LC_ALL=C sort | xargs sha256sum > SHA256SUMS)
+      done
       echo "$dir/{${set// /,}}: new set of vectors added beside the frozen ones"
     fi
   done

@@ -25,8 +25,8 @@
 namespace vdpm {
 
 struct EncodeOptions {
-  // The format version to write (spec section 3): 2, the draft, by default;
-  // 1, the frozen release, for decoders that read only it.
+  // The format version to write (spec section 3): 2 by default; 1 for
+  // decoders that read only it. Both are released and frozen.
   uint16_t format_version = kLatestFormatVersion;
   // Version 2: add a vertex map chunk (vertex_map.h) naming the input vertex
   // of every decoded vertex. Costs about log2(input vertices) bits a vertex

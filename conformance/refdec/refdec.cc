@@ -1,6 +1,6 @@
 // refdec: a reference decoder for .vdpm files and .vdps streams, written from
-// spec/vdpm-format.md (version 1) and spec/vdpm-format-v2.md (version 2, a
-// draft specified by difference; its amendments are marked "v2") section by
+// spec/vdpm-format.md (version 1) and spec/vdpm-format-v2.md (version 2,
+// specified by difference; its amendments are marked "v2") section by
 // section and sharing no code with the
 // production decoder (codec/, bitstream/). It uses Draco only where the spec
 // does: for base meshes (section 10) and their attributes (v2 section 22),

@@ -37,7 +37,7 @@ const char kUsage[] =
     "      edges), else per vertex; --per-vertex-attributes keeps one value a vertex (its first corner's);\n"
     "      and materials (a material table with PNG/JPEG base colour textures, and each face's material);\n"
     "      what it cannot keep is named in a warning on stderr; --no-attributes and format 1 code positions only\n"
-    "      --format: 2 (the default, the draft format) or 1 (the frozen release, for version-1 decoders)\n"
+    "      --format: 2 (the default) or 1 (for decoders that read only version 1); both are released\n"
     "      --vertex-map: add a chunk naming the input vertex of every decoded vertex (format 2)\n"
     "  vdpm decode IN.vdpm -o OUT.ply|OUT.obj|OUT.glb [--select all|base|LEAF:LAYERS,...] [--hash] [--threads N] [--no-fallback]\n"
     "              [--vertex-map MAP.txt] [--no-attributes | --attributes normals,colours,texcoords,materials]\n"
