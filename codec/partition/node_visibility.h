@@ -1,4 +1,4 @@
-// Per-leaf visibility data for the hierarchy chunk (issue 16; spec draft
+// Per-leaf visibility data for the visibility chunk (issue 16;
 // spec/vdpm-format-v2.md section 21): a small distribution of a leaf's
 // full-resolution normals, from which a client that holds only the
 // hierarchy reproduces the per-vertex decision of codec/view/view.h.
@@ -57,7 +57,7 @@ struct NodeVisibility {
   }
 };
 
-// The octahedral map (spec draft, "Cells"): the cell of a non-zero
+// The octahedral map (spec v2 section 21, "Cells"): the cell of a non-zero
 // direction, and the unit direction of a cell's centre. `resolution` must
 // be even and 2 .. kMaxVisibilityResolution; `cell` below resolution^2.
 uint32_t OctahedralCell(const Vec3& direction, uint32_t resolution);
@@ -82,7 +82,7 @@ bool ValidExtent(uint8_t extent);
 // (degenerate) is left out; a leaf with no faces gets empty data.
 std::vector<NodeVisibility> ComputeLeafVisibility(const std::vector<LeafVertices>& leaves, uint32_t resolution);
 
-// The record (spec draft, "Record"): vertex cell mask, face cell mask
+// The record (spec v2 section 21, "Record"): vertex cell mask, face cell mask
 // (each ceil(N^2 / 8) bytes, bit c of the mask in byte c / 8 at bit c % 8),
 // then one weight byte per vertex cell in cell order, then one extent byte
 // per vertex cell in cell order. Requires data that ComputeLeafVisibility
