@@ -1,6 +1,7 @@
 # The `vdpm` command-line tool.
 add_executable(vdpm vdpm/main.cc)
 target_link_libraries(vdpm PRIVATE vdpm_codec)
+target_compile_definitions(vdpm PRIVATE VDPM_VERSION="${PROJECT_VERSION}")
 
 # Mesh files with attributes in and out, without the codec (gltf_test.sh).
 add_executable(mesh_convert mesh_convert.cc)

@@ -36,6 +36,10 @@ cmp -s "$work/cow.vdpm" "$work/cow1.vdpm" && ok || bad "encode --threads 1 diffe
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow_v1.vdpm" --k 2 --levels 3 --qbits 11 --format 1 2>/dev/null && ok || bad "encode --format 1"
 "$vdpm" info "$work/cow_v1.vdpm" | grep -q '^vdpm version 1:' && ok || bad "--format 1 did not write version 1"
 [ "$("$vdpm" decode "$work/cow_v1.vdpm" --hash)" = "$("$vdpm" decode "$work/cow.vdpm" --hash)" ] && ok || bad "versions 1 and 2 decode differently"
+# --version names the format version a default encode writes (checked above: 2).
+"$vdpm" --version | grep -q '^vdpm [0-9][0-9.]*$' && ok || bad "--version lacks 'vdpm X.Y.Z'"
+"$vdpm" --version | grep -q 'version 2 written by default' && ok || bad "--version does not say version 2 is written by default"
+expect_error "unknown command" "--version" "$vdpm" frobnicate
 expect_error "encode --format 3" "--format" "$vdpm" encode "$src/data/cow.off" -o "$work/out.vdpm" --format 3
 # --vertex-map: one input index per output vertex (codec/coding/vertex_map_test.cc checks the positions).
 "$vdpm" encode "$src/data/cow.off" -o "$work/cow_map.vdpm" --vertex-map 2>/dev/null && ok || bad "encode --vertex-map"

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "draco/core/draco_version.h"
+
 #include "codec/decoding/canonical.h"
 #include "codec/decoding/decoder.h"
 #include "codec/coding/encoder.h"
@@ -56,7 +58,8 @@ const char kUsage[] =
     "            [--visible-full] [--thesis | --theta-over visible|all --resolution layers|splits]\n"
     "      decode of streams exits 3 when packets were rejected or leaves could not be decoded (the rest is written)\n"
     "  -o: a new or regular file is replaced only when complete; a device or FIFO (/dev/stdout, a pipe) is\n"
-    "      written directly; a directory, symbolic link, other special file or an input file is refused\n";
+    "      written directly; a directory, symbolic link, other special file or an input file is refused\n"
+    "  vdpm --help | --version\n";
 
 // Messages quote what files hold (material names, paths): vdpm::Printable.
 int Fail(const std::string& message) {
@@ -643,7 +646,16 @@ int Run(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  return Fail("unknown command '" + command + "' (expected encode, decode, info, plan or stream)");
+  if (command == "--version" || command == "version") {
+    std::string versions;
+    for (unsigned v = vdpm::kOldestFormatVersion; v <= vdpm::kLatestFormatVersion; ++v)
+      versions += (v == vdpm::kOldestFormatVersion ? "" : v == vdpm::kLatestFormatVersion ? " and " : ", ") +
+                  std::to_string(v);
+    std::printf("vdpm %s\nreads format versions %s (released), version %u written by default\nDraco %s\n",
+                VDPM_VERSION, versions.c_str(), unsigned(vdpm::EncodeOptions().format_version), draco::kDracoVersion);
+    return 0;
+  }
+  return Fail("unknown command '" + command + "' (expected encode, decode, info, plan, stream, --help or --version)");
 }
 }  // namespace
 
