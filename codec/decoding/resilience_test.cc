@@ -6,6 +6,7 @@
 #include <set>
 
 #include "bitstream/packet.h"
+#include "codec/decoding/canonical.h"
 #include "codec/decoding/decoder.h"
 #include "codec/io/mesh_io.h"
 #include "codec/view/server.h"
@@ -119,6 +120,67 @@ TEST(Resilience, EveryPrefixOfAStreamDecodesItsCompletePackets) {
         EXPECT_EQ(dec.decoder().selected(leaf), static_cast<int>(t->decisions[leaf].layers));
     }
   }
+}
+
+// A refused stream header counts for nothing wherever it comes, before or
+// after the accepted one (packets are accepted in any order; spec section
+// 16, errata E13); only a header that would be accepted and differs names
+// another file.
+TEST(Resilience, RefusedHeadersAreIgnoredInAnyOrderAnotherFilesHeaderIsFatal) {
+  const std::vector<uint8_t> file = test::EncodeOrDie(test::UvSphere(12, 8), 2, 1);
+  auto server = Server::Open(file).value();
+  View v;
+  v.direction = Vec3{0, 0, 1};
+  auto t = server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals,
+                            ReceiverState::Empty(server->hierarchy()));
+  ASSERT_TRUE(t.ok());
+  std::vector<Packet> packets;
+  {
+    PacketReader r;
+    r.Push(t->stream.data(), t->stream.size());
+    Packet p;
+    std::string problem;
+    while (r.Next(&p, &problem) == PacketReader::Result::kPacket) packets.push_back(p);
+  }
+  ASSERT_EQ(packets.front().type, 1);
+  const auto decode = [](const std::vector<Packet>& ps, StreamDecoder* dec) {
+    std::vector<uint8_t> bytes;
+    for (const Packet& p : ps) WritePacket(p, &bytes);
+    dec->Feed(bytes.data(), bytes.size());
+    dec->Finish();
+  };
+  StreamDecoder clean;
+  decode(packets, &clean);
+  ASSERT_TRUE(clean.status().ok());
+  const std::string want = CanonicalHash(clean.Mesh());
+  // The header with its hierarchy chunk damaged (the packet's own checksum fresh).
+  Packet bad = packets.front();
+  bad.payload[bad.payload.size() - 3] ^= 0x10;
+  for (size_t at : {size_t(0), size_t(1), packets.size()}) {
+    std::vector<Packet> ps = packets;
+    ps.insert(ps.begin() + static_cast<std::ptrdiff_t>(at), bad);
+    StreamDecoder dec;
+    decode(ps, &dec);
+    EXPECT_TRUE(dec.status().ok()) << at << ": " << dec.status().message();
+    EXPECT_EQ(dec.packets_rejected(), 1u) << at;
+    EXPECT_EQ(CanonicalHash(dec.Mesh()), want) << at;
+  }
+  // A valid header of another file after the accepted one: the set is rejected.
+  const std::vector<uint8_t> other = test::EncodeOrDie(test::UvSphere(10, 7), 2, 1);
+  auto other_server = Server::Open(other).value();
+  auto o = other_server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals,
+                                  ReceiverState::Empty(other_server->hierarchy()));
+  ASSERT_TRUE(o.ok());
+  PacketReader r;
+  r.Push(o->stream.data(), o->stream.size());
+  Packet other_header;
+  std::string problem;
+  ASSERT_EQ(r.Next(&other_header, &problem), PacketReader::Result::kPacket);
+  std::vector<Packet> ps = packets;
+  ps.insert(ps.begin() + 1, other_header);
+  StreamDecoder dec;
+  decode(ps, &dec);
+  EXPECT_FALSE(dec.status().ok());
 }
 
 // Every prefix of every valid conformance vector: files are rejected cleanly,

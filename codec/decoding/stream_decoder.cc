@@ -58,35 +58,42 @@ std::string StreamDecoder::Describe(const Packet& packet) {
          std::to_string(packet.layer) + ")";
 }
 
+// A header packet is refused (reported, then ignored) when its node or
+// layer is not 0 or its payload breaks sections 3, 4 and 8 (spec section
+// 16, errata E3); otherwise it opens the file's decoder, with its Received
+// source in *received.
+StatusOr<std::unique_ptr<Decoder>> StreamDecoder::JudgeHeader(const Packet& packet, Received** received) {
+  if (packet.node != 0 || packet.layer != 0) return Status::Error("a stream header's node and layer are 0");
+  const std::vector<uint8_t>& p = packet.payload;
+  auto index = ParseContainerIndex(p.data(), p.size(), 0);
+  if (!index.ok()) return index.status();
+  const ChunkEntry& h = index->chunks[0];
+  if (h.offset + h.length != p.size()) return Status::Error("header packet does not end with the hierarchy chunk");
+  std::vector<uint8_t> hierarchy(p.begin() + static_cast<std::ptrdiff_t>(h.offset), p.end());
+  auto source = std::make_unique<Received>();
+  *received = source.get();
+  return Decoder::OpenIndexed(std::move(index.value()), hierarchy, std::move(source));
+}
+
 void StreamDecoder::Apply(Packet packet) {
   if (!fatal_.ok()) return;
   const ChunkKind kind = static_cast<ChunkKind>(packet.type);
   if (kind == ChunkKind::kHierarchy) {
-    if (decoder_) {
-      if (packet.payload != header_payload_)
-        fatal_ = Status::Error("stream header from a different file than the first stream's");
-      return;  // a repeat of the header we have
-    }
     const std::string what = Describe(packet);
-    if (packet.node != 0 || packet.layer != 0) {  // refused whole (spec section 16, errata E3)
-      problems_.push_back(what + " rejected: a stream header's node and layer are 0");
+    if (decoder_) {
+      if (packet.payload == header_payload_ && packet.node == 0 && packet.layer == 0) return;  // a repeat
+      // A refused header counts for nothing wherever it comes (errata E13:
+      // before or after the accepted one alike, since packets are accepted
+      // in any order); only a header that would be accepted names another
+      // file.
+      Received* unused;
+      auto other = JudgeHeader(packet, &unused);
+      if (!other.ok()) problems_.push_back(what + " rejected: " + other.status().message());
+      else fatal_ = Status::Error("stream header from a different file than the first stream's");
       return;
     }
-    const std::vector<uint8_t>& p = packet.payload;
-    auto index = ParseContainerIndex(p.data(), p.size(), 0);
-    if (!index.ok()) {
-      problems_.push_back(what + " rejected: " + index.status().message());
-      return;
-    }
-    const ChunkEntry& h = index->chunks[0];
-    if (h.offset + h.length != p.size()) {
-      problems_.push_back(what + " rejected: header packet does not end with the hierarchy chunk");
-      return;
-    }
-    std::vector<uint8_t> hierarchy(p.begin() + static_cast<std::ptrdiff_t>(h.offset), p.end());
-    auto received = std::make_unique<Received>();
-    Received* r = received.get();
-    auto decoder = Decoder::OpenIndexed(std::move(index.value()), hierarchy, std::move(received));
+    Received* r = nullptr;
+    auto decoder = JudgeHeader(packet, &r);
     if (!decoder.ok()) {  // refused; a later good header still counts (spec section 16, errata E3)
       problems_.push_back(what + " rejected: " + decoder.status().message());
       return;

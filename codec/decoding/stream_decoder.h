@@ -20,7 +20,10 @@
 // checksum is rejected (reported as such) and a later good copy of that
 // chunk is accepted; a repeat of a chunk held changes nothing. A stream set
 // that ends with no header received is rejected as a whole (has_header()
-// false, Mesh() empty).
+// false, Mesh() empty). A header packet that is refused (node or layer not
+// 0, a payload that breaks the spec's rules) is reported and ignored
+// wherever it comes; one that would be accepted and differs from the first
+// names another file and stops decoding (status()).
 //
 // Time: linear in the bytes fed (resynchronisation included: see
 // PacketReader), plus the chunks' decoding; each accepted packet refreshes
@@ -68,6 +71,7 @@ class StreamDecoder {
  private:
   class Received;
   static std::string Describe(const Packet& packet);
+  static StatusOr<std::unique_ptr<Decoder>> JudgeHeader(const Packet& packet, Received** received);
   void Apply(Packet packet);
   // Judges a packet against the directory and keeps it; false when it is
   // rejected or a repeat.

@@ -1647,20 +1647,20 @@ std::string DecodeStreams(const std::vector<std::string>& paths) {
       // A packet that checks out but is refused is dropped whole.
       if (type == 1) {
         if (node != 0 || layer != 0) continue;  // errata E3: a stream header names node 0, layer 0
-        if (s) {
-          // Errata E3: another file's header rejects the whole stream set.
-          if (bytes != header) Reject("stream header from a different file");
-          continue;
-        }
+        if (s && bytes == header) continue;   // a repeat
+        std::unique_ptr<Source> opened;
         try {
           Index index = ReadIndex(bytes.data(), bytes.size(), false);
           const Entry& he = index.entries[0];
           if (he.offset + he.length != bytes.size()) Reject("header packet does not end with the hierarchy");
           if (Crc32c(bytes.data() + he.offset, he.length) != he.checksum) Reject("hierarchy checksum mismatch");
-          s = std::make_unique<Source>(Prepare(index, bytes.data() + he.offset, he.length));
+          opened = std::make_unique<Source>(Prepare(index, bytes.data() + he.offset, he.length));
         } catch (const Rejected&) {
-          continue;  // refused; a later header may still come
+          continue;  // refused, before or after the accepted one (errata E3, E13); a later header may still come
         }
+        // Errata E3: another file's header (one that would be accepted) rejects the whole stream set.
+        if (s) Reject("stream header from a different file");
+        s = std::move(opened);
         header = bytes;
         for (const auto& [key, value] : early) judge(std::get<0>(key), std::get<1>(key), std::get<2>(key), value);
         early.clear();

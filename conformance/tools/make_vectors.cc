@@ -506,6 +506,7 @@ Bytes WithFloatBases(const Bytes& file) {
 constexpr const char* kAdditions = "added-2026-12-18";
 constexpr const char* kAdditionsE11 = "added-2026-12-18-e11";
 constexpr const char* kAdditionsE12 = "added-2026-12-18-e12";
+constexpr const char* kAdditionsE13 = "added-2026-12-18-e13";
 std::ostringstream g_no_fallback;
 
 std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
@@ -650,7 +651,12 @@ std::string g_src;
 // For version 2 (whose release set was written whole) the same cuts are
 // made from the files of its main set, written before the additions.
 Bytes Frozen(const std::string& path) {
-  std::ifstream in(g_version == 1 ? g_src + "/conformance/vectors/v1/" + path : g_out + "/" + path, std::ios::binary);
+  // Version 1's additions are cut from its frozen files; version 2's release
+  // set cut them from its own files just written, and its later additions
+  // (errata E13 on) from its frozen files (the same bytes).
+  const std::string frozen_dir = g_src + "/conformance/vectors/v" + std::to_string(g_version) + "/";
+  const bool from_tree = g_version == 1 || (!g_set.empty() && std::filesystem::exists(frozen_dir + "FROZEN"));
+  std::ifstream in(from_tree ? frozen_dir + path : g_out + "/" + path, std::ios::binary);
   if (!in) Die("cannot read the frozen vector " + path);
   return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
@@ -1789,6 +1795,90 @@ void AdditionsE12() {
           "hierarchy, so the file is rejected (section 4, errata E12)");
 }
 
+// Errata E13 (the decoder written from the released text alone, 2026-12-18):
+// a refused stream header after the accepted one is dropped like one before
+// it (packets are accepted in any order), and a symbol stream's coded part
+// may hold bytes Draco does not read. Cut from the frozen files of the
+// version (1 or 2), in a dated set of its own.
+void AdditionsE13() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  {
+    const Bytes stat = Frozen("valid/cow_k2_l3_static.vdps");
+    const std::string want = StreamHash({&stat}, true);
+    std::vector<vdpm::Packet> packets = PacketsOf(stat);
+    if (packets.empty() || packets[0].type != 1) Die("static stream without a header first");
+    // The header again, its hierarchy chunk's bytes damaged (the chunk's
+    // checksum in the directory fails; the packet's own checksum is fresh).
+    vdpm::Packet bad = packets[0];
+    auto index = vdpm::ParseContainerIndex(bad.payload.data(), bad.payload.size(), 0).value();
+    const auto& hc = index.chunks[0];
+    bad.payload[hc.offset + hc.length / 2] ^= 0x10;
+    packets.insert(packets.begin() + 1, bad);
+    ValidStream("cow_k2_l3_bad_header_after_good.vdps", Join(packets), want,
+                "the static stream with, right after its header, a header packet whose hierarchy chunk fails its "
+                "checksum (the packet's own checksum holds): refused and ignored as it would be before the good "
+                "header, not taken for another file's (section 16, errata E13)");
+  }
+  {
+    // Every tie_mode 1 base of cow_q4_ties.vdpm with a zero byte appended to
+    // its tie rank stream's coded part (coded_length and stream_length one
+    // larger): Draco decodes the expected count without reading it.
+    const Bytes ties = Frozen("valid/cow_q4_ties.vdpm");
+    Parts p = Split(ties);
+    size_t changed = 0;
+    for (size_t i = 0; i < p.payloads.size(); ++i) {
+      if (p.index.chunks[i].kind != vdpm::ChunkKind::kBase) continue;
+      const BaseChunkParts parts = SplitBaseChunk(p.payloads[i]);
+      if (parts.rest.empty() || parts.rest[0] != 1) continue;
+      vdpm::ByteReader r(parts.rest.data() + 1, parts.rest.size() - 1);
+      const uint64_t stream_length = r.Varint();
+      const size_t stream_at = r.position();
+      const uint64_t coded_length = r.Varint();
+      const size_t coded_at = r.position();
+      if (!r.ok() || coded_at - stream_at + coded_length > stream_length) Die("cow_q4_ties: tie rank stream");
+      const uint8_t* stream = parts.rest.data() + 1 + stream_at;
+      vdpm::ByteWriter inner, rest;
+      inner.Varint(coded_length + 1);
+      inner.Bytes(parts.rest.data() + 1 + coded_at, static_cast<size_t>(coded_length));
+      inner.U8(0);
+      const size_t escapes_at = coded_at - stream_at + static_cast<size_t>(coded_length);
+      inner.Bytes(stream + escapes_at, static_cast<size_t>(stream_length) - escapes_at);
+      rest.U8(1);
+      rest.Varint(inner.size());
+      rest.Bytes(inner.bytes());
+      const size_t after = 1 + stream_at + static_cast<size_t>(stream_length);
+      rest.Bytes(parts.rest.data() + after, parts.rest.size() - after);
+      p.payloads[i] = JoinBaseChunk(parts.draco, rest.Take());
+      ++changed;
+    }
+    if (changed == 0) Die("cow_q4_ties has no tie_mode 1 base");
+    const Bytes spare = Rebuild(p);
+    Write("valid/tie_ranks_coded_byte_to_spare.vdpm", spare);
+    // The hashes are the original file's: the spare bytes change nothing.
+    std::vector<int> all(p.hierarchy.tree.leaf_count()), base(all.size(), 0);
+    for (uint32_t leaf = 0; leaf < all.size(); ++leaf) all[leaf] = static_cast<int>(p.hierarchy.layer_count(leaf));
+    g_valid_expected << "tie_ranks_coded_byte_to_spare.vdpm all " << HashOf(ties, all) << "\n";
+    g_valid_expected << "tie_ranks_coded_byte_to_spare.vdpm base " << HashOf(ties, base) << "\n";
+    g_valid_readme << "| `tie_ranks_coded_byte_to_spare.vdpm` | " << spare.size() << " | valid/cow_q4_ties.vdpm with a zero "
+                   << "byte appended to the coded part of each of its " << changed << " tie rank streams (coded_length "
+                   << "and stream_length one larger): where Draco's symbol decoder stops within the coded part is "
+                   << "Draco's business, so it decodes as cow_q4_ties.vdpm (section 5.1, errata E13) |\n";
+  }
+}
+
+// Errata E13's vectors as a set of their own, in either version.
+void AdditionsE13Set() {
+  g_set = std::string(kAdditionsE13) + "/";
+  AdditionsE13();
+  const std::string v = std::to_string(g_version);
+  WriteSetFiles(g_out + "/" + g_set,
+                "# Valid vectors (version " + v + ", added 2026-12-18 with errata E13)\n\nAdded beside the frozen set "
+                "(spec/vdpm-format.md section 19, errata E13). A decoder MUST decode these. `expected.txt` as in "
+                "`../../valid/`.",
+                "# Invalid vectors (version " + v + ", added 2026-12-18 with errata E13)\n\nNone.");
+}
+
 int main(int argc, char** argv) {
   if (argc != 3 && argc != 4) Die("usage: make_vectors SOURCE_DIR OUT_DIR [FORMAT_VERSION]");
   const std::string src = argv[1];
@@ -2273,6 +2363,7 @@ int main(int argc, char** argv) {
                   "# Invalid vectors (version " + version + ")\n\nFrozen with version " + version + "'s release (`../FROZEN`). A decoder MUST reject these (decoding the full "
                   "selection, or the streams). `expected.txt` gives each file and the text the reference CLI's error "
                   "contains (empty: any error). `_source.vdpm` is the valid file most others are cut from.");
+    AdditionsE13Set();
     return 0;
   }
   WriteSetFiles(g_out + "/",
@@ -2307,6 +2398,7 @@ int main(int argc, char** argv) {
                 "# Invalid vectors (version 1, added 2026-12-18 with errata E11)\n\nAdded beside the frozen set (spec "
                 "section 19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.");
 
+  AdditionsE13Set();
   // ---- additions of errata E12 (found by the second decoder written from the
   // text alone, spec section 19), a set of their own.
   g_set = std::string(kAdditionsE12) + "/";
