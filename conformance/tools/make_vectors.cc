@@ -507,6 +507,7 @@ constexpr const char* kAdditions = "added-2026-12-18";
 constexpr const char* kAdditionsE11 = "added-2026-12-18-e11";
 constexpr const char* kAdditionsE12 = "added-2026-12-18-e12";
 constexpr const char* kAdditionsE13 = "added-2026-12-18-e13";
+constexpr const char* kAdditionsRanges = "added-2026-12-18-ranges";
 std::ostringstream g_no_fallback;
 
 std::vector<vdpm::Packet> PacketsOf(const Bytes& stream) {
@@ -1867,6 +1868,42 @@ void AdditionsE13() {
   }
 }
 
+// Ranges the frozen sets named no vector for (found by the decoder written
+// from the released text, removing its checks one at a time): one field of
+// a frozen valid file's hierarchy past its range, every checksum fresh.
+void AdditionsRanges() {
+  std::filesystem::create_directories(g_out + "/" + g_set + "valid");
+  std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  const Parts sphere = Split(Frozen("valid/sphere_l0.vdpm"));
+  InvalidHierarchy(sphere, "sphere_radius_past_2_25.vdpm", [](vdpm::Hierarchy& h) { h.nodes[0].radius_q = (1u << 25) + 1; },
+                   "radius", "valid/sphere_l0.vdpm with the root's bounding sphere radius 2^25 + 1 (0 .. 2^25, section 8)");
+  InvalidHierarchy(sphere, "cone_cos_minus_128.vdpm", [](vdpm::Hierarchy& h) { h.nodes[0].cone_cos_q = -128; }, "-128",
+                   "valid/sphere_l0.vdpm with the root's cone_cos -128 (-127 .. 127, section 8)");
+  InvalidHierarchy(sphere, "cone_axis_minus_128.vdpm", [](vdpm::Hierarchy& h) { h.nodes[0].cone_axis_q[0] = -128; }, "-128",
+                   "valid/sphere_l0.vdpm with the root's cone_axis x -128 (-127 .. 127, section 8)");
+  if (g_version < 2) return;
+  const Parts one = Split(Frozen("valid/materials_one.vdpm"));
+  InvalidHierarchy(one, "material_metallic_past_one.vdpm",
+                   [](vdpm::Hierarchy& h) { h.materials.materials[0].metallic = 1.5f; }, "outside 0 .. 1",
+                   "valid/materials_one.vdpm with material 0's metallic factor 1.5 (0 .. 1, section 23)");
+  InvalidHierarchy(one, "material_alpha_cutoff_negative.vdpm",
+                   [](vdpm::Hierarchy& h) { h.materials.materials[0].alpha_cutoff = -0.5f; }, "alpha_cutoff",
+                   "valid/materials_one.vdpm with material 0's alpha_cutoff -0.5 (finite, at least 0, section 23)");
+  const Parts uv = Split(Frozen("valid/attributes_uv_one_leaf.vdpm"));
+  auto texcoord = [](vdpm::Hierarchy& h) -> vdpm::AttributeInfo& {
+    for (vdpm::AttributeInfo& a : h.attributes)
+      if (a.kind == vdpm::AttributeKind::kTexCoord) return a;
+    Die("no texture coordinate record");
+    return h.attributes[0];
+  };
+  InvalidHierarchy(uv, "texcoord_origin_nan.vdpm", [&](vdpm::Hierarchy& h) { texcoord(h).origin[0] = std::nanf(""); },
+                   "not finite", "valid/attributes_uv_one_leaf.vdpm with the texture coordinate origin's s a NaN (section 22)");
+  InvalidHierarchy(uv, "texcoord_origin_plus_range_past_float.vdpm",
+                   [&](vdpm::Hierarchy& h) { texcoord(h).origin[0] = 3e38f; texcoord(h).range = 3e38f; }, "float range",
+                   "valid/attributes_uv_one_leaf.vdpm with the texture coordinate origin's s and the range 3e38, each "
+                   "finite, their binary32 sum not (section 22)");
+}
+
 // Errata E13's vectors as a set of their own, in either version.
 void AdditionsE13Set() {
   g_set = std::string(kAdditionsE13) + "/";
@@ -1877,6 +1914,17 @@ void AdditionsE13Set() {
                 "(spec/vdpm-format.md section 19, errata E13). A decoder MUST decode these. `expected.txt` as in "
                 "`../../valid/`.",
                 "# Invalid vectors (version " + v + ", added 2026-12-18 with errata E13)\n\nNone.");
+}
+
+// The ranges' vectors, a set of their own in either version.
+void AdditionsRangesSet() {
+  g_set = std::string(kAdditionsRanges) + "/";
+  AdditionsRanges();
+  WriteSetFiles(g_out + "/" + g_set, "",
+                "# Invalid vectors (version " + std::to_string(g_version) + ", added 2026-12-18: ranges)\n\nRanges "
+                "of sections 8, 22 and 23 the frozen set had no vector for, found by the decoder written from the "
+                "released text alone (spec/vdpm-format.md section 19, errata E13). A decoder MUST reject these. "
+                "`expected.txt` as in `../../invalid/`.");
 }
 
 int main(int argc, char** argv) {
@@ -2364,6 +2412,7 @@ int main(int argc, char** argv) {
                   "selection, or the streams). `expected.txt` gives each file and the text the reference CLI's error "
                   "contains (empty: any error). `_source.vdpm` is the valid file most others are cut from.");
     AdditionsE13Set();
+    AdditionsRangesSet();
     return 0;
   }
   WriteSetFiles(g_out + "/",
@@ -2399,6 +2448,7 @@ int main(int argc, char** argv) {
                 "section 19, errata E11). A decoder MUST reject these. `expected.txt` as in `../../invalid/`.");
 
   AdditionsE13Set();
+  AdditionsRangesSet();
   // ---- additions of errata E12 (found by the second decoder written from the
   // text alone, spec section 19), a set of their own.
   g_set = std::string(kAdditionsE12) + "/";
