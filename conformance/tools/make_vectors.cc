@@ -1874,6 +1874,9 @@ void AdditionsE13() {
 void AdditionsRanges() {
   std::filesystem::create_directories(g_out + "/" + g_set + "valid");
   std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
+  // The deepest tree K = 1 allows: 64 levels, 65 nodes in a chain.
+  Valid("sphere_k1_l64.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 64, 12, 8),
+        "K = 1 with 64 levels, the most section 8 allows for K = 1: a chain of 65 nodes, one leaf");
   const Parts sphere = Split(Frozen("valid/sphere_l0.vdpm"));
   InvalidHierarchy(sphere, "sphere_radius_past_2_25.vdpm", [](vdpm::Hierarchy& h) { h.nodes[0].radius_q = (1u << 25) + 1; },
                    "radius", "valid/sphere_l0.vdpm with the root's bounding sphere radius 2^25 + 1 (0 .. 2^25, section 8)");
@@ -1889,6 +1892,9 @@ void AdditionsRanges() {
   InvalidHierarchy(one, "material_alpha_cutoff_negative.vdpm",
                    [](vdpm::Hierarchy& h) { h.materials.materials[0].alpha_cutoff = -0.5f; }, "alpha_cutoff",
                    "valid/materials_one.vdpm with material 0's alpha_cutoff -0.5 (finite, at least 0, section 23)");
+  InvalidHierarchy(one, "material_name_1025_bytes.vdpm",
+                   [](vdpm::Hierarchy& h) { h.materials.materials[0].name = std::string(1025, 'm'); }, "name_length",
+                   "valid/materials_one.vdpm with material 0's name 1025 bytes long (at most 1024, section 23)");
   const Parts uv = Split(Frozen("valid/attributes_uv_one_leaf.vdpm"));
   auto texcoord = [](vdpm::Hierarchy& h) -> vdpm::AttributeInfo& {
     for (vdpm::AttributeInfo& a : h.attributes)
@@ -1920,7 +1926,10 @@ void AdditionsE13Set() {
 void AdditionsRangesSet() {
   g_set = std::string(kAdditionsRanges) + "/";
   AdditionsRanges();
-  WriteSetFiles(g_out + "/" + g_set, "",
+  WriteSetFiles(g_out + "/" + g_set,
+                "# Valid vectors (version " + std::to_string(g_version) + ", added 2026-12-18: ranges)\n\nA range's "
+                "edge value the frozen set had no vector for. A decoder MUST decode these. `expected.txt` as in "
+                "`../../valid/`.",
                 "# Invalid vectors (version " + std::to_string(g_version) + ", added 2026-12-18: ranges)\n\nRanges "
                 "of sections 8, 22 and 23 the frozen set had no vector for, found by the decoder written from the "
                 "released text alone (spec/vdpm-format.md section 19, errata E13). A decoder MUST reject these. "
