@@ -5,7 +5,7 @@
 # with the same quantization (-qp 12 -qn 10 -qt 12 -qg 8 -cl 10; an input
 # other than OBJ goes to Draco as an OBJ with every attribute) and on
 # vdpm's own repaired positions (the decoded positions-only mesh, -qp 12
-# -cl 10). Both keep per-corner values at seams (format 2 draft revision 7):
+# -cl 10). Both keep per-corner values at seams (format 2):
 # in the attributes column, `:c` marks an attribute vdpm codes per corner
 # (some vertex has several values), the others are per vertex.
 # usage: bench/attribute_sizes.sh   (after scripts/build.sh and
