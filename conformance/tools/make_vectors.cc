@@ -1875,8 +1875,36 @@ void AdditionsRanges() {
   std::filesystem::create_directories(g_out + "/" + g_set + "valid");
   std::filesystem::create_directories(g_out + "/" + g_set + "invalid");
   // The deepest tree K = 1 allows: 64 levels, 65 nodes in a chain.
-  Valid("sphere_k1_l64.vdpm", Encode(vdpm::shapes::UvSphere(16, 9), 1, 64, 12, 8),
+  const Bytes deepest = Encode(vdpm::shapes::UvSphere(16, 9), 1, 64, 12, 8);
+  Valid("sphere_k1_l64.vdpm", deepest,
         "K = 1 with 64 levels, the most section 8 allows for K = 1: a chain of 65 nodes, one leaf");
+  {
+    // One level more, consistent in every other respect: 66 node records
+    // (every node of a chain holds the leaf's whole base, so the new root's
+    // record and merged base are copies of the old root's), the leaf one
+    // node deeper, a base chunk per node. Only the levels check rejects it.
+    Parts p = Split(deepest);
+    p.hierarchy.tree.levels = 65;
+    p.hierarchy.nodes.insert(p.hierarchy.nodes.begin(), p.hierarchy.nodes.front());
+    vdpm::ContainerWriter w(p.index.version);
+    w.AddChunk(vdpm::ChunkKind::kHierarchy, 0, 0, vdpm::WriteHierarchy(p.hierarchy));
+    const size_t root_base = EntryIndex(p, vdpm::ChunkKind::kBase, UINT32_MAX);
+    bool copied = false;
+    for (size_t i = 1; i < p.index.chunks.size(); ++i) {
+      const auto& e = p.index.chunks[i];
+      if (e.kind == vdpm::ChunkKind::kBase && !copied) {
+        w.AddChunk(vdpm::ChunkKind::kBase, 0, 0, p.payloads[root_base]);
+        copied = true;
+      }
+      const uint32_t node = e.kind == vdpm::ChunkKind::kBase || e.kind == vdpm::ChunkKind::kLayer ? e.node + 1 : e.node;
+      w.AddChunk(e.kind, node, e.layer, p.payloads[i]);
+    }
+    auto file = w.Finish();
+    if (!file.ok()) Die("sphere_k1_l65: " + file.status().message());
+    Invalid("sphere_k1_l65.vdpm", file.value(), "levels",
+            "K = 1 with 65 levels (at most 64 when K = 1, section 8), every other part consistent: 66 node records, "
+            "a base chunk per node, the leaf's layers one node deeper");
+  }
   const Parts sphere = Split(Frozen("valid/sphere_l0.vdpm"));
   InvalidHierarchy(sphere, "sphere_radius_past_2_25.vdpm", [](vdpm::Hierarchy& h) { h.nodes[0].radius_q = (1u << 25) + 1; },
                    "radius", "valid/sphere_l0.vdpm with the root's bounding sphere radius 2^25 + 1 (0 .. 2^25, section 8)");
