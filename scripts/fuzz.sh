@@ -3,7 +3,8 @@
 # build-fuzz/, seeds them with small valid files and streams, and runs each
 # for FUZZ_SECONDS (default 20). A crash fails the run and leaves the input
 # in .cache/fuzz/crash-*. The corpus grows in .cache/fuzz/<target>/ between
-# runs. For a longer run: FUZZ_SECONDS=3600 scripts/fuzz.sh; a campaign run
+# runs; conformance/fuzz/corpus/<target>.tar.gz is the corpus kept from the
+# long campaigns (conformance/README.md, Fuzzing), read as well. For a longer run: FUZZ_SECONDS=3600 scripts/fuzz.sh; a campaign run
 # niced beside other work sets FUZZ_TIMEOUT (seconds a unit may take, 10 by
 # default) higher, since libFuzzer times units by the wall clock.
 set -euo pipefail
@@ -55,6 +56,16 @@ seed_mesh 3 "$seeds/tri.stl" tri_stl
 for target in container stream layer base mesh_read; do
   corpus=".cache/fuzz/$target"
   mkdir -p "$corpus"
+  # The kept corpus (conformance/fuzz/corpus/<target>.tar.gz: the inputs a
+  # long campaign found new coverage with, merged), unpacked fresh each run
+  # and read as inputs only (libFuzzer adds new units to the first directory).
+  kept=""
+  if [ -e "conformance/fuzz/corpus/$target.tar.gz" ]; then
+    rm -rf ".cache/fuzz/kept/$target"
+    mkdir -p .cache/fuzz/kept
+    tar -xzf "conformance/fuzz/corpus/$target.tar.gz" -C .cache/fuzz/kept
+    kept=".cache/fuzz/kept/$target"
+  fi
   echo "fuzz_$target: ${seconds}s"
   # fuzz_base under an allocation cap: Draco's allocation for what a 4 KB
   # input declares stays under 40 MB (decoder.h); more is a finding.
@@ -63,7 +74,7 @@ for target in container stream layer base mesh_read; do
   regressions=""; [ -d "conformance/fuzz/regressions/$target" ] && regressions="conformance/fuzz/regressions/$target"
   [ "$target" = base ] && limits=(-rss_limit_mb=512 -malloc_limit_mb=64 -max_len=4096)
   build-fuzz/conformance/fuzz/fuzz_$target -max_total_time="$seconds" -timeout="$unit_timeout" -report_slow_units="$unit_timeout" "${limits[@]}" \
-    -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" $regressions 2>&1 |
+    -artifact_prefix=.cache/fuzz/crash-$target- -print_final_stats=1 "$corpus" "$seeds/$target" $kept $regressions 2>&1 |
     grep -E "^(stat::number_of_executed_units|stat::new_units_added)|ERROR|SUMMARY" || true
   if ls .cache/fuzz/crash-$target-* >/dev/null 2>&1; then
     echo "fuzz_$target found a crash: $(ls .cache/fuzz/crash-$target-*)" >&2
