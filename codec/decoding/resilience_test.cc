@@ -87,6 +87,28 @@ TEST(Resilience, EveryPrefixOfAFileIsRejectedCleanly) {
   }
 }
 
+// The stream of the static view (0, 0, 1) from `file`, for an empty receiver.
+std::vector<uint8_t> StaticStream(const std::vector<uint8_t>& file) {
+  auto server = Server::Open(file).value();
+  View v;
+  v.direction = Vec3{0, 0, 1};
+  auto t = server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals,
+                            ReceiverState::Empty(server->hierarchy()));
+  EXPECT_TRUE(t.ok());
+  return t.ok() ? t->stream : std::vector<uint8_t>();
+}
+
+// The packets a stream's bytes hold, in order.
+std::vector<Packet> PacketsOf(const std::vector<uint8_t>& stream) {
+  PacketReader r;
+  r.Push(stream.data(), stream.size());
+  std::vector<Packet> packets;
+  Packet p;
+  std::string problem;
+  while (r.Next(&p, &problem) == PacketReader::Result::kPacket) packets.push_back(p);
+  return packets;
+}
+
 TEST(Resilience, EveryPrefixOfAStreamDecodesItsCompletePackets) {
   const std::vector<uint8_t> file = test::EncodeOrDie(test::UvSphere(12, 8), 2, 1);
   auto server = Server::Open(file).value();
@@ -127,21 +149,8 @@ TEST(Resilience, EveryPrefixOfAStreamDecodesItsCompletePackets) {
 // 16, errata E13); only a header that would be accepted and differs names
 // another file.
 TEST(Resilience, RefusedHeadersAreIgnoredInAnyOrderAnotherFilesHeaderIsFatal) {
-  const std::vector<uint8_t> file = test::EncodeOrDie(test::UvSphere(12, 8), 2, 1);
-  auto server = Server::Open(file).value();
-  View v;
-  v.direction = Vec3{0, 0, 1};
-  auto t = server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals,
-                            ReceiverState::Empty(server->hierarchy()));
-  ASSERT_TRUE(t.ok());
-  std::vector<Packet> packets;
-  {
-    PacketReader r;
-    r.Push(t->stream.data(), t->stream.size());
-    Packet p;
-    std::string problem;
-    while (r.Next(&p, &problem) == PacketReader::Result::kPacket) packets.push_back(p);
-  }
+  const std::vector<Packet> packets = PacketsOf(StaticStream(test::EncodeOrDie(test::UvSphere(12, 8), 2, 1)));
+  ASSERT_FALSE(packets.empty());
   ASSERT_EQ(packets.front().type, 1);
   const auto decode = [](const std::vector<Packet>& ps, StreamDecoder* dec) {
     std::vector<uint8_t> bytes;
@@ -166,18 +175,11 @@ TEST(Resilience, RefusedHeadersAreIgnoredInAnyOrderAnotherFilesHeaderIsFatal) {
     EXPECT_EQ(CanonicalHash(dec.Mesh()), want) << at;
   }
   // A valid header of another file after the accepted one: the set is rejected.
-  const std::vector<uint8_t> other = test::EncodeOrDie(test::UvSphere(10, 7), 2, 1);
-  auto other_server = Server::Open(other).value();
-  auto o = other_server->Transmit(v, ViewingMode::kStatic, DecisionSource::kVertexNormals,
-                                  ReceiverState::Empty(other_server->hierarchy()));
-  ASSERT_TRUE(o.ok());
-  PacketReader r;
-  r.Push(o->stream.data(), o->stream.size());
-  Packet other_header;
-  std::string problem;
-  ASSERT_EQ(r.Next(&other_header, &problem), PacketReader::Result::kPacket);
+  const std::vector<Packet> other = PacketsOf(StaticStream(test::EncodeOrDie(test::UvSphere(10, 7), 2, 1)));
+  ASSERT_FALSE(other.empty());
+  ASSERT_EQ(other.front().type, 1);
   std::vector<Packet> ps = packets;
-  ps.insert(ps.begin() + 1, other_header);
+  ps.insert(ps.begin() + 1, other.front());
   StreamDecoder dec;
   decode(ps, &dec);
   EXPECT_FALSE(dec.status().ok());
